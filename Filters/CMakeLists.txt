@@ -1,0 +1,7 @@
+set(classes
+  vtkDeformationFilter
+  vtkGlobalDeformation)
+
+vtk_module_add_module(Deform::Filters
+  CLASSES ${classes})
+vtk_module_link(Deform::Filters PRIVATE Deform::Core)

@@ -1,0 +1,23 @@
+# Deform::Core: the VTK-free math of every method (Eigen in, Eigen out).
+set(sources
+  GlobalDeformation.cxx)
+set(headers
+  GlobalDeformation.h)
+
+add_library(DeformCore STATIC ${sources} ${headers})
+add_library(Deform::Core ALIAS DeformCore)
+set_target_properties(DeformCore PROPERTIES
+  POSITION_INDEPENDENT_CODE ON
+  EXPORT_NAME Core)
+target_compile_features(DeformCore PUBLIC cxx_std_17)
+target_include_directories(DeformCore PUBLIC
+  "$<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}>"
+  "$<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/Deform/Core>")
+target_link_libraries(DeformCore PUBLIC Eigen3::Eigen)
+target_compile_options(DeformCore PRIVATE -Wall -Wextra)
+
+install(TARGETS DeformCore EXPORT DeformCore
+  ARCHIVE DESTINATION "${CMAKE_INSTALL_LIBDIR}")
+install(FILES ${headers} DESTINATION "${CMAKE_INSTALL_INCLUDEDIR}/Deform/Core")
+install(EXPORT DeformCore NAMESPACE Deform:: FILE DeformCore-targets.cmake
+  DESTINATION "${Deform_CMAKE_DESTINATION}")

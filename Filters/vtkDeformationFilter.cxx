@@ -1,0 +1,1110 @@
+#include "vtkDeformationFilter.h"
+
+#include "vtkArrayDispatch.h"
+#include "vtkCellData.h"
+#include "vtkDataArrayRange.h"
+#include "vtkDataObjectTypes.h"
+#include "vtkDoubleArray.h"
+#include "vtkFieldData.h"
+#include "vtkFloatArray.h"
+#include "vtkIdList.h"
+#include "vtkImageData.h"
+#include "vtkInformation.h"
+#include "vtkInformationVector.h"
+#include "vtkMultiProcessController.h"
+#include "vtkObjectFactory.h"
+#include "vtkPointData.h"
+#include "vtkPointSet.h"
+#include "vtkPoints.h"
+#include "vtkRectilinearGrid.h"
+#include "vtkSMPTools.h"
+#include "vtkStreamingDemandDrivenPipeline.h"
+#include "vtkStructuredGrid.h"
+
+#include <algorithm>
+#include <atomic>
+#include <cmath>
+#include <cstdint>
+#include <cstdlib>
+#include <mutex>
+#include <sstream>
+
+namespace
+{
+// Points are mapped in blocks through small stack buffers, so that subclasses see plain
+// double arrays whatever the input's precision, at no extra memory.
+constexpr vtkIdType BlockSize = 256;
+// Work is split into this many sequential chunks, between which progress is reported.
+constexpr int ProgressChunks = 10;
+
+// FNV-1a over raw bytes: a content fingerprint of a (small) control object.
+struct Fnv1a
+{
+  std::uint64_t Value = 1469598103934665603ull;
+  void Add(const void* data, std::size_t bytes)
+  {
+    const auto* p = static_cast<const unsigned char*>(data);
+    for (std::size_t i = 0; i < bytes; ++i)
+    {
+      this->Value = (this->Value ^ p[i]) * 1099511628211ull;
+    }
+  }
+  template <typename T>
+  void AddValue(const T& v)
+  {
+    this->Add(&v, sizeof(T));
+  }
+};
+
+std::uint64_t HashDataObject(vtkDataObject* object)
+{
+  Fnv1a hash;
+  if (!object)
+  {
+    return hash.Value;
+  }
+  hash.AddValue(object->GetDataObjectType());
+  if (auto* ps = vtkPointSet::SafeDownCast(object))
+  {
+    const vtkIdType n = ps->GetNumberOfPoints();
+    hash.AddValue(n);
+    for (vtkIdType i = 0; i < n; ++i)
+    {
+      double x[3];
+      ps->GetPoint(i, x);
+      hash.Add(x, sizeof(x));
+    }
+  }
+  if (auto* ds = vtkDataSet::SafeDownCast(object))
+  {
+    const vtkIdType nc = ds->GetNumberOfCells();
+    hash.AddValue(nc);
+    vtkNew<vtkIdList> ids;
+    for (vtkIdType c = 0; c < nc; ++c)
+    {
+      hash.AddValue(ds->GetCellType(c));
+      ds->GetCellPoints(c, ids);
+      hash.AddValue(ids->GetNumberOfIds());
+      hash.Add(ids->GetPointer(0), sizeof(vtkIdType) * ids->GetNumberOfIds());
+    }
+  }
+  return hash.Value;
+}
+
+vtkIdType NumberOfPoints(vtkDataObject* object)
+{
+  auto* ds = vtkDataSet::SafeDownCast(object);
+  return ds ? ds->GetNumberOfPoints() : 0;
+}
+
+vtkIdType NumberOfCells(vtkDataObject* object)
+{
+  auto* ds = vtkDataSet::SafeDownCast(object);
+  return ds ? ds->GetNumberOfCells() : 0;
+}
+
+bool AllFinite(vtkDataSet* ds)
+{
+  const vtkIdType n = ds->GetNumberOfPoints();
+  for (vtkIdType i = 0; i < n; ++i)
+  {
+    double x[3];
+    ds->GetPoint(i, x);
+    if (!std::isfinite(x[0]) || !std::isfinite(x[1]) || !std::isfinite(x[2]))
+    {
+      return false;
+    }
+  }
+  return true;
+}
+
+// Image data and rectilinear grids become structured grids with explicit points.
+vtkSmartPointer<vtkPointSet> AsPointSet(vtkDataSet* input)
+{
+  if (auto* ps = vtkPointSet::SafeDownCast(input))
+  {
+    return ps;
+  }
+  int extent[6] = { 0, -1, 0, -1, 0, -1 };
+  if (auto* image = vtkImageData::SafeDownCast(input))
+  {
+    image->GetExtent(extent);
+  }
+  else if (auto* rect = vtkRectilinearGrid::SafeDownCast(input))
+  {
+    rect->GetExtent(extent);
+  }
+  else
+  {
+    return nullptr;
+  }
+  vtkNew<vtkPoints> points;
+  points->SetDataTypeToDouble();
+  points->SetNumberOfPoints(input->GetNumberOfPoints());
+  auto* xyz = vtkDoubleArray::SafeDownCast(points->GetData())->GetPointer(0);
+  vtkSMPTools::For(0, input->GetNumberOfPoints(), [&](vtkIdType b, vtkIdType e) {
+    for (vtkIdType i = b; i < e; ++i)
+    {
+      input->GetPoint(i, xyz + 3 * i);
+    }
+  });
+  auto grid = vtkSmartPointer<vtkStructuredGrid>::New();
+  grid->SetExtent(extent);
+  grid->SetPoints(points);
+  grid->GetPointData()->PassData(input->GetPointData());
+  grid->GetCellData()->PassData(input->GetCellData());
+  grid->GetFieldData()->PassData(input->GetFieldData());
+  return grid;
+}
+
+inline double Det3(const double* J)
+{
+  return J[0] * (J[4] * J[8] - J[5] * J[7]) - J[1] * (J[3] * J[8] - J[5] * J[6]) +
+    J[2] * (J[3] * J[7] - J[4] * J[6]);
+}
+
+// n' = J^-T n, normalised. Rows r0, r1, r2 of J give det(J) J^-T = [r1 x r2; r2 x r0; r0 x r1].
+inline void TransformNormal(const double* J, const double n[3], double out[3])
+{
+  const double* r0 = J;
+  const double* r1 = J + 3;
+  const double* r2 = J + 6;
+  double c[3][3];
+  c[0][0] = r1[1] * r2[2] - r1[2] * r2[1];
+  c[0][1] = r1[2] * r2[0] - r1[0] * r2[2];
+  c[0][2] = r1[0] * r2[1] - r1[1] * r2[0];
+  c[1][0] = r2[1] * r0[2] - r2[2] * r0[1];
+  c[1][1] = r2[2] * r0[0] - r2[0] * r0[2];
+  c[1][2] = r2[0] * r0[1] - r2[1] * r0[0];
+  c[2][0] = r0[1] * r1[2] - r0[2] * r1[1];
+  c[2][1] = r0[2] * r1[0] - r0[0] * r1[2];
+  c[2][2] = r0[0] * r1[1] - r0[1] * r1[0];
+  const double sign = Det3(J) < 0 ? -1.0 : 1.0;
+  double len2 = 0;
+  for (int k = 0; k < 3; ++k)
+  {
+    out[k] = sign * (c[k][0] * n[0] + c[k][1] * n[1] + c[k][2] * n[2]);
+    len2 += out[k] * out[k];
+  }
+  if (len2 > 0)
+  {
+    const double inv = 1.0 / std::sqrt(len2);
+    out[0] *= inv;
+    out[1] *= inv;
+    out[2] *= inv;
+  }
+}
+
+inline void TransformVector(const double* J, const double v[3], double out[3])
+{
+  for (int r = 0; r < 3; ++r)
+  {
+    out[r] = J[3 * r] * v[0] + J[3 * r + 1] * v[1] + J[3 * r + 2] * v[2];
+  }
+}
+
+// Maps a range of points through `evaluate` in blocks, from the input's array type to the
+// output's, and flags non-finite input coordinates on the way.
+template <typename Evaluate>
+struct MapPointsWorker
+{
+  Evaluate& Eval;
+  double* Jacobians; // null, or 9 doubles per point of the whole input
+  vtkIdType Begin;
+  vtkIdType End;
+  std::atomic<bool> NonFinite{ false };
+
+  MapPointsWorker(Evaluate& eval, double* jac, vtkIdType begin, vtkIdType end)
+    : Eval(eval)
+    , Jacobians(jac)
+    , Begin(begin)
+    , End(end)
+  {
+  }
+
+  template <typename InArray, typename OutArray>
+  void operator()(InArray* inArray, OutArray* outArray)
+  {
+    vtkSMPTools::For(this->Begin, this->End, 4 * BlockSize, [&](vtkIdType b, vtkIdType e) {
+      const auto in = vtk::DataArrayTupleRange<3>(inArray, b, e);
+      auto out = vtk::DataArrayTupleRange<3>(outArray, b, e);
+      double bufIn[3 * BlockSize];
+      double bufOut[3 * BlockSize];
+      bool finite = true;
+      for (vtkIdType s = b; s < e; s += BlockSize)
+      {
+        const vtkIdType n = std::min(BlockSize, e - s);
+        for (vtkIdType i = 0; i < n; ++i)
+        {
+          const auto p = in[s - b + i];
+          bufIn[3 * i] = static_cast<double>(p[0]);
+          bufIn[3 * i + 1] = static_cast<double>(p[1]);
+          bufIn[3 * i + 2] = static_cast<double>(p[2]);
+          finite &= std::isfinite(bufIn[3 * i]) && std::isfinite(bufIn[3 * i + 1]) &&
+            std::isfinite(bufIn[3 * i + 2]);
+        }
+        this->Eval(s, n, bufIn, bufOut, this->Jacobians ? this->Jacobians + 9 * s : nullptr);
+        using OutValue = vtk::GetAPIType<OutArray>;
+        for (vtkIdType i = 0; i < n; ++i)
+        {
+          auto q = out[s - b + i];
+          q[0] = static_cast<OutValue>(bufOut[3 * i]);
+          q[1] = static_cast<OutValue>(bufOut[3 * i + 1]);
+          q[2] = static_cast<OutValue>(bufOut[3 * i + 2]);
+        }
+      }
+      if (!finite)
+      {
+        this->NonFinite = true;
+      }
+    });
+  }
+};
+} // namespace
+
+struct vtkDeformationFilter::BindKey
+{
+  bool Valid = false;
+  vtkDataSet* Input = nullptr;
+  vtkMTimeType InputMTime = 0;
+  std::uint64_t RestHash = 0;
+  vtkMTimeType ParametersTime = 0;
+
+  bool operator==(const BindKey& o) const
+  {
+    return this->Valid && o.Valid && this->Input == o.Input &&
+      this->InputMTime == o.InputMTime && this->RestHash == o.RestHash &&
+      this->ParametersTime == o.ParametersTime;
+  }
+};
+
+struct vtkDeformationFilter::Internals
+{
+  BindKey Bound;
+};
+
+//------------------------------------------------------------------------------
+void vtkDeformationFilter::UseParallelBackend()
+{
+  static std::once_flag once;
+  std::call_once(once, [] {
+    const char* requested = std::getenv("VTK_SMP_BACKEND_IN_USE");
+    if (requested && *requested)
+    {
+      return; // the user chose a backend
+    }
+    if (std::string(vtkSMPTools::GetBackend()) == "Sequential")
+    {
+      vtkSMPTools::SetBackend("STDThread");
+    }
+  });
+}
+
+//------------------------------------------------------------------------------
+vtkDeformationFilter::vtkDeformationFilter()
+  : Internal(new Internals)
+{
+  vtkDeformationFilter::UseParallelBackend();
+  this->SetNumberOfInputPorts(1);
+  this->SetNumberOfOutputPorts(1);
+}
+
+vtkDeformationFilter::~vtkDeformationFilter()
+{
+  delete this->Internal;
+}
+
+//------------------------------------------------------------------------------
+void vtkDeformationFilter::SetControlPorts(const char* controlType)
+{
+  this->ControlDataType = controlType ? controlType : "vtkPointSet";
+  this->SetNumberOfInputPorts(3);
+}
+
+void vtkDeformationFilter::BindingParametersModified()
+{
+  this->BindingParametersTime.Modified();
+  this->Modified();
+}
+
+//------------------------------------------------------------------------------
+void vtkDeformationFilter::AddGeometricVectorArray(const char* name)
+{
+  if (name && *name)
+  {
+    this->GeometricVectorArrays.emplace_back(name);
+    this->Modified();
+  }
+}
+
+void vtkDeformationFilter::ClearGeometricVectorArrays()
+{
+  if (!this->GeometricVectorArrays.empty())
+  {
+    this->GeometricVectorArrays.clear();
+    this->Modified();
+  }
+}
+
+int vtkDeformationFilter::GetNumberOfGeometricVectorArrays() const
+{
+  return static_cast<int>(this->GeometricVectorArrays.size());
+}
+
+const char* vtkDeformationFilter::GetGeometricVectorArray(int i) const
+{
+  return i >= 0 && i < this->GetNumberOfGeometricVectorArrays()
+    ? this->GeometricVectorArrays[i].c_str()
+    : nullptr;
+}
+
+void vtkDeformationFilter::AddGeometricNormalArray(const char* name)
+{
+  if (name && *name)
+  {
+    this->GeometricNormalArrays.emplace_back(name);
+    this->Modified();
+  }
+}
+
+void vtkDeformationFilter::ClearGeometricNormalArrays()
+{
+  if (!this->GeometricNormalArrays.empty())
+  {
+    this->GeometricNormalArrays.clear();
+    this->Modified();
+  }
+}
+
+int vtkDeformationFilter::GetNumberOfGeometricNormalArrays() const
+{
+  return static_cast<int>(this->GeometricNormalArrays.size());
+}
+
+const char* vtkDeformationFilter::GetGeometricNormalArray(int i) const
+{
+  return i >= 0 && i < this->GetNumberOfGeometricNormalArrays()
+    ? this->GeometricNormalArrays[i].c_str()
+    : nullptr;
+}
+
+//------------------------------------------------------------------------------
+std::string vtkDeformationFilter::ValidateControl(vtkDataObject*, vtkDataObject*)
+{
+  return std::string();
+}
+
+std::string vtkDeformationFilter::Bind(vtkPointSet*, vtkDataObject*)
+{
+  return std::string();
+}
+
+std::string vtkDeformationFilter::PrepareEvaluation(vtkDataObject*, vtkDataObject*)
+{
+  return std::string();
+}
+
+void vtkDeformationFilter::EvaluateBoundPoints(
+  vtkIdType, vtkIdType n, const double* in, double* out, double* jacobians) const
+{
+  this->EvaluatePositions(n, in, out, jacobians);
+}
+
+//------------------------------------------------------------------------------
+int vtkDeformationFilter::FillInputPortInformation(int port, vtkInformation* info)
+{
+  if (port == 0)
+  {
+    info->Set(vtkAlgorithm::INPUT_REQUIRED_DATA_TYPE(), "vtkPointSet");
+    info->Append(vtkAlgorithm::INPUT_REQUIRED_DATA_TYPE(), "vtkImageData");
+    info->Append(vtkAlgorithm::INPUT_REQUIRED_DATA_TYPE(), "vtkRectilinearGrid");
+    return 1;
+  }
+  info->Set(vtkAlgorithm::INPUT_REQUIRED_DATA_TYPE(),
+    this->ControlDataType.empty() ? "vtkPointSet" : this->ControlDataType.c_str());
+  if (port == 2)
+  {
+    info->Set(vtkAlgorithm::INPUT_IS_OPTIONAL(), 1);
+  }
+  return 1;
+}
+
+//------------------------------------------------------------------------------
+int vtkDeformationFilter::RequestDataObject(
+  vtkInformation*, vtkInformationVector** inputVector, vtkInformationVector* outputVector)
+{
+  vtkDataObject* input = vtkDataObject::GetData(inputVector[0], 0);
+  if (!input)
+  {
+    return 0;
+  }
+  const char* outputType = nullptr;
+  if (vtkPointSet::SafeDownCast(input))
+  {
+    outputType = input->GetClassName();
+  }
+  else if (vtkImageData::SafeDownCast(input) || vtkRectilinearGrid::SafeDownCast(input))
+  {
+    outputType = "vtkStructuredGrid";
+  }
+  else
+  {
+    vtkErrorMacro(<< this->GetClassName() << " deforms a vtkPointSet, vtkImageData or "
+                  << "vtkRectilinearGrid, not a " << input->GetClassName()
+                  << "; convert the input first (for example with Merge Blocks).");
+    return 0;
+  }
+  vtkInformation* outInfo = outputVector->GetInformationObject(0);
+  vtkDataObject* output = vtkDataObject::GetData(outInfo);
+  if (!output || !output->IsA(outputType))
+  {
+    vtkSmartPointer<vtkDataObject> created =
+      vtkSmartPointer<vtkDataObject>::Take(vtkDataObjectTypes::NewDataObject(outputType));
+    outInfo->Set(vtkDataObject::DATA_OBJECT(), created);
+  }
+  return 1;
+}
+
+//------------------------------------------------------------------------------
+int vtkDeformationFilter::ExecuteInformation(
+  vtkInformation*, vtkInformationVector** inputVector, vtkInformationVector* outputVector)
+{
+  // The executive copies port 0's time steps; a temporal deformed control drives time too.
+  if (this->GetNumberOfControlPorts() == 0 || inputVector[2]->GetNumberOfInformationObjects() == 0)
+  {
+    return 1;
+  }
+  vtkInformation* inInfo = inputVector[0]->GetInformationObject(0);
+  vtkInformation* deformedInfo = inputVector[2]->GetInformationObject(0);
+  vtkInformation* outInfo = outputVector->GetInformationObject(0);
+  using SDDP = vtkStreamingDemandDrivenPipeline;
+  if (deformedInfo->Has(SDDP::TIME_STEPS()) && !inInfo->Has(SDDP::TIME_STEPS()))
+  {
+    outInfo->CopyEntry(deformedInfo, SDDP::TIME_STEPS());
+    outInfo->CopyEntry(deformedInfo, SDDP::TIME_RANGE());
+  }
+  else if (deformedInfo->Has(SDDP::TIME_RANGE()) && !inInfo->Has(SDDP::TIME_RANGE()))
+  {
+    outInfo->CopyEntry(deformedInfo, SDDP::TIME_RANGE());
+  }
+  return 1;
+}
+
+//------------------------------------------------------------------------------
+int vtkDeformationFilter::ComputeInputUpdateExtent(
+  vtkInformation* request, vtkInformationVector** inputVector, vtkInformationVector* outputVector)
+{
+  this->Superclass::ComputeInputUpdateExtent(request, inputVector, outputVector);
+  // Every rank needs the whole control object, not a piece of it.
+  using SDDP = vtkStreamingDemandDrivenPipeline;
+  for (int port = 1; port < this->GetNumberOfInputPorts(); ++port)
+  {
+    for (int c = 0; c < inputVector[port]->GetNumberOfInformationObjects(); ++c)
+    {
+      vtkInformation* info = inputVector[port]->GetInformationObject(c);
+      info->Set(SDDP::UPDATE_PIECE_NUMBER(), 0);
+      info->Set(SDDP::UPDATE_NUMBER_OF_PIECES(), 1);
+      info->Set(SDDP::UPDATE_NUMBER_OF_GHOST_LEVELS(), 0);
+    }
+  }
+  return 1;
+}
+
+//------------------------------------------------------------------------------
+vtkSmartPointer<vtkDataObject> vtkDeformationFilter::SynchronizeControl(vtkDataObject* control)
+{
+  vtkMultiProcessController* controller = vtkMultiProcessController::GetGlobalController();
+  if (!controller || controller->GetNumberOfProcesses() < 2)
+  {
+    return control;
+  }
+  const int ranks = controller->GetNumberOfProcesses();
+  const int rank = controller->GetLocalProcessId();
+  long long local[2] = { NumberOfPoints(control), NumberOfCells(control) };
+  std::vector<long long> all(2 * ranks);
+  controller->AllGather(local, all.data(), 2);
+  int root = 0;
+  bool same = true;
+  for (int r = 1; r < ranks; ++r)
+  {
+    same &= all[2 * r] == all[0] && all[2 * r + 1] == all[1];
+    if (all[2 * r] > all[2 * root] || (all[2 * r] == all[2 * root] && all[2 * r + 1] > all[2 * root + 1]))
+    {
+      root = r;
+    }
+  }
+  if (same)
+  {
+    return control;
+  }
+  int type = control ? control->GetDataObjectType() : -1;
+  controller->Broadcast(&type, 1, root);
+  if (rank == root)
+  {
+    controller->Broadcast(control, root);
+    return control;
+  }
+  auto received = vtkSmartPointer<vtkDataObject>::Take(vtkDataObjectTypes::NewDataObject(type));
+  if (!received)
+  {
+    return control;
+  }
+  controller->Broadcast(received, root);
+  return received;
+}
+
+//------------------------------------------------------------------------------
+std::string vtkDeformationFilter::CheckControl(vtkDataObject* rest, vtkDataObject* deformed)
+{
+  std::ostringstream msg;
+  auto* restSet = vtkDataSet::SafeDownCast(rest);
+  if (!restSet || restSet->GetNumberOfPoints() == 0)
+  {
+    msg << "The rest control object (port 1) is missing or empty; connect a "
+        << this->ControlDataType << " with at least one point.";
+    return msg.str();
+  }
+  if (!AllFinite(restSet))
+  {
+    return "The rest control object (port 1) has non-finite (NaN or infinite) coordinates; "
+           "fix its points.";
+  }
+  if (deformed)
+  {
+    auto* deformedSet = vtkDataSet::SafeDownCast(deformed);
+    if (!deformedSet || deformedSet->GetNumberOfPoints() != restSet->GetNumberOfPoints() ||
+      deformedSet->GetNumberOfCells() != restSet->GetNumberOfCells())
+    {
+      msg << "The deformed control object (port 2) has "
+          << (deformedSet ? deformedSet->GetNumberOfPoints() : 0) << " points and "
+          << (deformedSet ? deformedSet->GetNumberOfCells() : 0)
+          << " cells but the rest control object (port 1) has " << restSet->GetNumberOfPoints()
+          << " points and " << restSet->GetNumberOfCells()
+          << " cells; the deformed control must be the rest control with moved points.";
+      return msg.str();
+    }
+    if (!AllFinite(deformedSet))
+    {
+      return "The deformed control object (port 2) has non-finite (NaN or infinite) "
+             "coordinates; fix its points.";
+    }
+  }
+  return this->ValidateControl(rest, deformed);
+}
+
+//------------------------------------------------------------------------------
+void vtkDeformationFilter::Fail(vtkPointSet* output, const std::string& message)
+{
+  output->Initialize();
+  vtkErrorMacro(<< message);
+}
+
+//------------------------------------------------------------------------------
+bool vtkDeformationFilter::NeedsJacobian(vtkDataSet* input) const
+{
+  if (this->ComputeJacobianDeterminant)
+  {
+    return true;
+  }
+  for (vtkFieldData* fd :
+    { static_cast<vtkFieldData*>(input->GetPointData()), static_cast<vtkFieldData*>(input->GetCellData()) })
+  {
+    auto* dsa = static_cast<vtkDataSetAttributes*>(fd);
+    if ((this->TransformNormals && dsa->GetNormals()) || (this->TransformVectors && dsa->GetVectors()))
+    {
+      return true;
+    }
+    for (const auto& names : { this->GeometricVectorArrays, this->GeometricNormalArrays })
+    {
+      for (const auto& name : names)
+      {
+        if (dsa->GetArray(name.c_str()))
+        {
+          return true;
+        }
+      }
+    }
+  }
+  return false;
+}
+
+//------------------------------------------------------------------------------
+void vtkDeformationFilter::EvaluateJacobiansAt(
+  vtkIdType n, const double* positions, double* jacobians, double step) const
+{
+  if (this->HasAnalyticJacobian())
+  {
+    vtkSMPTools::For(0, n, BlockSize, [&](vtkIdType b, vtkIdType e) {
+      double out[3 * BlockSize];
+      for (vtkIdType s = b; s < e; s += BlockSize)
+      {
+        const vtkIdType m = std::min(BlockSize, e - s);
+        this->EvaluatePositions(m, positions + 3 * s, out, jacobians + 9 * s);
+      }
+    });
+    return;
+  }
+  // Central differences: 6 evaluations per point, J(r, c) = (f(x + h e_c) - f(x - h e_c))_r / 2h.
+  vtkSMPTools::For(0, n, BlockSize, [&](vtkIdType b, vtkIdType e) {
+    std::vector<double> probe(18 * BlockSize);
+    std::vector<double> mapped(18 * BlockSize);
+    for (vtkIdType s = b; s < e; s += BlockSize)
+    {
+      const vtkIdType m = std::min(BlockSize, e - s);
+      for (vtkIdType i = 0; i < m; ++i)
+      {
+        for (int c = 0; c < 3; ++c)
+        {
+          for (int sign = 0; sign < 2; ++sign)
+          {
+            double* q = probe.data() + 3 * (6 * i + 2 * c + sign);
+            q[0] = positions[3 * (s + i)];
+            q[1] = positions[3 * (s + i) + 1];
+            q[2] = positions[3 * (s + i) + 2];
+            q[c] += sign ? -step : step;
+          }
+        }
+      }
+      this->EvaluatePositions(6 * m, probe.data(), mapped.data(), nullptr);
+      for (vtkIdType i = 0; i < m; ++i)
+      {
+        double* J = jacobians + 9 * (s + i);
+        for (int c = 0; c < 3; ++c)
+        {
+          const double* plus = mapped.data() + 3 * (6 * i + 2 * c);
+          const double* minus = plus + 3;
+          for (int r = 0; r < 3; ++r)
+          {
+            J[3 * r + c] = (plus[r] - minus[r]) / (2 * step);
+          }
+        }
+      }
+    }
+  });
+}
+
+//------------------------------------------------------------------------------
+bool vtkDeformationFilter::EvaluateInputPoints(vtkPointSet* input, vtkPointSet* output,
+  bool identity, bool needJacobian, std::vector<double>& jacobians)
+{
+  vtkPoints* inPoints = input->GetPoints();
+  const vtkIdType n = input->GetNumberOfPoints();
+  if (!inPoints || n == 0)
+  {
+    return true;
+  }
+  if (identity)
+  {
+    output->SetPoints(inPoints);
+    if (needJacobian)
+    {
+      jacobians.assign(9 * n, 0.0);
+      vtkSMPTools::For(0, n, [&](vtkIdType b, vtkIdType e) {
+        for (vtkIdType i = b; i < e; ++i)
+        {
+          jacobians[9 * i] = jacobians[9 * i + 4] = jacobians[9 * i + 8] = 1.0;
+        }
+      });
+    }
+    return true;
+  }
+
+  vtkNew<vtkPoints> outPoints;
+  const int type = inPoints->GetDataType();
+  outPoints->SetDataType(type == VTK_FLOAT || type == VTK_DOUBLE ? type : VTK_DOUBLE);
+  outPoints->SetNumberOfPoints(n);
+
+  const bool analytic = this->HasAnalyticJacobian();
+  if (needJacobian)
+  {
+    jacobians.resize(9 * n);
+  }
+  auto evaluate = [this](vtkIdType first, vtkIdType m, const double* in, double* out, double* jac) {
+    this->EvaluateBoundPoints(first, m, in, out, jac);
+  };
+  double* analyticJacobians = needJacobian && analytic ? jacobians.data() : nullptr;
+
+  const vtkIdType chunk = std::max<vtkIdType>(64 * BlockSize, (n + ProgressChunks - 1) / ProgressChunks);
+  bool nonFinite = false;
+  for (vtkIdType begin = 0; begin < n; begin += chunk)
+  {
+    const vtkIdType end = std::min(n, begin + chunk);
+    MapPointsWorker<decltype(evaluate)> worker(evaluate, analyticJacobians, begin, end);
+    using Dispatcher = vtkArrayDispatch::Dispatch2ByValueType<vtkArrayDispatch::AllTypes,
+      vtkArrayDispatch::Reals>;
+    if (!Dispatcher::Execute(inPoints->GetData(), outPoints->GetData(), worker))
+    {
+      worker(inPoints->GetData(), outPoints->GetData());
+    }
+    nonFinite |= worker.NonFinite;
+    this->UpdateProgress(static_cast<double>(end) / n);
+    if (nonFinite || this->CheckAbort())
+    {
+      break;
+    }
+  }
+  if (nonFinite)
+  {
+    this->Fail(output, "The input has non-finite (NaN or infinite) point coordinates; remove "
+                       "or fix those points before deforming.");
+    return false;
+  }
+  if (this->GetAbortExecute())
+  {
+    output->Initialize();
+    return false;
+  }
+  output->SetPoints(outPoints);
+
+  if (needJacobian && !analytic)
+  {
+    std::vector<double> positions(3 * n);
+    vtkSMPTools::For(0, n, [&](vtkIdType b, vtkIdType e) {
+      for (vtkIdType i = b; i < e; ++i)
+      {
+        inPoints->GetPoint(i, positions.data() + 3 * i);
+      }
+    });
+    double bounds[6];
+    input->GetBounds(bounds);
+    const double diagonal = std::sqrt((bounds[1] - bounds[0]) * (bounds[1] - bounds[0]) +
+      (bounds[3] - bounds[2]) * (bounds[3] - bounds[2]) +
+      (bounds[5] - bounds[4]) * (bounds[5] - bounds[4]));
+    this->EvaluateJacobiansAt(n, positions.data(), jacobians.data(),
+      this->FiniteDifferenceStep * (diagonal > 0 ? diagonal : 1.0));
+  }
+  return true;
+}
+
+//------------------------------------------------------------------------------
+void vtkDeformationFilter::TransformGeometricArrays(vtkPointSet* input, vtkPointSet* output,
+  const std::vector<double>& pointJacobians, bool identity, double step)
+{
+  if (identity)
+  {
+    return;
+  }
+  struct Target
+  {
+    vtkDataArray* Array;
+    bool IsNormal;
+    bool IsActiveNormals;
+    bool IsActiveVectors;
+  };
+  auto collect = [&](vtkDataSetAttributes* attributes) {
+    std::vector<Target> targets;
+    auto add = [&](vtkDataArray* array, bool isNormal) {
+      if (!array)
+      {
+        return;
+      }
+      if (array->GetNumberOfComponents() != 3)
+      {
+        vtkWarningMacro(<< "Array '" << (array->GetName() ? array->GetName() : "")
+                        << "' has " << array->GetNumberOfComponents()
+                        << " components, not 3; it is passed through untransformed.");
+        return;
+      }
+      for (const auto& t : targets)
+      {
+        if (t.Array == array)
+        {
+          return;
+        }
+      }
+      targets.push_back({ array, isNormal, array == attributes->GetNormals(),
+        array == attributes->GetVectors() });
+    };
+    if (this->TransformNormals)
+    {
+      add(attributes->GetNormals(), true);
+    }
+    if (this->TransformVectors)
+    {
+      add(attributes->GetVectors(), false);
+    }
+    for (const auto& name : this->GeometricNormalArrays)
+    {
+      add(attributes->GetArray(name.c_str()), true);
+    }
+    for (const auto& name : this->GeometricVectorArrays)
+    {
+      add(attributes->GetArray(name.c_str()), false);
+    }
+    return targets;
+  };
+
+  auto apply = [&](const std::vector<Target>& targets, const double* jacobians, vtkIdType n,
+                 vtkDataSetAttributes* outAttributes) {
+    for (const auto& t : targets)
+    {
+      vtkSmartPointer<vtkDataArray> result =
+        vtkSmartPointer<vtkDataArray>::Take(t.Array->NewInstance());
+      result->SetName(t.Array->GetName());
+      result->SetNumberOfComponents(3);
+      result->SetNumberOfTuples(n);
+      vtkSMPTools::For(0, n, [&](vtkIdType b, vtkIdType e) {
+        for (vtkIdType i = b; i < e; ++i)
+        {
+          double v[3];
+          double w[3];
+          t.Array->GetTuple(i, v);
+          if (t.IsNormal)
+          {
+            TransformNormal(jacobians + 9 * i, v, w);
+          }
+          else
+          {
+            TransformVector(jacobians + 9 * i, v, w);
+          }
+          result->SetTuple(i, w);
+        }
+      });
+      if (t.IsActiveNormals)
+      {
+        outAttributes->SetNormals(result);
+      }
+      else if (t.IsActiveVectors)
+      {
+        outAttributes->SetVectors(result);
+      }
+      else
+      {
+        outAttributes->AddArray(result);
+      }
+    }
+  };
+
+  const auto pointTargets = collect(input->GetPointData());
+  if (!pointTargets.empty())
+  {
+    apply(pointTargets, pointJacobians.data(), input->GetNumberOfPoints(), output->GetPointData());
+  }
+
+  const auto cellTargets = collect(input->GetCellData());
+  const vtkIdType nc = input->GetNumberOfCells();
+  if (!cellTargets.empty() && nc > 0)
+  {
+    // J at each cell's centre (the mean of its points).
+    std::vector<double> centres(3 * nc, 0.0);
+    vtkNew<vtkIdList> ids;
+    for (vtkIdType c = 0; c < nc; ++c)
+    {
+      input->GetCellPoints(c, ids);
+      const vtkIdType m = ids->GetNumberOfIds();
+      for (vtkIdType k = 0; k < m; ++k)
+      {
+        double x[3];
+        input->GetPoint(ids->GetId(k), x);
+        centres[3 * c] += x[0] / m;
+        centres[3 * c + 1] += x[1] / m;
+        centres[3 * c + 2] += x[2] / m;
+      }
+    }
+    std::vector<double> cellJacobians(9 * nc);
+    this->EvaluateJacobiansAt(nc, centres.data(), cellJacobians.data(), step);
+    apply(cellTargets, cellJacobians.data(), nc, output->GetCellData());
+  }
+}
+
+//------------------------------------------------------------------------------
+void vtkDeformationFilter::AddOutputArrays(vtkPointSet* input, vtkPointSet* output,
+  const std::vector<double>& jacobians, bool identity)
+{
+  const vtkIdType n = input->GetNumberOfPoints();
+  const bool isFloat = output->GetPoints() && output->GetPoints()->GetDataType() == VTK_FLOAT;
+  auto newArray = [&](const char* name, int components) {
+    vtkSmartPointer<vtkDataArray> a;
+    if (isFloat)
+    {
+      a = vtkSmartPointer<vtkFloatArray>::New();
+    }
+    else
+    {
+      a = vtkSmartPointer<vtkDoubleArray>::New();
+    }
+    a->SetName(name);
+    a->SetNumberOfComponents(components);
+    a->SetNumberOfTuples(n);
+    return a;
+  };
+  if (this->ComputeDisplacement)
+  {
+    auto d = newArray("Displacement", 3);
+    if (identity)
+    {
+      d->Fill(0.0);
+    }
+    else
+    {
+      vtkPoints* before = input->GetPoints();
+      vtkPoints* after = output->GetPoints();
+      vtkSMPTools::For(0, n, [&](vtkIdType b, vtkIdType e) {
+        for (vtkIdType i = b; i < e; ++i)
+        {
+          double x[3];
+          double y[3];
+          before->GetPoint(i, x);
+          after->GetPoint(i, y);
+          const double delta[3] = { y[0] - x[0], y[1] - x[1], y[2] - x[2] };
+          d->SetTuple(i, delta);
+        }
+      });
+    }
+    output->GetPointData()->AddArray(d);
+  }
+  this->NumberOfInvertedPoints = 0;
+  if (!jacobians.empty())
+  {
+    std::atomic<vtkIdType> inverted{ 0 };
+    vtkSmartPointer<vtkDataArray> detArray =
+      this->ComputeJacobianDeterminant ? newArray("JacobianDeterminant", 1) : nullptr;
+    vtkSMPTools::For(0, n, [&](vtkIdType b, vtkIdType e) {
+      vtkIdType local = 0;
+      for (vtkIdType i = b; i < e; ++i)
+      {
+        const double det = Det3(jacobians.data() + 9 * i);
+        local += det <= 0 ? 1 : 0;
+        if (detArray)
+        {
+          detArray->SetTuple1(i, det);
+        }
+      }
+      inverted += local;
+    });
+    this->NumberOfInvertedPoints = inverted;
+    if (detArray)
+    {
+      output->GetPointData()->AddArray(detArray);
+    }
+    if (this->NumberOfInvertedPoints > 0)
+    {
+      vtkWarningMacro(<< this->NumberOfInvertedPoints << " of " << n
+                      << " points are inverted (det J <= 0): the deformation folds space "
+                         "there, and cells around them are turned inside out.");
+    }
+  }
+}
+
+//------------------------------------------------------------------------------
+int vtkDeformationFilter::RequestData(
+  vtkInformation*, vtkInformationVector** inputVector, vtkInformationVector* outputVector)
+{
+  vtkDataSet* original = vtkDataSet::GetData(inputVector[0], 0);
+  vtkPointSet* output = vtkPointSet::GetData(outputVector, 0);
+  if (!output)
+  {
+    vtkErrorMacro(<< "No output point set; this is a pipeline set-up error.");
+    return 0;
+  }
+
+  // 1. Control objects, made available on every rank first (collective, so before any
+  //    rank-local early return).
+  vtkSmartPointer<vtkDataObject> rest;
+  vtkSmartPointer<vtkDataObject> deformed;
+  if (this->GetNumberOfControlPorts() > 0)
+  {
+    rest = this->SynchronizeControl(vtkDataObject::GetData(inputVector[1], 0));
+    deformed = inputVector[2]->GetNumberOfInformationObjects() > 0
+      ? this->SynchronizeControl(vtkDataObject::GetData(inputVector[2], 0))
+      : nullptr;
+  }
+
+  // 2. Check the input, the parameters and the control objects.
+  vtkSmartPointer<vtkPointSet> input = original ? AsPointSet(original) : nullptr;
+  if (!input)
+  {
+    this->Fail(output, std::string(this->GetClassName()) +
+        " needs a vtkPointSet, vtkImageData or vtkRectilinearGrid input on port 0.");
+    return 1;
+  }
+  std::string problem = this->ValidateParameters();
+  if (problem.empty() && this->GetNumberOfControlPorts() > 0)
+  {
+    problem = this->CheckControl(rest, deformed);
+  }
+  if (!problem.empty())
+  {
+    this->Fail(output, problem);
+    return 1;
+  }
+  const bool identity = this->GetNumberOfControlPorts() > 0 && !deformed;
+
+  // 3. Bind, only when the input, the rest control or a binding parameter changed.
+  BindKey key;
+  key.Valid = true;
+  key.Input = original;
+  key.InputMTime = original->GetMTime();
+  key.RestHash = rest ? HashDataObject(rest) : 0;
+  key.ParametersTime = this->BindingParametersTime.GetMTime();
+  if (!identity && !(key == this->Internal->Bound))
+  {
+    this->Internal->Bound = BindKey();
+    this->SetProgressText("Binding");
+    problem = this->Bind(input, rest);
+    ++this->BindCount;
+    if (!problem.empty())
+    {
+      this->Fail(output, problem);
+      return 1;
+    }
+    this->Internal->Bound = key;
+  }
+
+  // 4. Evaluate: map the points (and J where needed).
+  if (!identity)
+  {
+    problem = this->PrepareEvaluation(rest, deformed);
+    if (!problem.empty())
+    {
+      this->Fail(output, problem);
+      return 1;
+    }
+  }
+  this->SetProgressText("Deforming");
+  output->CopyStructure(input);
+  output->GetPointData()->PassData(input->GetPointData());
+  output->GetCellData()->PassData(input->GetCellData());
+  output->GetFieldData()->PassData(input->GetFieldData());
+  const bool needJacobian = this->NeedsJacobian(input);
+  std::vector<double> jacobians;
+  if (!this->EvaluateInputPoints(input, output, identity, needJacobian, jacobians))
+  {
+    return 1;
+  }
+
+  // 5. Carry the geometric arrays through the map and add the optional outputs.
+  double bounds[6];
+  input->GetBounds(bounds);
+  const double diagonal = std::sqrt((bounds[1] - bounds[0]) * (bounds[1] - bounds[0]) +
+    (bounds[3] - bounds[2]) * (bounds[3] - bounds[2]) +
+    (bounds[5] - bounds[4]) * (bounds[5] - bounds[4]));
+  this->TransformGeometricArrays(input, output, jacobians, identity,
+    this->FiniteDifferenceStep * (diagonal > 0 ? diagonal : 1.0));
+  this->AddOutputArrays(input, output, jacobians, identity);
+  return 1;
+}
+
+//------------------------------------------------------------------------------
+void vtkDeformationFilter::PrintSelf(ostream& os, vtkIndent indent)
+{
+  this->Superclass::PrintSelf(os, indent);
+  os << indent << "ComputeDisplacement: " << this->ComputeDisplacement << "\n";
+  os << indent << "ComputeJacobianDeterminant: " << this->ComputeJacobianDeterminant << "\n";
+  os << indent << "TransformNormals: " << this->TransformNormals << "\n";
+  os << indent << "TransformVectors: " << this->TransformVectors << "\n";
+  os << indent << "FiniteDifferenceStep: " << this->FiniteDifferenceStep << "\n";
+  os << indent << "GeometricVectorArrays:";
+  for (const auto& name : this->GeometricVectorArrays)
+  {
+    os << " " << name;
+  }
+  os << "\n" << indent << "GeometricNormalArrays:";
+  for (const auto& name : this->GeometricNormalArrays)
+  {
+    os << " " << name;
+  }
+  os << "\n" << indent << "BindCount: " << this->BindCount << "\n";
+  os << indent << "NumberOfInvertedPoints: " << this->NumberOfInvertedPoints << "\n";
+  os << indent << "NumberOfControlPorts: " << this->GetNumberOfControlPorts() << "\n";
+}

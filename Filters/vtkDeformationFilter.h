@@ -1,0 +1,255 @@
+/**
+ * @class   vtkDeformationFilter
+ * @brief   Abstract base of every Deform filter: maps the points of any point set.
+ *
+ * A deformation maps each point x of the input to x' = f(x). A method subclass
+ * implements only two things:
+ *
+ * - *bind* (`Bind`): the expensive precomputation that depends on the input geometry and
+ *   on the rest pose of the control object (coordinates, weights, factorisations);
+ * - *evaluate* (`EvaluatePositions`, and optionally `EvaluateBoundPoints`): map points
+ *   and, where the method can, give the 3x3 Jacobian J = df/dx at each point.
+ *
+ * This class does the rest, once for all methods:
+ *
+ * - Ports. Port 0 takes any vtkPointSet, and also vtkImageData and vtkRectilinearGrid
+ *   (the output is then a vtkStructuredGrid). A method with a control object has two more
+ *   ports: port 1 is the control object in its rest pose, port 2 (optional) the same
+ *   object deformed. Without port 2 the result is the identity.
+ * - Output. Same type and topology as the input, new points of the input's precision.
+ *   All point, cell and field arrays are passed. Geometric arrays are transformed, not
+ *   copied: the active normals (and the arrays named with AddGeometricNormalArray) by
+ *   J^-T, renormalised; the active vectors (and those named with
+ *   AddGeometricVectorArray) by J. Cell arrays use J at the cell centre. Without an
+ *   analytic Jacobian, J comes from central finite differences of the map with a step of
+ *   FiniteDifferenceStep times the input's bounding-box diagonal. Optional output arrays:
+ *   `Displacement` and `JacobianDeterminant`; inverted points (det J <= 0) are counted and
+ *   reported in a warning.
+ * - Bind once, deform many times. A bind happens only when the input data object (its
+ *   identity or modification time), the content of the rest control object (a hash of
+ *   its points and cells, so a moved rest pose with the same counts binds again) or a
+ *   binding parameter changes; never when only the deformed control changes. Time steps
+ *   of a temporal deformed control are propagated to the output.
+ * - Threads. Evaluation runs in vtkSMPTools loops. Debian's VTK defaults vtkSMPTools to
+ *   its Sequential backend; unless VTK_SMP_BACKEND_IN_USE is set, the first Deform filter
+ *   created switches it to STDThread, so every core is used in ParaView, pvpython,
+ *   pvbatch and plain Python alike.
+ * - Progress and abort: UpdateProgress between chunks of work; CheckAbort is honoured.
+ * - Errors: one vtkErrorMacro line saying what is wrong and how to fix it, then an empty
+ *   output. The input is never modified.
+ * - Distributed runs. Control ports request the whole control object (piece 0 of 1) on
+ *   every rank. If a rank still lacks it (a reader that delivers on one rank only), it
+ *   is broadcast from the rank that has the most points before binding.
+ */
+
+#ifndef vtkDeformationFilter_h
+#define vtkDeformationFilter_h
+
+#include "DeformFiltersModule.h" // for export macro
+#include "vtkPointSetAlgorithm.h"
+#include "vtkSmartPointer.h" // for members
+
+#include <string> // for the subclass API
+#include <vector> // for members
+
+class vtkDataArray;
+class vtkDataSet;
+class vtkPointSet;
+
+class DEFORMFILTERS_EXPORT vtkDeformationFilter : public vtkPointSetAlgorithm
+{
+public:
+  vtkTypeMacro(vtkDeformationFilter, vtkPointSetAlgorithm);
+  void PrintSelf(ostream& os, vtkIndent indent) override;
+
+  ///@{
+  /**
+   * Add a point array `Displacement` (x' - x). Default off.
+   */
+  vtkSetMacro(ComputeDisplacement, bool);
+  vtkGetMacro(ComputeDisplacement, bool);
+  vtkBooleanMacro(ComputeDisplacement, bool);
+  ///@}
+
+  ///@{
+  /**
+   * Add a point array `JacobianDeterminant` (det J) and warn about inverted points
+   * (det J <= 0). Default off.
+   */
+  vtkSetMacro(ComputeJacobianDeterminant, bool);
+  vtkGetMacro(ComputeJacobianDeterminant, bool);
+  vtkBooleanMacro(ComputeJacobianDeterminant, bool);
+  ///@}
+
+  ///@{
+  /**
+   * Transform the active normals (point and cell data) by J^-T and renormalise them.
+   * Default on.
+   */
+  vtkSetMacro(TransformNormals, bool);
+  vtkGetMacro(TransformNormals, bool);
+  vtkBooleanMacro(TransformNormals, bool);
+  ///@}
+
+  ///@{
+  /**
+   * Transform the active vectors (point and cell data) by J. Default on.
+   */
+  vtkSetMacro(TransformVectors, bool);
+  vtkGetMacro(TransformVectors, bool);
+  vtkBooleanMacro(TransformVectors, bool);
+  ///@}
+
+  ///@{
+  /**
+   * Further 3-component point or cell arrays, by name, to transform as vectors (by J)
+   * or as normals (by J^-T, renormalised).
+   */
+  void AddGeometricVectorArray(const char* name);
+  void ClearGeometricVectorArrays();
+  int GetNumberOfGeometricVectorArrays() const;
+  const char* GetGeometricVectorArray(int i) const;
+  void AddGeometricNormalArray(const char* name);
+  void ClearGeometricNormalArrays();
+  int GetNumberOfGeometricNormalArrays() const;
+  const char* GetGeometricNormalArray(int i) const;
+  ///@}
+
+  ///@{
+  /**
+   * Step of the central finite differences used for J when the method has no analytic
+   * Jacobian, relative to the input's bounding-box diagonal. Default 1e-5.
+   */
+  vtkSetClampMacro(FiniteDifferenceStep, double, 1e-12, 1e-1);
+  vtkGetMacro(FiniteDifferenceStep, double);
+  ///@}
+
+  /**
+   * Number of binds done so far (diagnostics: shows that only the deformed control
+   * changing does not bind again).
+   */
+  vtkGetMacro(BindCount, vtkIdType);
+
+  /**
+   * Number of points with det J <= 0 in the last execution (only counted when J is
+   * computed: JacobianDeterminant on, or geometric arrays to transform).
+   */
+  vtkGetMacro(NumberOfInvertedPoints, vtkIdType);
+
+  /**
+   * Number of control ports (0, or 2: rest and deformed).
+   */
+  int GetNumberOfControlPorts() { return this->GetNumberOfInputPorts() - 1; }
+
+  /**
+   * Switch vtkSMPTools to a parallel backend if it is on Sequential and the user did not
+   * choose one with VTK_SMP_BACKEND_IN_USE. Called once by every constructor.
+   */
+  static void UseParallelBackend();
+
+  /**
+   * Bind-time modification time: the latest change of a binding parameter.
+   */
+  vtkMTimeType GetBindingParametersMTime() const { return this->BindingParametersTime; }
+
+protected:
+  vtkDeformationFilter();
+  ~vtkDeformationFilter() override;
+
+  // --- Subclass API ---------------------------------------------------------------
+
+  /**
+   * Give the filter a rest and a deformed control port (ports 1 and 2). Call in the
+   * subclass constructor. `controlType` is the VTK class the control ports accept.
+   */
+  void SetControlPorts(const char* controlType);
+
+  /**
+   * Check the method's parameters; return "" when valid, else a message that says what is
+   * wrong and how to fix it.
+   */
+  virtual std::string ValidateParameters() { return std::string(); }
+
+  /**
+   * Check the control objects beyond what the base checks (both present, the same point
+   * and cell counts, finite points). `deformed` may be null. Return "" or a message.
+   */
+  virtual std::string ValidateControl(vtkDataObject* rest, vtkDataObject* deformed);
+
+  /**
+   * Precompute whatever depends on the input geometry and the rest control (null for a
+   * method without control ports). Return "" or a message.
+   */
+  virtual std::string Bind(vtkPointSet* input, vtkDataObject* rest);
+
+  /**
+   * Per-execution set-up that does not depend on each point (for example, build the map
+   * from the parameters, or read the deformed control). Return "" or a message.
+   */
+  virtual std::string PrepareEvaluation(vtkDataObject* rest, vtkDataObject* deformed);
+
+  /** Whether EvaluatePositions/EvaluateBoundPoints fill `jacobians`. */
+  virtual bool HasAnalyticJacobian() const { return false; }
+
+  /**
+   * Map `n` arbitrary positions. `in`, `out`: n x 3 doubles, interleaved. `jacobians`:
+   * null, or n x 9 doubles, row-major per point (J(r, c) at [9 i + 3 r + c]); only filled
+   * when HasAnalyticJacobian(). Called from several threads at once: must be const-safe.
+   */
+  virtual void EvaluatePositions(
+    vtkIdType n, const double* in, double* out, double* jacobians) const = 0;
+
+  /**
+   * Map input points `first` .. `first + n - 1` of the bound input, whose positions are
+   * `in`. Defaults to EvaluatePositions; methods with per-point bound data override it.
+   */
+  virtual void EvaluateBoundPoints(
+    vtkIdType first, vtkIdType n, const double* in, double* out, double* jacobians) const;
+
+  /** Subclasses call this from the setters of parameters that Bind depends on. */
+  void BindingParametersModified();
+
+  // --- Pipeline ---------------------------------------------------------------------
+  int FillInputPortInformation(int port, vtkInformation* info) override;
+  int RequestDataObject(vtkInformation*, vtkInformationVector**, vtkInformationVector*) override;
+  int ExecuteInformation(vtkInformation*, vtkInformationVector**, vtkInformationVector*) override;
+  int ComputeInputUpdateExtent(
+    vtkInformation*, vtkInformationVector**, vtkInformationVector*) override;
+  int RequestData(vtkInformation*, vtkInformationVector**, vtkInformationVector*) override;
+
+  bool ComputeDisplacement = false;
+  bool ComputeJacobianDeterminant = false;
+  bool TransformNormals = true;
+  bool TransformVectors = true;
+  double FiniteDifferenceStep = 1e-5;
+  vtkIdType BindCount = 0;
+  vtkIdType NumberOfInvertedPoints = 0;
+  std::vector<std::string> GeometricVectorArrays;
+  std::vector<std::string> GeometricNormalArrays;
+  std::string ControlDataType;
+  vtkTimeStamp BindingParametersTime;
+
+private:
+  vtkDeformationFilter(const vtkDeformationFilter&) = delete;
+  void operator=(const vtkDeformationFilter&) = delete;
+
+  struct BindKey;
+  struct Internals;
+  Internals* Internal;
+
+  // Steps of RequestData.
+  vtkSmartPointer<vtkDataObject> SynchronizeControl(vtkDataObject* control);
+  std::string CheckControl(vtkDataObject* rest, vtkDataObject* deformed);
+  bool NeedsJacobian(vtkDataSet* input) const;
+  bool EvaluateInputPoints(vtkPointSet* input, vtkPointSet* output, bool identity,
+    bool needJacobian, std::vector<double>& jacobians);
+  void EvaluateJacobiansAt(vtkIdType n, const double* positions, double* jacobians,
+    double step) const;
+  void TransformGeometricArrays(vtkPointSet* input, vtkPointSet* output,
+    const std::vector<double>& pointJacobians, bool identity, double step);
+  void AddOutputArrays(vtkPointSet* input, vtkPointSet* output,
+    const std::vector<double>& jacobians, bool identity);
+  void Fail(vtkPointSet* output, const std::string& message);
+};
+
+#endif

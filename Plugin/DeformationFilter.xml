@@ -1,0 +1,67 @@
+<ServerManagerConfiguration>
+  <!-- Properties shared by every Deform filter (vtkDeformationFilter). Each filter's proxy
+       inherits them with base_proxygroup="deform_base" base_proxyname="DeformationFilter". -->
+  <ProxyGroup name="deform_base">
+    <Proxy name="DeformationFilter" class="vtkDeformationFilter">
+      <IntVectorProperty name="TransformNormals" command="SetTransformNormals"
+                         number_of_elements="1" default_values="1" panel_visibility="advanced">
+        <BooleanDomain name="bool" />
+        <Documentation>
+          Transform the active normals (point and cell data) by the inverse transpose of the
+          Jacobian of the deformation, and renormalise them, so shading stays right.
+        </Documentation>
+      </IntVectorProperty>
+      <IntVectorProperty name="TransformVectors" command="SetTransformVectors"
+                         number_of_elements="1" default_values="1" panel_visibility="advanced">
+        <BooleanDomain name="bool" />
+        <Documentation>
+          Transform the active vectors (point and cell data) by the Jacobian of the
+          deformation, as a velocity or displacement field is carried by the map.
+        </Documentation>
+      </IntVectorProperty>
+      <StringVectorProperty name="GeometricVectorArrays" command="AddGeometricVectorArray"
+                            clean_command="ClearGeometricVectorArrays" repeat_command="1"
+                            number_of_elements_per_command="1" panel_visibility="advanced">
+        <ArrayListDomain name="array_list" input_domain_name="input_array" attribute_type="Vectors">
+          <RequiredProperties>
+            <Property name="Input" function="Input" />
+          </RequiredProperties>
+        </ArrayListDomain>
+        <Documentation>
+          Further 3-component arrays to transform by the Jacobian, like the active vectors.
+        </Documentation>
+      </StringVectorProperty>
+      <StringVectorProperty name="GeometricNormalArrays" command="AddGeometricNormalArray"
+                            clean_command="ClearGeometricNormalArrays" repeat_command="1"
+                            number_of_elements_per_command="1" panel_visibility="advanced">
+        <ArrayListDomain name="array_list" input_domain_name="input_array" attribute_type="Vectors">
+          <RequiredProperties>
+            <Property name="Input" function="Input" />
+          </RequiredProperties>
+        </ArrayListDomain>
+        <Documentation>
+          Further 3-component arrays to transform like normals (inverse transpose of the
+          Jacobian, renormalised).
+        </Documentation>
+      </StringVectorProperty>
+      <IntVectorProperty name="ComputeDisplacement" command="SetComputeDisplacement"
+                         number_of_elements="1" default_values="0">
+        <BooleanDomain name="bool" />
+        <Documentation>
+          Add a point array "Displacement" holding each point's motion (new minus old
+          position).
+        </Documentation>
+      </IntVectorProperty>
+      <IntVectorProperty name="ComputeJacobianDeterminant" command="SetComputeJacobianDeterminant"
+                         number_of_elements="1" default_values="0">
+        <BooleanDomain name="bool" />
+        <Documentation>
+          Add a point array "JacobianDeterminant" (local volume change of the map). Points
+          where it is zero or negative are inverted: cells around them are turned inside
+          out, which breaks simulations on the deformed mesh. Their number is reported as a
+          warning.
+        </Documentation>
+      </IntVectorProperty>
+    </Proxy>
+  </ProxyGroup>
+</ServerManagerConfiguration>

@@ -1,0 +1,12 @@
+# Filter tests: VTK objects in, VTK objects out, checked against analytic maps,
+# finite differences and VTK's own classes.
+add_executable(TestDeformFilters
+  TestGlobalDeformationFilter.cxx
+  TestDeformationFilterControl.cxx
+  vtkTestControlTranslation.cxx)
+target_link_libraries(TestDeformFilters PRIVATE
+  Deform::Filters Deform::Core GTest::gtest_main
+  VTK::CommonCore VTK::CommonDataModel VTK::CommonExecutionModel VTK::FiltersSources
+  VTK::FiltersCore VTK::FiltersGeneral)
+target_include_directories(TestDeformFilters PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}")
+gtest_discover_tests(TestDeformFilters TEST_PREFIX "Filters." DISCOVERY_MODE PRE_TEST)

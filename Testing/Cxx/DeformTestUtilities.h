@@ -1,0 +1,60 @@
+// Small helpers shared by the filter tests.
+#ifndef DeformTestUtilities_h
+#define DeformTestUtilities_h
+
+#include "vtkCommand.h"
+#include "vtkNew.h"
+#include "vtkObject.h"
+#include "vtkPointSet.h"
+#include "vtkPoints.h"
+#include "vtkSmartPointer.h"
+
+#include <cmath>
+#include <string>
+#include <vector>
+
+namespace deformtest
+{
+/** Records the error and warning messages an object emits, instead of printing them. */
+class MessageObserver : public vtkCommand
+{
+public:
+  static MessageObserver* New() { return new MessageObserver; }
+  void Execute(vtkObject*, unsigned long event, void* data) override
+  {
+    const std::string text = data ? static_cast<const char*>(data) : "";
+    (event == vtkCommand::ErrorEvent ? this->Errors : this->Warnings).push_back(text);
+  }
+  void Watch(vtkObject* object)
+  {
+    object->AddObserver(vtkCommand::ErrorEvent, this);
+    object->AddObserver(vtkCommand::WarningEvent, this);
+  }
+  void Clear()
+  {
+    this->Errors.clear();
+    this->Warnings.clear();
+  }
+  std::vector<std::string> Errors;
+  std::vector<std::string> Warnings;
+};
+
+/** Largest distance between corresponding points. */
+inline double MaxPointDistance(vtkPointSet* a, vtkPointSet* b)
+{
+  double worst = 0;
+  for (vtkIdType i = 0; i < a->GetNumberOfPoints(); ++i)
+  {
+    double x[3];
+    double y[3];
+    a->GetPoint(i, x);
+    b->GetPoint(i, y);
+    const double d2 = (x[0] - y[0]) * (x[0] - y[0]) + (x[1] - y[1]) * (x[1] - y[1]) +
+      (x[2] - y[2]) * (x[2] - y[2]);
+    worst = d2 > worst ? d2 : worst;
+  }
+  return std::sqrt(worst);
+}
+} // namespace deformtest
+
+#endif
