@@ -1,0 +1,26 @@
+# MPI: a C++ program under mpiexec (control object on one rank, broadcast by the base
+# class), and pvbatch under mpiexec (Barr's filter on a D3-distributed mesh).
+find_program(DEFORM_MPIEXEC NAMES mpiexec REQUIRED)
+set(deform_mpi_env
+  "OMPI_ALLOW_RUN_AS_ROOT=1"
+  "OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1"
+  "OMPI_MCA_rmaps_base_oversubscribe=1")
+
+add_executable(TestDeformationFilterMPI
+  TestDeformationFilterMPI.cxx
+  "${CMAKE_CURRENT_SOURCE_DIR}/../Cxx/vtkTestControlTranslation.cxx")
+target_include_directories(TestDeformationFilterMPI PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}/../Cxx")
+target_link_libraries(TestDeformationFilterMPI PRIVATE
+  Deform::Filters VTK::ParallelMPI VTK::ParallelCore VTK::FiltersSources)
+add_test(NAME MPI.ControlOnOneRank
+  COMMAND "${DEFORM_MPIEXEC}" -n 2 --oversubscribe $<TARGET_FILE:TestDeformationFilterMPI>)
+set_tests_properties(MPI.ControlOnOneRank PROPERTIES
+  ENVIRONMENT "${deform_mpi_env}" TIMEOUT 120 PROCESSORS 2)
+
+find_program(DEFORM_PVBATCH NAMES pvbatch REQUIRED)
+add_test(NAME MPI.PvbatchD3Serial
+  COMMAND "${DEFORM_MPIEXEC}" -n 2 --oversubscribe "${DEFORM_PVBATCH}" --force-offscreen-rendering
+    "${CMAKE_CURRENT_SOURCE_DIR}/pvbatch_d3.py" "$<TARGET_FILE:Deform>")
+set_tests_properties(MPI.PvbatchD3Serial PROPERTIES
+  ENVIRONMENT "${deform_mpi_env};PYTHONPATH=${DEFORM_PYTHONPATH}"
+  TIMEOUT 180 PROCESSORS 2)

@@ -1,0 +1,122 @@
+"""The `deform` Python package under /usr/bin/python3 (ParaView's vtkmodules, no pvpython).
+
+The expected points come from numpy implementations of Barr's formulas written here,
+independently of the C++ core.
+"""
+import math
+
+import numpy as np
+import pytest
+from vtkmodules.numpy_interface import dataset_adapter as dsa
+from vtkmodules.util.misc import calldata_type
+from vtkmodules.vtkCommonCore import VTK_STRING, vtkCommand, vtkSMPTools
+from vtkmodules.vtkCommonDataModel import vtkImageData, vtkStructuredGrid
+from vtkmodules.vtkFiltersSources import vtkSphereSource
+
+from deform import vtkDeformationFilter, vtkGlobalDeformation
+
+
+def sphere(resolution=24):
+    source = vtkSphereSource()
+    source.SetThetaResolution(resolution)
+    source.SetPhiResolution(resolution)
+    source.SetCenter(0.2, -0.1, 0.3)
+    source.Update()
+    return source
+
+
+def points_of(dataset):
+    return np.array(dsa.WrapDataObject(dataset).Points, dtype=float)
+
+
+def twist_reference(x, rate_degrees):
+    theta = np.radians(rate_degrees) * x[:, 2]
+    c, s = np.cos(theta), np.sin(theta)
+    return np.column_stack((c * x[:, 0] - s * x[:, 1], s * x[:, 0] + c * x[:, 1], x[:, 2]))
+
+
+def bend_reference(x, rate_degrees, lo=-np.inf, hi=np.inf):
+    """Barr's bend of the z axis toward +x about the origin (y unchanged)."""
+    k = np.radians(rate_degrees)
+    t, u = x[:, 2], x[:, 0]
+    tc = np.clip(t, lo, hi)
+    theta = k * tc
+    c, s = np.cos(theta), np.sin(theta)
+    along = -s * (u - 1 / k) + c * (t - tc)
+    across = c * (u - 1 / k) + 1 / k + s * (t - tc)
+    return np.column_stack((across, x[:, 1], along))
+
+
+def test_package_exposes_the_filters():
+    assert issubclass(vtkGlobalDeformation, vtkDeformationFilter)
+    f = vtkGlobalDeformation()
+    assert f.GetModeAsString() == "Twist"
+    assert f.GetNumberOfControlPorts() == 0
+
+
+def test_twist_pipeline_matches_numpy():
+    src = sphere()
+    f = vtkGlobalDeformation()
+    f.SetInputConnection(src.GetOutputPort())
+    f.SetModeToTwist()
+    f.SetRate(70.0)
+    f.Update()
+    got = points_of(f.GetOutput())
+    want = twist_reference(points_of(src.GetOutput()), 70.0)
+    np.testing.assert_allclose(got, want, atol=1e-6)
+
+
+@pytest.mark.parametrize("limits", [None, (-0.3, 0.4)])
+def test_bend_pipeline_matches_numpy(limits):
+    src = sphere()
+    f = vtkGlobalDeformation()
+    f.SetInputConnection(src.GetOutputPort())
+    f.SetModeToBend()
+    f.SetAxis(0, 0, 1)
+    f.SetBendDirection(1, 0, 0.5)  # the axial part is ignored
+    f.SetRate(60.0)
+    if limits:
+        f.LimitRangeOn()
+        f.SetRange(*limits)
+    f.Update()
+    got = points_of(f.GetOutput())
+    want = bend_reference(points_of(src.GetOutput()), 60.0, *(limits or (-np.inf, np.inf)))
+    np.testing.assert_allclose(got, want, atol=1e-6)
+
+
+def test_image_data_becomes_a_structured_grid():
+    image = vtkImageData()
+    image.SetDimensions(4, 5, 6)
+    image.SetSpacing(0.1, 0.2, 0.3)
+    f = vtkGlobalDeformation()
+    f.SetInputData(image)
+    f.SetRate(45.0)
+    f.Update()
+    out = f.GetOutput()
+    assert isinstance(out, vtkStructuredGrid)
+    assert out.GetDimensions() == (4, 5, 6)
+    before = np.array([image.GetPoint(i) for i in range(image.GetNumberOfPoints())])
+    np.testing.assert_allclose(points_of(out), twist_reference(before, 45.0), atol=1e-12)
+
+
+def test_invalid_parameters_give_one_error_and_an_empty_output():
+    messages = []
+
+    @calldata_type(VTK_STRING)
+    def on_error(obj, event, text):
+        messages.append(text)
+
+    f = vtkGlobalDeformation()
+    f.AddObserver(vtkCommand.ErrorEvent, on_error)
+    src = sphere()
+    f.SetInputConnection(src.GetOutputPort())
+    f.SetAxis(0, 0, 0)
+    f.Update()
+    assert len(messages) == 1
+    assert "axis" in messages[0].lower()
+    assert f.GetOutput().GetNumberOfPoints() == 0
+
+
+def test_uses_a_parallel_backend_by_default():
+    vtkGlobalDeformation()
+    assert vtkSMPTools.GetBackend() != "Sequential"
