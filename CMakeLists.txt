@@ -14,6 +14,9 @@ set(CMAKE_RUNTIME_OUTPUT_DIRECTORY "${CMAKE_BINARY_DIR}/${CMAKE_INSTALL_BINDIR}"
 set(CMAKE_LIBRARY_OUTPUT_DIRECTORY "${CMAKE_BINARY_DIR}/${CMAKE_INSTALL_LIBDIR}")
 set(CMAKE_ARCHIVE_OUTPUT_DIRECTORY "${CMAKE_BINARY_DIR}/${CMAKE_INSTALL_LIBDIR}")
 option(BUILD_SHARED_LIBS "Build shared libraries" ON)
+# Installed libraries, plugin and Python module find libDeformFilters relative to themselves
+# (lib/, lib/paraview-5.11/plugins/Deform/, lib/python3/dist-packages/deform/).
+set(CMAKE_INSTALL_RPATH "$ORIGIN;$ORIGIN/../../..")
 
 option(DEFORM_BUILD_PLUGIN "Build the ParaView plugin and the Python package" ON)
 option(DEFORM_ENABLE_SANITIZERS "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
