@@ -205,18 +205,113 @@ inline void TransformVector(const double* J, const double v[3], double out[3])
 
 // Maps a range of points through `evaluate` in blocks, from the input's array type to the
 // output's, and flags non-finite input coordinates on the way.
-template <typename Evaluate>
+} // namespace
+
+// A 3-component array carried through the map: vectors by J, normals by J^-T.
+struct vtkDeformationFilter::GeometricArray
+{
+  vtkDataArray* In;
+  vtkSmartPointer<vtkDataArray> Out;
+  bool IsNormal;
+  int Attribute; // vtkDataSetAttributes::NORMALS or VECTORS if active, else -1
+};
+
+namespace
+{
+using GeometricArray = vtkDeformationFilter::GeometricArray;
+
+template <typename T>
+void TransformTuples(const T* in, T* out, vtkIdType n, const double* J, bool normal)
+{
+  for (vtkIdType i = 0; i < n; ++i)
+  {
+    const double v[3] = { static_cast<double>(in[3 * i]), static_cast<double>(in[3 * i + 1]),
+      static_cast<double>(in[3 * i + 2]) };
+    double w[3];
+    if (normal)
+    {
+      TransformNormal(J + 9 * i, v, w);
+    }
+    else
+    {
+      TransformVector(J + 9 * i, v, w);
+    }
+    out[3 * i] = static_cast<T>(w[0]);
+    out[3 * i + 1] = static_cast<T>(w[1]);
+    out[3 * i + 2] = static_cast<T>(w[2]);
+  }
+}
+
+// Transforms tuples first .. first + n - 1 of each array with their Jacobians `J`.
+void TransformBlock(
+  const std::vector<GeometricArray>& arrays, vtkIdType first, vtkIdType n, const double* J)
+{
+  for (const auto& a : arrays)
+  {
+    auto* inF = vtkArrayDownCast<vtkFloatArray>(a.In);
+    auto* outF = vtkArrayDownCast<vtkFloatArray>(a.Out);
+    auto* inD = vtkArrayDownCast<vtkDoubleArray>(a.In);
+    auto* outD = vtkArrayDownCast<vtkDoubleArray>(a.Out);
+    if (inF && outF)
+    {
+      TransformTuples(inF->GetPointer(3 * first), outF->GetPointer(3 * first), n, J, a.IsNormal);
+    }
+    else if (inD && outD)
+    {
+      TransformTuples(inD->GetPointer(3 * first), outD->GetPointer(3 * first), n, J, a.IsNormal);
+    }
+    else
+    {
+      for (vtkIdType i = 0; i < n; ++i)
+      {
+        double v[3];
+        double w[3];
+        a.In->GetTuple(first + i, v);
+        if (a.IsNormal)
+        {
+          TransformNormal(J + 9 * i, v, w);
+        }
+        else
+        {
+          TransformVector(J + 9 * i, v, w);
+        }
+        a.Out->SetTuple(first + i, w);
+      }
+    }
+  }
+}
+
+// Writes n 3-vectors (or scalars) of doubles into a float or double array at `first`.
+void WriteTuples(vtkDataArray* array, vtkIdType first, vtkIdType n, const double* values)
+{
+  const int c = array->GetNumberOfComponents();
+  if (auto* f = vtkArrayDownCast<vtkFloatArray>(array))
+  {
+    float* out = f->GetPointer(c * first);
+    for (vtkIdType i = 0; i < c * n; ++i)
+    {
+      out[i] = static_cast<float>(values[i]);
+    }
+  }
+  else
+  {
+    std::copy(values, values + c * n, vtkArrayDownCast<vtkDoubleArray>(array)->GetPointer(c * first));
+  }
+}
+
+// Converts a range of points, in blocks, from the input's array type to doubles, hands
+// each block to `process` (which maps it), and writes the mapped block to the output's
+// array type. Flags non-finite input coordinates on the way.
+template <typename Process>
 struct MapPointsWorker
 {
-  Evaluate& Eval;
-  double* Jacobians; // null, or 9 doubles per point of the whole input
+  Process& Run;
   vtkIdType Begin;
   vtkIdType End;
   std::atomic<bool> NonFinite{ false };
 
-  MapPointsWorker(Evaluate& eval, double* jac, vtkIdType begin, vtkIdType end)
-    : Eval(eval)
-    , Jacobians(jac)
+  MapPointsWorker(Process& run, vtkIdType begin, vtkIdType end)
+    : Run(run)
     , Begin(begin)
     , End(end)
   {
@@ -243,7 +338,7 @@ struct MapPointsWorker
           finite &= std::isfinite(bufIn[3 * i]) && std::isfinite(bufIn[3 * i + 1]) &&
             std::isfinite(bufIn[3 * i + 2]);
         }
-        this->Eval(s, n, bufIn, bufOut, this->Jacobians ? this->Jacobians + 9 * s : nullptr);
+        this->Run(s, n, bufIn, bufOut);
         using OutValue = vtk::GetAPIType<OutArray>;
         for (vtkIdType i = 0; i < n; ++i)
         {
@@ -260,6 +355,16 @@ struct MapPointsWorker
     });
   }
 };
+
+double BoundsDiagonal(vtkDataSet* ds)
+{
+  double b[6];
+  ds->GetBounds(b);
+  const double d = std::sqrt((b[1] - b[0]) * (b[1] - b[0]) + (b[3] - b[2]) * (b[3] - b[2]) +
+    (b[5] - b[4]) * (b[5] - b[4]));
+  return d > 0 && std::isfinite(d) ? d : 1.0;
+}
+
 } // namespace
 
 struct vtkDeformationFilter::BindKey
@@ -600,147 +705,240 @@ void vtkDeformationFilter::Fail(vtkPointSet* output, const std::string& message)
 }
 
 //------------------------------------------------------------------------------
-bool vtkDeformationFilter::NeedsJacobian(vtkDataSet* input) const
+std::vector<GeometricArray> vtkDeformationFilter::CollectGeometricArrays(
+  vtkDataSetAttributes* attributes)
 {
-  if (this->ComputeJacobianDeterminant)
-  {
-    return true;
-  }
-  for (vtkFieldData* fd :
-    { static_cast<vtkFieldData*>(input->GetPointData()), static_cast<vtkFieldData*>(input->GetCellData()) })
-  {
-    auto* dsa = static_cast<vtkDataSetAttributes*>(fd);
-    if ((this->TransformNormals && dsa->GetNormals()) || (this->TransformVectors && dsa->GetVectors()))
+  std::vector<GeometricArray> arrays;
+  auto add = [&](vtkDataArray* array, bool isNormal) {
+    if (!array)
     {
-      return true;
+      return;
     }
-    for (const auto& names : { this->GeometricVectorArrays, this->GeometricNormalArrays })
+    for (const auto& a : arrays)
     {
-      for (const auto& name : names)
+      if (a.In == array)
       {
-        if (dsa->GetArray(name.c_str()))
-        {
-          return true;
-        }
+        return;
       }
     }
+    if (array->GetNumberOfComponents() != 3)
+    {
+      vtkWarningMacro(<< "Array '" << (array->GetName() ? array->GetName() : "")
+                      << "' has " << array->GetNumberOfComponents()
+                      << " components, not 3; it is passed through untransformed.");
+      return;
+    }
+    GeometricArray a;
+    a.In = array;
+    a.Out = vtkSmartPointer<vtkDataArray>::Take(array->NewInstance());
+    a.Out->SetName(array->GetName());
+    a.Out->SetNumberOfComponents(3);
+    a.Out->SetNumberOfTuples(array->GetNumberOfTuples());
+    a.IsNormal = isNormal;
+    a.Attribute = array == attributes->GetNormals() ? vtkDataSetAttributes::NORMALS
+      : array == attributes->GetVectors()           ? vtkDataSetAttributes::VECTORS
+                                                    : -1;
+    arrays.push_back(a);
+  };
+  if (this->TransformNormals)
+  {
+    add(attributes->GetNormals(), true);
   }
-  return false;
+  if (this->TransformVectors)
+  {
+    add(attributes->GetVectors(), false);
+  }
+  for (const auto& name : this->GeometricNormalArrays)
+  {
+    add(attributes->GetArray(name.c_str()), true);
+  }
+  for (const auto& name : this->GeometricVectorArrays)
+  {
+    add(attributes->GetArray(name.c_str()), false);
+  }
+  return arrays;
 }
 
 //------------------------------------------------------------------------------
-void vtkDeformationFilter::EvaluateJacobiansAt(
+void vtkDeformationFilter::InstallGeometricArrays(
+  const std::vector<GeometricArray>& arrays, vtkDataSetAttributes* output)
+{
+  for (const auto& a : arrays)
+  {
+    if (a.Attribute >= 0)
+    {
+      output->SetAttribute(a.Out, a.Attribute);
+    }
+    else
+    {
+      output->AddArray(a.Out);
+    }
+  }
+}
+
+//------------------------------------------------------------------------------
+void vtkDeformationFilter::JacobiansOfPositions(
   vtkIdType n, const double* positions, double* jacobians, double step) const
 {
-  if (this->HasAnalyticJacobian())
+  double mapped[3 * BlockSize];
+  for (vtkIdType s = 0; s < n; s += BlockSize)
   {
-    vtkSMPTools::For(0, n, BlockSize, [&](vtkIdType b, vtkIdType e) {
-      double out[3 * BlockSize];
-      for (vtkIdType s = b; s < e; s += BlockSize)
-      {
-        const vtkIdType m = std::min(BlockSize, e - s);
-        this->EvaluatePositions(m, positions + 3 * s, out, jacobians + 9 * s);
-      }
-    });
-    return;
-  }
-  // Central differences: 6 evaluations per point, J(r, c) = (f(x + h e_c) - f(x - h e_c))_r / 2h.
-  vtkSMPTools::For(0, n, BlockSize, [&](vtkIdType b, vtkIdType e) {
-    std::vector<double> probe(18 * BlockSize);
-    std::vector<double> mapped(18 * BlockSize);
-    for (vtkIdType s = b; s < e; s += BlockSize)
+    const vtkIdType m = std::min(BlockSize, n - s);
+    if (this->HasAnalyticJacobian())
     {
-      const vtkIdType m = std::min(BlockSize, e - s);
-      for (vtkIdType i = 0; i < m; ++i)
+      this->EvaluatePositions(m, positions + 3 * s, mapped, jacobians + 9 * s);
+      continue;
+    }
+    // Central differences: J(r, c) = (f(x + h e_c) - f(x - h e_c))_r / 2h.
+    double probe[18 * BlockSize];
+    double probed[18 * BlockSize];
+    for (vtkIdType i = 0; i < m; ++i)
+    {
+      for (int c = 0; c < 3; ++c)
       {
-        for (int c = 0; c < 3; ++c)
+        for (int sign = 0; sign < 2; ++sign)
         {
-          for (int sign = 0; sign < 2; ++sign)
-          {
-            double* q = probe.data() + 3 * (6 * i + 2 * c + sign);
-            q[0] = positions[3 * (s + i)];
-            q[1] = positions[3 * (s + i) + 1];
-            q[2] = positions[3 * (s + i) + 2];
-            q[c] += sign ? -step : step;
-          }
-        }
-      }
-      this->EvaluatePositions(6 * m, probe.data(), mapped.data(), nullptr);
-      for (vtkIdType i = 0; i < m; ++i)
-      {
-        double* J = jacobians + 9 * (s + i);
-        for (int c = 0; c < 3; ++c)
-        {
-          const double* plus = mapped.data() + 3 * (6 * i + 2 * c);
-          const double* minus = plus + 3;
-          for (int r = 0; r < 3; ++r)
-          {
-            J[3 * r + c] = (plus[r] - minus[r]) / (2 * step);
-          }
+          double* q = probe + 3 * (6 * i + 2 * c + sign);
+          std::copy(positions + 3 * (s + i), positions + 3 * (s + i) + 3, q);
+          q[c] += sign ? -step : step;
         }
       }
     }
-  });
+    this->EvaluatePositions(6 * m, probe, probed, nullptr);
+    for (vtkIdType i = 0; i < m; ++i)
+    {
+      double* J = jacobians + 9 * (s + i);
+      for (int c = 0; c < 3; ++c)
+      {
+        const double* plus = probed + 3 * (6 * i + 2 * c);
+        const double* minus = plus + 3;
+        for (int r = 0; r < 3; ++r)
+        {
+          J[3 * r + c] = (plus[r] - minus[r]) / (2 * step);
+        }
+      }
+    }
+  }
 }
 
 //------------------------------------------------------------------------------
-bool vtkDeformationFilter::EvaluateInputPoints(vtkPointSet* input, vtkPointSet* output,
-  bool identity, bool needJacobian, std::vector<double>& jacobians)
+bool vtkDeformationFilter::MapPoints(vtkPointSet* input, vtkPointSet* output, bool identity)
 {
   vtkPoints* inPoints = input->GetPoints();
   const vtkIdType n = input->GetNumberOfPoints();
+  this->NumberOfInvertedPoints = 0;
   if (!inPoints || n == 0)
   {
     return true;
   }
+
+  // What each block produces besides its points.
+  const std::vector<GeometricArray> arrays =
+    identity ? std::vector<GeometricArray>() : this->CollectGeometricArrays(input->GetPointData());
+  const int type = inPoints->GetDataType();
+  const int outType = type == VTK_FLOAT || type == VTK_DOUBLE ? type : VTK_DOUBLE;
+  auto newArray = [&](const char* name, int components) {
+    auto a = vtkSmartPointer<vtkDataArray>::Take(vtkDataArray::CreateDataArray(outType));
+    a->SetName(name);
+    a->SetNumberOfComponents(components);
+    a->SetNumberOfTuples(n);
+    return a;
+  };
+  vtkSmartPointer<vtkDataArray> displacement =
+    this->ComputeDisplacement ? newArray("Displacement", 3) : nullptr;
+  vtkSmartPointer<vtkDataArray> determinant =
+    this->ComputeJacobianDeterminant ? newArray("JacobianDeterminant", 1) : nullptr;
+
   if (identity)
   {
     output->SetPoints(inPoints);
-    if (needJacobian)
+    if (displacement)
     {
-      jacobians.assign(9 * n, 0.0);
-      vtkSMPTools::For(0, n, [&](vtkIdType b, vtkIdType e) {
-        for (vtkIdType i = b; i < e; ++i)
-        {
-          jacobians[9 * i] = jacobians[9 * i + 4] = jacobians[9 * i + 8] = 1.0;
-        }
-      });
+      displacement->Fill(0.0);
+      output->GetPointData()->AddArray(displacement);
+    }
+    if (determinant)
+    {
+      determinant->Fill(1.0);
+      output->GetPointData()->AddArray(determinant);
     }
     return true;
   }
 
   vtkNew<vtkPoints> outPoints;
-  const int type = inPoints->GetDataType();
-  outPoints->SetDataType(type == VTK_FLOAT || type == VTK_DOUBLE ? type : VTK_DOUBLE);
+  outPoints->SetDataType(outType);
   outPoints->SetNumberOfPoints(n);
 
+  const bool needJacobian = determinant || !arrays.empty();
   const bool analytic = this->HasAnalyticJacobian();
-  if (needJacobian)
-  {
-    jacobians.resize(9 * n);
-  }
-  auto evaluate = [this](vtkIdType first, vtkIdType m, const double* in, double* out, double* jac) {
-    this->EvaluateBoundPoints(first, m, in, out, jac);
+  const double step = this->FiniteDifferenceStep * BoundsDiagonal(input);
+  std::atomic<vtkIdType> inverted{ 0 };
+  auto process = [&](vtkIdType first, vtkIdType m, const double* in, double* out) {
+    double J[9 * BlockSize];
+    this->EvaluateBoundPoints(first, m, in, out, needJacobian && analytic ? J : nullptr);
+    if (!needJacobian)
+    {
+      if (displacement)
+      {
+        double d[3 * BlockSize];
+        for (vtkIdType i = 0; i < 3 * m; ++i)
+        {
+          d[i] = out[i] - in[i];
+        }
+        WriteTuples(displacement, first, m, d);
+      }
+      return;
+    }
+    if (!analytic)
+    {
+      this->JacobiansOfPositions(m, in, J, step);
+    }
+    TransformBlock(arrays, first, m, J);
+    double det[BlockSize];
+    vtkIdType folded = 0;
+    for (vtkIdType i = 0; i < m; ++i)
+    {
+      det[i] = Det3(J + 9 * i);
+      folded += det[i] <= 0 ? 1 : 0;
+    }
+    if (folded)
+    {
+      inverted += folded;
+    }
+    if (determinant)
+    {
+      WriteTuples(determinant, first, m, det);
+    }
+    if (displacement)
+    {
+      double d[3 * BlockSize];
+      for (vtkIdType i = 0; i < 3 * m; ++i)
+      {
+        d[i] = out[i] - in[i];
+      }
+      WriteTuples(displacement, first, m, d);
+    }
   };
-  double* analyticJacobians = needJacobian && analytic ? jacobians.data() : nullptr;
 
-  const vtkIdType chunk = std::max<vtkIdType>(64 * BlockSize, (n + ProgressChunks - 1) / ProgressChunks);
+  const vtkIdType chunk =
+    std::max<vtkIdType>(64 * BlockSize, (n + ProgressChunks - 1) / ProgressChunks);
   bool nonFinite = false;
-  for (vtkIdType begin = 0; begin < n; begin += chunk)
+  for (vtkIdType begin = 0; begin < n && !nonFinite; begin += chunk)
   {
     const vtkIdType end = std::min(n, begin + chunk);
-    MapPointsWorker<decltype(evaluate)> worker(evaluate, analyticJacobians, begin, end);
-    using Dispatcher = vtkArrayDispatch::Dispatch2ByValueType<vtkArrayDispatch::AllTypes,
-      vtkArrayDispatch::Reals>;
+    MapPointsWorker<decltype(process)> worker(process, begin, end);
+    using Dispatcher =
+      vtkArrayDispatch::Dispatch2ByValueType<vtkArrayDispatch::AllTypes, vtkArrayDispatch::Reals>;
     if (!Dispatcher::Execute(inPoints->GetData(), outPoints->GetData(), worker))
     {
       worker(inPoints->GetData(), outPoints->GetData());
     }
-    nonFinite |= worker.NonFinite;
+    nonFinite = worker.NonFinite;
     this->UpdateProgress(static_cast<double>(end) / n);
-    if (nonFinite || this->CheckAbort())
+    if (this->CheckAbort())
     {
-      break;
+      output->Initialize();
+      return false;
     }
   }
   if (nonFinite)
@@ -749,234 +947,20 @@ bool vtkDeformationFilter::EvaluateInputPoints(vtkPointSet* input, vtkPointSet* 
                        "or fix those points before deforming.");
     return false;
   }
-  if (this->GetAbortExecute())
-  {
-    output->Initialize();
-    return false;
-  }
+
   output->SetPoints(outPoints);
-
-  if (needJacobian && !analytic)
+  this->InstallGeometricArrays(arrays, output->GetPointData());
+  if (displacement)
   {
-    std::vector<double> positions(3 * n);
-    vtkSMPTools::For(0, n, [&](vtkIdType b, vtkIdType e) {
-      for (vtkIdType i = b; i < e; ++i)
-      {
-        inPoints->GetPoint(i, positions.data() + 3 * i);
-      }
-    });
-    double bounds[6];
-    input->GetBounds(bounds);
-    const double diagonal = std::sqrt((bounds[1] - bounds[0]) * (bounds[1] - bounds[0]) +
-      (bounds[3] - bounds[2]) * (bounds[3] - bounds[2]) +
-      (bounds[5] - bounds[4]) * (bounds[5] - bounds[4]));
-    this->EvaluateJacobiansAt(n, positions.data(), jacobians.data(),
-      this->FiniteDifferenceStep * (diagonal > 0 ? diagonal : 1.0));
+    output->GetPointData()->AddArray(displacement);
   }
-  return true;
-}
-
-//------------------------------------------------------------------------------
-void vtkDeformationFilter::TransformGeometricArrays(vtkPointSet* input, vtkPointSet* output,
-  const std::vector<double>& pointJacobians, bool identity, double step)
-{
-  if (identity)
+  if (determinant)
   {
-    return;
+    output->GetPointData()->AddArray(determinant);
   }
-  struct Target
+  if (needJacobian)
   {
-    vtkDataArray* Array;
-    bool IsNormal;
-    bool IsActiveNormals;
-    bool IsActiveVectors;
-  };
-  auto collect = [&](vtkDataSetAttributes* attributes) {
-    std::vector<Target> targets;
-    auto add = [&](vtkDataArray* array, bool isNormal) {
-      if (!array)
-      {
-        return;
-      }
-      if (array->GetNumberOfComponents() != 3)
-      {
-        vtkWarningMacro(<< "Array '" << (array->GetName() ? array->GetName() : "")
-                        << "' has " << array->GetNumberOfComponents()
-                        << " components, not 3; it is passed through untransformed.");
-        return;
-      }
-      for (const auto& t : targets)
-      {
-        if (t.Array == array)
-        {
-          return;
-        }
-      }
-      targets.push_back({ array, isNormal, array == attributes->GetNormals(),
-        array == attributes->GetVectors() });
-    };
-    if (this->TransformNormals)
-    {
-      add(attributes->GetNormals(), true);
-    }
-    if (this->TransformVectors)
-    {
-      add(attributes->GetVectors(), false);
-    }
-    for (const auto& name : this->GeometricNormalArrays)
-    {
-      add(attributes->GetArray(name.c_str()), true);
-    }
-    for (const auto& name : this->GeometricVectorArrays)
-    {
-      add(attributes->GetArray(name.c_str()), false);
-    }
-    return targets;
-  };
-
-  auto apply = [&](const std::vector<Target>& targets, const double* jacobians, vtkIdType n,
-                 vtkDataSetAttributes* outAttributes) {
-    for (const auto& t : targets)
-    {
-      vtkSmartPointer<vtkDataArray> result =
-        vtkSmartPointer<vtkDataArray>::Take(t.Array->NewInstance());
-      result->SetName(t.Array->GetName());
-      result->SetNumberOfComponents(3);
-      result->SetNumberOfTuples(n);
-      vtkSMPTools::For(0, n, [&](vtkIdType b, vtkIdType e) {
-        for (vtkIdType i = b; i < e; ++i)
-        {
-          double v[3];
-          double w[3];
-          t.Array->GetTuple(i, v);
-          if (t.IsNormal)
-          {
-            TransformNormal(jacobians + 9 * i, v, w);
-          }
-          else
-          {
-            TransformVector(jacobians + 9 * i, v, w);
-          }
-          result->SetTuple(i, w);
-        }
-      });
-      if (t.IsActiveNormals)
-      {
-        outAttributes->SetNormals(result);
-      }
-      else if (t.IsActiveVectors)
-      {
-        outAttributes->SetVectors(result);
-      }
-      else
-      {
-        outAttributes->AddArray(result);
-      }
-    }
-  };
-
-  const auto pointTargets = collect(input->GetPointData());
-  if (!pointTargets.empty())
-  {
-    apply(pointTargets, pointJacobians.data(), input->GetNumberOfPoints(), output->GetPointData());
-  }
-
-  const auto cellTargets = collect(input->GetCellData());
-  const vtkIdType nc = input->GetNumberOfCells();
-  if (!cellTargets.empty() && nc > 0)
-  {
-    // J at each cell's centre (the mean of its points).
-    std::vector<double> centres(3 * nc, 0.0);
-    vtkNew<vtkIdList> ids;
-    for (vtkIdType c = 0; c < nc; ++c)
-    {
-      input->GetCellPoints(c, ids);
-      const vtkIdType m = ids->GetNumberOfIds();
-      for (vtkIdType k = 0; k < m; ++k)
-      {
-        double x[3];
-        input->GetPoint(ids->GetId(k), x);
-        centres[3 * c] += x[0] / m;
-        centres[3 * c + 1] += x[1] / m;
-        centres[3 * c + 2] += x[2] / m;
-      }
-    }
-    std::vector<double> cellJacobians(9 * nc);
-    this->EvaluateJacobiansAt(nc, centres.data(), cellJacobians.data(), step);
-    apply(cellTargets, cellJacobians.data(), nc, output->GetCellData());
-  }
-}
-
-//------------------------------------------------------------------------------
-void vtkDeformationFilter::AddOutputArrays(vtkPointSet* input, vtkPointSet* output,
-  const std::vector<double>& jacobians, bool identity)
-{
-  const vtkIdType n = input->GetNumberOfPoints();
-  const bool isFloat = output->GetPoints() && output->GetPoints()->GetDataType() == VTK_FLOAT;
-  auto newArray = [&](const char* name, int components) {
-    vtkSmartPointer<vtkDataArray> a;
-    if (isFloat)
-    {
-      a = vtkSmartPointer<vtkFloatArray>::New();
-    }
-    else
-    {
-      a = vtkSmartPointer<vtkDoubleArray>::New();
-    }
-    a->SetName(name);
-    a->SetNumberOfComponents(components);
-    a->SetNumberOfTuples(n);
-    return a;
-  };
-  if (this->ComputeDisplacement)
-  {
-    auto d = newArray("Displacement", 3);
-    if (identity)
-    {
-      d->Fill(0.0);
-    }
-    else
-    {
-      vtkPoints* before = input->GetPoints();
-      vtkPoints* after = output->GetPoints();
-      vtkSMPTools::For(0, n, [&](vtkIdType b, vtkIdType e) {
-        for (vtkIdType i = b; i < e; ++i)
-        {
-          double x[3];
-          double y[3];
-          before->GetPoint(i, x);
-          after->GetPoint(i, y);
-          const double delta[3] = { y[0] - x[0], y[1] - x[1], y[2] - x[2] };
-          d->SetTuple(i, delta);
-        }
-      });
-    }
-    output->GetPointData()->AddArray(d);
-  }
-  this->NumberOfInvertedPoints = 0;
-  if (!jacobians.empty())
-  {
-    std::atomic<vtkIdType> inverted{ 0 };
-    vtkSmartPointer<vtkDataArray> detArray =
-      this->ComputeJacobianDeterminant ? newArray("JacobianDeterminant", 1) : nullptr;
-    vtkSMPTools::For(0, n, [&](vtkIdType b, vtkIdType e) {
-      vtkIdType local = 0;
-      for (vtkIdType i = b; i < e; ++i)
-      {
-        const double det = Det3(jacobians.data() + 9 * i);
-        local += det <= 0 ? 1 : 0;
-        if (detArray)
-        {
-          detArray->SetTuple1(i, det);
-        }
-      }
-      inverted += local;
-    });
     this->NumberOfInvertedPoints = inverted;
-    if (detArray)
-    {
-      output->GetPointData()->AddArray(detArray);
-    }
     if (this->NumberOfInvertedPoints > 0)
     {
       vtkWarningMacro(<< this->NumberOfInvertedPoints << " of " << n
@@ -984,7 +968,48 @@ void vtkDeformationFilter::AddOutputArrays(vtkPointSet* input, vtkPointSet* outp
                          "there, and cells around them are turned inside out.");
     }
   }
+  return true;
 }
+
+//------------------------------------------------------------------------------
+void vtkDeformationFilter::MapCellArrays(vtkPointSet* input, vtkPointSet* output)
+{
+  const std::vector<GeometricArray> arrays = this->CollectGeometricArrays(input->GetCellData());
+  const vtkIdType nc = input->GetNumberOfCells();
+  if (arrays.empty() || nc == 0)
+  {
+    return;
+  }
+  // J at each cell's centre (the mean of its points).
+  std::vector<double> centres(3 * nc, 0.0);
+  vtkNew<vtkIdList> ids;
+  for (vtkIdType c = 0; c < nc; ++c)
+  {
+    input->GetCellPoints(c, ids);
+    const vtkIdType m = ids->GetNumberOfIds();
+    for (vtkIdType k = 0; k < m; ++k)
+    {
+      double x[3];
+      input->GetPoint(ids->GetId(k), x);
+      for (int d = 0; d < 3; ++d)
+      {
+        centres[3 * c + d] += x[d] / m;
+      }
+    }
+  }
+  const double step = this->FiniteDifferenceStep * BoundsDiagonal(input);
+  vtkSMPTools::For(0, nc, BlockSize, [&](vtkIdType b, vtkIdType e) {
+    double J[9 * BlockSize];
+    for (vtkIdType s = b; s < e; s += BlockSize)
+    {
+      const vtkIdType m = std::min(BlockSize, e - s);
+      this->JacobiansOfPositions(m, centres.data() + 3 * s, J, step);
+      TransformBlock(arrays, s, m, J);
+    }
+  });
+  this->InstallGeometricArrays(arrays, output->GetCellData());
+}
+
 
 //------------------------------------------------------------------------------
 int vtkDeformationFilter::RequestData(
@@ -1051,7 +1076,7 @@ int vtkDeformationFilter::RequestData(
     this->Internal->Bound = key;
   }
 
-  // 4. Evaluate: map the points (and J where needed).
+  // 4. Evaluate: map the points, and carry the geometric arrays through the map.
   if (!identity)
   {
     problem = this->PrepareEvaluation(rest, deformed);
@@ -1066,22 +1091,14 @@ int vtkDeformationFilter::RequestData(
   output->GetPointData()->PassData(input->GetPointData());
   output->GetCellData()->PassData(input->GetCellData());
   output->GetFieldData()->PassData(input->GetFieldData());
-  const bool needJacobian = this->NeedsJacobian(input);
-  std::vector<double> jacobians;
-  if (!this->EvaluateInputPoints(input, output, identity, needJacobian, jacobians))
+  if (!this->MapPoints(input, output, identity))
   {
     return 1;
   }
-
-  // 5. Carry the geometric arrays through the map and add the optional outputs.
-  double bounds[6];
-  input->GetBounds(bounds);
-  const double diagonal = std::sqrt((bounds[1] - bounds[0]) * (bounds[1] - bounds[0]) +
-    (bounds[3] - bounds[2]) * (bounds[3] - bounds[2]) +
-    (bounds[5] - bounds[4]) * (bounds[5] - bounds[4]));
-  this->TransformGeometricArrays(input, output, jacobians, identity,
-    this->FiniteDifferenceStep * (diagonal > 0 ? diagonal : 1.0));
-  this->AddOutputArrays(input, output, jacobians, identity);
+  if (!identity)
+  {
+    this->MapCellArrays(input, output);
+  }
   return 1;
 }
 

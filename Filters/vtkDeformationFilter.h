@@ -54,6 +54,7 @@
 
 class vtkDataArray;
 class vtkDataSet;
+class vtkDataSetAttributes;
 class vtkPointSet;
 
 class DEFORMFILTERS_EXPORT vtkDeformationFilter : public vtkPointSetAlgorithm
@@ -152,6 +153,9 @@ public:
    */
   vtkMTimeType GetBindingParametersMTime() const { return this->BindingParametersTime; }
 
+  /** Internal: a 3-component array being carried through the map. */
+  struct GeometricArray;
+
 protected:
   vtkDeformationFilter();
   ~vtkDeformationFilter() override;
@@ -240,15 +244,13 @@ private:
   // Steps of RequestData.
   vtkSmartPointer<vtkDataObject> SynchronizeControl(vtkDataObject* control);
   std::string CheckControl(vtkDataObject* rest, vtkDataObject* deformed);
-  bool NeedsJacobian(vtkDataSet* input) const;
-  bool EvaluateInputPoints(vtkPointSet* input, vtkPointSet* output, bool identity,
-    bool needJacobian, std::vector<double>& jacobians);
-  void EvaluateJacobiansAt(vtkIdType n, const double* positions, double* jacobians,
-    double step) const;
-  void TransformGeometricArrays(vtkPointSet* input, vtkPointSet* output,
-    const std::vector<double>& pointJacobians, bool identity, double step);
-  void AddOutputArrays(vtkPointSet* input, vtkPointSet* output,
-    const std::vector<double>& jacobians, bool identity);
+  bool MapPoints(vtkPointSet* input, vtkPointSet* output, bool identity);
+  void MapCellArrays(vtkPointSet* input, vtkPointSet* output);
+  std::vector<GeometricArray> CollectGeometricArrays(vtkDataSetAttributes* attributes);
+  void InstallGeometricArrays(
+    const std::vector<GeometricArray>& arrays, vtkDataSetAttributes* output);
+  void JacobiansOfPositions(
+    vtkIdType n, const double* positions, double* jacobians, double step) const;
   void Fail(vtkPointSet* output, const std::string& message);
 };
 
