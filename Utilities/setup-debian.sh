@@ -17,6 +17,8 @@ packages=(
   cmake ninja-build g++ libeigen3-dev libgtest-dev
   # Tests: Python, GUI under a virtual screen
   python3-numpy python3-pytest xvfb xauth
+  # Real meshes for the demo (the armadillo), from CGAL's demo data
+  libcgal-demo
 )
 
 missing=()

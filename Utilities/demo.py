@@ -1,0 +1,138 @@
+"""The Deform demo: deforms bundled and Debian-packaged data with every Deform filter and
+writes the results (.vtu/.vtp) and PNG renderings.
+
+Run through Utilities/demo.sh, or directly:
+    xvfb-run -a pvbatch Utilities/demo.py PLUGIN OUTPUT_DIR
+"""
+import os
+import sys
+import tarfile
+
+from paraview.simple import (GetActiveViewOrCreate, LoadPlugin, Render, ResetCamera,
+                             SaveData, SaveScreenshot, Show, Hide, Transform,
+                             XMLPolyDataReader, XMLUnstructuredGridReader, ColorBy)
+
+plugin, out_dir = sys.argv[1], sys.argv[2]
+repo = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+os.makedirs(out_dir, exist_ok=True)
+LoadPlugin(plugin, ns=globals())
+
+
+def armadillo_vtp():
+    """The armadillo from Debian's libcgal-demo, converted from OFF to .vtp."""
+    archive = "/usr/share/doc/libcgal-dev/data.tar.gz"
+    target = os.path.join(out_dir, "armadillo.vtp")
+    if os.path.exists(target):
+        return target
+    if not os.path.exists(archive):
+        print("skipping the armadillo: %s is missing (install libcgal-demo)" % archive)
+        return None
+    with tarfile.open(archive) as tar:
+        member = next(m for m in tar.getmembers() if m.name.endswith("meshes/armadillo.off"))
+        words = tar.extractfile(member).read().decode().split()
+    from vtkmodules.vtkCommonCore import vtkPoints
+    from vtkmodules.vtkCommonDataModel import vtkCellArray, vtkPolyData
+    from vtkmodules.vtkIOXML import vtkXMLPolyDataWriter
+    assert words[0] == "OFF"
+    nv, nf = int(words[1]), int(words[2])
+    points = vtkPoints()
+    at = 4
+    for i in range(nv):
+        points.InsertNextPoint(float(words[at]), float(words[at + 1]), float(words[at + 2]))
+        at += 3
+    polys = vtkCellArray()
+    for i in range(nf):
+        n = int(words[at])
+        polys.InsertNextCell(n, [int(w) for w in words[at + 1:at + 1 + n]])
+        at += 1 + n
+    mesh = vtkPolyData()
+    mesh.SetPoints(points)
+    mesh.SetPolys(polys)
+    writer = vtkXMLPolyDataWriter()
+    writer.SetFileName(target)
+    writer.SetInputData(mesh)
+    writer.Write()
+    return target
+
+
+view = GetActiveViewOrCreate("RenderView")
+view.ViewSize = [900, 600]
+view.OrientationAxesVisibility = 0
+view.Background = [1, 1, 1]
+try:
+    view.UseColorPaletteForBackground = 0
+except AttributeError:
+    pass
+
+
+def render(sources, name, colour_by=None, camera=None):
+    for s in view.Representations:
+        s.Visibility = 0
+    for s in sources:
+        display = Show(s, view)
+        if colour_by:
+            ColorBy(display, colour_by)
+    if camera:
+        camera(view)
+    else:
+        view.CameraPosition = [0, -40, 0]
+        view.CameraFocalPoint = [0, 0, 0]
+        view.CameraViewUp = [0, 0, 1]
+    ResetCamera(view)
+    Render(view)
+    path = os.path.join(out_dir, name + ".png")
+    SaveScreenshot(path, view, ImageResolution=[900, 600])
+    print("wrote", path)
+
+
+# 1. Barr's twist, bend and taper of an FE-like beam (Data/beam.vtu).
+beam = XMLUnstructuredGridReader(FileName=[os.path.join(repo, "Data", "beam.vtu")])
+barr = {
+    "twist": TwistBendTaper(Input=beam, Mode="Twist", Rate=18.0, Origin=[0, 0, 0],  # noqa: F821
+                            Axis=[0, 0, 1], ComputeJacobianDeterminant=1),
+    "bend": TwistBendTaper(Input=beam, Mode="Bend", Rate=12.0, Origin=[0, 0, -5],  # noqa: F821
+                           Axis=[0, 0, 1], BendDirection=[1, 0, 0]),
+    "taper": TwistBendTaper(Input=beam, Mode="Taper", Rate=0.15, Origin=[0, 0, -5],  # noqa: F821
+                            Axis=[0, 0, 1]),
+}
+placed = []
+for offset, (mode, f) in zip((-8.0, -4.0, 7.0), barr.items()):
+    path = os.path.join(out_dir, "beam_%s.vtu" % mode)
+    SaveData(path, proxy=f)
+    print("wrote", path)
+    render([f], "beam_%s" % mode, colour_by=("POINTS", "Temperature"))
+    moved = Transform(Input=f)
+    moved.Transform.Translate = [offset, 0, 0]
+    placed.append(moved)
+render(placed, "beams", colour_by=("POINTS", "Temperature"))
+
+# 2. The armadillo, twisted about its vertical axis and bent forward.
+armadillo_file = armadillo_vtp()
+if armadillo_file:
+    armadillo = XMLPolyDataReader(FileName=[armadillo_file])
+    armadillo.UpdatePipeline()
+    b = armadillo.GetDataInformation().GetBounds()
+    centre = [(b[0] + b[1]) / 2, (b[2] + b[3]) / 2, (b[4] + b[5]) / 2]
+    height = b[3] - b[2]
+    twisted = TwistBendTaper(Input=armadillo, Mode="Twist", Rate=180.0 / height,  # noqa: F821
+                             Origin=centre, Axis=[0, 1, 0])
+    bent = TwistBendTaper(Input=armadillo, Mode="Bend", Rate=70.0 / height,  # noqa: F821
+                          Origin=[centre[0], b[2], centre[2]], Axis=[0, 1, 0],
+                          BendDirection=[0, 0, 1])
+    for name, f in (("armadillo_twist", twisted), ("armadillo_bend", bent)):
+        path = os.path.join(out_dir, name + ".vtp")
+        SaveData(path, proxy=f)
+        print("wrote", path)
+
+        def front(v):
+            v.CameraPosition = [centre[0], centre[1], centre[2] + 5 * height]
+            v.CameraFocalPoint = centre
+            v.CameraViewUp = [0, 1, 0]
+
+        def side(v):
+            v.CameraPosition = [centre[0] + 5 * height, centre[1], centre[2]]
+            v.CameraFocalPoint = centre
+            v.CameraViewUp = [0, 1, 0]
+
+        render([f], name, camera=front if name.endswith("twist") else side)
+print("demo done: results in", out_dir)
