@@ -163,7 +163,9 @@ inline double Det3(const double* J)
     J[2] * (J[3] * J[7] - J[4] * J[6]);
 }
 
-// n' = J^-T n, normalised. Rows r0, r1, r2 of J give det(J) J^-T = [r1 x r2; r2 x r0; r0 x r1].
+// n' = cof(J) n = det(J) J^-T n, normalised: J^-T n where J keeps orientation, and the
+// deformed faces' own winding where J inverts it (det J < 0). Rows r0, r1, r2 of J give
+// cof(J) = [r1 x r2; r2 x r0; r0 x r1]. A degenerate J (zero result) keeps the normal.
 inline void TransformNormal(const double* J, const double n[3], double out[3])
 {
   const double* r0 = J;
@@ -179,19 +181,24 @@ inline void TransformNormal(const double* J, const double n[3], double out[3])
   c[2][0] = r0[1] * r1[2] - r0[2] * r1[1];
   c[2][1] = r0[2] * r1[0] - r0[0] * r1[2];
   c[2][2] = r0[0] * r1[1] - r0[1] * r1[0];
-  const double sign = Det3(J) < 0 ? -1.0 : 1.0;
   double len2 = 0;
   for (int k = 0; k < 3; ++k)
   {
-    out[k] = sign * (c[k][0] * n[0] + c[k][1] * n[1] + c[k][2] * n[2]);
+    out[k] = c[k][0] * n[0] + c[k][1] * n[1] + c[k][2] * n[2];
     len2 += out[k] * out[k];
   }
-  if (len2 > 0)
+  if (len2 > 0 && std::isfinite(len2))
   {
     const double inv = 1.0 / std::sqrt(len2);
     out[0] *= inv;
     out[1] *= inv;
     out[2] *= inv;
+  }
+  else
+  {
+    out[0] = n[0];
+    out[1] = n[1];
+    out[2] = n[2];
   }
 }
 

@@ -19,7 +19,8 @@
  * - Output. Same type and topology as the input, new points of the input's precision.
  *   All point, cell and field arrays are passed. Geometric arrays are transformed, not
  *   copied: the active normals (and the arrays named with AddGeometricNormalArray) by
- *   J^-T, renormalised; the active vectors (and those named with
+ *   J^-T, renormalised (precisely by the cofactor matrix det(J) J^-T, so that where the map
+ *   inverts space, det J < 0, they follow the deformed faces' winding); the active vectors (and those named with
  *   AddGeometricVectorArray) by J. Cell arrays use J at the cell centre. Without an
  *   analytic Jacobian, J comes from central finite differences of the map with a step of
  *   FiniteDifferenceStep times the input's bounding-box diagonal. Optional output arrays:

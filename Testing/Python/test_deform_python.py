@@ -10,7 +10,7 @@ import pytest
 from vtkmodules.numpy_interface import dataset_adapter as dsa
 from vtkmodules.util.misc import calldata_type
 from vtkmodules.vtkCommonCore import VTK_STRING, vtkCommand, vtkSMPTools
-from vtkmodules.vtkCommonDataModel import vtkImageData, vtkStructuredGrid
+from vtkmodules.vtkCommonDataModel import vtkImageData, vtkMultiBlockDataSet, vtkStructuredGrid
 from vtkmodules.vtkFiltersSources import vtkSphereSource
 
 from deform import vtkDeformationFilter, vtkGlobalDeformation
@@ -120,3 +120,23 @@ def test_invalid_parameters_give_one_error_and_an_empty_output():
 def test_uses_a_parallel_backend_by_default():
     vtkGlobalDeformation()
     assert vtkSMPTools.GetBackend() != "Sequential"
+
+
+def test_multiblock_input_deforms_each_block():
+    src = sphere()
+    image = vtkImageData()
+    image.SetDimensions(3, 3, 3)
+    blocks = vtkMultiBlockDataSet()
+    blocks.SetBlock(0, src.GetOutput())
+    blocks.SetBlock(1, image)
+    f = vtkGlobalDeformation()
+    f.SetInputData(blocks)
+    f.SetRate(30.0)
+    f.Update()
+    out = f.GetOutputDataObject(0)
+    assert isinstance(out, vtkMultiBlockDataSet)
+    np.testing.assert_allclose(points_of(out.GetBlock(0)),
+                               twist_reference(points_of(src.GetOutput()), 30.0), atol=1e-6)
+    assert isinstance(out.GetBlock(1), vtkStructuredGrid)
+    before = np.array([image.GetPoint(i) for i in range(image.GetNumberOfPoints())])
+    np.testing.assert_allclose(points_of(out.GetBlock(1)), twist_reference(before, 30.0), atol=1e-12)
