@@ -1,6 +1,7 @@
 set(classes
   vtkDeformationFilter
-  vtkGlobalDeformation)
+  vtkGlobalDeformation
+  vtkRBFDeformation)
 
 vtk_module_add_module(Deform::Filters
   CLASSES ${classes})

@@ -511,6 +511,11 @@ std::string vtkDeformationFilter::Bind(vtkPointSet*, vtkDataObject*)
   return std::string();
 }
 
+bool vtkDeformationFilter::IsIdentity(vtkDataObject*, vtkDataObject* deformed)
+{
+  return deformed == nullptr;
+}
+
 std::string vtkDeformationFilter::PrepareEvaluation(vtkDataObject*, vtkDataObject*)
 {
   return std::string();
@@ -1060,13 +1065,13 @@ int vtkDeformationFilter::RequestData(
     this->Fail(output, problem);
     return 1;
   }
-  const bool identity = this->GetNumberOfControlPorts() > 0 && !deformed;
+  const bool identity = this->GetNumberOfControlPorts() > 0 && this->IsIdentity(rest, deformed);
 
   // 3. Bind, only when the input, the rest control or a binding parameter changed.
   BindKey key;
   key.Valid = true;
-  key.Input = original;
-  key.InputMTime = original->GetMTime();
+  key.Input = this->BindDependsOnInput() ? original : nullptr;
+  key.InputMTime = this->BindDependsOnInput() ? original->GetMTime() : 0;
   key.RestHash = rest ? HashDataObject(rest) : 0;
   key.ParametersTime = this->BindingParametersTime.GetMTime();
   if (!identity && !(key == this->Internal->Bound))

@@ -188,6 +188,18 @@ protected:
   virtual std::string Bind(vtkPointSet* input, vtkDataObject* rest);
 
   /**
+   * Whether Bind depends on the input geometry (default) or only on the rest control and
+   * the binding parameters (for example, a solver that factors a system of the control).
+   */
+  virtual bool BindDependsOnInput() const { return true; }
+
+  /**
+   * Whether this execution is the identity, so that nothing is bound or evaluated.
+   * Default: no deformed control connected.
+   */
+  virtual bool IsIdentity(vtkDataObject* rest, vtkDataObject* deformed);
+
+  /**
    * Per-execution set-up that does not depend on each point (for example, build the map
    * from the parameters, or read the deformed control). Return "" or a message.
    */

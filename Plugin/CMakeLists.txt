@@ -6,4 +6,5 @@ paraview_add_plugin(Deform
   MODULES Deform::Filters
   SERVER_MANAGER_XML
     DeformationFilter.xml
-    GlobalDeformation.xml)
+    GlobalDeformation.xml
+    RBFDeformation.xml)

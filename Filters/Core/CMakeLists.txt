@@ -1,8 +1,10 @@
 # Deform::Core: the VTK-free math of every method (Eigen in, Eigen out).
 set(sources
-  GlobalDeformation.cxx)
+  GlobalDeformation.cxx
+  RadialBasisFunctions.cxx)
 set(headers
-  GlobalDeformation.h)
+  GlobalDeformation.h
+  RadialBasisFunctions.h)
 
 add_library(DeformCore STATIC ${sources} ${headers})
 add_library(Deform::Core ALIAS DeformCore)
@@ -15,6 +17,8 @@ target_include_directories(DeformCore PUBLIC
   "$<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/Deform/Core>")
 target_link_libraries(DeformCore PUBLIC Eigen3::Eigen)
 target_compile_options(DeformCore PRIVATE -Wall -Wextra)
+# The RBF sums vectorise across query points; sqrt needs no errno for that.
+set_source_files_properties(RadialBasisFunctions.cxx PROPERTIES COMPILE_OPTIONS "-O3;-fno-math-errno")
 
 install(TARGETS DeformCore EXPORT DeformCore
   ARCHIVE DESTINATION "${CMAKE_INSTALL_LIBDIR}")

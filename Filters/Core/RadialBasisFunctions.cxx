@@ -1,0 +1,621 @@
+#include "RadialBasisFunctions.h"
+
+#include <Eigen/Cholesky>
+#include <Eigen/QR>
+#include <Eigen/Sparse>
+#include <Eigen/SparseLU>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <numeric>
+#include <sstream>
+#include <type_traits>
+#include <unordered_map>
+#include <vector>
+
+namespace deform
+{
+namespace
+{
+// Kernels as small structs so the evaluation loops inline them. Each gives phi(r) and
+// phi'(r) / r, both finite at r = 0.
+struct Triharmonic
+{
+  double Phi(double r) const { return r * r * r; }
+  double DOverR(double r) const { return 3.0 * r; }
+};
+struct Biharmonic
+{
+  double Phi(double r) const { return r; }
+  double DOverR(double r) const { return r > 0 ? 1.0 / r : 0.0; }
+};
+struct ThinPlate
+{
+  double Phi(double r) const { return r > 0 ? r * r * std::log(r) : 0.0; }
+  double DOverR(double r) const { return r > 0 ? 2.0 * std::log(r) + 1.0 : 0.0; }
+};
+struct Gaussian
+{
+  double E2;
+  double Phi(double r) const { return std::exp(-E2 * r * r); }
+  double DOverR(double r) const { return -2.0 * E2 * std::exp(-E2 * r * r); }
+};
+struct InverseMultiquadric
+{
+  double E2;
+  double Phi(double r) const { return 1.0 / std::sqrt(1.0 + E2 * r * r); }
+  double DOverR(double r) const
+  {
+    const double q = 1.0 / std::sqrt(1.0 + E2 * r * r);
+    return -E2 * q * q * q;
+  }
+};
+struct Wendland
+{
+  double InvR;
+  double Phi(double r) const
+  {
+    const double t = r * InvR;
+    if (t >= 1.0)
+    {
+      return 0.0;
+    }
+    const double u = 1.0 - t;
+    return u * u * u * u * (4.0 * t + 1.0);
+  }
+  double DOverR(double r) const
+  {
+    const double t = r * InvR;
+    if (t >= 1.0)
+    {
+      return 0.0;
+    }
+    const double u = 1.0 - t;
+    return -20.0 * InvR * InvR * u * u * u;
+  }
+};
+
+// Sign s of the definite part of the projected kernel matrix (smoothing adds s lambda I).
+double KernelSign(RBFKernel k)
+{
+  return k == RBFKernel::Biharmonic ? -1.0 : 1.0;
+}
+
+template <typename F>
+auto WithKernel(const RBFParameters& p, F&& f)
+{
+  switch (p.Kernel)
+  {
+    case RBFKernel::Biharmonic:
+      return f(Biharmonic{});
+    case RBFKernel::ThinPlate:
+      return f(ThinPlate{});
+    case RBFKernel::Gaussian:
+      return f(Gaussian{ p.ShapeParameter * p.ShapeParameter });
+    case RBFKernel::InverseMultiquadric:
+      return f(InverseMultiquadric{ p.ShapeParameter * p.ShapeParameter });
+    case RBFKernel::Wendland:
+      return f(Wendland{ 1.0 / p.SupportRadius });
+    case RBFKernel::Triharmonic:
+    default:
+      return f(Triharmonic{});
+  }
+}
+
+// A uniform grid over the centres with cells of the Wendland support radius: the centres
+// that can reach a point lie in its cell and the 26 around it.
+struct CentreGrid
+{
+  double Cell = 1.0;
+  std::unordered_map<std::int64_t, std::vector<int>> Cells;
+
+  static std::int64_t Key(std::int64_t i, std::int64_t j, std::int64_t k)
+  {
+    return (i & 0x1FFFFF) | ((j & 0x1FFFFF) << 21) | ((k & 0x1FFFFF) << 42);
+  }
+  std::int64_t Index(double x) const { return static_cast<std::int64_t>(std::floor(x / this->Cell)); }
+
+  void Build(const Eigen::MatrixX3d& c, double cell)
+  {
+    this->Cell = cell;
+    this->Cells.clear();
+    for (int j = 0; j < c.rows(); ++j)
+    {
+      this->Cells[Key(this->Index(c(j, 0)), this->Index(c(j, 1)), this->Index(c(j, 2)))].push_back(j);
+    }
+  }
+
+  template <typename Visit>
+  void ForNeighbours(const double x[3], Visit&& visit) const
+  {
+    const std::int64_t i0 = this->Index(x[0]), j0 = this->Index(x[1]), k0 = this->Index(x[2]);
+    for (std::int64_t i = i0 - 1; i <= i0 + 1; ++i)
+    {
+      for (std::int64_t j = j0 - 1; j <= j0 + 1; ++j)
+      {
+        for (std::int64_t k = k0 - 1; k <= k0 + 1; ++k)
+        {
+          auto found = this->Cells.find(Key(i, j, k));
+          if (found != this->Cells.end())
+          {
+            for (int c : found->second)
+            {
+              visit(c);
+            }
+          }
+        }
+      }
+    }
+  }
+};
+} // namespace
+
+struct RBFInterpolant::Internals
+{
+  RBFParameters P;
+  Eigen::MatrixX3d Centres;
+  Eigen::RowVector3d Mean = Eigen::RowVector3d::Zero(); // polynomial basis: (x - Mean) / Scale
+  double Scale = 1.0;
+  bool Fitted = false;
+  bool Solved = false;
+
+  // Dense kernels.
+  Eigen::HouseholderQR<Eigen::MatrixXd> QR; // of the polynomial block (k x 4)
+  Eigen::MatrixXd A;                        // Phi + s lambda I (k x k)
+  Eigen::LDLT<Eigen::MatrixXd> Projected;   // of Q2^T A Q2
+  // Wendland.
+  Eigen::SparseLU<Eigen::SparseMatrix<double>> Saddle;
+  CentreGrid Grid;
+
+  // Solution.
+  Eigen::MatrixX3d W;
+  Eigen::Matrix<double, 4, 3> Poly = Eigen::Matrix<double, 4, 3>::Zero(); // unscaled: a; G^T
+  // Structure of arrays for the evaluation loops.
+  std::vector<double> Cx, Cy, Cz, Wx, Wy, Wz;
+
+  bool Sparse() const { return this->P.Kernel == RBFKernel::Wendland; }
+};
+
+double RBFValue(const RBFParameters& p, double r)
+{
+  return WithKernel(p, [r](auto kernel) { return kernel.Phi(r); });
+}
+
+double RBFDerivativeOverR(const RBFParameters& p, double r)
+{
+  return WithKernel(p, [r](auto kernel) { return kernel.DOverR(r); });
+}
+
+RBFInterpolant::RBFInterpolant()
+  : Internal(new Internals)
+{
+}
+RBFInterpolant::~RBFInterpolant() = default;
+RBFInterpolant::RBFInterpolant(RBFInterpolant&&) noexcept = default;
+RBFInterpolant& RBFInterpolant::operator=(RBFInterpolant&&) noexcept = default;
+
+std::string RBFInterpolant::Validate(const RBFParameters& p)
+{
+  const int k = static_cast<int>(p.Kernel);
+  if (k < 0 || k > static_cast<int>(RBFKernel::Wendland))
+  {
+    return "Unknown kernel; choose Triharmonic, Biharmonic, ThinPlate, Gaussian, "
+           "InverseMultiquadric or Wendland.";
+  }
+  if ((p.Kernel == RBFKernel::Gaussian || p.Kernel == RBFKernel::InverseMultiquadric) &&
+    !(p.ShapeParameter > 0 && std::isfinite(p.ShapeParameter)))
+  {
+    return "The shape parameter must be positive and finite (it is 1 / the kernel's width).";
+  }
+  if (p.Kernel == RBFKernel::Wendland && !(p.SupportRadius > 0 && std::isfinite(p.SupportRadius)))
+  {
+    return "The support radius of the Wendland kernel must be positive and finite.";
+  }
+  if (!(p.Smoothing >= 0 && std::isfinite(p.Smoothing)))
+  {
+    return "Smoothing must be zero (exact interpolation) or positive.";
+  }
+  if (!(p.DuplicateTolerance >= 0 && std::isfinite(p.DuplicateTolerance)))
+  {
+    return "The duplicate tolerance must be zero or positive.";
+  }
+  return std::string();
+}
+
+std::string RBFInterpolant::Fit(const Eigen::MatrixX3d& centres, const RBFParameters& p)
+{
+  this->Internal.reset(new Internals);
+  Internals& I = *this->Internal;
+  std::string problem = Validate(p);
+  if (!problem.empty())
+  {
+    return problem;
+  }
+  const Eigen::Index k = centres.rows();
+  if (k < 4)
+  {
+    std::ostringstream msg;
+    msg << "There are " << k << " centres; a linear polynomial needs at least 4 that do not "
+        << "lie on one plane. Add centres (pinned points count).";
+    return msg.str();
+  }
+  if (!centres.allFinite())
+  {
+    return "The centres have non-finite (NaN or infinite) coordinates.";
+  }
+
+  // Duplicates: sweep along x over the centres sorted by x.
+  const Eigen::RowVector3d lo = centres.colwise().minCoeff();
+  const Eigen::RowVector3d hi = centres.colwise().maxCoeff();
+  const double diagonal = (hi - lo).norm();
+  const double tolerance = p.DuplicateTolerance * (diagonal > 0 ? diagonal : 1.0);
+  {
+    std::vector<Eigen::Index> order(k);
+    std::iota(order.begin(), order.end(), 0);
+    std::sort(order.begin(), order.end(),
+      [&](Eigen::Index a, Eigen::Index b) { return centres(a, 0) < centres(b, 0); });
+    for (Eigen::Index a = 0; a < k; ++a)
+    {
+      for (Eigen::Index b = a + 1; b < k && centres(order[b], 0) - centres(order[a], 0) <= tolerance; ++b)
+      {
+        if ((centres.row(order[a]) - centres.row(order[b])).norm() <= tolerance)
+        {
+          std::ostringstream msg;
+          const Eigen::Index i = std::min(order[a], order[b]), j = std::max(order[a], order[b]);
+          msg << "Centres " << i << " and " << j << " coincide (within " << tolerance
+              << "); remove one of them, or give each position one target.";
+          return msg.str();
+        }
+      }
+    }
+  }
+
+  I.P = p;
+  I.Centres = centres;
+  I.Mean = centres.colwise().mean();
+  I.Scale = diagonal > 0 ? diagonal : 1.0;
+
+  // Polynomial block in a centred, scaled basis, for conditioning; its rank says whether
+  // the centres span 3D.
+  Eigen::MatrixXd P(k, 4);
+  P.col(0).setOnes();
+  P.rightCols(3) = (centres.rowwise() - I.Mean) / I.Scale;
+  const double sign = KernelSign(p.Kernel);
+
+  if (I.Sparse())
+  {
+    I.Grid.Build(centres, p.SupportRadius);
+    std::vector<Eigen::Triplet<double>> entries;
+    const Wendland kernel{ 1.0 / p.SupportRadius };
+    for (Eigen::Index i = 0; i < k; ++i)
+    {
+      const double x[3] = { centres(i, 0), centres(i, 1), centres(i, 2) };
+      I.Grid.ForNeighbours(x, [&](int j) {
+        const double r = (centres.row(i) - centres.row(j)).norm();
+        const double v = kernel.Phi(r) + (i == j ? sign * p.Smoothing : 0.0);
+        if (v != 0.0)
+        {
+          entries.emplace_back(static_cast<int>(i), j, v);
+        }
+      });
+      for (int c = 0; c < 4; ++c)
+      {
+        entries.emplace_back(static_cast<int>(i), static_cast<int>(k + c), P(i, c));
+        entries.emplace_back(static_cast<int>(k + c), static_cast<int>(i), P(i, c));
+      }
+    }
+    Eigen::SparseMatrix<double> system(k + 4, k + 4);
+    system.setFromTriplets(entries.begin(), entries.end());
+    // Check the polynomial block's rank first, for a clear message.
+    Eigen::HouseholderQR<Eigen::MatrixXd> qr(P);
+    const auto R = qr.matrixQR().topRows(4).triangularView<Eigen::Upper>().toDenseMatrix();
+    if (R.diagonal().cwiseAbs().minCoeff() < 1e-10 * std::sqrt(static_cast<double>(k)))
+    {
+      this->Internal.reset(new Internals);
+      return "The centres lie on one plane (or line); a linear polynomial needs 4 centres that "
+             "span 3D. Add a centre off that plane.";
+    }
+    I.Saddle.analyzePattern(system);
+    I.Saddle.factorize(system);
+    if (I.Saddle.info() != Eigen::Success)
+    {
+      this->Internal.reset(new Internals);
+      return "The interpolation system is singular; try a larger support radius, so that "
+             "every centre reaches its neighbours.";
+    }
+  }
+  else
+  {
+    I.QR.compute(P);
+    const auto Rdiag = I.QR.matrixQR().diagonal().head(4).cwiseAbs();
+    if (Rdiag.minCoeff() < 1e-10 * std::sqrt(static_cast<double>(k)))
+    {
+      this->Internal.reset(new Internals);
+      return "The centres lie on one plane (or line); a linear polynomial needs 4 centres that "
+             "span 3D. Add a centre off that plane.";
+    }
+    I.A.resize(k, k);
+    WithKernel(p, [&](auto kernel) {
+      for (Eigen::Index j = 0; j < k; ++j)
+      {
+        for (Eigen::Index i = j; i < k; ++i)
+        {
+          const double v = kernel.Phi((centres.row(i) - centres.row(j)).norm());
+          I.A(i, j) = v;
+          I.A(j, i) = v;
+        }
+      }
+      return 0;
+    });
+    I.A.diagonal().array() += sign * p.Smoothing;
+    if (k > 4)
+    {
+      Eigen::MatrixXd M = I.QR.householderQ().adjoint() * I.A;
+      M = M * I.QR.householderQ();
+      const Eigen::MatrixXd N = M.bottomRightCorner(k - 4, k - 4);
+      I.Projected.compute(N);
+      const auto d = I.Projected.vectorD().cwiseAbs();
+      if (I.Projected.info() != Eigen::Success || !(d.minCoeff() > 1e-13 * d.maxCoeff()))
+      {
+        this->Internal.reset(new Internals);
+        return "The interpolation system is singular or too ill-conditioned; for Gaussian or "
+               "inverse multiquadric kernels increase the shape parameter (narrower kernels).";
+      }
+    }
+  }
+  I.W = Eigen::MatrixX3d::Zero(k, 3);
+  I.Fitted = true;
+  return this->Solve(Eigen::MatrixX3d::Zero(k, 3));
+}
+
+std::string RBFInterpolant::Solve(const Eigen::MatrixX3d& D)
+{
+  Internals& I = *this->Internal;
+  if (!I.Fitted)
+  {
+    return "Fit the interpolant to its centres before solving.";
+  }
+  const Eigen::Index k = I.Centres.rows();
+  if (D.rows() != k)
+  {
+    std::ostringstream msg;
+    msg << "Got " << D.rows() << " displacements for " << k << " centres; give one per centre.";
+    return msg.str();
+  }
+  if (!D.allFinite())
+  {
+    return "The prescribed displacements have non-finite (NaN or infinite) values.";
+  }
+  Eigen::Matrix<double, 4, 3> scaled; // coefficients in the basis [1, (x - Mean) / Scale]
+  if (I.Sparse())
+  {
+    Eigen::MatrixXd rhs = Eigen::MatrixXd::Zero(k + 4, 3);
+    rhs.topRows(k) = D;
+    const Eigen::MatrixXd x = I.Saddle.solve(rhs);
+    I.W = x.topRows(k);
+    scaled = x.bottomRows(4);
+  }
+  else
+  {
+    Eigen::MatrixXd g = Eigen::MatrixXd::Zero(k, 3);
+    if (k > 4)
+    {
+      const Eigen::MatrixXd rhs = I.QR.householderQ().adjoint() * D;
+      g.bottomRows(k - 4) = I.Projected.solve(rhs.bottomRows(k - 4));
+    }
+    I.W = I.QR.householderQ() * g;
+    const Eigen::MatrixXd residual = I.QR.householderQ().adjoint() * (D - I.A * I.W);
+    scaled = I.QR.matrixQR()
+               .topLeftCorner(4, 4)
+               .triangularView<Eigen::Upper>()
+               .solve(residual.topRows(4));
+  }
+  // Back to d(x) = a + G x:  G^T = B / Scale,  a = a_s - Mean G^T.
+  I.Poly.bottomRows(3) = scaled.bottomRows(3) / I.Scale;
+  I.Poly.row(0) = scaled.row(0) - I.Mean * I.Poly.bottomRows(3);
+  I.Cx.assign(I.Centres.col(0).data(), I.Centres.col(0).data() + k);
+  I.Cy.assign(I.Centres.col(1).data(), I.Centres.col(1).data() + k);
+  I.Cz.assign(I.Centres.col(2).data(), I.Centres.col(2).data() + k);
+  I.Wx.assign(I.W.col(0).data(), I.W.col(0).data() + k);
+  I.Wy.assign(I.W.col(1).data(), I.W.col(1).data() + k);
+  I.Wz.assign(I.W.col(2).data(), I.W.col(2).data() + k);
+  I.Solved = true;
+  return std::string();
+}
+
+bool RBFInterpolant::IsFitted() const
+{
+  return this->Internal->Fitted;
+}
+
+std::size_t RBFInterpolant::GetNumberOfCentres() const
+{
+  return static_cast<std::size_t>(this->Internal->Centres.rows());
+}
+
+const Eigen::MatrixX3d& RBFInterpolant::GetWeights() const
+{
+  return this->Internal->W;
+}
+
+const Eigen::Matrix<double, 4, 3>& RBFInterpolant::GetPolynomial() const
+{
+  return this->Internal->Poly;
+}
+
+namespace
+{
+constexpr int Lanes = 8; // query points evaluated together, so the centre loop vectorises
+
+// Sums the kernel terms for a block of `Lanes` points over all centres (dense kernels).
+template <bool WithJacobian, typename Kernel>
+inline __attribute__((always_inline)) void SumKernelTerms(const Kernel& kernel, std::size_t k,
+  const double* cx, const double* cy, const double* cz, const double* wx, const double* wy,
+  const double* wz, const double* X, const double* Y, const double* Z, double* acc)
+{
+  // acc: 3 x Lanes displacement sums, then 9 x Lanes gradient sums (row-major J entries).
+  for (std::size_t j = 0; j < k; ++j)
+  {
+    const double px = cx[j], py = cy[j], pz = cz[j];
+    const double ux = wx[j], uy = wy[j], uz = wz[j];
+    for (int l = 0; l < Lanes; ++l)
+    {
+      const double dx = X[l] - px, dy = Y[l] - py, dz = Z[l] - pz;
+      const double r = std::sqrt(dx * dx + dy * dy + dz * dz);
+      const double f = kernel.Phi(r);
+      acc[0 * Lanes + l] += ux * f;
+      acc[1 * Lanes + l] += uy * f;
+      acc[2 * Lanes + l] += uz * f;
+      if (WithJacobian)
+      {
+        const double g = kernel.DOverR(r);
+        const double gx = g * dx, gy = g * dy, gz = g * dz;
+        acc[3 * Lanes + l] += ux * gx;
+        acc[4 * Lanes + l] += ux * gy;
+        acc[5 * Lanes + l] += ux * gz;
+        acc[6 * Lanes + l] += uy * gx;
+        acc[7 * Lanes + l] += uy * gy;
+        acc[8 * Lanes + l] += uy * gz;
+        acc[9 * Lanes + l] += uz * gx;
+        acc[10 * Lanes + l] += uz * gy;
+        acc[11 * Lanes + l] += uz * gz;
+      }
+    }
+  }
+}
+
+#define DEFORM_RBF_SUM(NAME, KERNEL, JAC)                                                        \
+  __attribute__((target_clones("avx2", "default"))) void NAME(const KERNEL& kernel,             \
+    std::size_t k, const double* cx, const double* cy, const double* cz, const double* wx,     \
+    const double* wy, const double* wz, const double* X, const double* Y, const double* Z,      \
+    double* acc)                                                                                \
+  {                                                                                             \
+    SumKernelTerms<JAC>(kernel, k, cx, cy, cz, wx, wy, wz, X, Y, Z, acc);                       \
+  }
+DEFORM_RBF_SUM(SumTriharmonic, Triharmonic, false)
+DEFORM_RBF_SUM(SumTriharmonicJ, Triharmonic, true)
+DEFORM_RBF_SUM(SumBiharmonic, Biharmonic, false)
+DEFORM_RBF_SUM(SumBiharmonicJ, Biharmonic, true)
+DEFORM_RBF_SUM(SumThinPlate, ThinPlate, false)
+DEFORM_RBF_SUM(SumThinPlateJ, ThinPlate, true)
+DEFORM_RBF_SUM(SumGaussian, Gaussian, false)
+DEFORM_RBF_SUM(SumGaussianJ, Gaussian, true)
+DEFORM_RBF_SUM(SumInverseMultiquadric, InverseMultiquadric, false)
+DEFORM_RBF_SUM(SumInverseMultiquadricJ, InverseMultiquadric, true)
+#undef DEFORM_RBF_SUM
+
+template <typename Kernel>
+void Sum(const Kernel& kernel, bool jac, std::size_t k, const double* cx, const double* cy,
+  const double* cz, const double* wx, const double* wy, const double* wz, const double* X,
+  const double* Y, const double* Z, double* acc);
+
+#define DEFORM_RBF_DISPATCH(KERNEL)                                                             \
+  template <>                                                                                   \
+  void Sum<KERNEL>(const KERNEL& kernel, bool jac, std::size_t k, const double* cx,            \
+    const double* cy, const double* cz, const double* wx, const double* wy, const double* wz,   \
+    const double* X, const double* Y, const double* Z, double* acc)                             \
+  {                                                                                             \
+    if (jac)                                                                                    \
+      Sum##KERNEL##J(kernel, k, cx, cy, cz, wx, wy, wz, X, Y, Z, acc);                          \
+    else                                                                                        \
+      Sum##KERNEL(kernel, k, cx, cy, cz, wx, wy, wz, X, Y, Z, acc);                             \
+  }
+DEFORM_RBF_DISPATCH(Triharmonic)
+DEFORM_RBF_DISPATCH(Biharmonic)
+DEFORM_RBF_DISPATCH(ThinPlate)
+DEFORM_RBF_DISPATCH(Gaussian)
+DEFORM_RBF_DISPATCH(InverseMultiquadric)
+#undef DEFORM_RBF_DISPATCH
+
+} // namespace
+
+void RBFInterpolant::MapPoints(std::size_t n, const double* in, double* out, double* jacobians) const
+{
+  const Internals& I = *this->Internal;
+  const Eigen::Matrix<double, 4, 3>& poly = I.Poly;
+  const std::size_t k = I.Cx.size();
+  const bool jac = jacobians != nullptr;
+
+  WithKernel(I.P, [&](auto kernel) {
+    using Kernel = decltype(kernel);
+    for (std::size_t s = 0; s < n; s += Lanes)
+    {
+      const std::size_t m = std::min<std::size_t>(Lanes, n - s);
+      alignas(64) double X[Lanes], Y[Lanes], Z[Lanes];
+      alignas(64) double acc[12 * Lanes] = {};
+      for (int l = 0; l < Lanes; ++l)
+      {
+        const std::size_t i = s + std::min<std::size_t>(l, m - 1); // pad with the last point
+        X[l] = in[3 * i];
+        Y[l] = in[3 * i + 1];
+        Z[l] = in[3 * i + 2];
+      }
+      if constexpr (std::is_same<Kernel, Wendland>::value)
+      {
+        for (std::size_t l = 0; l < m; ++l)
+        {
+          const double x[3] = { X[l], Y[l], Z[l] };
+          I.Grid.ForNeighbours(x, [&](int j) {
+            const double dx = x[0] - I.Cx[j], dy = x[1] - I.Cy[j], dz = x[2] - I.Cz[j];
+            const double r = std::sqrt(dx * dx + dy * dy + dz * dz);
+            const double f = kernel.Phi(r);
+            if (f == 0.0)
+            {
+              return;
+            }
+            const double w[3] = { I.Wx[j], I.Wy[j], I.Wz[j] };
+            const double g = kernel.DOverR(r);
+            const double d[3] = { g * dx, g * dy, g * dz };
+            for (int a = 0; a < 3; ++a)
+            {
+              acc[a * Lanes + l] += w[a] * f;
+              if (jac)
+              {
+                for (int b = 0; b < 3; ++b)
+                {
+                  acc[(3 + 3 * a + b) * Lanes + l] += w[a] * d[b];
+                }
+              }
+            }
+          });
+        }
+      }
+      else
+      {
+        Sum(kernel, jac, k, I.Cx.data(), I.Cy.data(), I.Cz.data(), I.Wx.data(), I.Wy.data(),
+          I.Wz.data(), X, Y, Z, acc);
+      }
+      for (std::size_t l = 0; l < m; ++l)
+      {
+        const std::size_t i = s + l;
+        const double x[3] = { X[l], Y[l], Z[l] };
+        for (int a = 0; a < 3; ++a)
+        {
+          out[3 * i + a] = x[a] + acc[a * Lanes + l] + poly(0, a) + x[0] * poly(1, a) +
+            x[1] * poly(2, a) + x[2] * poly(3, a);
+        }
+        if (jac)
+        {
+          double* J = jacobians + 9 * i;
+          for (int a = 0; a < 3; ++a)
+          {
+            for (int b = 0; b < 3; ++b)
+            {
+              J[3 * a + b] = (a == b ? 1.0 : 0.0) + acc[(3 + 3 * a + b) * Lanes + l] + poly(1 + b, a);
+            }
+          }
+        }
+      }
+    }
+    return 0;
+  });
+}
+
+Eigen::Vector3d RBFInterpolant::Displacement(const Eigen::Vector3d& x) const
+{
+  double out[3];
+  this->MapPoints(1, x.data(), out, nullptr);
+  return Eigen::Vector3d(out[0], out[1], out[2]) - x;
+}
+} // namespace deform

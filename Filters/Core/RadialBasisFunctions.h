@@ -1,0 +1,107 @@
+// Radial basis function interpolation of displacements with a linear polynomial.
+//
+// M. Botsch and L. Kobbelt, "Real-Time Shape Editing using Radial Basis Functions",
+// Eurographics 2005: the displacement field
+//
+//     d(x) = sum_j w_j phi(|x - c_j|) + p(x),   p(x) = a + B x  (linear),
+//
+// interpolates prescribed displacements d(c_j) = d_j at the centres c_j, with the side
+// conditions sum_j w_j = 0 and sum_j w_j c_j^T = 0 (eq. 2-4 of the paper). The default
+// kernel phi(r) = r^3 (triharmonic) gives C^2, fair deformations.
+//
+// The fit ("bind") factors the system once per set of centres; new displacements then
+// cost a back-substitution (Solve), and evaluation a sum over the centres.
+//
+// Solving: for the dense kernels the polynomial side conditions are eliminated with a
+// QR factorisation of the polynomial block P = [1 c_j^T] (k x 4): w = Q2 g, where Q2
+// spans the null space of P^T, and Q2^T (Phi + s lambda I) Q2 g = Q2^T d. That projected
+// matrix is definite for these conditionally positive definite kernels (negative definite
+// for r, whose sign s = -1), and is factored by a pivoted LDL^T. The compactly supported
+// Wendland kernel gives a sparse system, factored as a whole by a sparse LU.
+#ifndef deform_RadialBasisFunctions_h
+#define deform_RadialBasisFunctions_h
+
+#include <Eigen/Core>
+
+#include <cstddef>
+#include <memory>
+#include <string>
+
+namespace deform
+{
+enum class RBFKernel
+{
+  Triharmonic = 0,        // phi(r) = r^3 (Botsch & Kobbelt's choice)
+  Biharmonic = 1,         // phi(r) = r
+  ThinPlate = 2,          // phi(r) = r^2 log r
+  Gaussian = 3,           // phi(r) = exp(-(e r)^2), e = ShapeParameter
+  InverseMultiquadric = 4, // phi(r) = 1 / sqrt(1 + (e r)^2)
+  Wendland = 5            // phi(r) = (1 - r/R)_+^4 (4 r/R + 1), R = SupportRadius (C^2)
+};
+
+struct RBFParameters
+{
+  RBFKernel Kernel = RBFKernel::Triharmonic;
+  double ShapeParameter = 1.0; // e, for Gaussian and InverseMultiquadric (1 / length)
+  double SupportRadius = 1.0;  // R, for Wendland
+  double Smoothing = 0.0;      // lambda >= 0: regularised least squares instead of interpolation
+  // Centres closer than this (relative to the centres' bounding-box diagonal) are duplicates.
+  double DuplicateTolerance = 1e-9;
+};
+
+/** phi(r) of `kernel`. */
+double RBFValue(const RBFParameters& p, double r);
+
+/** phi'(r) / r of `kernel` (the gradient of phi(|x - c|) is this times (x - c)); finite at r = 0. */
+double RBFDerivativeOverR(const RBFParameters& p, double r);
+
+class RBFInterpolant
+{
+public:
+  RBFInterpolant();
+  ~RBFInterpolant();
+  RBFInterpolant(RBFInterpolant&&) noexcept;
+  RBFInterpolant& operator=(RBFInterpolant&&) noexcept;
+
+  /** "" if valid, else a message saying what is wrong and how to fix it. */
+  static std::string Validate(const RBFParameters& p);
+
+  /**
+   * Factor the interpolation system for `centres` (k x 3, one centre per row).
+   * Returns "" or a message: fewer than 4 centres, coplanar centres, duplicate centres,
+   * non-finite values, or a singular system. On failure the interpolant is empty.
+   */
+  std::string Fit(const Eigen::MatrixX3d& centres, const RBFParameters& p);
+
+  /**
+   * Compute the weights for prescribed displacements at the centres (k x 3, row j for
+   * centre j), reusing the factorisation. Returns "" or a message.
+   */
+  std::string Solve(const Eigen::MatrixX3d& displacements);
+
+  /** Whether Fit succeeded. */
+  bool IsFitted() const;
+  /** Number of centres. */
+  std::size_t GetNumberOfCentres() const;
+
+  /**
+   * Map n points: out = x + d(x). `in`, `out`: n x 3 doubles, interleaved (in == out
+   * allowed). `jacobians`: null, or n x 9 doubles, row-major per point: J = I + grad d.
+   * Thread-safe after Solve.
+   */
+  void MapPoints(std::size_t n, const double* in, double* out, double* jacobians) const;
+
+  /** The displacement d(x) at one point. */
+  Eigen::Vector3d Displacement(const Eigen::Vector3d& x) const;
+
+  /** Weights w (k x 3) and polynomial coefficients (4 x 3: rows a, then B^T). */
+  const Eigen::MatrixX3d& GetWeights() const;
+  const Eigen::Matrix<double, 4, 3>& GetPolynomial() const;
+
+private:
+  struct Internals;
+  std::unique_ptr<Internals> Internal;
+};
+} // namespace deform
+
+#endif

@@ -1,0 +1,166 @@
+/**
+ * @class   vtkRBFDeformation
+ * @brief   Radial basis function handle deformation: smooth space interpolation of the
+ *          displacements of a few centres (handles and pinned points).
+ *
+ * M. Botsch and L. Kobbelt, "Real-Time Shape Editing using Radial Basis Functions",
+ * Eurographics 2005. The displacement field
+ *
+ *     d(x) = sum_j w_j phi(|x - c_j|) + a + B x
+ *
+ * interpolates the displacements of the centres c_j (port 1, their rest positions) to
+ * their targets (port 2, the same points moved), with the side conditions
+ * sum_j w_j = 0 and sum_j w_j c_j^T = 0. A pinned centre has target = rest. The default
+ * kernel phi(r) = r^3 gives the paper's C^2, fair deformation; r, r^2 log r (thin plate),
+ * Gaussian, inverse multiquadric and a compactly supported Wendland kernel (sparse system,
+ * for many thousands of centres) are offered too. Smoothing > 0 fits in the regularised
+ * least-squares sense instead of interpolating.
+ *
+ * Targets, in order of precedence:
+ * 1. the points of port 2, if connected; else the rest centres moved by the point array
+ *    named DisplacementArray on port 1, if set; else the rest centres (all pinned);
+ * 2. then the rows of TargetOverrides (centre index, x, y, z);
+ * 3. then, if HandleIndex >= 0, that centre's target is HandleTarget (the property the
+ *    ParaView handle widget drags).
+ *
+ * Bind factors the system once per set of rest centres (and kernel); it does not depend on
+ * the input geometry. Moving the targets costs one back-substitution. Evaluation is a sum
+ * over the centres, threaded and vectorised, with the analytic Jacobian, so normals and
+ * vectors are carried exactly. The math lives in deform::RBFInterpolant (Deform::Core).
+ */
+
+#ifndef vtkRBFDeformation_h
+#define vtkRBFDeformation_h
+
+#include "DeformFiltersModule.h" // for export macro
+#include "vtkDeformationFilter.h"
+
+#include <array>  // for TargetOverrides
+#include <string> // for DisplacementArray
+#include <vector> // for TargetOverrides
+
+class DEFORMFILTERS_EXPORT vtkRBFDeformation : public vtkDeformationFilter
+{
+public:
+  static vtkRBFDeformation* New();
+  vtkTypeMacro(vtkRBFDeformation, vtkDeformationFilter);
+  void PrintSelf(ostream& os, vtkIndent indent) override;
+
+  enum Kernels
+  {
+    TRIHARMONIC = 0,
+    BIHARMONIC = 1,
+    THIN_PLATE = 2,
+    GAUSSIAN = 3,
+    INVERSE_MULTIQUADRIC = 4,
+    WENDLAND = 5
+  };
+
+  ///@{
+  /**
+   * The kernel phi: TRIHARMONIC r^3 (default), BIHARMONIC r, THIN_PLATE r^2 log r,
+   * GAUSSIAN exp(-(e r)^2), INVERSE_MULTIQUADRIC 1/sqrt(1 + (e r)^2), or WENDLAND
+   * (1 - r/R)^4 (4 r/R + 1) for r < R. A binding parameter.
+   */
+  void SetKernel(int kernel);
+  vtkGetMacro(Kernel, int);
+  void SetKernelToTriharmonic() { this->SetKernel(TRIHARMONIC); }
+  void SetKernelToBiharmonic() { this->SetKernel(BIHARMONIC); }
+  void SetKernelToThinPlate() { this->SetKernel(THIN_PLATE); }
+  void SetKernelToGaussian() { this->SetKernel(GAUSSIAN); }
+  void SetKernelToInverseMultiquadric() { this->SetKernel(INVERSE_MULTIQUADRIC); }
+  void SetKernelToWendland() { this->SetKernel(WENDLAND); }
+  const char* GetKernelAsString() const;
+  ///@}
+
+  ///@{
+  /**
+   * The shape parameter e (1 / length) of the Gaussian and inverse multiquadric kernels.
+   * Default 1.
+   */
+  void SetShapeParameter(double e);
+  vtkGetMacro(ShapeParameter, double);
+  ///@}
+
+  ///@{
+  /**
+   * The support radius R of the Wendland kernel, in world units. Default 1.
+   */
+  void SetSupportRadius(double r);
+  vtkGetMacro(SupportRadius, double);
+  ///@}
+
+  ///@{
+  /**
+   * Regularisation lambda >= 0 added to the kernel matrix's diagonal: 0 (default)
+   * interpolates the targets exactly; larger values trade accuracy at the centres for a
+   * smoother field.
+   */
+  void SetSmoothing(double lambda);
+  vtkGetMacro(Smoothing, double);
+  ///@}
+
+  ///@{
+  /**
+   * Without port 2: the name of a 3-component point array on the rest centres (port 1)
+   * holding their displacements. Empty or "None" (default): not used.
+   */
+  void SetDisplacementArray(const char* name);
+  const char* GetDisplacementArray() const { return this->DisplacementArray.c_str(); }
+  ///@}
+
+  ///@{
+  /**
+   * Per-centre target overrides: centre `index` goes to (x, y, z). Applied after port 2 /
+   * DisplacementArray. In ParaView this is a table.
+   */
+  void AddTargetOverride(int index, double x, double y, double z);
+  /** The same with a floating-point index (rounded): the ParaView table's command. */
+  void AddTargetOverrideRow(double index, double x, double y, double z);
+  void ClearTargetOverrides();
+  int GetNumberOfTargetOverrides() const { return static_cast<int>(this->TargetOverrides.size()); }
+  ///@}
+
+  ///@{
+  /**
+   * One handle dragged interactively: if HandleIndex >= 0 (default -1, none), centre
+   * HandleIndex goes to HandleTarget. ParaView shows HandleTarget as a handle widget.
+   */
+  vtkSetMacro(HandleIndex, int);
+  vtkGetMacro(HandleIndex, int);
+  vtkSetVector3Macro(HandleTarget, double);
+  vtkGetVector3Macro(HandleTarget, double);
+  ///@}
+
+protected:
+  vtkRBFDeformation();
+  ~vtkRBFDeformation() override;
+
+  std::string ValidateParameters() override;
+  std::string ValidateControl(vtkDataObject* rest, vtkDataObject* deformed) override;
+  bool BindDependsOnInput() const override { return false; }
+  bool IsIdentity(vtkDataObject* rest, vtkDataObject* deformed) override;
+  std::string Bind(vtkPointSet* input, vtkDataObject* rest) override;
+  std::string PrepareEvaluation(vtkDataObject* rest, vtkDataObject* deformed) override;
+  bool HasAnalyticJacobian() const override { return true; }
+  void EvaluatePositions(
+    vtkIdType n, const double* in, double* out, double* jacobians) const override;
+
+  int Kernel = TRIHARMONIC;
+  double ShapeParameter = 1.0;
+  double SupportRadius = 1.0;
+  double Smoothing = 0.0;
+  std::string DisplacementArray;
+  std::vector<std::array<double, 4>> TargetOverrides;
+  int HandleIndex = -1;
+  double HandleTarget[3] = { 0, 0, 0 };
+
+private:
+  vtkRBFDeformation(const vtkRBFDeformation&) = delete;
+  void operator=(const vtkRBFDeformation&) = delete;
+
+  struct Internals;
+  Internals* Internal;
+};
+
+#endif

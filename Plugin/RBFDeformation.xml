@@ -1,0 +1,161 @@
+<ServerManagerConfiguration>
+  <ProxyGroup name="filters">
+    <SourceProxy name="RBFDeformation" class="vtkRBFDeformation" label="RBF Handle Deformation"
+                 base_proxygroup="deform_base" base_proxyname="DeformationFilter">
+      <Documentation
+        long_help="Deform space smoothly so that a few centres (handles and pinned points) reach their targets (Botsch and Kobbelt 2005)."
+        short_help="Radial basis function handle deformation.">
+        Radial basis function handle deformation (M. Botsch and L. Kobbelt, "Real-Time Shape
+        Editing using Radial Basis Functions", Eurographics 2005). The displacement of every
+        point is a sum of kernels phi(|x - c|) centred on the Centres plus a linear
+        polynomial, solved so that each centre reaches its target: the matching point of
+        Target Centres, or its rest position moved by Displacement Array, or (neither
+        given) its rest position, i.e. pinned. Target Overrides and the Handle move chosen
+        centres further; drag the handle in the 3D view. The default kernel r^3 gives a
+        smooth (C2), fair deformation; the fit is factored once per set of centres, so
+        moving targets is fast. Also known as RBF mesh morphing: move a CFD or FE mesh to
+        new boundary positions.
+      </Documentation>
+      <InputProperty name="Input" command="SetInputConnection" port_index="0">
+        <ProxyGroupDomain name="groups">
+          <Group name="sources" />
+          <Group name="filters" />
+        </ProxyGroupDomain>
+        <DataTypeDomain name="input_type">
+          <DataType value="vtkPointSet" />
+          <DataType value="vtkImageData" />
+          <DataType value="vtkRectilinearGrid" />
+        </DataTypeDomain>
+        <InputArrayDomain name="input_array" number_of_components="3" optional="1" />
+        <Documentation>The dataset to deform.</Documentation>
+      </InputProperty>
+      <InputProperty name="Centres" command="SetInputConnection" port_index="1">
+        <ProxyGroupDomain name="groups">
+          <Group name="sources" />
+          <Group name="filters" />
+        </ProxyGroupDomain>
+        <DataTypeDomain name="input_type">
+          <DataType value="vtkPointSet" />
+        </DataTypeDomain>
+        <InputArrayDomain name="centre_arrays" attribute_type="point" number_of_components="3" optional="1" />
+        <Documentation>
+          The centres in their rest positions: the points of any point set (handle points
+          and pinned points; at least 4, not all on one plane).
+        </Documentation>
+      </InputProperty>
+      <InputProperty name="TargetCentres" command="SetInputConnection" port_index="2"
+                     null_on_empty="1">
+        <ProxyGroupDomain name="groups">
+          <Group name="sources" />
+          <Group name="filters" />
+        </ProxyGroupDomain>
+        <DataTypeDomain name="input_type">
+          <DataType value="vtkPointSet" />
+        </DataTypeDomain>
+        <Hints>
+          <Optional />
+        </Hints>
+        <Documentation>
+          Optional: the centres at their targets (the same points, moved; for example the
+          Centres through a Transform). A pinned centre keeps its rest position.
+        </Documentation>
+      </InputProperty>
+      <IntVectorProperty name="Kernel" command="SetKernel" number_of_elements="1" default_values="0">
+        <EnumerationDomain name="enum">
+          <Entry value="0" text="Triharmonic r^3" />
+          <Entry value="1" text="Biharmonic r" />
+          <Entry value="2" text="Thin plate r^2 log r" />
+          <Entry value="3" text="Gaussian" />
+          <Entry value="4" text="Inverse multiquadric" />
+          <Entry value="5" text="Wendland (compact)" />
+        </EnumerationDomain>
+        <Documentation>
+          The radial kernel. Triharmonic r^3 (Botsch and Kobbelt's choice) is the smoothest
+          and needs no parameter. Gaussian and inverse multiquadric need a Shape Parameter;
+          the compactly supported Wendland kernel needs a Support Radius and scales to many
+          thousands of centres (sparse system).
+        </Documentation>
+      </IntVectorProperty>
+      <DoubleVectorProperty name="ShapeParameter" command="SetShapeParameter"
+                            number_of_elements="1" default_values="1">
+        <DoubleRangeDomain name="range" min="0" />
+        <Hints>
+          <PropertyWidgetDecorator type="CompositeDecorator">
+            <Expression type="or">
+              <PropertyWidgetDecorator type="GenericDecorator" mode="visibility" property="Kernel" value="3" />
+              <PropertyWidgetDecorator type="GenericDecorator" mode="visibility" property="Kernel" value="4" />
+            </Expression>
+          </PropertyWidgetDecorator>
+        </Hints>
+        <Documentation>
+          e in exp(-(e r)^2) or 1/sqrt(1 + (e r)^2): one over the kernel's width. Larger
+          values give more local deformations.
+        </Documentation>
+      </DoubleVectorProperty>
+      <DoubleVectorProperty name="SupportRadius" command="SetSupportRadius"
+                            number_of_elements="1" default_values="1">
+        <DoubleRangeDomain name="range" min="0" />
+        <Hints>
+          <PropertyWidgetDecorator type="GenericDecorator" mode="visibility" property="Kernel" value="5" />
+        </Hints>
+        <Documentation>
+          The Wendland kernel is zero beyond this distance (world units). Each centre should
+          reach several others.
+        </Documentation>
+      </DoubleVectorProperty>
+      <DoubleVectorProperty name="Smoothing" command="SetSmoothing" number_of_elements="1"
+                            default_values="0" panel_visibility="advanced">
+        <DoubleRangeDomain name="range" min="0" />
+        <Documentation>
+          0 interpolates the targets exactly. A positive value is added to the kernel
+          matrix's diagonal (regularised least squares): centres are approached, not met,
+          and the field gets smoother.
+        </Documentation>
+      </DoubleVectorProperty>
+      <StringVectorProperty name="DisplacementArray" command="SetDisplacementArray"
+                            number_of_elements="1" default_values="None">
+        <ArrayListDomain name="array_list" input_domain_name="centre_arrays" none_string="None">
+          <RequiredProperties>
+            <Property name="Centres" function="Input" />
+          </RequiredProperties>
+        </ArrayListDomain>
+        <Documentation>
+          Without Target Centres: a 3-component point array of the Centres holding each
+          centre's displacement. None: centres without a target are pinned.
+        </Documentation>
+      </StringVectorProperty>
+      <DoubleVectorProperty name="TargetOverrides" command="AddTargetOverrideRow"
+                            clean_command="ClearTargetOverrides" repeat_command="1"
+                            number_of_elements_per_command="4" use_index="0"
+                            number_of_elements="0" default_values="">
+        <Documentation>
+          Rows of (centre index, x, y, z): these centres go to these positions, whatever
+          Target Centres or Displacement Array say.
+        </Documentation>
+      </DoubleVectorProperty>
+      <IntVectorProperty name="HandleIndex" command="SetHandleIndex" number_of_elements="1"
+                         default_values="-1">
+        <Documentation>
+          The centre that Handle Target moves (drag the handle widget in the 3D view);
+          -1 for none.
+        </Documentation>
+      </IntVectorProperty>
+      <DoubleVectorProperty name="HandleTarget" command="SetHandleTarget" number_of_elements="3"
+                            default_values="0 0 0">
+        <BoundsDomain name="bounds" mode="normal" default_mode="mid">
+          <RequiredProperties>
+            <Property name="Input" function="Input" />
+          </RequiredProperties>
+        </BoundsDomain>
+        <Documentation>Where the Handle Index centre goes.</Documentation>
+      </DoubleVectorProperty>
+      <PropertyGroup label="Handle" panel_widget="InteractiveHandle">
+        <Property function="WorldPosition" name="HandleTarget" />
+        <Property function="Input" name="Input" />
+      </PropertyGroup>
+      <Hints>
+        <ShowInMenu category="Deformation" />
+      </Hints>
+    </SourceProxy>
+  </ProxyGroup>
+</ServerManagerConfiguration>
