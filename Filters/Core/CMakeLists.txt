@@ -17,8 +17,9 @@ target_include_directories(DeformCore PUBLIC
   "$<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/Deform/Core>")
 target_link_libraries(DeformCore PUBLIC Eigen3::Eigen)
 target_compile_options(DeformCore PRIVATE -Wall -Wextra)
-# The RBF sums vectorise across query points; sqrt needs no errno for that.
-set_source_files_properties(RadialBasisFunctions.cxx PROPERTIES COMPILE_OPTIONS "-O3;-fno-math-errno")
+# The RBF sums vectorise across query points (omp simd, no OpenMP runtime); sqrt needs no
+# errno for that.
+set_source_files_properties(RadialBasisFunctions.cxx PROPERTIES COMPILE_OPTIONS "-O3;-fno-math-errno;-fopenmp-simd")
 
 install(TARGETS DeformCore EXPORT DeformCore
   ARCHIVE DESTINATION "${CMAKE_INSTALL_LIBDIR}")

@@ -3,7 +3,8 @@
 #include <Eigen/Cholesky>
 #include <Eigen/QR>
 #include <Eigen/Sparse>
-#include <Eigen/SparseLU>
+#include <Eigen/LU>
+#include <Eigen/SparseCholesky>
 
 #include <algorithm>
 #include <cmath>
@@ -164,8 +165,12 @@ struct RBFInterpolant::Internals
   Eigen::HouseholderQR<Eigen::MatrixXd> QR; // of the polynomial block (k x 4)
   Eigen::MatrixXd A;                        // Phi + s lambda I (k x k)
   Eigen::LDLT<Eigen::MatrixXd> Projected;   // of Q2^T A Q2
-  // Wendland.
-  Eigen::SparseLU<Eigen::SparseMatrix<double>> Saddle;
+  // Wendland: A is sparse and positive definite; the polynomial goes through the 4 x 4
+  // Schur complement S = P^T A^-1 P.
+  Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> Sparse;
+  Eigen::MatrixXd AinvP;                 // A^-1 P (k x 4)
+  Eigen::FullPivLU<Eigen::Matrix4d> Schur; // of S
+  Eigen::MatrixXd Basis;                 // P (k x 4)
   CentreGrid Grid;
 
   // Solution.
@@ -174,7 +179,7 @@ struct RBFInterpolant::Internals
   // Structure of arrays for the evaluation loops.
   std::vector<double> Cx, Cy, Cz, Wx, Wy, Wz;
 
-  bool Sparse() const { return this->P.Kernel == RBFKernel::Wendland; }
+  bool IsSparse() const { return this->P.Kernel == RBFKernel::Wendland; }
 };
 
 double RBFValue(const RBFParameters& p, double r)
@@ -283,7 +288,7 @@ std::string RBFInterpolant::Fit(const Eigen::MatrixX3d& centres, const RBFParame
   P.rightCols(3) = (centres.rowwise() - I.Mean) / I.Scale;
   const double sign = KernelSign(p.Kernel);
 
-  if (I.Sparse())
+  if (I.IsSparse())
   {
     I.Grid.Build(centres, p.SupportRadius);
     std::vector<Eigen::Triplet<double>> entries;
@@ -299,26 +304,29 @@ std::string RBFInterpolant::Fit(const Eigen::MatrixX3d& centres, const RBFParame
           entries.emplace_back(static_cast<int>(i), j, v);
         }
       });
-      for (int c = 0; c < 4; ++c)
-      {
-        entries.emplace_back(static_cast<int>(i), static_cast<int>(k + c), P(i, c));
-        entries.emplace_back(static_cast<int>(k + c), static_cast<int>(i), P(i, c));
-      }
     }
-    Eigen::SparseMatrix<double> system(k + 4, k + 4);
+    Eigen::SparseMatrix<double> system(k, k);
     system.setFromTriplets(entries.begin(), entries.end());
     // Check the polynomial block's rank first, for a clear message.
     Eigen::HouseholderQR<Eigen::MatrixXd> qr(P);
-    const auto R = qr.matrixQR().topRows(4).triangularView<Eigen::Upper>().toDenseMatrix();
-    if (R.diagonal().cwiseAbs().minCoeff() < 1e-10 * std::sqrt(static_cast<double>(k)))
+    if (qr.matrixQR().diagonal().head(4).cwiseAbs().minCoeff() <
+      1e-10 * std::sqrt(static_cast<double>(k)))
     {
       this->Internal.reset(new Internals);
       return "The centres lie on one plane (or line); a linear polynomial needs 4 centres that "
              "span 3D. Add a centre off that plane.";
     }
-    I.Saddle.analyzePattern(system);
-    I.Saddle.factorize(system);
-    if (I.Saddle.info() != Eigen::Success)
+    I.Sparse.compute(system);
+    if (I.Sparse.info() != Eigen::Success || !(I.Sparse.vectorD().minCoeff() > 0))
+    {
+      this->Internal.reset(new Internals);
+      return "The interpolation system is singular; check that no two centres coincide.";
+    }
+    I.Basis = P;
+    I.AinvP = I.Sparse.solve(P);
+    const Eigen::Matrix4d S = P.transpose() * I.AinvP;
+    I.Schur.compute(S);
+    if (!I.Schur.isInvertible())
     {
       this->Internal.reset(new Internals);
       return "The interpolation system is singular; try a larger support radius, so that "
@@ -388,13 +396,12 @@ std::string RBFInterpolant::Solve(const Eigen::MatrixX3d& D)
     return "The prescribed displacements have non-finite (NaN or infinite) values.";
   }
   Eigen::Matrix<double, 4, 3> scaled; // coefficients in the basis [1, (x - Mean) / Scale]
-  if (I.Sparse())
+  if (I.IsSparse())
   {
-    Eigen::MatrixXd rhs = Eigen::MatrixXd::Zero(k + 4, 3);
-    rhs.topRows(k) = D;
-    const Eigen::MatrixXd x = I.Saddle.solve(rhs);
-    I.W = x.topRows(k);
-    scaled = x.bottomRows(4);
+    // A w + P c = D, P^T w = 0:  c = S^-1 P^T A^-1 D,  w = A^-1 D - A^-1 P c.
+    const Eigen::MatrixXd y = I.Sparse.solve(Eigen::MatrixXd(D));
+    scaled = I.Schur.solve(I.Basis.transpose() * y);
+    I.W = y - I.AinvP * scaled;
   }
   else
   {
@@ -452,13 +459,15 @@ constexpr int Lanes = 8; // query points evaluated together, so the centre loop 
 template <bool WithJacobian, typename Kernel>
 inline __attribute__((always_inline)) void SumKernelTerms(const Kernel& kernel, std::size_t k,
   const double* cx, const double* cy, const double* cz, const double* wx, const double* wy,
-  const double* wz, const double* X, const double* Y, const double* Z, double* acc)
+  const double* wz, const double* __restrict X, const double* __restrict Y,
+  const double* __restrict Z, double* __restrict acc)
 {
   // acc: 3 x Lanes displacement sums, then 9 x Lanes gradient sums (row-major J entries).
   for (std::size_t j = 0; j < k; ++j)
   {
     const double px = cx[j], py = cy[j], pz = cz[j];
     const double ux = wx[j], uy = wy[j], uz = wz[j];
+#pragma omp simd
     for (int l = 0; l < Lanes; ++l)
     {
       const double dx = X[l] - px, dy = Y[l] - py, dz = Z[l] - pz;

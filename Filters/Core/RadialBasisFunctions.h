@@ -17,7 +17,8 @@
 // spans the null space of P^T, and Q2^T (Phi + s lambda I) Q2 g = Q2^T d. That projected
 // matrix is definite for these conditionally positive definite kernels (negative definite
 // for r, whose sign s = -1), and is factored by a pivoted LDL^T. The compactly supported
-// Wendland kernel gives a sparse system, factored as a whole by a sparse LU.
+// Wendland kernel gives a sparse, positive definite kernel matrix A, factored by a sparse
+// LDL^T; the polynomial part then solves through the 4 x 4 Schur complement P^T A^-1 P.
 #ifndef deform_RadialBasisFunctions_h
 #define deform_RadialBasisFunctions_h
 

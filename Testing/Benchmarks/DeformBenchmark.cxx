@@ -2,9 +2,14 @@
 // points, with every core and with one, side by side with vtkWarpVector run in the same
 // process (the memory-bound "touch every point once" floor), as ratios.
 //
-// Usage: DeformBenchmark [number of points ...]     (default: 1000000 10000000)
+// Usage: DeformBenchmark [barr|rbf|all] [--vtk-2000] [number of points ...]
+//   barr: Barr's twist/bend/taper vs vtkWarpVector     (default sizes 1M and 10M)
+//   rbf:  RBF handle deformation vs vtkThinPlateSplineTransform + vtkTransformFilter,
+//         with 500, 1000 and 2000 triharmonic centres and 10000 Wendland centres
+//         (default 1M points; VTK at 2000 centres only with --vtk-2000: many minutes)
 #include "vtkDeformationFilter.h"
 #include "vtkGlobalDeformation.h"
+#include "vtkRBFDeformation.h"
 
 #include "vtkFloatArray.h"
 #include "vtkMinimalStandardRandomSequence.h"
@@ -13,6 +18,9 @@
 #include "vtkPoints.h"
 #include "vtkPolyData.h"
 #include "vtkSMPTools.h"
+#include "vtkThinPlateSplineTransform.h"
+#include "vtkTransformFilter.h"
+#include "vtkTrivialProducer.h"
 #include "vtkWarpVector.h"
 
 #include <sys/resource.h>
@@ -110,25 +118,38 @@ void Print(vtkIdType n, const std::vector<Row>& rows, int cores)
       r.One.Wall / floor.One.Wall, r.All.Wall / floor.All.Wall);
   }
 }
-} // namespace
 
-int main(int argc, char* argv[])
+double Seconds(const std::function<void()>& run)
 {
-  vtkDeformationFilter::UseParallelBackend();
-  std::vector<vtkIdType> sizes;
-  for (int i = 1; i < argc; ++i)
-  {
-    sizes.push_back(std::atoll(argv[i]));
-  }
-  if (sizes.empty())
-  {
-    sizes = { 1000000, 10000000 };
-  }
-  const int cores = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
-  std::printf("Deform benchmark: time columns are the best of 3 runs after a warm-up.\n"
-              "'x warp' is the filter's time over vtkWarpVector's in the same process and\n"
-              "thread count (1.00 = as fast as touching every point once).\n");
+  const auto t0 = std::chrono::steady_clock::now();
+  run();
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
 
+// k centres spread through the cloud's cube, and targets: the top ones lifted, the rest pinned.
+void MakeCentres(int k, vtkPolyData* rest, vtkPolyData* moved, double lift)
+{
+  vtkNew<vtkPoints> a;
+  vtkNew<vtkPoints> b;
+  vtkNew<vtkMinimalStandardRandomSequence> random;
+  random->SetSeed(7);
+  for (int j = 0; j < k; ++j)
+  {
+    double x[3];
+    for (double& c : x)
+    {
+      c = random->GetNextRangeValue(-1.2, 1.2);
+    }
+    a->InsertNextPoint(x);
+    const double up = x[2] > 0.6 ? lift * (x[2] - 0.6) : 0.0;
+    b->InsertNextPoint(x[0], x[1], x[2] + up);
+  }
+  rest->SetPoints(a);
+  moved->SetPoints(b);
+}
+
+void BenchmarkBarr(const std::vector<vtkIdType>& sizes, int cores)
+{
   for (vtkIdType n : sizes)
   {
     auto cloud = MakeCloud(n);
@@ -163,6 +184,122 @@ int main(int argc, char* argv[])
       time("  twist + vectors by J", barr);
     }
     Print(n, rows, cores);
+  }
+}
+
+void BenchmarkRBF(vtkIdType n, int cores, bool vtk2000)
+{
+  auto cloud = MakeCloud(n);
+  cloud->GetPointData()->SetVectors(nullptr); // points only, as vtkTransformFilter
+  std::printf("\nRBF handle deformation on %lld points (float), %d cores, backend %s\n",
+    static_cast<long long>(n), cores, vtkSMPTools::GetBackend());
+  std::printf("%-30s %10s %10s %10s %12s %12s %10s\n", "centres / kernel", "bind+eval",
+    "re-deform", "1 thread", "VTK TPS", "VTK / ours", "Mpts/s");
+  struct Case
+  {
+    int Centres;
+    int Kernel;
+    const char* Name;
+    bool CompareWithVTK;
+  };
+  // VTK's solve is O(k^3) in a plain LU and took 7 s at 500 centres and 86 s at 1000 here,
+  // so the 2000-centre comparison runs only on request (--vtk-2000, many minutes).
+  const Case cases[] = { { 500, vtkRBFDeformation::TRIHARMONIC, "triharmonic r^3", true },
+    { 1000, vtkRBFDeformation::TRIHARMONIC, "triharmonic r^3", true },
+    { 2000, vtkRBFDeformation::TRIHARMONIC, "triharmonic r^3", vtk2000 },
+    { 2000, vtkRBFDeformation::BIHARMONIC, "biharmonic r (= VTK's R)", false },
+    { 10000, vtkRBFDeformation::WENDLAND, "Wendland, radius 0.25", false } };
+  for (const Case& c : cases)
+  {
+    vtkNew<vtkPolyData> rest;
+    vtkNew<vtkPolyData> moved;
+    MakeCentres(c.Centres, rest, moved, 0.5);
+    vtkNew<vtkTrivialProducer> targets;
+    targets->SetOutput(moved);
+    vtkNew<vtkRBFDeformation> rbf;
+    rbf->SetInputData(0, cloud);
+    rbf->SetInputData(1, rest);
+    rbf->SetInputConnection(2, targets->GetOutputPort());
+    rbf->SetKernel(c.Kernel);
+    rbf->SetSupportRadius(0.25);
+    const double first = Seconds([&] { rbf->Update(); });
+    // Move the targets: a re-solve and an evaluation, no new factorisation.
+    vtkNew<vtkPolyData> moved2;
+    vtkNew<vtkPolyData> unused;
+    MakeCentres(c.Centres, unused, moved2, 0.8);
+    targets->SetOutput(moved2);
+    const double again = Seconds([&] { rbf->Update(); });
+    double single = 0;
+    vtkSMPTools::LocalScope(vtkSMPTools::Config{ 1 }, [&] {
+      targets->SetOutput(moved);
+      single = Seconds([&] { rbf->Update(); });
+    });
+    double vtk = 0;
+    if (c.CompareWithVTK)
+    {
+      vtkNew<vtkThinPlateSplineTransform> tps;
+      tps->SetSourceLandmarks(rest->GetPoints());
+      tps->SetTargetLandmarks(moved->GetPoints());
+      tps->SetBasisToR();
+      vtkNew<vtkTransformFilter> apply;
+      apply->SetInputData(cloud);
+      apply->SetTransform(tps);
+      vtk = Seconds([&] { apply->Update(); });
+    }
+    char label[64];
+    std::snprintf(label, sizeof(label), "%5d %s", c.Centres, c.Name);
+    if (vtk > 0)
+    {
+      std::printf("%-30s %9.3fs %9.3fs %9.3fs %11.3fs %11.1fx %10.2f\n", label, first, again,
+        single, vtk, vtk / first, n / again / 1e6);
+    }
+    else
+    {
+      std::printf("%-30s %9.3fs %9.3fs %9.3fs %12s %12s %10.2f\n", label, first, again, single,
+        "-", "-", n / again / 1e6);
+    }
+  }
+  std::printf("bind+eval: first update (factorisation, solve, evaluation); re-deform: update\n"
+              "after the targets move (solve and evaluation only); 1 thread: re-deform on one\n"
+              "thread; VTK TPS: vtkThinPlateSplineTransform (basis R) through vtkTransformFilter,\n"
+              "end to end, compared with our bind+eval.\n");
+}
+} // namespace
+
+int main(int argc, char* argv[])
+{
+  vtkDeformationFilter::UseParallelBackend();
+  std::setvbuf(stdout, nullptr, _IOLBF, 0); // rows appear as they are measured
+  std::string which = "all";
+  bool vtk2000 = false;
+  std::vector<vtkIdType> sizes;
+  for (int i = 1; i < argc; ++i)
+  {
+    const std::string arg = argv[i];
+    if (arg == "barr" || arg == "rbf" || arg == "all")
+    {
+      which = arg;
+    }
+    else if (arg == "--vtk-2000")
+    {
+      vtk2000 = true;
+    }
+    else
+    {
+      sizes.push_back(std::atoll(argv[i]));
+    }
+  }
+  const int cores = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  std::printf("Deform benchmark: time columns are the best of 3 runs after a warm-up.\n"
+              "'x warp' is the filter's time over vtkWarpVector's in the same process and\n"
+              "thread count (1.00 = as fast as touching every point once).\n");
+  if (which == "barr" || which == "all")
+  {
+    BenchmarkBarr(sizes.empty() ? std::vector<vtkIdType>{ 1000000, 10000000 } : sizes, cores);
+  }
+  if (which == "rbf" || which == "all")
+  {
+    BenchmarkRBF(sizes.empty() ? 1000000 : sizes.front(), cores, vtk2000);
   }
   return 0;
 }

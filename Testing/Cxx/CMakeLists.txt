@@ -3,10 +3,11 @@
 add_executable(TestDeformFilters
   TestGlobalDeformationFilter.cxx
   TestDeformationFilterControl.cxx
+  TestRBFDeformationFilter.cxx
   vtkTestControlTranslation.cxx)
 target_link_libraries(TestDeformFilters PRIVATE
   Deform::Filters Deform::Core GTest::gtest_main
   VTK::CommonCore VTK::CommonDataModel VTK::CommonExecutionModel VTK::FiltersSources
-  VTK::FiltersCore VTK::FiltersGeneral)
+  VTK::FiltersCore VTK::FiltersGeneral VTK::CommonTransforms)
 target_include_directories(TestDeformFilters PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}")
 gtest_discover_tests(TestDeformFilters TEST_PREFIX "Filters." DISCOVERY_MODE PRE_TEST)

@@ -9,3 +9,7 @@ set_tests_properties(Python.Package PROPERTIES ENVIRONMENT "PYTHONPATH=${DEFORM_
 add_test(NAME Python.PvpythonPlugin
   COMMAND "${DEFORM_PVPYTHON}" "${CMAKE_CURRENT_SOURCE_DIR}/pvpython_plugin.py" "$<TARGET_FILE:Deform>")
 set_tests_properties(Python.PvpythonPlugin PROPERTIES ENVIRONMENT "PYTHONPATH=${DEFORM_PYTHONPATH}")
+
+add_test(NAME Python.RBF
+  COMMAND /usr/bin/python3 -m pytest -q -p no:cacheprovider "${CMAKE_CURRENT_SOURCE_DIR}/test_rbf_python.py")
+set_tests_properties(Python.RBF PROPERTIES ENVIRONMENT "PYTHONPATH=${DEFORM_PYTHONPATH}")

@@ -7,7 +7,7 @@ import math
 import sys
 
 from paraview import servermanager
-from paraview.simple import LoadPlugin, Sphere, UpdatePipeline, Wavelet
+from paraview.simple import LoadPlugin, PointSource, Sphere, Transform, UpdatePipeline, Wavelet
 
 LoadPlugin(sys.argv[1], ns=globals())
 # With the `deform` package on PYTHONPATH, objects made through proxies are instances of
@@ -79,4 +79,109 @@ check(servermanager.Fetch(g).GetClassName() == "vtkStructuredGrid",
       "image data becomes a structured grid")
 check(servermanager.Fetch(g).GetPointData().GetArray("RTData") is not None,
       "point arrays are passed")
+# --- "RBF Handle Deformation" -------------------------------------------------------------
+# Centres: 20 random points in a ball (not coplanar); targets: the centres through an affine
+# Transform. The RBF field then reproduces that affine map everywhere, written out here.
+ball = Sphere(Center=[0.2, -0.1, 0.3], Radius=0.8, ThetaResolution=12, PhiResolution=10)
+UpdatePipeline(proxy=ball)  # so that HandleTarget's bounds domain sees the input's bounds
+centres = PointSource(NumberOfPoints=20, Center=[0.2, -0.1, 0.3], Radius=1.0)
+r = RBFHandleDeformation(Input=ball, Centres=centres)  # noqa: F821 (defined by LoadPlugin)
+
+check(r.Kernel == "Triharmonic r^3", "RBF: default kernel is Triharmonic r^3")
+check(list(r.GetProperty("Kernel").Available) ==
+      ["Triharmonic r^3", "Biharmonic r", "Thin plate r^2 log r", "Gaussian",
+       "Inverse multiquadric", "Wendland (compact)"], "RBF: the kernel enumeration")
+check(r.ShapeParameter == 1.0 and r.SupportRadius == 1.0 and r.Smoothing == 0.0,
+      "RBF: ShapeParameter 1, SupportRadius 1, Smoothing 0 by default")
+check(r.DisplacementArray == "None", "RBF: no displacement array by default")
+check(list(r.TargetOverrides) == [] and r.HandleIndex == -1, "RBF: no overrides, no handle")
+check(r.TargetCentres is None, "RBF: TargetCentres is optional and empty")
+bb = ball.GetDataInformation().GetBounds()
+mid = [(bb[0] + bb[1]) / 2, (bb[2] + bb[3]) / 2, (bb[4] + bb[5]) / 2]
+check(max(abs(m - c) for m, c in zip(mid, [0.2, -0.1, 0.3])) < 1e-3, "RBF: the input is updated")
+check(all(abs(a - b) < 1e-6 for a, b in zip(r.HandleTarget, mid)),
+      "RBF: HandleTarget defaults to the centre of the input's bounds")
+for name in ("TransformNormals", "ComputeJacobianDeterminant", "GeometricVectorArrays"):
+    check(name in r.ListProperties(), "RBF: inherits the base property " + name)
+
+# Without targets the result is the input.
+UpdatePipeline(proxy=r)
+vtk_rbf = r.GetClientSideObject()
+check(isinstance(vtk_rbf, deform.vtkRBFDeformation), "RBF: the proxy's object is deform's class")
+ball_data = servermanager.Fetch(ball)
+identity = servermanager.Fetch(r)
+check(identity.GetNumberOfPoints() == ball_data.GetNumberOfPoints() and
+      all(identity.GetPoint(i) == ball_data.GetPoint(i) for i in range(ball_data.GetNumberOfPoints())),
+      "RBF: without targets the output is the input")
+check(vtk_rbf.GetBindCount() == 0, "RBF: and nothing is bound")
+
+# The kernel text reaches the VTK object as its enum value.
+for text, value in (("Biharmonic r", 1), ("Wendland (compact)", 5), ("Triharmonic r^3", 0)):
+    r.Kernel = text
+    r.UpdateVTKObjects()
+    check(vtk_rbf.GetKernel() == value, "RBF: Kernel '%s' is %d on the VTK object" % (text, value))
+
+# Affine targets: x' = t + Rz(30 deg) S x (vtkTransform: translate, rotate, then scale).
+moved = Transform(Input=centres)
+moved.Transform.Translate = [0.3, -0.2, 0.1]
+moved.Transform.Rotate = [0.0, 0.0, 30.0]
+moved.Transform.Scale = [1.2, 0.8, 1.1]
+r.TargetCentres = moved
+r.ComputeJacobianDeterminant = 1
+UpdatePipeline(proxy=r)
+cz, sz = math.cos(math.radians(30.0)), math.sin(math.radians(30.0))
+
+
+def affine(p):
+    sx, sy, sz_ = 1.2 * p[0], 0.8 * p[1], 1.1 * p[2]
+    return (0.3 + cz * sx - sz * sy, -0.2 + sz * sx + cz * sy, 0.1 + sz_)
+
+
+centre_data = servermanager.Fetch(centres)
+moved_data = servermanager.Fetch(moved)
+check(max(abs(a - b) for i in range(20)
+          for a, b in zip(moved_data.GetPoint(i), affine(centre_data.GetPoint(i)))) < 1e-5,
+      "RBF: the Transform moves the centres as written out here")
+out = servermanager.Fetch(r)
+check(out.GetNumberOfPoints() == ball_data.GetNumberOfPoints(), "RBF: same number of points")
+worst = max(abs(a - b) for i in range(out.GetNumberOfPoints())
+            for a, b in zip(out.GetPoint(i), affine(ball_data.GetPoint(i))))
+check(worst < 1e-5, "RBF: affine targets reproduce the affine map (max error %g)" % worst)
+det = out.GetPointData().GetArray("JacobianDeterminant")
+check(det is not None and abs(det.GetValue(0) - 1.2 * 0.8 * 1.1) < 1e-5,
+      "RBF: det J is the affine map's determinant")
+check(vtk_rbf.GetBindCount() == 1, "RBF: one bind")
+
+# Overrides (flat rows index, x, y, z) and the handle reach the VTK object; deforming the
+# centres themselves shows each named centre on its new target (interpolation).
+at_centres = RBFHandleDeformation(Input=centres, Centres=centres,  # noqa: F821
+                                  TargetCentres=moved)
+at_centres.TargetOverrides = [2, 0.5, 0.6, 0.7, 7, -0.4, 0.1, 0.9]
+at_centres.HandleIndex = 11
+at_centres.HandleTarget = [0.9, -0.8, 0.05]
+UpdatePipeline(proxy=at_centres)
+vtk_at = at_centres.GetClientSideObject()
+check(vtk_at.GetNumberOfTargetOverrides() == 2, "RBF: two override rows on the VTK object")
+check(vtk_at.GetHandleIndex() == 11 and
+      all(abs(a - b) < 1e-12 for a, b in zip(vtk_at.GetHandleTarget(), [0.9, -0.8, 0.05])),
+      "RBF: HandleIndex and HandleTarget reach the VTK object")
+got = servermanager.Fetch(at_centres)
+want = {i: affine(centre_data.GetPoint(i)) for i in range(20)}
+want[2] = (0.5, 0.6, 0.7)
+want[7] = (-0.4, 0.1, 0.9)
+want[11] = (0.9, -0.8, 0.05)
+worst = max(abs(a - b) for i in range(20) for a, b in zip(got.GetPoint(i), want[i]))
+check(worst < 1e-5, "RBF: overridden, handled and other centres land on their targets (%g)" % worst)
+
+# Dragging the handle only re-solves.
+at_centres.HandleTarget = [0.7, -0.6, 0.2]
+UpdatePipeline(proxy=at_centres)
+got = servermanager.Fetch(at_centres)
+check(max(abs(a - b) for a, b in zip(got.GetPoint(11), (0.7, -0.6, 0.2))) < 1e-5,
+      "RBF: the moved handle centre follows HandleTarget")
+check(vtk_at.GetBindCount() == 1, "RBF: moving the handle does not bind again")
+at_centres.TargetOverrides = []
+UpdatePipeline(proxy=at_centres)
+check(vtk_at.GetNumberOfTargetOverrides() == 0, "RBF: clearing the table clears the overrides")
+
 print("all checks passed")
