@@ -427,9 +427,10 @@ vtkDeformationFilter::~vtkDeformationFilter()
 }
 
 //------------------------------------------------------------------------------
-void vtkDeformationFilter::SetControlPorts(const char* controlType)
+void vtkDeformationFilter::SetControlPorts(const char* controlType, bool restOptional)
 {
   this->ControlDataType = controlType ? controlType : "vtkPointSet";
+  this->RestControlOptional = restOptional;
   this->SetNumberOfInputPorts(3);
 }
 
@@ -539,7 +540,7 @@ int vtkDeformationFilter::FillInputPortInformation(int port, vtkInformation* inf
   }
   info->Set(vtkAlgorithm::INPUT_REQUIRED_DATA_TYPE(),
     this->ControlDataType.empty() ? "vtkPointSet" : this->ControlDataType.c_str());
-  if (port == 2)
+  if (port == 2 || this->RestControlOptional)
   {
     info->Set(vtkAlgorithm::INPUT_IS_OPTIONAL(), 1);
   }
@@ -675,6 +676,15 @@ std::string vtkDeformationFilter::CheckControl(vtkDataObject* rest, vtkDataObjec
 {
   std::ostringstream msg;
   auto* restSet = vtkDataSet::SafeDownCast(rest);
+  if (!rest && this->RestControlOptional)
+  {
+    if (deformed)
+    {
+      return "A deformed control object (port 2) is connected without a rest control object "
+             "(port 1); connect both, or neither.";
+    }
+    return this->ValidateControl(nullptr, nullptr);
+  }
   if (!restSet || restSet->GetNumberOfPoints() == 0)
   {
     msg << "The rest control object (port 1) is missing or empty; connect a "
@@ -1041,7 +1051,9 @@ int vtkDeformationFilter::RequestData(
   vtkSmartPointer<vtkDataObject> deformed;
   if (this->GetNumberOfControlPorts() > 0)
   {
-    rest = this->SynchronizeControl(vtkDataObject::GetData(inputVector[1], 0));
+    rest = this->SynchronizeControl(inputVector[1]->GetNumberOfInformationObjects() > 0
+        ? vtkDataObject::GetData(inputVector[1], 0)
+        : nullptr);
     deformed = inputVector[2]->GetNumberOfInformationObjects() > 0
       ? this->SynchronizeControl(vtkDataObject::GetData(inputVector[2], 0))
       : nullptr;

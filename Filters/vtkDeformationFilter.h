@@ -166,8 +166,10 @@ protected:
   /**
    * Give the filter a rest and a deformed control port (ports 1 and 2). Call in the
    * subclass constructor. `controlType` is the VTK class the control ports accept.
+   * With `restOptional`, port 1 may be left unconnected too (a method that can take its
+   * control from the input itself); ValidateControl and Bind then get a null rest.
    */
-  void SetControlPorts(const char* controlType);
+  void SetControlPorts(const char* controlType, bool restOptional = false);
 
   /**
    * Check the method's parameters; return "" when valid, else a message that says what is
@@ -244,6 +246,7 @@ protected:
   std::vector<std::string> GeometricVectorArrays;
   std::vector<std::string> GeometricNormalArrays;
   std::string ControlDataType;
+  bool RestControlOptional = false;
   vtkTimeStamp BindingParametersTime;
 
 private:

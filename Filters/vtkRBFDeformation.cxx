@@ -9,6 +9,7 @@
 
 #include <cmath>
 #include <sstream>
+#include <vector>
 
 vtkStandardNewMacro(vtkRBFDeformation);
 
@@ -16,6 +17,7 @@ struct vtkRBFDeformation::Internals
 {
   deform::RBFInterpolant Interpolant;
   Eigen::MatrixX3d Rest;
+  std::vector<bool> IsHandle; // with ConstraintArray: which centres are handle points
 };
 
 namespace
@@ -47,7 +49,7 @@ Eigen::MatrixX3d PointsOf(vtkPointSet* ps)
 vtkRBFDeformation::vtkRBFDeformation()
   : Internal(new Internals)
 {
-  this->SetControlPorts("vtkPointSet");
+  this->SetControlPorts("vtkPointSet", /*restOptional=*/true);
 }
 
 vtkRBFDeformation::~vtkRBFDeformation()
@@ -107,6 +109,30 @@ void vtkRBFDeformation::SetDisplacementArray(const char* name)
   }
 }
 
+void vtkRBFDeformation::SetConstraintArray(const char* name)
+{
+  std::string value = name ? name : "";
+  if (value == "None")
+  {
+    value.clear();
+  }
+  if (value != this->ConstraintArray)
+  {
+    this->ConstraintArray = value;
+    this->BindingParametersModified();
+  }
+}
+
+void vtkRBFDeformation::SetMaximumNumberOfCentres(int k)
+{
+  k = k < 4 ? 4 : k;
+  if (k != this->MaximumNumberOfCentres)
+  {
+    this->MaximumNumberOfCentres = k;
+    this->BindingParametersModified();
+  }
+}
+
 void vtkRBFDeformation::AddTargetOverride(int index, double x, double y, double z)
 {
   this->TargetOverrides.push_back({ static_cast<double>(index), x, y, z });
@@ -143,6 +169,16 @@ std::string vtkRBFDeformation::ValidateParameters()
 
 std::string vtkRBFDeformation::ValidateControl(vtkDataObject* rest, vtkDataObject*)
 {
+  if (!this->ConstraintArray.empty())
+  {
+    return std::string(); // centres from the input; checked when binding
+  }
+  if (!rest)
+  {
+    return std::string(this->GetClassName()) +
+      ": connect the centres to port 1, or name a ConstraintArray of the input that marks "
+      "pinned (1) and handle (2) points.";
+  }
   auto* centres = vtkPointSet::SafeDownCast(rest);
   const vtkIdType k = centres->GetNumberOfPoints();
   std::ostringstream msg;
@@ -177,12 +213,57 @@ std::string vtkRBFDeformation::ValidateControl(vtkDataObject* rest, vtkDataObjec
 
 bool vtkRBFDeformation::IsIdentity(vtkDataObject*, vtkDataObject* deformed)
 {
+  if (!this->ConstraintArray.empty())
+  {
+    return this->HandleTranslation[0] == 0 && this->HandleTranslation[1] == 0 &&
+      this->HandleTranslation[2] == 0;
+  }
   return !deformed && this->DisplacementArray.empty() && this->TargetOverrides.empty() &&
     this->HandleIndex < 0;
 }
 
-std::string vtkRBFDeformation::Bind(vtkPointSet*, vtkDataObject* rest)
+std::string vtkRBFDeformation::Bind(vtkPointSet* input, vtkDataObject* rest)
 {
+  this->Internal->IsHandle.clear();
+  if (!this->ConstraintArray.empty())
+  {
+    vtkDataArray* marks = input->GetPointData()->GetArray(this->ConstraintArray.c_str());
+    if (!marks || marks->GetNumberOfComponents() != 1)
+    {
+      return std::string(this->GetClassName()) + ": the input has no 1-component point array '" +
+        this->ConstraintArray + "'; name an array whose value is 1 on pinned points and 2 on "
+        "handle points.";
+    }
+    std::vector<vtkIdType> ids;
+    for (vtkIdType i = 0; i < marks->GetNumberOfTuples(); ++i)
+    {
+      const double v = marks->GetTuple1(i);
+      if (v == 1 || v == 2)
+      {
+        ids.push_back(i);
+      }
+    }
+    Eigen::MatrixX3d marked(static_cast<Eigen::Index>(ids.size()), 3);
+    for (std::size_t j = 0; j < ids.size(); ++j)
+    {
+      double x[3];
+      input->GetPoint(ids[j], x);
+      marked.row(static_cast<Eigen::Index>(j)) << x[0], x[1], x[2];
+    }
+    const auto sample =
+      deform::FarthestPointSample(marked, static_cast<std::size_t>(this->MaximumNumberOfCentres));
+    this->Internal->Rest.resize(static_cast<Eigen::Index>(sample.size()), 3);
+    for (std::size_t j = 0; j < sample.size(); ++j)
+    {
+      this->Internal->Rest.row(static_cast<Eigen::Index>(j)) = marked.row(sample[j]);
+      this->Internal->IsHandle.push_back(marks->GetTuple1(ids[sample[j]]) == 2);
+    }
+    const std::string problem = this->Internal->Interpolant.Fit(this->Internal->Rest,
+      MakeParameters(this->Kernel, this->ShapeParameter, this->SupportRadius, this->Smoothing));
+    return problem.empty() ? problem
+                           : std::string(this->GetClassName()) + ": the points marked in '" +
+        this->ConstraintArray + "': " + problem;
+  }
   this->Internal->Rest = PointsOf(vtkPointSet::SafeDownCast(rest));
   const std::string problem = this->Internal->Interpolant.Fit(this->Internal->Rest,
     MakeParameters(this->Kernel, this->ShapeParameter, this->SupportRadius, this->Smoothing));
@@ -194,6 +275,20 @@ std::string vtkRBFDeformation::PrepareEvaluation(vtkDataObject* rest, vtkDataObj
 {
   const Eigen::MatrixX3d& c = this->Internal->Rest;
   Eigen::MatrixX3d targets = c;
+  if (!this->ConstraintArray.empty())
+  {
+    const Eigen::RowVector3d t(
+      this->HandleTranslation[0], this->HandleTranslation[1], this->HandleTranslation[2]);
+    for (Eigen::Index j = 0; j < c.rows(); ++j)
+    {
+      if (this->Internal->IsHandle[j])
+      {
+        targets.row(j) += t;
+      }
+    }
+    const std::string problem = this->Internal->Interpolant.Solve(targets - c);
+    return problem.empty() ? problem : std::string(this->GetClassName()) + ": " + problem;
+  }
   if (auto* moved = vtkPointSet::SafeDownCast(deformed))
   {
     targets = PointsOf(moved);
@@ -239,6 +334,10 @@ void vtkRBFDeformation::PrintSelf(ostream& os, vtkIndent indent)
   os << indent << "DisplacementArray: " << this->DisplacementArray << "\n";
   os << indent << "TargetOverrides: " << this->TargetOverrides.size() << "\n";
   os << indent << "HandleIndex: " << this->HandleIndex << "\n";
+  os << indent << "ConstraintArray: " << this->ConstraintArray << "\n";
+  os << indent << "HandleTranslation: (" << this->HandleTranslation[0] << ", "
+     << this->HandleTranslation[1] << ", " << this->HandleTranslation[2] << ")\n";
+  os << indent << "MaximumNumberOfCentres: " << this->MaximumNumberOfCentres << "\n";
   os << indent << "HandleTarget: (" << this->HandleTarget[0] << ", " << this->HandleTarget[1]
      << ", " << this->HandleTarget[2] << ")\n";
 }

@@ -16,7 +16,13 @@
  * for many thousands of centres) are offered too. Smoothing > 0 fits in the regularised
  * least-squares sense instead of interpolating.
  *
- * Targets, in order of precedence:
+ * Centres come from port 1, or, with ConstraintArray, from the input itself: the points
+ * of an integer point array of the input with value 1 are pinned and those with value 2
+ * are a handle moved by HandleTranslation (0: free). If there are more such points than
+ * MaximumNumberOfCentres, a farthest-point sample of them is used. In that mode ports 1
+ * and 2, TargetOverrides and HandleIndex are not used, and the bind depends on the input.
+ *
+ * Targets (centres from port 1), in order of precedence:
  * 1. the points of port 2, if connected; else the rest centres moved by the point array
  *    named DisplacementArray on port 1, if set; else the rest centres (all pinned);
  * 2. then the rows of TargetOverrides (centre index, x, y, z);
@@ -132,13 +138,40 @@ public:
   vtkGetVector3Macro(HandleTarget, double);
   ///@}
 
+  ///@{
+  /**
+   * Handle regions on the input: the name of an integer point array of the input whose
+   * value 1 marks pinned points and 2 handle points (0: free). Empty or "None" (default):
+   * centres come from port 1.
+   */
+  void SetConstraintArray(const char* name);
+  const char* GetConstraintArray() const { return this->ConstraintArray.c_str(); }
+  ///@}
+
+  ///@{
+  /**
+   * With ConstraintArray: the translation of the handle points (value 2). Default 0.
+   */
+  vtkSetVector3Macro(HandleTranslation, double);
+  vtkGetVector3Macro(HandleTranslation, double);
+  ///@}
+
+  ///@{
+  /**
+   * With ConstraintArray: at most this many centres (a farthest-point sample of the
+   * marked points; the dense solve costs O(k^3)). Default 1000. A binding parameter.
+   */
+  void SetMaximumNumberOfCentres(int k);
+  vtkGetMacro(MaximumNumberOfCentres, int);
+  ///@}
+
 protected:
   vtkRBFDeformation();
   ~vtkRBFDeformation() override;
 
   std::string ValidateParameters() override;
   std::string ValidateControl(vtkDataObject* rest, vtkDataObject* deformed) override;
-  bool BindDependsOnInput() const override { return false; }
+  bool BindDependsOnInput() const override { return !this->ConstraintArray.empty(); }
   bool IsIdentity(vtkDataObject* rest, vtkDataObject* deformed) override;
   std::string Bind(vtkPointSet* input, vtkDataObject* rest) override;
   std::string PrepareEvaluation(vtkDataObject* rest, vtkDataObject* deformed) override;
@@ -154,6 +187,9 @@ protected:
   std::vector<std::array<double, 4>> TargetOverrides;
   int HandleIndex = -1;
   double HandleTarget[3] = { 0, 0, 0 };
+  std::string ConstraintArray;
+  double HandleTranslation[3] = { 0, 0, 0 };
+  int MaximumNumberOfCentres = 1000;
 
 private:
   vtkRBFDeformation(const vtkRBFDeformation&) = delete;

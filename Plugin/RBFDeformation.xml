@@ -27,9 +27,11 @@
           <DataType value="vtkRectilinearGrid" />
         </DataTypeDomain>
         <InputArrayDomain name="input_array" number_of_components="3" optional="1" />
+        <InputArrayDomain name="constraint_arrays" attribute_type="point" number_of_components="1" optional="1" />
         <Documentation>The dataset to deform.</Documentation>
       </InputProperty>
-      <InputProperty name="Centres" command="SetInputConnection" port_index="1">
+      <InputProperty name="Centres" command="SetInputConnection" port_index="1"
+                     null_on_empty="1">
         <ProxyGroupDomain name="groups">
           <Group name="sources" />
           <Group name="filters" />
@@ -38,9 +40,13 @@
           <DataType value="vtkPointSet" />
         </DataTypeDomain>
         <InputArrayDomain name="centre_arrays" attribute_type="point" number_of_components="3" optional="1" />
+        <Hints>
+          <Optional />
+        </Hints>
         <Documentation>
           The centres in their rest positions: the points of any point set (handle points
-          and pinned points; at least 4, not all on one plane).
+          and pinned points; at least 4, not all on one plane). Not needed with Constraint
+          Array.
         </Documentation>
       </InputProperty>
       <InputProperty name="TargetCentres" command="SetInputConnection" port_index="2"
@@ -60,6 +66,32 @@
           Centres through a Transform). A pinned centre keeps its rest position.
         </Documentation>
       </InputProperty>
+      <StringVectorProperty name="ConstraintArray" command="SetConstraintArray"
+                            number_of_elements="1" default_values="None">
+        <ArrayListDomain name="array_list" input_domain_name="constraint_arrays" none_string="None">
+          <RequiredProperties>
+            <Property name="Input" function="Input" />
+          </RequiredProperties>
+        </ArrayListDomain>
+        <Documentation>
+          Handle regions on the input itself: a point array whose value is 1 on pinned
+          points and 2 on handle points (0: free), for example made with a Calculator or by
+          Edit ▸ Find Data and Mark. The handle points move by Handle Translation. With this,
+          Centres and Target Centres are not used. None: centres come from Centres.
+        </Documentation>
+      </StringVectorProperty>
+      <DoubleVectorProperty name="HandleTranslation" command="SetHandleTranslation"
+                            number_of_elements="3" default_values="0 0 0">
+        <Documentation>With Constraint Array: the motion of the handle points (value 2).</Documentation>
+      </DoubleVectorProperty>
+      <IntVectorProperty name="MaximumNumberOfCentres" command="SetMaximumNumberOfCentres"
+                         number_of_elements="1" default_values="1000" panel_visibility="advanced">
+        <IntRangeDomain name="range" min="4" />
+        <Documentation>
+          With Constraint Array: at most this many of the marked points become centres (a
+          farthest-point sample); the fit costs grow with the cube of this number.
+        </Documentation>
+      </IntVectorProperty>
       <IntVectorProperty name="Kernel" command="SetKernel" number_of_elements="1" default_values="0">
         <EnumerationDomain name="enum">
           <Entry value="0" text="Triharmonic r^3" />

@@ -8,9 +8,9 @@ import os
 import sys
 import tarfile
 
-from paraview.simple import (GetActiveViewOrCreate, LoadPlugin, Render, ResetCamera,
-                             SaveData, SaveScreenshot, Show, Hide, Transform,
-                             XMLPolyDataReader, XMLUnstructuredGridReader, ColorBy)
+from paraview.simple import (Calculator, ColorBy, GetActiveViewOrCreate, LoadPlugin, Render,
+                             ResetCamera, SaveData, SaveScreenshot, Show, Transform,
+                             XMLPolyDataReader, XMLUnstructuredGridReader)
 
 plugin, out_dir = sys.argv[1], sys.argv[2]
 repo = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
@@ -106,7 +106,16 @@ for offset, (mode, f) in zip((-8.0, -4.0, 7.0), barr.items()):
     placed.append(moved)
 render(placed, "beams", colour_by=("POINTS", "Temperature"))
 
-# 2. The armadillo, twisted about its vertical axis and bent forward.
+# 2. RBF handle deformation: the beam's bottom end pinned, its top end dragged sideways.
+regions = Calculator(Input=beam, ResultArrayName="Region", ResultArrayType="Int",
+                     Function="(coordsZ < -4) + 2 * (coordsZ > 4)")
+dragged = RBFHandleDeformation(Input=regions, ConstraintArray="Region",  # noqa: F821
+                               HandleTranslation=[3.0, 0.0, -1.0])
+SaveData(os.path.join(out_dir, "beam_rbf.vtu"), proxy=dragged)
+print("wrote", os.path.join(out_dir, "beam_rbf.vtu"))
+render([dragged], "beam_rbf", colour_by=("POINTS", "Region"))
+
+# 3. The armadillo, twisted about its vertical axis and bent forward.
 armadillo_file = armadillo_vtp()
 if armadillo_file:
     armadillo = XMLPolyDataReader(FileName=[armadillo_file])
@@ -119,7 +128,15 @@ if armadillo_file:
     bent = TwistBendTaper(Input=armadillo, Mode="Bend", Rate=70.0 / height,  # noqa: F821
                           Origin=[centre[0], b[2], centre[2]], Axis=[0, 1, 0],
                           BendDirection=[0, 0, 1])
-    for name, f in (("armadillo_twist", twisted), ("armadillo_bend", bent)):
+    # Pin the feet, pull the top of the body forward (RBF, at most 500 centres).
+    marks = Calculator(Input=armadillo, ResultArrayName="Region", ResultArrayType="Int",
+                       Function="(coordsY < %g) + 2 * (coordsY > %g)"
+                       % (b[2] + 0.12 * height, b[3] - 0.2 * height))
+    pulled = RBFHandleDeformation(Input=marks, ConstraintArray="Region",  # noqa: F821
+                                  MaximumNumberOfCentres=500,
+                                  HandleTranslation=[0, -0.05 * height, 0.3 * height])
+    for name, f in (("armadillo_twist", twisted), ("armadillo_bend", bent),
+                    ("armadillo_rbf", pulled)):
         path = os.path.join(out_dir, name + ".vtp")
         SaveData(path, proxy=f)
         print("wrote", path)
@@ -134,5 +151,6 @@ if armadillo_file:
             v.CameraFocalPoint = centre
             v.CameraViewUp = [0, 1, 0]
 
-        render([f], name, camera=front if name.endswith("twist") else side)
+        render([f], name, camera=front if name.endswith("twist") else side,
+               colour_by=("POINTS", "Region") if name.endswith("rbf") else None)
 print("demo done: results in", out_dir)

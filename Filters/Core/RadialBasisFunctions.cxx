@@ -9,6 +9,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <limits>
 #include <numeric>
 #include <sstream>
 #include <type_traits>
@@ -190,6 +191,32 @@ double RBFValue(const RBFParameters& p, double r)
 double RBFDerivativeOverR(const RBFParameters& p, double r)
 {
   return WithKernel(p, [r](auto kernel) { return kernel.DOverR(r); });
+}
+
+std::vector<Eigen::Index> FarthestPointSample(const Eigen::MatrixX3d& points, std::size_t count)
+{
+  const Eigen::Index n = points.rows();
+  std::vector<Eigen::Index> chosen;
+  if (count >= static_cast<std::size_t>(n))
+  {
+    chosen.resize(n);
+    std::iota(chosen.begin(), chosen.end(), 0);
+    return chosen;
+  }
+  if (count == 0 || n == 0)
+  {
+    return chosen;
+  }
+  Eigen::VectorXd distance = Eigen::VectorXd::Constant(n, std::numeric_limits<double>::infinity());
+  Eigen::Index next = 0;
+  while (chosen.size() < count)
+  {
+    chosen.push_back(next);
+    const Eigen::RowVector3d c = points.row(next);
+    distance = distance.cwiseMin((points.rowwise() - c).rowwise().squaredNorm());
+    distance.maxCoeff(&next);
+  }
+  return chosen;
 }
 
 RBFInterpolant::RBFInterpolant()

@@ -27,6 +27,7 @@
 #include <cstddef>
 #include <memory>
 #include <string>
+#include <vector>
 
 namespace deform
 {
@@ -55,6 +56,12 @@ double RBFValue(const RBFParameters& p, double r);
 
 /** phi'(r) / r of `kernel` (the gradient of phi(|x - c|) is this times (x - c)); finite at r = 0. */
 double RBFDerivativeOverR(const RBFParameters& p, double r);
+
+/**
+ * Farthest point sampling: `count` row indices of `points` (n x 3), starting from row 0,
+ * each next one the point farthest from those chosen. All rows if count >= n. O(n count).
+ */
+std::vector<Eigen::Index> FarthestPointSample(const Eigen::MatrixX3d& points, std::size_t count);
 
 class RBFInterpolant
 {

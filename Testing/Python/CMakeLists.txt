@@ -13,3 +13,12 @@ set_tests_properties(Python.PvpythonPlugin PROPERTIES ENVIRONMENT "PYTHONPATH=${
 add_test(NAME Python.RBF
   COMMAND /usr/bin/python3 -m pytest -q -p no:cacheprovider "${CMAKE_CURRENT_SOURCE_DIR}/test_rbf_python.py")
 set_tests_properties(Python.RBF PROPERTIES ENVIRONMENT "PYTHONPATH=${DEFORM_PYTHONPATH}")
+
+# The example state file (pin the bottom of a mesh, drag its top) loads and works.
+find_program(DEFORM_XVFB_RUN_PY NAMES xvfb-run REQUIRED)
+add_test(NAME Python.ExampleStatePinAndDrag
+  COMMAND "${DEFORM_XVFB_RUN_PY}" -a "${DEFORM_PVPYTHON}" "${CMAKE_CURRENT_SOURCE_DIR}/example_state.py"
+    "${CMAKE_SOURCE_DIR}/Data/Examples/rbf_pin_and_drag.py")
+set_tests_properties(Python.ExampleStatePinAndDrag PROPERTIES
+  ENVIRONMENT "PV_PLUGIN_PATH=$<TARGET_FILE_DIR:Deform>;PYTHONPATH=${DEFORM_PYTHONPATH}"
+  TIMEOUT 120 RUN_SERIAL ON)

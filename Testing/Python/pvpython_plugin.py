@@ -24,6 +24,7 @@ def check(condition, what):
 
 # The proxy is named after its label, "Twist Bend Taper".
 sphere = Sphere(Center=[1.0, 2.0, 3.0], Radius=0.5, ThetaResolution=16, PhiResolution=12)
+sphere.UpdatePipeline()  # so that the bounds domain sees real bounds
 f = TwistBendTaper(Input=sphere)  # noqa: F821 (defined by LoadPlugin)
 
 # Defaults, as documented in the XML.
