@@ -898,17 +898,17 @@ bool vtkDeformationFilter::MapPoints(vtkPointSet* input, vtkPointSet* output, bo
   auto process = [&](vtkIdType first, vtkIdType m, const double* in, double* out) {
     double J[9 * BlockSize];
     this->EvaluateBoundPoints(first, m, in, out, needJacobian && analytic ? J : nullptr);
+    if (displacement)
+    {
+      double d[3 * BlockSize];
+      for (vtkIdType i = 0; i < 3 * m; ++i)
+      {
+        d[i] = out[i] - in[i];
+      }
+      WriteTuples(displacement, first, m, d);
+    }
     if (!needJacobian)
     {
-      if (displacement)
-      {
-        double d[3 * BlockSize];
-        for (vtkIdType i = 0; i < 3 * m; ++i)
-        {
-          d[i] = out[i] - in[i];
-        }
-        WriteTuples(displacement, first, m, d);
-      }
       return;
     }
     if (!analytic)
@@ -930,15 +930,6 @@ bool vtkDeformationFilter::MapPoints(vtkPointSet* input, vtkPointSet* output, bo
     if (determinant)
     {
       WriteTuples(determinant, first, m, det);
-    }
-    if (displacement)
-    {
-      double d[3 * BlockSize];
-      for (vtkIdType i = 0; i < 3 * m; ++i)
-      {
-        d[i] = out[i] - in[i];
-      }
-      WriteTuples(displacement, first, m, d);
     }
   };
 

@@ -2,7 +2,9 @@
 // points, with every core and with one, side by side with vtkWarpVector run in the same
 // process (the memory-bound "touch every point once" floor), as ratios.
 //
-// Usage: DeformBenchmark [barr|rbf|all] [--vtk-2000] [number of points ...]
+// Usage: DeformBenchmark [barr|rbf|all] [--vtk-2000] [--mesh FILE.vtp] [number of points ...]
+//   --mesh: also run the RBF table on this surface (the demo writes the armadillo to
+//           build/demo/armadillo.vtp)
 //   barr: Barr's twist/bend/taper vs vtkWarpVector     (default sizes 1M and 10M)
 //   rbf:  RBF handle deformation vs vtkThinPlateSplineTransform + vtkTransformFilter,
 //         with 500, 1000 and 2000 triharmonic centres and 10000 Wendland centres
@@ -22,11 +24,13 @@
 #include "vtkTransformFilter.h"
 #include "vtkTrivialProducer.h"
 #include "vtkWarpVector.h"
+#include "vtkXMLPolyDataReader.h"
 
 #include <sys/resource.h>
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <functional>
@@ -126,23 +130,26 @@ double Seconds(const std::function<void()>& run)
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
 
-// k centres spread through the cloud's cube, and targets: the top ones lifted, the rest pinned.
-void MakeCentres(int k, vtkPolyData* rest, vtkPolyData* moved, double lift)
+// k centres spread through the input's bounding box, and targets: the centres in the top
+// fifth (along z) lifted by `lift` times the box height, the rest pinned.
+void MakeCentres(int k, const double bounds[6], vtkPolyData* rest, vtkPolyData* moved, double lift)
 {
   vtkNew<vtkPoints> a;
   vtkNew<vtkPoints> b;
   vtkNew<vtkMinimalStandardRandomSequence> random;
   random->SetSeed(7);
+  const double height = bounds[5] - bounds[4];
   for (int j = 0; j < k; ++j)
   {
     double x[3];
-    for (double& c : x)
+    for (int d = 0; d < 3; ++d)
     {
-      c = random->GetNextRangeValue(-1.2, 1.2);
+      const double pad = 0.1 * (bounds[2 * d + 1] - bounds[2 * d]);
+      x[d] = random->GetNextRangeValue(bounds[2 * d] - pad, bounds[2 * d + 1] + pad);
     }
     a->InsertNextPoint(x);
-    const double up = x[2] > 0.6 ? lift * (x[2] - 0.6) : 0.0;
-    b->InsertNextPoint(x[0], x[1], x[2] + up);
+    const double top = bounds[5] - 0.2 * height;
+    b->InsertNextPoint(x[0], x[1], x[2] + (x[2] > top ? lift * (x[2] - top) : 0.0));
   }
   rest->SetPoints(a);
   moved->SetPoints(b);
@@ -187,12 +194,15 @@ void BenchmarkBarr(const std::vector<vtkIdType>& sizes, int cores)
   }
 }
 
-void BenchmarkRBF(vtkIdType n, int cores, bool vtk2000)
+void BenchmarkRBF(vtkPolyData* cloud, const std::string& what, int cores, bool vtk2000)
 {
-  auto cloud = MakeCloud(n);
-  cloud->GetPointData()->SetVectors(nullptr); // points only, as vtkTransformFilter
-  std::printf("\nRBF handle deformation on %lld points (float), %d cores, backend %s\n",
-    static_cast<long long>(n), cores, vtkSMPTools::GetBackend());
+  const vtkIdType n = cloud->GetNumberOfPoints();
+  double bounds[6];
+  cloud->GetBounds(bounds);
+  const double diagonal = std::sqrt((bounds[1] - bounds[0]) * (bounds[1] - bounds[0]) +
+    (bounds[3] - bounds[2]) * (bounds[3] - bounds[2]) + (bounds[5] - bounds[4]) * (bounds[5] - bounds[4]));
+  std::printf("\nRBF handle deformation on %s, %lld points, %d cores, backend %s\n",
+    what.c_str(), static_cast<long long>(n), cores, vtkSMPTools::GetBackend());
   std::printf("%-30s %10s %10s %10s %12s %12s %10s\n", "centres / kernel", "bind+eval",
     "re-deform", "1 thread", "VTK TPS", "VTK / ours", "Mpts/s");
   struct Case
@@ -208,12 +218,12 @@ void BenchmarkRBF(vtkIdType n, int cores, bool vtk2000)
     { 1000, vtkRBFDeformation::TRIHARMONIC, "triharmonic r^3", true },
     { 2000, vtkRBFDeformation::TRIHARMONIC, "triharmonic r^3", vtk2000 },
     { 2000, vtkRBFDeformation::BIHARMONIC, "biharmonic r (= VTK's R)", false },
-    { 10000, vtkRBFDeformation::WENDLAND, "Wendland, radius 0.25", false } };
+    { 10000, vtkRBFDeformation::WENDLAND, "Wendland, r = 0.06 diag", false } };
   for (const Case& c : cases)
   {
     vtkNew<vtkPolyData> rest;
     vtkNew<vtkPolyData> moved;
-    MakeCentres(c.Centres, rest, moved, 0.5);
+    MakeCentres(c.Centres, bounds, rest, moved, 0.5);
     vtkNew<vtkTrivialProducer> targets;
     targets->SetOutput(moved);
     vtkNew<vtkRBFDeformation> rbf;
@@ -221,12 +231,12 @@ void BenchmarkRBF(vtkIdType n, int cores, bool vtk2000)
     rbf->SetInputData(1, rest);
     rbf->SetInputConnection(2, targets->GetOutputPort());
     rbf->SetKernel(c.Kernel);
-    rbf->SetSupportRadius(0.25);
+    rbf->SetSupportRadius(0.06 * diagonal);
     const double first = Seconds([&] { rbf->Update(); });
     // Move the targets: a re-solve and an evaluation, no new factorisation.
     vtkNew<vtkPolyData> moved2;
     vtkNew<vtkPolyData> unused;
-    MakeCentres(c.Centres, unused, moved2, 0.8);
+    MakeCentres(c.Centres, bounds, unused, moved2, 0.8);
     targets->SetOutput(moved2);
     const double again = Seconds([&] { rbf->Update(); });
     double single = 0;
@@ -272,6 +282,7 @@ int main(int argc, char* argv[])
   std::setvbuf(stdout, nullptr, _IOLBF, 0); // rows appear as they are measured
   std::string which = "all";
   bool vtk2000 = false;
+  std::string mesh;
   std::vector<vtkIdType> sizes;
   for (int i = 1; i < argc; ++i)
   {
@@ -283,6 +294,10 @@ int main(int argc, char* argv[])
     else if (arg == "--vtk-2000")
     {
       vtk2000 = true;
+    }
+    else if (arg == "--mesh" && i + 1 < argc)
+    {
+      mesh = argv[++i];
     }
     else
     {
@@ -299,7 +314,19 @@ int main(int argc, char* argv[])
   }
   if (which == "rbf" || which == "all")
   {
-    BenchmarkRBF(sizes.empty() ? 1000000 : sizes.front(), cores, vtk2000);
+    if (!mesh.empty())
+    {
+      vtkNew<vtkXMLPolyDataReader> reader;
+      reader->SetFileName(mesh.c_str());
+      reader->Update();
+      vtkNew<vtkPolyData> surface;
+      surface->ShallowCopy(reader->GetOutput());
+      surface->GetPointData()->Initialize(); // points only, as vtkTransformFilter
+      BenchmarkRBF(surface, mesh, cores, vtk2000);
+    }
+    auto cloud = MakeCloud(sizes.empty() ? 1000000 : sizes.front());
+    cloud->GetPointData()->SetVectors(nullptr); // points only, as vtkTransformFilter
+    BenchmarkRBF(cloud, "a random point cloud (float)", cores, vtk2000);
   }
   return 0;
 }
