@@ -434,6 +434,11 @@ void vtkDeformationFilter::SetControlPorts(const char* controlType, bool restOpt
   this->SetNumberOfInputPorts(3);
 }
 
+void vtkDeformationFilter::UpdateBindProgress(double fraction)
+{
+  this->UpdateProgress(0.5 * std::min(1.0, std::max(0.0, fraction)));
+}
+
 void vtkDeformationFilter::BindingParametersModified()
 {
   this->BindingParametersTime.Modified();
@@ -728,7 +733,7 @@ void vtkDeformationFilter::Fail(vtkPointSet* output, const std::string& message)
 
 //------------------------------------------------------------------------------
 std::vector<GeometricArray> vtkDeformationFilter::CollectGeometricArrays(
-  vtkDataSetAttributes* attributes)
+  vtkDataSetAttributes* attributes, vtkIdType expectedTuples)
 {
   std::vector<GeometricArray> arrays;
   auto add = [&](vtkDataArray* array, bool isNormal) {
@@ -748,6 +753,13 @@ std::vector<GeometricArray> vtkDeformationFilter::CollectGeometricArrays(
       vtkWarningMacro(<< "Array '" << (array->GetName() ? array->GetName() : "")
                       << "' has " << array->GetNumberOfComponents()
                       << " components, not 3; it is passed through untransformed.");
+      return;
+    }
+    if (array->GetNumberOfTuples() != expectedTuples)
+    {
+      vtkWarningMacro(<< "Array '" << (array->GetName() ? array->GetName() : "") << "' has "
+                      << array->GetNumberOfTuples() << " tuples for " << expectedTuples
+                      << " points or cells; it is passed through untransformed.");
       return;
     }
     GeometricArray a;
@@ -856,7 +868,7 @@ bool vtkDeformationFilter::MapPoints(vtkPointSet* input, vtkPointSet* output, bo
 
   // What each block produces besides its points.
   const std::vector<GeometricArray> arrays =
-    identity ? std::vector<GeometricArray>() : this->CollectGeometricArrays(input->GetPointData());
+    identity ? std::vector<GeometricArray>() : this->CollectGeometricArrays(input->GetPointData(), n);
   const int type = inPoints->GetDataType();
   const int outType = type == VTK_FLOAT || type == VTK_DOUBLE ? type : VTK_DOUBLE;
   auto newArray = [&](const char* name, int components) {
@@ -947,7 +959,8 @@ bool vtkDeformationFilter::MapPoints(vtkPointSet* input, vtkPointSet* output, bo
       worker(inPoints->GetData(), outPoints->GetData());
     }
     nonFinite = worker.NonFinite;
-    this->UpdateProgress(static_cast<double>(end) / n);
+    this->UpdateProgress(
+      this->ProgressOffset + (1.0 - this->ProgressOffset) * static_cast<double>(end) / n);
     if (this->CheckAbort())
     {
       output->Initialize();
@@ -987,7 +1000,8 @@ bool vtkDeformationFilter::MapPoints(vtkPointSet* input, vtkPointSet* output, bo
 //------------------------------------------------------------------------------
 void vtkDeformationFilter::MapCellArrays(vtkPointSet* input, vtkPointSet* output)
 {
-  const std::vector<GeometricArray> arrays = this->CollectGeometricArrays(input->GetCellData());
+  const std::vector<GeometricArray> arrays =
+    this->CollectGeometricArrays(input->GetCellData(), input->GetNumberOfCells());
   const vtkIdType nc = input->GetNumberOfCells();
   if (arrays.empty() || nc == 0)
   {
@@ -1071,6 +1085,7 @@ int vtkDeformationFilter::RequestData(
   const bool identity = this->GetNumberOfControlPorts() > 0 && this->IsIdentity(rest, deformed);
 
   // 3. Bind, only when the input, the rest control or a binding parameter changed.
+  this->ProgressOffset = 0.0;
   BindKey key;
   key.Valid = true;
   key.Input = this->BindDependsOnInput() ? original : nullptr;
@@ -1081,8 +1096,16 @@ int vtkDeformationFilter::RequestData(
   {
     this->Internal->Bound = BindKey();
     this->SetProgressText("Binding");
+    this->UpdateProgress(0.0);
     problem = this->Bind(input, rest);
     ++this->BindCount;
+    this->UpdateProgress(0.5);
+    this->ProgressOffset = 0.5;
+    if (problem.empty() && this->CheckAbort())
+    {
+      output->Initialize(); // aborted: an empty output, and bind again next time
+      return 1;
+    }
     if (!problem.empty())
     {
       this->Fail(output, problem);

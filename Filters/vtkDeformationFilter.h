@@ -228,6 +228,12 @@ protected:
   /** Subclasses call this from the setters of parameters that Bind depends on. */
   void BindingParametersModified();
 
+  /**
+   * Subclasses call this during a long Bind with the fraction done (0 to 1): the progress
+   * bar moves (the bind takes the first half of the progress range when it runs).
+   */
+  void UpdateBindProgress(double fraction);
+
   // --- Pipeline ---------------------------------------------------------------------
   int FillInputPortInformation(int port, vtkInformation* info) override;
   int RequestDataObject(vtkInformation*, vtkInformationVector**, vtkInformationVector*) override;
@@ -247,6 +253,7 @@ protected:
   std::vector<std::string> GeometricNormalArrays;
   std::string ControlDataType;
   bool RestControlOptional = false;
+  double ProgressOffset = 0.0; // where the evaluation's progress starts (after a bind)
   vtkTimeStamp BindingParametersTime;
 
 private:
@@ -262,7 +269,8 @@ private:
   std::string CheckControl(vtkDataObject* rest, vtkDataObject* deformed);
   bool MapPoints(vtkPointSet* input, vtkPointSet* output, bool identity);
   void MapCellArrays(vtkPointSet* input, vtkPointSet* output);
-  std::vector<GeometricArray> CollectGeometricArrays(vtkDataSetAttributes* attributes);
+  std::vector<GeometricArray> CollectGeometricArrays(
+    vtkDataSetAttributes* attributes, vtkIdType expectedTuples);
   void InstallGeometricArrays(
     const std::vector<GeometricArray>& arrays, vtkDataSetAttributes* output);
   void JacobiansOfPositions(

@@ -3,6 +3,7 @@
 #include "RadialBasisFunctions.h"
 
 #include "vtkDataArray.h"
+#include "vtkMultiProcessController.h"
 #include "vtkObjectFactory.h"
 #include "vtkPointData.h"
 #include "vtkPointSet.h"
@@ -227,6 +228,13 @@ std::string vtkRBFDeformation::Bind(vtkPointSet* input, vtkDataObject* rest)
   this->Internal->IsHandle.clear();
   if (!this->ConstraintArray.empty())
   {
+    vtkMultiProcessController* controller = vtkMultiProcessController::GetGlobalController();
+    if (controller && controller->GetNumberOfProcesses() > 1)
+    {
+      vtkWarningMacro(<< "Constraint Array takes the centres from this rank's piece of the "
+                      << "input, so pieces deform independently; in parallel runs give the "
+                      << "centres on port 1 instead (for example Extract Selection).");
+    }
     vtkDataArray* marks = input->GetPointData()->GetArray(this->ConstraintArray.c_str());
     if (!marks || marks->GetNumberOfComponents() != 1)
     {
@@ -259,14 +267,16 @@ std::string vtkRBFDeformation::Bind(vtkPointSet* input, vtkDataObject* rest)
       this->Internal->IsHandle.push_back(marks->GetTuple1(ids[sample[j]]) == 2);
     }
     const std::string problem = this->Internal->Interpolant.Fit(this->Internal->Rest,
-      MakeParameters(this->Kernel, this->ShapeParameter, this->SupportRadius, this->Smoothing));
+      MakeParameters(this->Kernel, this->ShapeParameter, this->SupportRadius, this->Smoothing),
+      [this](double f) { this->UpdateBindProgress(f); });
     return problem.empty() ? problem
                            : std::string(this->GetClassName()) + ": the points marked in '" +
         this->ConstraintArray + "': " + problem;
   }
   this->Internal->Rest = PointsOf(vtkPointSet::SafeDownCast(rest));
   const std::string problem = this->Internal->Interpolant.Fit(this->Internal->Rest,
-    MakeParameters(this->Kernel, this->ShapeParameter, this->SupportRadius, this->Smoothing));
+    MakeParameters(this->Kernel, this->ShapeParameter, this->SupportRadius, this->Smoothing),
+    [this](double f) { this->UpdateBindProgress(f); });
   return problem.empty() ? problem
                          : std::string(this->GetClassName()) + ": centres (port 1): " + problem;
 }

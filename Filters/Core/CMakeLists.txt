@@ -26,3 +26,6 @@ install(TARGETS DeformCore EXPORT DeformCore
 install(FILES ${headers} DESTINATION "${CMAKE_INSTALL_INCLUDEDIR}/Deform/Core")
 install(EXPORT DeformCore NAMESPACE Deform:: FILE DeformCore-targets.cmake
   DESTINATION "${Deform_CMAKE_DESTINATION}")
+# The build tree is usable with find_package(Deform) too (-DDeform_DIR=build/lib/cmake/Deform).
+export(EXPORT DeformCore NAMESPACE Deform::
+  FILE "${CMAKE_BINARY_DIR}/${Deform_CMAKE_DESTINATION}/DeformCore-targets.cmake")

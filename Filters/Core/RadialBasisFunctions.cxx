@@ -255,8 +255,15 @@ std::string RBFInterpolant::Validate(const RBFParameters& p)
   return std::string();
 }
 
-std::string RBFInterpolant::Fit(const Eigen::MatrixX3d& centres, const RBFParameters& p)
+std::string RBFInterpolant::Fit(const Eigen::MatrixX3d& centres, const RBFParameters& p,
+  const std::function<void(double)>& progress)
 {
+  auto report = [&progress](double f) {
+    if (progress)
+    {
+      progress(f);
+    }
+  };
   this->Internal.reset(new Internals);
   Internals& I = *this->Internal;
   std::string problem = Validate(p);
@@ -343,7 +350,9 @@ std::string RBFInterpolant::Fit(const Eigen::MatrixX3d& centres, const RBFParame
       return "The centres lie on one plane (or line); a linear polynomial needs 4 centres that "
              "span 3D. Add a centre off that plane.";
     }
+    report(0.3);
     I.Sparse.compute(system);
+    report(0.9);
     if (I.Sparse.info() != Eigen::Success || !(I.Sparse.vectorD().minCoeff() > 0))
     {
       this->Internal.reset(new Internals);
@@ -384,12 +393,15 @@ std::string RBFInterpolant::Fit(const Eigen::MatrixX3d& centres, const RBFParame
       return 0;
     });
     I.A.diagonal().array() += sign * p.Smoothing;
+    report(0.2);
     if (k > 4)
     {
       Eigen::MatrixXd M = I.QR.householderQ().adjoint() * I.A;
       M = M * I.QR.householderQ();
       const Eigen::MatrixXd N = M.bottomRightCorner(k - 4, k - 4);
+      report(0.5);
       I.Projected.compute(N);
+      report(0.9);
       const auto d = I.Projected.vectorD().cwiseAbs();
       if (I.Projected.info() != Eigen::Success || !(d.minCoeff() > 1e-13 * d.maxCoeff()))
       {

@@ -25,6 +25,7 @@
 #include <Eigen/Core>
 
 #include <cstddef>
+#include <functional>
 #include <memory>
 #include <string>
 #include <vector>
@@ -78,8 +79,10 @@ public:
    * Factor the interpolation system for `centres` (k x 3, one centre per row).
    * Returns "" or a message: fewer than 4 centres, coplanar centres, duplicate centres,
    * non-finite values, or a singular system. On failure the interpolant is empty.
+   * `progress`, if given, is called with the fraction done (0 to 1) between the steps.
    */
-  std::string Fit(const Eigen::MatrixX3d& centres, const RBFParameters& p);
+  std::string Fit(const Eigen::MatrixX3d& centres, const RBFParameters& p,
+    const std::function<void(double)>& progress = {});
 
   /**
    * Compute the weights for prescribed displacements at the centres (k x 3, row j for

@@ -23,6 +23,7 @@
 #include <Eigen/Dense>
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdlib>
 #include <functional>
@@ -872,4 +873,48 @@ TEST(RBFDeformationFilter, LargeThreadedRunMatchesTheCoreInterpolant)
   core.MapPoints(static_cast<std::size_t>(n), in.data(), want.data(), nullptr);
   EXPECT_LT((got - Mat(want)).cwiseAbs().maxCoeff(), 1e-12);
   EXPECT_GT((got - query).rowwise().norm().maxCoeff(), 1e-2);
+}
+
+namespace
+{
+class ProgressValues : public vtkCommand
+{
+public:
+  static ProgressValues* New() { return new ProgressValues; }
+  void Execute(vtkObject*, unsigned long, void* data) override
+  {
+    this->Values.push_back(*static_cast<double*>(data));
+  }
+  std::vector<double> Values;
+};
+} // namespace
+
+TEST(RBFDeformationFilter, TheProgressBarMovesDuringTheBind)
+{
+  const Mat centres = RandomMatrix(400, 31, -1, 1);
+  vtkNew<vtkRBFDeformation> filter;
+  vtkNew<ProgressValues> progress;
+  filter->AddObserver(vtkCommand::ProgressEvent, progress);
+  filter->SetInputData(0, Cloud(RandomMatrix(2000, 32, -1, 1)));
+  filter->SetInputData(1, Cloud(centres));
+  filter->SetInputData(2, Cloud(centres.array() + 0.1));
+  filter->Update();
+  ASSERT_EQ(filter->GetBindCount(), 1);
+  int duringBind = 0;
+  for (double v : progress->Values)
+  {
+    duringBind += v > 0 && v < 0.5 ? 1 : 0;
+  }
+  EXPECT_GE(duringBind, 2) << "the fit reports its steps";
+  ASSERT_FALSE(progress->Values.empty());
+  EXPECT_DOUBLE_EQ(progress->Values.back(), 1.0);
+  EXPECT_TRUE(std::is_sorted(progress->Values.begin(), progress->Values.end()));
+
+  // A re-deformation (no bind) still ends at 1.
+  progress->Values.clear();
+  filter->SetInputData(2, Cloud(centres.array() + 0.2));
+  filter->Update();
+  EXPECT_EQ(filter->GetBindCount(), 1);
+  ASSERT_FALSE(progress->Values.empty());
+  EXPECT_DOUBLE_EQ(progress->Values.back(), 1.0);
 }
