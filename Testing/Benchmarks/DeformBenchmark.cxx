@@ -9,6 +9,7 @@
 //   rbf:  RBF handle deformation vs vtkThinPlateSplineTransform + vtkTransformFilter,
 //         with 500, 1000 and 2000 triharmonic centres and 10000 Wendland centres
 //         (default 1M points; VTK at 2000 centres only with --vtk-2000: many minutes)
+#include "RadialBasisFunctions.h"
 #include "vtkDeformationFilter.h"
 #include "vtkGlobalDeformation.h"
 #include "vtkRBFDeformation.h"
@@ -203,8 +204,8 @@ void BenchmarkRBF(vtkPolyData* cloud, const std::string& what, int cores, bool v
     (bounds[3] - bounds[2]) * (bounds[3] - bounds[2]) + (bounds[5] - bounds[4]) * (bounds[5] - bounds[4]));
   std::printf("\nRBF handle deformation on %s, %lld points, %d cores, backend %s\n",
     what.c_str(), static_cast<long long>(n), cores, vtkSMPTools::GetBackend());
-  std::printf("%-30s %10s %10s %10s %12s %12s %10s\n", "centres / kernel", "bind+eval",
-    "re-deform", "1 thread", "VTK TPS", "VTK / ours", "Mpts/s");
+  std::printf("%-30s %8s %8s %10s %10s %10s %12s %12s %8s\n", "centres / kernel", "fit",
+    "solve", "bind+eval", "re-deform", "1 thread", "VTK TPS", "VTK / ours", "Mpts/s");
   struct Case
   {
     int Centres;
@@ -256,20 +257,39 @@ void BenchmarkRBF(vtkPolyData* cloud, const std::string& what, int cores, bool v
       apply->SetTransform(tps);
       vtk = Seconds([&] { apply->Update(); });
     }
+    // The core alone: factorisation (fit) and one back-substitution (solve).
+    Eigen::MatrixX3d centres(c.Centres, 3);
+    Eigen::MatrixX3d displacement(c.Centres, 3);
+    for (int j = 0; j < c.Centres; ++j)
+    {
+      double x[3];
+      double y[3];
+      rest->GetPoint(j, x);
+      moved->GetPoint(j, y);
+      centres.row(j) << x[0], x[1], x[2];
+      displacement.row(j) << y[0] - x[0], y[1] - x[1], y[2] - x[2];
+    }
+    deform::RBFParameters parameters;
+    parameters.Kernel = static_cast<deform::RBFKernel>(c.Kernel);
+    parameters.SupportRadius = 0.06 * diagonal;
+    deform::RBFInterpolant interpolant;
+    const double fit = Seconds([&] { interpolant.Fit(centres, parameters); });
+    const double solve = Seconds([&] { interpolant.Solve(displacement); });
     char label[64];
     std::snprintf(label, sizeof(label), "%5d %s", c.Centres, c.Name);
     if (vtk > 0)
     {
-      std::printf("%-30s %9.3fs %9.3fs %9.3fs %11.3fs %11.1fx %10.2f\n", label, first, again,
-        single, vtk, vtk / first, n / again / 1e6);
+      std::printf("%-30s %7.3fs %7.4fs %9.3fs %9.3fs %9.3fs %11.3fs %11.1fx %8.2f\n", label,
+        fit, solve, first, again, single, vtk, vtk / first, n / again / 1e6);
     }
     else
     {
-      std::printf("%-30s %9.3fs %9.3fs %9.3fs %12s %12s %10.2f\n", label, first, again, single,
-        "-", "-", n / again / 1e6);
+      std::printf("%-30s %7.3fs %7.4fs %9.3fs %9.3fs %9.3fs %12s %12s %8.2f\n", label, fit,
+        solve, first, again, single, "-", "-", n / again / 1e6);
     }
   }
-  std::printf("bind+eval: first update (factorisation, solve, evaluation); re-deform: update\n"
+  std::printf("fit, solve: deform::RBFInterpolant alone (factorisation; one back-substitution).\n"
+              "bind+eval: first update (factorisation, solve, evaluation); re-deform: update\n"
               "after the targets move (solve and evaluation only); 1 thread: re-deform on one\n"
               "thread; VTK TPS: vtkThinPlateSplineTransform (basis R) through vtkTransformFilter,\n"
               "end to end, compared with our bind+eval.\n");
