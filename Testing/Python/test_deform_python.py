@@ -140,3 +140,24 @@ def test_multiblock_input_deforms_each_block():
     assert isinstance(out.GetBlock(1), vtkStructuredGrid)
     before = np.array([image.GetPoint(i) for i in range(image.GetNumberOfPoints())])
     np.testing.assert_allclose(points_of(out.GetBlock(1)), twist_reference(before, 30.0), atol=1e-12)
+
+
+def test_explicit_structured_grid_keeps_its_type_and_cells():
+    from vtkmodules.vtkFiltersCore import vtkImageDataToExplicitStructuredGrid
+    from vtkmodules.vtkImagingCore import vtkRTAnalyticSource
+
+    source = vtkRTAnalyticSource()
+    source.SetWholeExtent(-2, 2, -2, 2, -2, 2)
+    explicit = vtkImageDataToExplicitStructuredGrid()
+    explicit.SetInputConnection(source.GetOutputPort())
+    explicit.Update()
+    grid = explicit.GetOutput()
+    f = vtkGlobalDeformation()
+    f.SetInputData(grid)
+    f.SetRate(20.0)
+    f.Update()
+    out = f.GetOutput()
+    assert out.GetClassName() == "vtkExplicitStructuredGrid"
+    assert out.GetNumberOfCells() == grid.GetNumberOfCells() > 0
+    np.testing.assert_allclose(points_of(out), twist_reference(points_of(grid), 20.0), atol=1e-5)
+    assert out.GetPointData().GetArray("RTData") is not None
