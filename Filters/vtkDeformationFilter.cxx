@@ -2,6 +2,8 @@
 
 #include "vtkArrayDispatch.h"
 #include "vtkCellData.h"
+#include "vtkCompositeDataIterator.h"
+#include "vtkCompositeDataSet.h"
 #include "vtkDataArrayRange.h"
 #include "vtkDataObjectTypes.h"
 #include "vtkDoubleArray.h"
@@ -541,6 +543,9 @@ int vtkDeformationFilter::FillInputPortInformation(int port, vtkInformation* inf
     info->Set(vtkAlgorithm::INPUT_REQUIRED_DATA_TYPE(), "vtkPointSet");
     info->Append(vtkAlgorithm::INPUT_REQUIRED_DATA_TYPE(), "vtkImageData");
     info->Append(vtkAlgorithm::INPUT_REQUIRED_DATA_TYPE(), "vtkRectilinearGrid");
+    // Composite datasets are deformed block by block here, not by the executive, so that
+    // the control objects are synchronised across ranks once per execution.
+    info->Append(vtkAlgorithm::INPUT_REQUIRED_DATA_TYPE(), "vtkCompositeDataSet");
     return 1;
   }
   info->Set(vtkAlgorithm::INPUT_REQUIRED_DATA_TYPE(),
@@ -549,6 +554,14 @@ int vtkDeformationFilter::FillInputPortInformation(int port, vtkInformation* inf
   {
     info->Set(vtkAlgorithm::INPUT_IS_OPTIONAL(), 1);
   }
+  return 1;
+}
+
+//------------------------------------------------------------------------------
+int vtkDeformationFilter::FillOutputPortInformation(int, vtkInformation* info)
+{
+  // A point set, or a composite dataset of them: RequestDataObject makes the concrete type.
+  info->Set(vtkDataObject::DATA_TYPE_NAME(), "vtkDataObject");
   return 1;
 }
 
@@ -562,7 +575,7 @@ int vtkDeformationFilter::RequestDataObject(
     return 0;
   }
   const char* outputType = nullptr;
-  if (vtkPointSet::SafeDownCast(input))
+  if (vtkPointSet::SafeDownCast(input) || vtkCompositeDataSet::SafeDownCast(input))
   {
     outputType = input->GetClassName();
   }
@@ -1042,16 +1055,16 @@ void vtkDeformationFilter::MapCellArrays(vtkPointSet* input, vtkPointSet* output
 int vtkDeformationFilter::RequestData(
   vtkInformation*, vtkInformationVector** inputVector, vtkInformationVector* outputVector)
 {
-  vtkDataSet* original = vtkDataSet::GetData(inputVector[0], 0);
-  vtkPointSet* output = vtkPointSet::GetData(outputVector, 0);
-  if (!output)
+  vtkDataObject* inputObject = vtkDataObject::GetData(inputVector[0], 0);
+  vtkDataObject* outputObject = vtkDataObject::GetData(outputVector, 0);
+  if (!inputObject || !outputObject)
   {
-    vtkErrorMacro(<< "No output point set; this is a pipeline set-up error.");
+    vtkErrorMacro(<< "No input or output data object; this is a pipeline set-up error.");
     return 0;
   }
 
-  // 1. Control objects, made available on every rank first (collective, so before any
-  //    rank-local early return).
+  // 1. Control objects, made available on every rank first: collective, so once per
+  //    execution and before any rank-local early return.
   vtkSmartPointer<vtkDataObject> rest;
   vtkSmartPointer<vtkDataObject> deformed;
   if (this->GetNumberOfControlPorts() > 0)
@@ -1064,14 +1077,7 @@ int vtkDeformationFilter::RequestData(
       : nullptr;
   }
 
-  // 2. Check the input, the parameters and the control objects.
-  vtkSmartPointer<vtkPointSet> input = original ? AsPointSet(original) : nullptr;
-  if (!input)
-  {
-    this->Fail(output, std::string(this->GetClassName()) +
-        " needs a vtkPointSet, vtkImageData or vtkRectilinearGrid input on port 0.");
-    return 1;
-  }
+  // 2. Check the parameters and the control objects, once.
   std::string problem = this->ValidateParameters();
   if (problem.empty() && this->GetNumberOfControlPorts() > 0)
   {
@@ -1079,12 +1085,67 @@ int vtkDeformationFilter::RequestData(
   }
   if (!problem.empty())
   {
-    this->Fail(output, problem);
+    outputObject->Initialize();
+    vtkErrorMacro(<< problem);
     return 1;
   }
   const bool identity = this->GetNumberOfControlPorts() > 0 && this->IsIdentity(rest, deformed);
 
-  // 3. Bind, only when the input, the rest control or a binding parameter changed.
+  // 3. Deform the dataset, or each dataset of a composite one.
+  auto* inputs = vtkCompositeDataSet::SafeDownCast(inputObject);
+  if (!inputs)
+  {
+    this->DeformDataSet(vtkDataSet::SafeDownCast(inputObject),
+      vtkPointSet::SafeDownCast(outputObject), rest, deformed, identity);
+    return 1;
+  }
+  auto* outputs = vtkCompositeDataSet::SafeDownCast(outputObject);
+  outputs->CopyStructure(inputs);
+  vtkSmartPointer<vtkCompositeDataIterator> it =
+    vtkSmartPointer<vtkCompositeDataIterator>::Take(inputs->NewIterator());
+  it->SkipEmptyNodesOn();
+  for (it->InitTraversal(); !it->IsDoneWithTraversal(); it->GoToNextItem())
+  {
+    auto* block = vtkDataSet::SafeDownCast(it->GetCurrentDataObject());
+    if (!block)
+    {
+      continue; // not a dataset (a table, say): nothing to deform, left out
+    }
+    vtkSmartPointer<vtkPointSet> deformedBlock;
+    if (vtkPointSet::SafeDownCast(block))
+    {
+      deformedBlock = vtkSmartPointer<vtkPointSet>::Take(vtkPointSet::SafeDownCast(block->NewInstance()));
+    }
+    else
+    {
+      deformedBlock = vtkSmartPointer<vtkStructuredGrid>::New();
+    }
+    if (!this->DeformDataSet(block, deformedBlock, rest, deformed, identity))
+    {
+      outputs->Initialize();
+      return 1;
+    }
+    outputs->SetDataSet(it, deformedBlock);
+  }
+  return 1;
+}
+
+//------------------------------------------------------------------------------
+bool vtkDeformationFilter::DeformDataSet(vtkDataSet* original, vtkPointSet* output,
+  vtkDataObject* rest, vtkDataObject* deformed, bool identity)
+{
+  vtkSmartPointer<vtkPointSet> input = original ? AsPointSet(original) : nullptr;
+  if (!input || !output)
+  {
+    if (output)
+    {
+      this->Fail(output, std::string(this->GetClassName()) +
+          " needs a vtkPointSet, vtkImageData or vtkRectilinearGrid input on port 0.");
+    }
+    return false;
+  }
+
+  // Bind, only when the input, the rest control or a binding parameter changed.
   this->ProgressOffset = 0.0;
   BindKey key;
   key.Valid = true;
@@ -1092,6 +1153,7 @@ int vtkDeformationFilter::RequestData(
   key.InputMTime = this->BindDependsOnInput() ? original->GetMTime() : 0;
   key.RestHash = rest ? HashDataObject(rest) : 0;
   key.ParametersTime = this->BindingParametersTime.GetMTime();
+  std::string problem;
   if (!identity && !(key == this->Internal->Bound))
   {
     this->Internal->Bound = BindKey();
@@ -1104,24 +1166,24 @@ int vtkDeformationFilter::RequestData(
     if (problem.empty() && this->CheckAbort())
     {
       output->Initialize(); // aborted: an empty output, and bind again next time
-      return 1;
+      return false;
     }
     if (!problem.empty())
     {
       this->Fail(output, problem);
-      return 1;
+      return false;
     }
     this->Internal->Bound = key;
   }
 
-  // 4. Evaluate: map the points, and carry the geometric arrays through the map.
+  // Evaluate: map the points, and carry the geometric arrays through the map.
   if (!identity)
   {
     problem = this->PrepareEvaluation(rest, deformed);
     if (!problem.empty())
     {
       this->Fail(output, problem);
-      return 1;
+      return false;
     }
   }
   this->SetProgressText("Deforming");
@@ -1131,13 +1193,13 @@ int vtkDeformationFilter::RequestData(
   output->GetFieldData()->PassData(input->GetFieldData());
   if (!this->MapPoints(input, output, identity))
   {
-    return 1;
+    return false;
   }
   if (!identity)
   {
     this->MapCellArrays(input, output);
   }
-  return 1;
+  return true;
 }
 
 //------------------------------------------------------------------------------

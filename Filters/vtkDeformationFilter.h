@@ -13,7 +13,8 @@
  * This class does the rest, once for all methods:
  *
  * - Ports. Port 0 takes any vtkPointSet, and also vtkImageData and vtkRectilinearGrid
- *   (the output is then a vtkStructuredGrid). A method with a control object has two more
+ *   (the output is then a vtkStructuredGrid), and composite datasets of those (deformed
+ *   block by block, with the same control objects). A method with a control object has two more
  *   ports: port 1 is the control object in its rest pose, port 2 (optional) the same
  *   object deformed. Without port 2 the result is the identity.
  * - Output. Same type and topology as the input, new points of the input's precision.
@@ -236,6 +237,7 @@ protected:
 
   // --- Pipeline ---------------------------------------------------------------------
   int FillInputPortInformation(int port, vtkInformation* info) override;
+  int FillOutputPortInformation(int port, vtkInformation* info) override;
   int RequestDataObject(vtkInformation*, vtkInformationVector**, vtkInformationVector*) override;
   int ExecuteInformation(vtkInformation*, vtkInformationVector**, vtkInformationVector*) override;
   int ComputeInputUpdateExtent(
@@ -267,6 +269,8 @@ private:
   // Steps of RequestData.
   vtkSmartPointer<vtkDataObject> SynchronizeControl(vtkDataObject* control);
   std::string CheckControl(vtkDataObject* rest, vtkDataObject* deformed);
+  bool DeformDataSet(vtkDataSet* input, vtkPointSet* output, vtkDataObject* rest,
+    vtkDataObject* deformed, bool identity);
   bool MapPoints(vtkPointSet* input, vtkPointSet* output, bool identity);
   void MapCellArrays(vtkPointSet* input, vtkPointSet* output);
   std::vector<GeometricArray> CollectGeometricArrays(

@@ -6,6 +6,7 @@
 #include "vtkDoubleArray.h"
 #include "vtkInformation.h"
 #include "vtkInformationVector.h"
+#include "vtkMultiBlockDataSet.h"
 #include "vtkObjectFactory.h"
 #include "vtkPointData.h"
 #include "vtkPolyData.h"
@@ -307,4 +308,49 @@ TEST(DeformationFilterControl, FiniteDifferenceFallbackKeepsNormalsOfATranslatio
     }
     EXPECT_NEAR(det->GetTuple1(i), 1.0, 1e-6);
   }
+}
+
+TEST(DeformationFilterControl, MultiblockInputDeformsEveryBlockWithTheSameControl)
+{
+  auto a = MakeSphere();
+  vtkNew<vtkSphereSource> other;
+  other->SetCenter(5, 0, 0);
+  other->Update();
+  vtkNew<vtkMultiBlockDataSet> blocks;
+  blocks->SetBlock(0, a);
+  blocks->SetBlock(1, other->GetOutput());
+  vtkNew<vtkTestControlTranslation> filter;
+  vtkNew<MessageObserver> messages;
+  messages->Watch(filter);
+  filter->SetInputData(0, blocks);
+  filter->SetInputData(1, MakeControl(0));
+  filter->SetInputData(2, MakeControl(1.5));
+  filter->Update();
+  EXPECT_TRUE(messages->Errors.empty());
+  auto* out = vtkMultiBlockDataSet::SafeDownCast(filter->GetOutputDataObject(0));
+  ASSERT_NE(out, nullptr);
+  for (unsigned int b = 0; b < 2; ++b)
+  {
+    auto* in = vtkPointSet::SafeDownCast(blocks->GetBlock(b));
+    auto* moved = vtkPointSet::SafeDownCast(out->GetBlock(b));
+    ASSERT_NE(moved, nullptr);
+    ASSERT_EQ(moved->GetNumberOfPoints(), in->GetNumberOfPoints());
+    for (vtkIdType i = 0; i < in->GetNumberOfPoints(); ++i)
+    {
+      double x[3];
+      double y[3];
+      in->GetPoint(i, x);
+      moved->GetPoint(i, y);
+      EXPECT_NEAR(y[0], x[0] + 1.5, 1e-6);
+      EXPECT_NEAR(y[1], x[1], 1e-6);
+    }
+  }
+
+  // A bad control empties the whole composite output with one error.
+  messages->Clear();
+  filter->SetInputData(2, MakeControl(0, 7));
+  filter->Update();
+  EXPECT_EQ(messages->Errors.size(), 1u);
+  out = vtkMultiBlockDataSet::SafeDownCast(filter->GetOutputDataObject(0));
+  EXPECT_TRUE(out == nullptr || out->GetNumberOfBlocks() == 0);
 }

@@ -5,6 +5,7 @@
 
 #include "vtkDoubleArray.h"
 #include "vtkMPIController.h"
+#include "vtkMultiBlockDataSet.h"
 #include "vtkNew.h"
 #include "vtkPointData.h"
 #include "vtkPolyData.h"
@@ -13,6 +14,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <algorithm>
 #include <map>
 #include <tuple>
 #include <vector>
@@ -88,6 +90,42 @@ int main(int argc, char* argv[])
       static_cast<long long>(local->GetNumberOfPoints()),
       static_cast<long long>(piece->GetNumberOfPoints()));
     ++failures;
+  }
+
+  // A multiblock input whose second block exists on rank 0 only: the control objects are
+  // synchronised once per execution, not per block, so ranks with fewer blocks do not hang.
+  {
+    vtkNew<vtkMultiBlockDataSet> blocks;
+    blocks->SetNumberOfBlocks(2);
+    blocks->SetBlock(0, piece);
+    if (rank == 0)
+    {
+      vtkNew<vtkSphereSource> extra;
+      extra->SetCenter(3, 0, 0);
+      extra->Update();
+      blocks->SetBlock(1, extra->GetOutput());
+    }
+    vtkNew<vtkTestControlTranslation> composite;
+    composite->SetInputData(0, blocks);
+    composite->SetInputData(1, rest);
+    composite->SetInputData(2, deformed);
+    composite->Update();
+    auto* out = vtkMultiBlockDataSet::SafeDownCast(composite->GetOutputDataObject(0));
+    auto* first = out ? vtkPointSet::SafeDownCast(out->GetBlock(0)) : nullptr;
+    double worst = first ? 0.0 : 1.0;
+    for (vtkIdType i = 0; first && i < first->GetNumberOfPoints(); ++i)
+    {
+      double p[3];
+      double q[3];
+      first->GetPoint(i, p);
+      local->GetPoint(i, q);
+      worst = std::max({ worst, std::abs(p[0] - q[0]), std::abs(p[1] - q[1]), std::abs(p[2] - q[2]) });
+    }
+    if (!first || first->GetNumberOfPoints() != local->GetNumberOfPoints() || worst > 0)
+    {
+      std::printf("rank %d: FAILED: the multiblock run differs from the single-block run\n", rank);
+      ++failures;
+    }
   }
 
   std::vector<vtkSmartPointer<vtkDataObject>> gathered;
