@@ -1,9 +1,11 @@
 # Deform::Core: the VTK-free math of every method (Eigen in, Eigen out).
 set(sources
   GlobalDeformation.cxx
+  MeanValueCoordinates.cxx
   RadialBasisFunctions.cxx)
 set(headers
   GlobalDeformation.h
+  MeanValueCoordinates.h
   RadialBasisFunctions.h)
 
 add_library(DeformCore STATIC ${sources} ${headers})

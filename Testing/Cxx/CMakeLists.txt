@@ -3,6 +3,7 @@
 add_executable(TestDeformFilters
   TestGlobalDeformationFilter.cxx
   TestDeformationFilterControl.cxx
+  TestMeanValueCoordinates.cxx
   TestRBFDeformationFilter.cxx
   vtkTestControlTranslation.cxx)
 target_link_libraries(TestDeformFilters PRIVATE

@@ -1,0 +1,32 @@
+// Mean value coordinates of closed triangle meshes.
+//
+// T. Ju, S. Schaefer and J. Warren, "Mean value coordinates for closed triangular meshes",
+// SIGGRAPH 2005 (after M. Floater, "Mean value coordinates", CAGD 20(1), 2003). For a
+// closed, consistently oriented cage with vertices p_j, the weights w_j(x) are smooth,
+// sum to 1 and reproduce linear functions: sum_j w_j(x) p_j = x, inside and outside the
+// cage. This is the paper's robust evaluation (its Figure 4, also the lecture slide
+// "3D Mean Value Coordinates"): a point on a vertex gets that vertex's weight 1, a point
+// on a face gets the face's barycentric coordinates, and a face whose plane holds the
+// point (outside the face) contributes nothing.
+#ifndef deform_MeanValueCoordinates_h
+#define deform_MeanValueCoordinates_h
+
+#include <Eigen/Core>
+
+namespace deform
+{
+/**
+ * Mean value coordinates of one point.
+ *
+ * vertices:  n x 3 cage vertex positions.
+ * triangles: m x 3 vertex indices of the cage's triangles, consistently oriented.
+ * x:         the query point.
+ * weights:   out, n weights summing to 1 (resized).
+ * epsilon:   the distance (relative to the cage's size, see the paper's eps) under which x
+ *            is taken to be on a vertex or on a face.
+ */
+void MeanValueCoordinates(const Eigen::MatrixX3d& vertices, const Eigen::MatrixX3i& triangles,
+  const Eigen::Vector3d& x, Eigen::VectorXd& weights, double epsilon = 1e-10);
+} // namespace deform
+
+#endif

@@ -1,0 +1,151 @@
+// deform::MeanValueCoordinates against VTK's own vtkMeanValueCoordinatesInterpolator, and
+// the invariants of generalised barycentric coordinates, on a non-convex closed cage.
+#include "MeanValueCoordinates.h"
+
+#include "vtkCellArray.h"
+#include "vtkCleanPolyData.h"
+#include "vtkCubeSource.h"
+#include "vtkMeanValueCoordinatesInterpolator.h"
+#include "vtkNew.h"
+#include "vtkPoints.h"
+#include "vtkPolyData.h"
+#include "vtkTriangleFilter.h"
+
+#include <gtest/gtest.h>
+
+#include <random>
+#include <vector>
+
+namespace
+{
+// A closed cube cage [-1, 1]^3 (8 vertices, 12 outward triangles) with one corner pushed in,
+// so that it is not convex.
+struct Cage
+{
+  vtkNew<vtkPolyData> Mesh;
+  Eigen::MatrixX3d V;
+  Eigen::MatrixX3i F;
+};
+
+void MakeDentedCube(Cage& cage)
+{
+  vtkNew<vtkCubeSource> cube;
+  cube->SetBounds(-1, 1, -1, 1, -1, 1);
+  vtkNew<vtkTriangleFilter> triangles;
+  triangles->SetInputConnection(cube->GetOutputPort());
+  vtkNew<vtkCleanPolyData> clean;
+  clean->SetInputConnection(triangles->GetOutputPort());
+  clean->Update();
+  cage.Mesh->DeepCopy(clean->GetOutput());
+  const vtkIdType n = cage.Mesh->GetNumberOfPoints();
+  ASSERT_EQ(n, 8);
+  for (vtkIdType i = 0; i < n; ++i)
+  {
+    double p[3];
+    cage.Mesh->GetPoint(i, p);
+    if (p[0] > 0 && p[1] > 0 && p[2] > 0)
+    {
+      cage.Mesh->GetPoints()->SetPoint(i, 0.3, 0.3, 0.3); // the dent
+    }
+  }
+  cage.V.resize(n, 3);
+  for (vtkIdType i = 0; i < n; ++i)
+  {
+    double p[3];
+    cage.Mesh->GetPoint(i, p);
+    cage.V.row(i) << p[0], p[1], p[2];
+  }
+  vtkCellArray* polys = cage.Mesh->GetPolys();
+  ASSERT_EQ(polys->GetNumberOfCells(), 12);
+  cage.F.resize(12, 3);
+  vtkIdType npts;
+  const vtkIdType* ids;
+  int t = 0;
+  for (polys->InitTraversal(); polys->GetNextCell(npts, ids); ++t)
+  {
+    ASSERT_EQ(npts, 3);
+    cage.F.row(t) << static_cast<int>(ids[0]), static_cast<int>(ids[1]), static_cast<int>(ids[2]);
+  }
+}
+
+Eigen::VectorXd VTKWeights(Cage& cage, const Eigen::Vector3d& x)
+{
+  std::vector<double> w(cage.V.rows());
+  vtkMeanValueCoordinatesInterpolator::ComputeInterpolationWeights(
+    x.data(), cage.Mesh->GetPoints(), cage.Mesh->GetPolys(), w.data());
+  return Eigen::Map<Eigen::VectorXd>(w.data(), static_cast<Eigen::Index>(w.size()));
+}
+
+std::vector<Eigen::Vector3d> QueryPoints()
+{
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<double> u(-1.6, 1.6);
+  std::vector<Eigen::Vector3d> x;
+  for (int i = 0; i < 300; ++i)
+  {
+    x.emplace_back(u(rng), u(rng), u(rng));
+  }
+  return x;
+}
+} // namespace
+
+TEST(MeanValueCoordinates, MatchVTKsInterpolatorInsideAndOutsideANonConvexCage)
+{
+  Cage cage;
+  MakeDentedCube(cage);
+  double worst = 0;
+  for (const auto& x : QueryPoints())
+  {
+    Eigen::VectorXd w;
+    deform::MeanValueCoordinates(cage.V, cage.F, x, w);
+    worst = std::max(worst, (w - VTKWeights(cage, x)).cwiseAbs().maxCoeff());
+  }
+  EXPECT_LT(worst, 1e-9);
+}
+
+TEST(MeanValueCoordinates, PartitionOfUnityAndLinearPrecision)
+{
+  Cage cage;
+  MakeDentedCube(cage);
+  bool sawNegative = false;
+  for (const auto& x : QueryPoints())
+  {
+    Eigen::VectorXd w;
+    deform::MeanValueCoordinates(cage.V, cage.F, x, w);
+    EXPECT_NEAR(w.sum(), 1.0, 1e-12);
+    const Eigen::Vector3d reproduced = cage.V.transpose() * w;
+    EXPECT_LT((reproduced - x).norm(), 1e-9) << x.transpose(); // round-off near face planes
+    sawNegative |= w.minCoeff() < 0;
+  }
+  EXPECT_TRUE(sawNegative) << "MVC go negative around a non-convex cage";
+}
+
+TEST(MeanValueCoordinates, LagrangePropertyOnFacesAndInTheirPlanes)
+{
+  Cage cage;
+  MakeDentedCube(cage);
+  for (Eigen::Index j = 0; j < cage.V.rows(); ++j)
+  {
+    Eigen::VectorXd w;
+    deform::MeanValueCoordinates(cage.V, cage.F, cage.V.row(j).transpose(), w);
+    for (Eigen::Index k = 0; k < w.size(); ++k)
+    {
+      EXPECT_DOUBLE_EQ(w[k], j == k ? 1.0 : 0.0);
+    }
+  }
+  // On a face: the triangle's barycentric coordinates, matching VTK.
+  const Eigen::Vector3i f = cage.F.row(0);
+  const Eigen::Vector3d x =
+    0.2 * cage.V.row(f[0]) + 0.3 * cage.V.row(f[1]) + 0.5 * cage.V.row(f[2]);
+  Eigen::VectorXd w;
+  deform::MeanValueCoordinates(cage.V, cage.F, x, w);
+  EXPECT_NEAR(w[f[0]], 0.2, 1e-9);
+  EXPECT_NEAR(w[f[1]], 0.3, 1e-9);
+  EXPECT_NEAR(w[f[2]], 0.5, 1e-9);
+  EXPECT_LT((w - VTKWeights(cage, x)).cwiseAbs().maxCoeff(), 1e-9);
+  // In the plane x = -1 of a face, outside it: still reproduces x (the face is skipped).
+  const Eigen::Vector3d outside(-1.0, -1.4, 0.2);
+  deform::MeanValueCoordinates(cage.V, cage.F, outside, w);
+  EXPECT_NEAR(w.sum(), 1.0, 1e-12);
+  EXPECT_LT((cage.V.transpose() * w - outside).norm(), 1e-9);
+}
