@@ -1,4 +1,5 @@
 set(classes
+  vtkCageDeformation
   vtkDeformationFilter
   vtkGlobalDeformation
   vtkRBFDeformation)

@@ -5,6 +5,7 @@ paraview_add_plugin(Deform
   VERSION "${PROJECT_VERSION}"
   MODULES Deform::Filters
   SERVER_MANAGER_XML
+    CageDeformation.xml
     DeformationFilter.xml
     GlobalDeformation.xml
     RBFDeformation.xml)

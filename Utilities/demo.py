@@ -8,9 +8,9 @@ import os
 import sys
 import tarfile
 
-from paraview.simple import (Calculator, ColorBy, GetActiveViewOrCreate, LoadPlugin, Render,
+from paraview.simple import (Box, Calculator, Clean, ColorBy, GetActiveViewOrCreate, LoadPlugin, Render,
                              ResetCamera, SaveData, SaveScreenshot, Show, Transform,
-                             XMLPolyDataReader, XMLUnstructuredGridReader)
+                             Triangulate, XMLPolyDataReader, XMLUnstructuredGridReader)
 
 plugin, out_dir = sys.argv[1], sys.argv[2]
 repo = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
@@ -135,8 +135,18 @@ if armadillo_file:
     pulled = RBFHandleDeformation(Input=marks, ConstraintArray="Region",  # noqa: F821
                                   MaximumNumberOfCentres=500,
                                   HandleTranslation=[0, -0.05 * height, 0.3 * height])
+    # A box cage 10% larger than the armadillo; one top corner pulled up and out.
+    pad = 0.1
+    box = Box(XLength=(b[1] - b[0]) * (1 + pad), YLength=(b[3] - b[2]) * (1 + pad),
+              ZLength=(b[5] - b[4]) * (1 + pad), Center=centre)
+    cage = Clean(Input=Triangulate(Input=box))
+    moved_cage = Calculator(Input=cage, CoordinateResults=1, ResultArrayName="moved",
+                            Function="coords + (coordsY > %g) * (coordsX > %g) * (coordsZ > %g)"
+                            " * (%g * iHat + %g * jHat)"
+                            % (centre[1], centre[0], centre[2], 0.4 * height, 0.3 * height))
+    caged = CageDeformation(Input=armadillo, Cage=cage, DeformedCage=moved_cage)  # noqa: F821
     for name, f in (("armadillo_twist", twisted), ("armadillo_bend", bent),
-                    ("armadillo_rbf", pulled)):
+                    ("armadillo_rbf", pulled), ("armadillo_cage", caged)):
         path = os.path.join(out_dir, name + ".vtp")
         SaveData(path, proxy=f)
         print("wrote", path)
@@ -151,6 +161,6 @@ if armadillo_file:
             v.CameraFocalPoint = centre
             v.CameraViewUp = [0, 1, 0]
 
-        render([f], name, camera=front if name.endswith("twist") else side,
+        render([f], name, camera=front if name.endswith(("twist", "cage")) else side,
                colour_by=("POINTS", "Region") if name.endswith("rbf") else None)
 print("demo done: results in", out_dir)

@@ -1,6 +1,7 @@
 # Filter tests: VTK objects in, VTK objects out, checked against analytic maps,
 # finite differences and VTK's own classes.
 add_executable(TestDeformFilters
+  TestCageDeformationFilter.cxx
   TestGlobalDeformationFilter.cxx
   TestDeformationFilterControl.cxx
   TestMeanValueCoordinates.cxx

@@ -185,4 +185,26 @@ at_centres.TargetOverrides = []
 UpdatePipeline(proxy=at_centres)
 check(vtk_at.GetNumberOfTargetOverrides() == 0, "RBF: clearing the table clears the overrides")
 
+# Cage Deformation: a cube cage scaled by 1.5 in x through a Transform (which shares the
+# cage's cells) maps the points by the same scaling (mean value coordinates reproduce
+# affine maps).
+from paraview.simple import Box, Clean, Transform, Triangulate  # noqa: E402
+
+ball = Sphere(Radius=0.8, ThetaResolution=12, PhiResolution=10)
+cage = Clean(Input=Triangulate(Input=Box(XLength=2, YLength=2, ZLength=2)))
+scaled = Transform(Input=cage)
+scaled.Transform.Scale = [1.5, 1.0, 1.0]
+caged = CageDeformation(Input=ball, Cage=cage, DeformedCage=scaled)  # noqa: F821
+UpdatePipeline(proxy=caged)
+check(isinstance(caged.GetClientSideObject(), deform.vtkCageDeformation), "the cage proxy's class")
+before = servermanager.Fetch(ball)
+after = servermanager.Fetch(caged)
+check(after.GetNumberOfPoints() == before.GetNumberOfPoints(), "cage: same number of points")
+worst = 0.0
+for i in range(before.GetNumberOfPoints()):
+    x, y, z = before.GetPoint(i)
+    got = after.GetPoint(i)
+    worst = max(worst, abs(got[0] - 1.5 * x), abs(got[1] - y), abs(got[2] - z))
+check(worst < 1e-5, "cage: a scaled cage scales the points (max error %g)" % worst)
+
 print("all checks passed")

@@ -1,0 +1,216 @@
+// vtkCageDeformation (mean value coordinates) against VTK's vtkDeformPointSet, and the
+// invariants: identity, affine reproduction, bind caching, errors.
+#include "DeformTestUtilities.h"
+#include "vtkCageDeformation.h"
+
+#include "vtkCellArray.h"
+#include "vtkCleanPolyData.h"
+#include "vtkCubeSource.h"
+#include "vtkDeformPointSet.h"
+#include "vtkPolyData.h"
+#include "vtkSphereSource.h"
+#include "vtkTriangleFilter.h"
+#include "vtkTrivialProducer.h"
+
+#include <Eigen/Dense>
+#include <gtest/gtest.h>
+
+#include <functional>
+#include <random>
+
+using deformtest::MessageObserver;
+
+namespace
+{
+// A closed cube cage [-1, 1]^3, triangulated, 8 vertices.
+vtkSmartPointer<vtkPolyData> CubeCage()
+{
+  vtkNew<vtkCubeSource> cube;
+  cube->SetBounds(-1, 1, -1, 1, -1, 1);
+  vtkNew<vtkTriangleFilter> triangles;
+  triangles->SetInputConnection(cube->GetOutputPort());
+  vtkNew<vtkCleanPolyData> clean;
+  clean->SetInputConnection(triangles->GetOutputPort());
+  clean->Update();
+  auto cage = vtkSmartPointer<vtkPolyData>::New();
+  cage->DeepCopy(clean->GetOutput());
+  return cage;
+}
+
+// The cage with its points moved by `move`.
+vtkSmartPointer<vtkPolyData> Moved(vtkPolyData* cage, const std::function<Eigen::Vector3d(const Eigen::Vector3d&)>& move)
+{
+  auto moved = vtkSmartPointer<vtkPolyData>::New();
+  moved->DeepCopy(cage);
+  for (vtkIdType i = 0; i < moved->GetNumberOfPoints(); ++i)
+  {
+    double p[3];
+    moved->GetPoint(i, p);
+    const Eigen::Vector3d q = move(Eigen::Vector3d(p[0], p[1], p[2]));
+    moved->GetPoints()->SetPoint(i, q[0], q[1], q[2]);
+  }
+  return moved;
+}
+
+vtkSmartPointer<vtkPolyData> Sphere()
+{
+  vtkNew<vtkSphereSource> sphere;
+  sphere->SetRadius(0.8);
+  sphere->SetCenter(0.05, -0.02, 0.1);
+  sphere->SetThetaResolution(24);
+  sphere->SetPhiResolution(16);
+  sphere->Update();
+  return sphere->GetOutput();
+}
+
+vtkSmartPointer<vtkPolyData> RandomlyMoved(vtkPolyData* cage)
+{
+  std::mt19937 rng(3);
+  std::uniform_real_distribution<double> u(-0.3, 0.3);
+  return Moved(cage, [&](const Eigen::Vector3d& p) {
+    return Eigen::Vector3d(p[0] + u(rng), p[1] + u(rng), p[2] + u(rng));
+  });
+}
+} // namespace
+
+TEST(CageDeformationFilter, MatchesVTKsDeformPointSet)
+{
+  auto sphere = Sphere();
+  auto rest = CubeCage();
+  auto deformed = RandomlyMoved(rest);
+
+  vtkNew<vtkCageDeformation> ours;
+  ours->SetInputData(0, sphere);
+  ours->SetInputData(1, rest);
+  ours->SetInputData(2, deformed);
+  ours->Update();
+
+  // vtkDeformPointSet binds to the control mesh of its first run, then follows its points.
+  auto control = vtkSmartPointer<vtkPolyData>::New();
+  control->DeepCopy(rest);
+  vtkNew<vtkDeformPointSet> vtk;
+  vtk->SetInputData(sphere);
+  vtk->SetControlMeshData(control);
+  vtk->Update();
+  control->GetPoints()->DeepCopy(deformed->GetPoints());
+  control->Modified();
+  vtk->Update();
+
+  auto* a = vtkPointSet::SafeDownCast(ours->GetOutputDataObject(0));
+  auto* b = vtkPointSet::SafeDownCast(vtk->GetOutput());
+  ASSERT_EQ(a->GetNumberOfPoints(), b->GetNumberOfPoints());
+  EXPECT_LT(deformtest::MaxPointDistance(a, b), 1e-6) << "(float input points)";
+  EXPECT_GT(deformtest::MaxPointDistance(a, sphere), 0.05) << "the points really moved";
+  EXPECT_TRUE(ours->GetCoordinatesCached());
+}
+
+TEST(CageDeformationFilter, IdentityAndAffineReproduction)
+{
+  auto sphere = Sphere();
+  auto rest = CubeCage();
+  vtkNew<vtkCageDeformation> filter;
+  filter->SetInputData(0, sphere);
+  filter->SetInputData(1, rest);
+  filter->SetInputData(2, Moved(rest, [](const Eigen::Vector3d& p) { return p; }));
+  filter->Update();
+  EXPECT_LT(deformtest::MaxPointDistance(vtkPointSet::SafeDownCast(filter->GetOutputDataObject(0)), sphere), 1e-6);
+
+  Eigen::Matrix3d A;
+  A << 1.2, 0.1, -0.2, 0.05, 0.9, 0.3, -0.1, 0.2, 1.1;
+  const Eigen::Vector3d t(0.3, -0.4, 0.5);
+  filter->SetInputData(2, Moved(rest, [&](const Eigen::Vector3d& p) -> Eigen::Vector3d { return A * p + t; }));
+  filter->Update();
+  auto* out = vtkPointSet::SafeDownCast(filter->GetOutputDataObject(0));
+  double worst = 0;
+  for (vtkIdType i = 0; i < sphere->GetNumberOfPoints(); ++i)
+  {
+    double x[3];
+    double y[3];
+    sphere->GetPoint(i, x);
+    out->GetPoint(i, y);
+    const Eigen::Vector3d expected = A * Eigen::Vector3d(x[0], x[1], x[2]) + t;
+    worst = std::max(worst, (expected - Eigen::Vector3d(y[0], y[1], y[2])).norm());
+  }
+  EXPECT_LT(worst, 1e-6);
+  EXPECT_EQ(filter->GetBindCount(), 1) << "moving the deformed cage does not bind again";
+}
+
+TEST(CageDeformationFilter, OverTheMemoryBudgetGivesTheSameResultWithAWarning)
+{
+  auto sphere = Sphere();
+  auto rest = CubeCage();
+  auto deformed = RandomlyMoved(rest);
+  vtkNew<vtkCageDeformation> cached;
+  cached->SetInputData(0, sphere);
+  cached->SetInputData(1, rest);
+  cached->SetInputData(2, deformed);
+  cached->Update();
+  vtkNew<vtkCageDeformation> uncached;
+  vtkNew<MessageObserver> messages;
+  messages->Watch(uncached);
+  uncached->SetMemoryBudget(0);
+  uncached->SetInputData(0, sphere);
+  uncached->SetInputData(1, rest);
+  uncached->SetInputData(2, deformed);
+  uncached->Update();
+  EXPECT_FALSE(uncached->GetCoordinatesCached());
+  ASSERT_EQ(messages->Warnings.size(), 1u);
+  EXPECT_NE(messages->Warnings[0].find("memory budget"), std::string::npos);
+  EXPECT_LT(deformtest::MaxPointDistance(vtkPointSet::SafeDownCast(cached->GetOutputDataObject(0)),
+              vtkPointSet::SafeDownCast(uncached->GetOutputDataObject(0))),
+    1e-12);
+}
+
+TEST(CageDeformationFilter, OpenOrMismatchedCagesAreErrors)
+{
+  auto sphere = Sphere();
+  auto rest = CubeCage();
+  // An open cage: drop the last triangle.
+  auto open = vtkSmartPointer<vtkPolyData>::New();
+  open->DeepCopy(rest);
+  vtkNew<vtkCellArray> fewer;
+  vtkIdType npts;
+  const vtkIdType* ids;
+  vtkIdType kept = 0;
+  for (rest->GetPolys()->InitTraversal(); rest->GetPolys()->GetNextCell(npts, ids);)
+  {
+    if (++kept < rest->GetNumberOfPolys())
+    {
+      fewer->InsertNextCell(npts, ids);
+    }
+  }
+  open->SetPolys(fewer);
+  {
+    vtkNew<vtkCageDeformation> filter;
+    vtkNew<MessageObserver> messages;
+    messages->Watch(filter);
+    filter->SetInputData(0, sphere);
+    filter->SetInputData(1, open);
+    filter->SetInputData(2, open);
+    filter->Update();
+    ASSERT_EQ(messages->Errors.size(), 1u);
+    EXPECT_NE(messages->Errors[0].find("3 boundary edges"), std::string::npos) << messages->Errors[0];
+    EXPECT_EQ(vtkPointSet::SafeDownCast(filter->GetOutputDataObject(0))->GetNumberOfPoints(), 0);
+  }
+  // Same counts, other connectivity: two triangles' vertex orders swapped.
+  auto other = vtkSmartPointer<vtkPolyData>::New();
+  other->DeepCopy(rest);
+  vtkNew<vtkCellArray> shuffled;
+  for (rest->GetPolys()->InitTraversal(); rest->GetPolys()->GetNextCell(npts, ids);)
+  {
+    const vtkIdType flipped[3] = { ids[0], ids[2], ids[1] };
+    shuffled->InsertNextCell(3, flipped);
+  }
+  other->SetPolys(shuffled);
+  {
+    vtkNew<vtkCageDeformation> filter;
+    vtkNew<MessageObserver> messages;
+    messages->Watch(filter);
+    filter->SetInputData(0, sphere);
+    filter->SetInputData(1, rest);
+    filter->SetInputData(2, other);
+    filter->Update();
+    ASSERT_EQ(messages->Errors.size(), 1u);
+    EXPECT_NE(messages->Errors[0].find("other polygons"), std::string::npos) << messages->Errors[0];
+  }
+}
