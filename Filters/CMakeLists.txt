@@ -5,5 +5,6 @@ set(classes
   vtkRBFDeformation)
 
 vtk_module_add_module(Deform::Filters
-  CLASSES ${classes})
+  CLASSES ${classes}
+  PRIVATE_HEADERS DeformEigenAdapters.h)
 vtk_module_link(Deform::Filters PRIVATE Deform::Core)

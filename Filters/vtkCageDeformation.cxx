@@ -5,6 +5,7 @@
 #include "vtkCellArray.h"
 #include "vtkIdList.h"
 #include "vtkNew.h"
+#include "DeformEigenAdapters.h"
 #include "vtkObjectFactory.h"
 #include "vtkPolyData.h"
 #include "vtkSMPTools.h"
@@ -51,18 +52,6 @@ Eigen::MatrixX3i Triangulate(vtkPolyData* cage)
     F.row(static_cast<Eigen::Index>(t)) = triangles[t].transpose();
   }
   return F;
-}
-
-Eigen::MatrixX3d PointsOf(vtkPolyData* cage)
-{
-  Eigen::MatrixX3d V(cage->GetNumberOfPoints(), 3);
-  for (vtkIdType i = 0; i < cage->GetNumberOfPoints(); ++i)
-  {
-    double p[3];
-    cage->GetPoint(i, p);
-    V.row(i) << p[0], p[1], p[2];
-  }
-  return V;
 }
 
 bool SameConnectivity(vtkPolyData* a, vtkPolyData* b)
@@ -151,7 +140,7 @@ std::string vtkCageDeformation::ValidateControl(vtkDataObject* rest, vtkDataObje
         << "or build a cage around the shape.";
     return msg.str();
   }
-  const Eigen::MatrixX3d V = PointsOf(cage);
+  const Eigen::MatrixX3d V = deform::PointsToEigen(cage);
   vtkIdType degenerate = 0;
   const double scale = (V.colwise().maxCoeff() - V.colwise().minCoeff()).norm();
   for (Eigen::Index t = 0; t < F.rows(); ++t)
@@ -184,7 +173,7 @@ std::string vtkCageDeformation::Bind(vtkPointSet* input, vtkDataObject* rest)
 {
   auto* cage = vtkPolyData::SafeDownCast(rest);
   Internals& I = *this->Internal;
-  I.Rest = PointsOf(cage);
+  I.Rest = deform::PointsToEigen(cage);
   I.Triangles = Triangulate(cage);
   I.Weights.clear();
   const vtkIdType n = input->GetNumberOfPoints();
@@ -216,7 +205,7 @@ std::string vtkCageDeformation::Bind(vtkPointSet* input, vtkDataObject* rest)
 
 std::string vtkCageDeformation::PrepareEvaluation(vtkDataObject*, vtkDataObject* deformed)
 {
-  this->Internal->Deformed = PointsOf(vtkPolyData::SafeDownCast(deformed));
+  this->Internal->Deformed = deform::PointsToEigen(vtkPolyData::SafeDownCast(deformed));
   return std::string();
 }
 

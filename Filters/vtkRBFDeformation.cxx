@@ -4,6 +4,7 @@
 
 #include "vtkDataArray.h"
 #include "vtkMultiProcessController.h"
+#include "DeformEigenAdapters.h"
 #include "vtkObjectFactory.h"
 #include "vtkPointData.h"
 #include "vtkPointSet.h"
@@ -33,18 +34,6 @@ deform::RBFParameters MakeParameters(int kernel, double shape, double radius, do
   return p;
 }
 
-Eigen::MatrixX3d PointsOf(vtkPointSet* ps)
-{
-  const vtkIdType n = ps->GetNumberOfPoints();
-  Eigen::MatrixX3d x(n, 3);
-  for (vtkIdType i = 0; i < n; ++i)
-  {
-    double p[3];
-    ps->GetPoint(i, p);
-    x.row(i) << p[0], p[1], p[2];
-  }
-  return x;
-}
 } // namespace
 
 vtkRBFDeformation::vtkRBFDeformation()
@@ -273,7 +262,7 @@ std::string vtkRBFDeformation::Bind(vtkPointSet* input, vtkDataObject* rest)
                            : std::string(this->GetClassName()) + ": the points marked in '" +
         this->ConstraintArray + "': " + problem;
   }
-  this->Internal->Rest = PointsOf(vtkPointSet::SafeDownCast(rest));
+  this->Internal->Rest = deform::PointsToEigen(vtkPointSet::SafeDownCast(rest));
   const std::string problem = this->Internal->Interpolant.Fit(this->Internal->Rest,
     MakeParameters(this->Kernel, this->ShapeParameter, this->SupportRadius, this->Smoothing),
     [this](double f) { this->UpdateBindProgress(f); });
@@ -301,7 +290,7 @@ std::string vtkRBFDeformation::PrepareEvaluation(vtkDataObject* rest, vtkDataObj
   }
   if (auto* moved = vtkPointSet::SafeDownCast(deformed))
   {
-    targets = PointsOf(moved);
+    targets = deform::PointsToEigen(moved);
   }
   else if (!this->DisplacementArray.empty())
   {

@@ -2,11 +2,15 @@
 #ifndef DeformTestUtilities_h
 #define DeformTestUtilities_h
 
+#include "vtkCleanPolyData.h"
 #include "vtkCommand.h"
+#include "vtkCubeSource.h"
 #include "vtkNew.h"
 #include "vtkObject.h"
 #include "vtkPointSet.h"
 #include "vtkPoints.h"
+#include "vtkPolyData.h"
+#include "vtkTriangleFilter.h"
 #include "vtkSmartPointer.h"
 
 #include <cmath>
@@ -54,6 +58,20 @@ inline double MaxPointDistance(vtkPointSet* a, vtkPointSet* b)
     worst = d2 > worst ? d2 : worst;
   }
   return std::sqrt(worst);
+}
+/** A closed cube cage [-1, 1]^3: 8 vertices, 12 outward triangles. */
+inline vtkSmartPointer<vtkPolyData> CubeCage()
+{
+  vtkNew<vtkCubeSource> cube;
+  cube->SetBounds(-1, 1, -1, 1, -1, 1);
+  vtkNew<vtkTriangleFilter> triangles;
+  triangles->SetInputConnection(cube->GetOutputPort());
+  vtkNew<vtkCleanPolyData> clean;
+  clean->SetInputConnection(triangles->GetOutputPort());
+  clean->Update();
+  auto cage = vtkSmartPointer<vtkPolyData>::New();
+  cage->DeepCopy(clean->GetOutput());
+  return cage;
 }
 } // namespace deformtest
 

@@ -4,12 +4,9 @@
 #include "vtkCageDeformation.h"
 
 #include "vtkCellArray.h"
-#include "vtkCleanPolyData.h"
-#include "vtkCubeSource.h"
 #include "vtkDeformPointSet.h"
 #include "vtkPolyData.h"
 #include "vtkSphereSource.h"
-#include "vtkTriangleFilter.h"
 #include "vtkTrivialProducer.h"
 
 #include <Eigen/Dense>
@@ -18,25 +15,11 @@
 #include <functional>
 #include <random>
 
+using deformtest::CubeCage;
 using deformtest::MessageObserver;
 
 namespace
 {
-// A closed cube cage [-1, 1]^3, triangulated, 8 vertices.
-vtkSmartPointer<vtkPolyData> CubeCage()
-{
-  vtkNew<vtkCubeSource> cube;
-  cube->SetBounds(-1, 1, -1, 1, -1, 1);
-  vtkNew<vtkTriangleFilter> triangles;
-  triangles->SetInputConnection(cube->GetOutputPort());
-  vtkNew<vtkCleanPolyData> clean;
-  clean->SetInputConnection(triangles->GetOutputPort());
-  clean->Update();
-  auto cage = vtkSmartPointer<vtkPolyData>::New();
-  cage->DeepCopy(clean->GetOutput());
-  return cage;
-}
-
 // The cage with its points moved by `move`.
 vtkSmartPointer<vtkPolyData> Moved(vtkPolyData* cage, const std::function<Eigen::Vector3d(const Eigen::Vector3d&)>& move)
 {

@@ -1,15 +1,13 @@
 // deform::MeanValueCoordinates against VTK's own vtkMeanValueCoordinatesInterpolator, and
 // the invariants of generalised barycentric coordinates, on a non-convex closed cage.
+#include "DeformTestUtilities.h"
 #include "MeanValueCoordinates.h"
 
 #include "vtkCellArray.h"
-#include "vtkCleanPolyData.h"
-#include "vtkCubeSource.h"
 #include "vtkMeanValueCoordinatesInterpolator.h"
 #include "vtkNew.h"
 #include "vtkPoints.h"
 #include "vtkPolyData.h"
-#include "vtkTriangleFilter.h"
 
 #include <gtest/gtest.h>
 
@@ -29,14 +27,7 @@ struct Cage
 
 void MakeDentedCube(Cage& cage)
 {
-  vtkNew<vtkCubeSource> cube;
-  cube->SetBounds(-1, 1, -1, 1, -1, 1);
-  vtkNew<vtkTriangleFilter> triangles;
-  triangles->SetInputConnection(cube->GetOutputPort());
-  vtkNew<vtkCleanPolyData> clean;
-  clean->SetInputConnection(triangles->GetOutputPort());
-  clean->Update();
-  cage.Mesh->DeepCopy(clean->GetOutput());
+  cage.Mesh->DeepCopy(deformtest::CubeCage());
   const vtkIdType n = cage.Mesh->GetNumberOfPoints();
   ASSERT_EQ(n, 8);
   for (vtkIdType i = 0; i < n; ++i)
