@@ -19,6 +19,7 @@ option(BUILD_SHARED_LIBS "Build shared libraries" ON)
 set(CMAKE_INSTALL_RPATH "$ORIGIN;$ORIGIN/../../..")
 
 option(DEFORM_BUILD_PLUGIN "Build the ParaView plugin and the Python package" ON)
+option(DEFORM_USE_TETGEN "Build harmonic cage coordinates, which need TetGen (AGPL-3.0)" ON)
 option(DEFORM_ENABLE_SANITIZERS "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 include(CTest)
 
@@ -34,6 +35,12 @@ set(Deform_CMAKE_DESTINATION "${CMAKE_INSTALL_LIBDIR}/cmake/Deform")
 
 # The VTK-free math core (Deform::Core).
 add_subdirectory(Filters/Core)
+# The optional TetGen-dependent core (Deform::Harmonic): harmonic cage coordinates. TetGen
+# is AGPL-3.0, so a DeformFilters library built with it is distributed under the AGPL too;
+# configure with -DDEFORM_USE_TETGEN=OFF for a BSD-only build.
+if (DEFORM_USE_TETGEN)
+  add_subdirectory(Filters/TetGen)
+endif ()
 
 # The VTK module (Deform::Filters), built outside the plugin so that the plugin and the
 # Python package share one library.

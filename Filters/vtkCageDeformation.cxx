@@ -1,18 +1,29 @@
 #include "vtkCageDeformation.h"
 
+#include "CageGeometry.h"
+#include "GreenCoordinates.h"
 #include "MeanValueCoordinates.h"
+#ifdef DEFORM_HAS_TETGEN
+#include "HarmonicCoordinates.h"
+#endif
 
 #include "vtkCellArray.h"
+#include "DeformEigenAdapters.h"
+#include "vtkFloatArray.h"
 #include "vtkIdList.h"
 #include "vtkNew.h"
-#include "DeformEigenAdapters.h"
 #include "vtkObjectFactory.h"
+#include "vtkPointData.h"
 #include "vtkPolyData.h"
 #include "vtkSMPTools.h"
+#include "vtkUnsignedCharArray.h"
 
 #include <algorithm>
 #include <cmath>
+#include <atomic>
+#include <limits>
 #include <map>
+#include <memory>
 #include <sstream>
 #include <utility>
 #include <vector>
@@ -21,11 +32,117 @@ vtkStandardNewMacro(vtkCageDeformation);
 
 struct vtkCageDeformation::Internals
 {
+  int Type = MEAN_VALUE;      // the coordinates bound
   Eigen::MatrixX3d Rest;      // k x 3 rest cage vertices
-  Eigen::MatrixX3i Triangles; // the cage triangulated
-  Eigen::MatrixX3d Deformed;  // k x 3 deformed cage vertices
-  std::vector<double> Weights; // n x k, row-major, when cached
+  Eigen::MatrixX3i Triangles; // the cage triangulated, oriented outward
+  Eigen::MatrixX3d RestNormals; // m x 3 unit face normals (Green)
+  deform::MeanValueCage MeanValue; // the cage prepared for mean value coordinates
+  double Tolerance = 0.0;            // on the cage: 1e-6 of its size
+  std::size_t Stride = 0;     // coefficients per point: k, or k + m for Green
+  bool Double = false;        // coefficients stored in double
+  std::vector<float> WeightsF; // n x Stride, row-major, when cached
+  std::vector<double> WeightsD;
+
+  // Harmonic: each point's tetrahedron (>= 0), or -1 - its row in the outside table of
+  // mean value coordinates; and its barycentric coordinates.
+  std::vector<int> Tet;
+  std::vector<float> Barycentric;    // 4 per point (float storage)
+  std::vector<double> BarycentricD;  // or double
+  bool OutsideCached = false;
+#ifdef DEFORM_HAS_TETGEN
+  std::unique_ptr<deform::HarmonicCoordinates> Harmonic;
+  Eigen::MatrixX3d HarmonicCage; // what Harmonic was built for, to reuse it
+  Eigen::MatrixX3i HarmonicTriangles;
+  double HarmonicEdge = 0.0;
+#endif
+
+  // Diagnostics, per bound point.
+  std::vector<float> WeightSum;
+  std::vector<float> MinimumWeight;
+  std::vector<unsigned char> Inside;
+
+  // The deformed state: the displacement of each coefficient's vector (vertex moves, and
+  // for Green the change of the scaled normals), as columns; for Harmonic the mesh nodes'.
+  std::vector<double> DX, DY, DZ;
+  Eigen::MatrixX3d NodeDisplacement;
+
+  template <typename T>
+  const T* Row(vtkIdType i) const;
+
+  // The coefficients of x: MVC (k), or Green phi then psi (k + m). Returns whether x is
+  // inside the cage (only computed for Green, or when `needInside`).
+  bool Coefficients(const Eigen::Vector3d& x, Eigen::VectorXd& w, bool needInside) const
+  {
+    if (this->Type == GREEN)
+    {
+      Eigen::VectorXd phi, psi;
+      const bool inside = deform::GreenCoordinates(this->Rest, this->Triangles, x, phi, psi);
+      w.resize(phi.size() + psi.size());
+      w << phi, psi;
+      return inside;
+    }
+    this->MeanValue.Coordinates(x, w);
+    return needInside ? deform::InsideClosedMesh(this->Rest, this->Triangles, x, this->Tolerance)
+                      : true;
+  }
+
+  // sum_j w_j D_j over the first w.size() coefficients.
+  void Displacement(const Eigen::VectorXd& w, double* out) const
+  {
+    deform::WeightedSums(w.data(), 1, static_cast<std::size_t>(w.size()),
+      static_cast<std::size_t>(w.size()), this->DX.data(), this->DY.data(), this->DZ.data(), out);
+  }
+
+  // The displacement of an arbitrary position.
+  void DisplacementAt(const Eigen::Vector3d& x, Eigen::VectorXd& w, double* out) const
+  {
+#ifdef DEFORM_HAS_TETGEN
+    if (this->Type == HARMONIC)
+    {
+      Eigen::Vector4d b;
+      const int t = this->Harmonic->Locate(x, b);
+      if (t >= 0)
+      {
+        this->Interpolate(t, b.data(), out);
+        return;
+      }
+      this->MeanValue.Coordinates(x, w);
+      this->Displacement(w, out);
+      return;
+    }
+#endif
+    this->Coefficients(x, w, false);
+    this->Displacement(w, out);
+  }
+
+#ifdef DEFORM_HAS_TETGEN
+  template <typename B>
+  void Interpolate(int t, const B* b, double* out) const
+  {
+    out[0] = out[1] = out[2] = 0.0;
+    const Eigen::MatrixX4i& tets = this->Harmonic->Tetrahedra();
+    for (int c = 0; c < 4; ++c)
+    {
+      const double weight = static_cast<double>(b[c]);
+      const Eigen::Index node = tets(t, c);
+      out[0] += weight * this->NodeDisplacement(node, 0);
+      out[1] += weight * this->NodeDisplacement(node, 1);
+      out[2] += weight * this->NodeDisplacement(node, 2);
+    }
+  }
+#endif
 };
+
+template <>
+const float* vtkCageDeformation::Internals::Row<float>(vtkIdType i) const
+{
+  return this->WeightsF.data() + static_cast<std::size_t>(i) * this->Stride;
+}
+template <>
+const double* vtkCageDeformation::Internals::Row<double>(vtkIdType i) const
+{
+  return this->WeightsD.data() + static_cast<std::size_t>(i) * this->Stride;
+}
 
 namespace
 {
@@ -95,6 +212,42 @@ vtkCageDeformation::~vtkCageDeformation()
   delete this->Internal;
 }
 
+bool vtkCageDeformation::HasHarmonicCoordinates()
+{
+#ifdef DEFORM_HAS_TETGEN
+  return true;
+#else
+  return false;
+#endif
+}
+
+void vtkCageDeformation::SetCoordinates(int type)
+{
+  type = std::min(std::max(type, static_cast<int>(MEAN_VALUE)), static_cast<int>(HARMONIC));
+  if (type != this->Coordinates)
+  {
+    this->Coordinates = type;
+    this->BindingParametersModified();
+  }
+}
+
+void vtkCageDeformation::SetHarmonicEdgeLength(double fraction)
+{
+  fraction = std::min(std::max(fraction, 1e-3), 1.0);
+  if (fraction != this->HarmonicEdgeLength)
+  {
+    this->HarmonicEdgeLength = fraction;
+    if (this->Coordinates == HARMONIC)
+    {
+      this->BindingParametersModified();
+    }
+    else
+    {
+      this->Modified();
+    }
+  }
+}
+
 void vtkCageDeformation::SetMemoryBudget(double mebibytes)
 {
   mebibytes = std::max(0.0, mebibytes);
@@ -103,6 +256,36 @@ void vtkCageDeformation::SetMemoryBudget(double mebibytes)
     this->MemoryBudget = mebibytes;
     this->BindingParametersModified();
   }
+}
+
+void vtkCageDeformation::SetDoublePrecisionCoordinates(bool enable)
+{
+  if (enable != this->DoublePrecisionCoordinates)
+  {
+    this->DoublePrecisionCoordinates = enable;
+    this->BindingParametersModified();
+  }
+}
+
+void vtkCageDeformation::SetComputeDiagnostics(bool enable)
+{
+  if (enable != this->ComputeDiagnostics)
+  {
+    this->ComputeDiagnostics = enable;
+    this->BindingParametersModified();
+  }
+}
+
+std::string vtkCageDeformation::ValidateParameters()
+{
+  if (this->Coordinates == HARMONIC && !HasHarmonicCoordinates())
+  {
+    return std::string(this->GetClassName()) +
+      ": harmonic coordinates need TetGen, and this Deform was built without it "
+      "(DEFORM_USE_TETGEN=OFF); choose Mean Value or Green coordinates, or rebuild Deform "
+      "with TetGen (Debian: libtet1.5-dev).";
+  }
+  return std::string();
 }
 
 std::string vtkCageDeformation::ValidateControl(vtkDataObject* rest, vtkDataObject* deformed)
@@ -140,6 +323,15 @@ std::string vtkCageDeformation::ValidateControl(vtkDataObject* rest, vtkDataObje
         << "or build a cage around the shape.";
     return msg.str();
   }
+  const Eigen::Index inconsistent = deform::CountInconsistentEdges(F);
+  if (inconsistent > 0)
+  {
+    msg << this->GetClassName() << ": the cage (port 1) is not consistently oriented: "
+        << inconsistent << " edges are traversed in the same direction by both of their "
+        << "faces; orient its polygons consistently (for example with Generate Surface "
+        << "Normals, Consistency on).";
+    return msg.str();
+  }
   const Eigen::MatrixX3d V = deform::PointsToEigen(cage);
   vtkIdType degenerate = 0;
   const double scale = (V.colwise().maxCoeff() - V.colwise().minCoeff()).norm();
@@ -173,39 +365,277 @@ std::string vtkCageDeformation::Bind(vtkPointSet* input, vtkDataObject* rest)
 {
   auto* cage = vtkPolyData::SafeDownCast(rest);
   Internals& I = *this->Internal;
+  I.Type = this->Coordinates;
   I.Rest = deform::PointsToEigen(cage);
   I.Triangles = Triangulate(cage);
-  I.Weights.clear();
-  const vtkIdType n = input->GetNumberOfPoints();
-  const Eigen::Index k = I.Rest.rows();
-  const double bytes = 8.0 * static_cast<double>(n) * static_cast<double>(k);
-  this->CoordinatesCached = bytes <= this->MemoryBudget * 1024.0 * 1024.0;
-  if (!this->CoordinatesCached)
+  if (deform::SignedVolume(I.Rest, I.Triangles) < 0)
   {
-    vtkWarningMacro(<< "The mean value coordinates of " << n << " points and " << k
-                    << " cage vertices would take " << bytes / (1024.0 * 1024.0)
-                    << " MiB, over the memory budget of " << this->MemoryBudget
-                    << " MiB; they are recomputed at every evaluation (slower). Raise "
-                    << "Memory Budget to cache them.");
+    I.Triangles.col(1).swap(I.Triangles.col(2)); // inward-oriented cage: orient it outward
+  }
+  I.RestNormals = deform::TriangleNormals(I.Rest, I.Triangles);
+  I.MeanValue = deform::MeanValueCage(I.Rest, I.Triangles);
+  I.Tolerance = 1e-6 * (I.Rest.colwise().maxCoeff() - I.Rest.colwise().minCoeff()).norm();
+  I.WeightsF = std::vector<float>();
+  I.WeightsD = std::vector<double>();
+  I.Tet = std::vector<int>();
+  I.Barycentric = std::vector<float>();
+  I.BarycentricD = std::vector<double>();
+  I.WeightSum.clear();
+  I.MinimumWeight.clear();
+  I.Inside.clear();
+  I.Double = this->DoublePrecisionCoordinates;
+
+  const vtkIdType n = input->GetNumberOfPoints();
+  const std::size_t k = static_cast<std::size_t>(I.Rest.rows());
+  const std::size_t m = static_cast<std::size_t>(I.Triangles.rows());
+  I.Stride = I.Type == GREEN ? k + m : k;
+  const double scalar = I.Double ? 8.0 : 4.0;
+  const double budget = this->MemoryBudget * 1024.0 * 1024.0;
+  const bool diagnostics = this->ComputeDiagnostics;
+  if (diagnostics)
+  {
+    I.WeightSum.resize(n);
+    I.MinimumWeight.resize(n);
+    I.Inside.resize(n);
+  }
+  std::atomic<vtkIdType> outside{ 0 };
+
+#ifdef DEFORM_HAS_TETGEN
+  if (I.Type == HARMONIC)
+  {
+    // The solve depends on the cage alone: keep it while only the input changes.
+    if (!I.Harmonic || I.HarmonicEdge != this->HarmonicEdgeLength ||
+      I.HarmonicCage.rows() != I.Rest.rows() || I.HarmonicCage != I.Rest ||
+      I.HarmonicTriangles.rows() != I.Triangles.rows() || I.HarmonicTriangles != I.Triangles)
+    {
+      I.Harmonic.reset();
+      auto harmonic = std::make_unique<deform::HarmonicCoordinates>();
+      deform::HarmonicCoordinates::Options options;
+      options.EdgeLength = this->HarmonicEdgeLength;
+      this->UpdateBindProgress(0.0);
+      const std::string problem = harmonic->Build(I.Rest, I.Triangles, options);
+      if (!problem.empty())
+      {
+        return std::string(this->GetClassName()) + ": harmonic coordinates: " + problem;
+      }
+      I.Harmonic = std::move(harmonic);
+      I.HarmonicCage = I.Rest;
+      I.HarmonicTriangles = I.Triangles;
+      I.HarmonicEdge = this->HarmonicEdgeLength;
+    }
+    this->UpdateBindProgress(0.5);
+    I.Tet.resize(n);
+    (I.Double ? I.BarycentricD.resize(4 * static_cast<std::size_t>(n))
+              : I.Barycentric.resize(4 * static_cast<std::size_t>(n)));
+    vtkSMPTools::For(0, n, 1024, [&](vtkIdType b, vtkIdType e) {
+      Eigen::Vector4d bary;
+      vtkIdType missed = 0;
+      for (vtkIdType i = b; i < e; ++i)
+      {
+        double x[3];
+        input->GetPoint(i, x);
+        const int t = I.Harmonic->Locate(Eigen::Vector3d(x[0], x[1], x[2]), bary);
+        I.Tet[i] = t;
+        for (int c = 0; c < 4; ++c)
+        {
+          const double value = t >= 0 ? bary[c] : 0.0;
+          if (I.Double)
+            I.BarycentricD[4 * i + c] = value;
+          else
+            I.Barycentric[4 * i + c] = static_cast<float>(value);
+        }
+        missed += t < 0 ? 1 : 0;
+      }
+      outside += missed;
+    });
+    // Outside points: a table of mean value coordinates, one row each, in point order.
+    const vtkIdType rows = outside;
+    I.OutsideCached = static_cast<double>(rows) * k * scalar <= budget;
+    int row = 0;
+    std::vector<vtkIdType> outsidePoints;
+    for (vtkIdType i = 0; i < n; ++i)
+    {
+      if (I.Tet[i] < 0)
+      {
+        I.Tet[i] = -1 - row++;
+        outsidePoints.push_back(i);
+      }
+    }
+    if (I.OutsideCached)
+    {
+      (I.Double ? I.WeightsD.resize(static_cast<std::size_t>(rows) * k)
+                : I.WeightsF.resize(static_cast<std::size_t>(rows) * k));
+      vtkSMPTools::For(0, rows, 64, [&](vtkIdType b, vtkIdType e) {
+        Eigen::VectorXd w;
+        for (vtkIdType r = b; r < e; ++r)
+        {
+          double x[3];
+          input->GetPoint(outsidePoints[r], x);
+          I.MeanValue.Coordinates(Eigen::Vector3d(x[0], x[1], x[2]), w);
+          const std::size_t offset = static_cast<std::size_t>(r) * k;
+          if (I.Double)
+            std::copy(w.data(), w.data() + k, I.WeightsD.data() + offset);
+          else
+            std::transform(w.data(), w.data() + k, I.WeightsF.data() + offset,
+              [](double v) { return static_cast<float>(v); });
+        }
+      });
+    }
+    this->CoordinatesCached = I.OutsideCached;
+    this->BytesPerPoint = 4.0 + 4.0 * scalar +
+      (I.OutsideCached && n > 0 ? static_cast<double>(rows) * k * scalar / n : 0.0);
+    this->NumberOfPointsOutside = rows;
+    if (diagnostics)
+    {
+      vtkSMPTools::For(0, n, 256, [&](vtkIdType b, vtkIdType e) {
+        Eigen::VectorXd w;
+        for (vtkIdType i = b; i < e; ++i)
+        {
+          double x[3];
+          input->GetPoint(i, x);
+          const Eigen::Vector3d p(x[0], x[1], x[2]);
+          if (I.Tet[i] < 0 || !I.Harmonic->Evaluate(p, w))
+          {
+            I.MeanValue.Coordinates(p, w);
+          }
+          I.WeightSum[i] = static_cast<float>(w.sum());
+          I.MinimumWeight[i] = static_cast<float>(w.minCoeff());
+          I.Inside[i] = I.Tet[i] >= 0 ? 1 : 0;
+        }
+      });
+    }
+    if (rows > 0)
+    {
+      vtkWarningMacro(<< rows << " of " << n << " points are outside the cage; they are "
+                      << "deformed with mean value coordinates, which agree with the harmonic "
+                      << "ones on the cage. Enlarge the cage to enclose the data.");
+    }
     return std::string();
   }
-  I.Weights.resize(static_cast<std::size_t>(n) * static_cast<std::size_t>(k));
-  vtkSMPTools::For(0, n, 256, [&](vtkIdType b, vtkIdType e) {
-    Eigen::VectorXd w;
-    for (vtkIdType i = b; i < e; ++i)
+#endif
+
+  const double bytes = static_cast<double>(n) * I.Stride * scalar;
+  this->CoordinatesCached = bytes <= budget;
+  this->BytesPerPoint = this->CoordinatesCached ? I.Stride * scalar : 0.0;
+  const bool needInside = I.Type == GREEN || diagnostics;
+  if (!this->CoordinatesCached)
+  {
+    vtkWarningMacro(<< "The coordinates of " << n << " points and " << I.Stride
+                    << " cage coefficients would take " << bytes / (1024.0 * 1024.0)
+                    << " MiB, over the memory budget of " << this->MemoryBudget
+                    << " MiB; they are recomputed at every evaluation (slower). Raise "
+                    << "Memory Budget to store them.");
+    if (!needInside)
     {
-      double x[3];
-      input->GetPoint(i, x);
-      deform::MeanValueCoordinates(I.Rest, I.Triangles, Eigen::Vector3d(x[0], x[1], x[2]), w);
-      std::copy(w.data(), w.data() + k, I.Weights.data() + static_cast<std::size_t>(i) * k);
+      this->NumberOfPointsOutside = -1;
+      return std::string();
     }
-  });
+  }
+  else if (I.Double)
+  {
+    I.WeightsD.resize(static_cast<std::size_t>(n) * I.Stride);
+  }
+  else
+  {
+    I.WeightsF.resize(static_cast<std::size_t>(n) * I.Stride);
+  }
+  // In chunks, so that the progress bar moves (from this thread only).
+  const vtkIdType chunk = std::max<vtkIdType>(4096, n / 20);
+  for (vtkIdType begin = 0; begin < n; begin += chunk)
+  {
+    const vtkIdType end = std::min(n, begin + chunk);
+    vtkSMPTools::For(begin, end, 64, [&](vtkIdType b, vtkIdType e) {
+      Eigen::VectorXd w;
+      vtkIdType missed = 0;
+      for (vtkIdType i = b; i < e; ++i)
+      {
+        double x[3];
+        input->GetPoint(i, x);
+        const bool inside = I.Coefficients(Eigen::Vector3d(x[0], x[1], x[2]), w, needInside);
+        missed += inside ? 0 : 1;
+        const std::size_t offset = static_cast<std::size_t>(i) * I.Stride;
+        if (!this->CoordinatesCached)
+        {
+          // only counting the points outside (and diagnostics)
+        }
+        else if (I.Double)
+        {
+          std::copy(w.data(), w.data() + I.Stride, I.WeightsD.data() + offset);
+        }
+        else
+        {
+          std::transform(w.data(), w.data() + I.Stride, I.WeightsF.data() + offset,
+            [](double v) { return static_cast<float>(v); });
+        }
+        if (diagnostics)
+        {
+          const auto vertexWeights = w.head(static_cast<Eigen::Index>(k));
+          I.WeightSum[i] = static_cast<float>(vertexWeights.sum());
+          I.MinimumWeight[i] = static_cast<float>(vertexWeights.minCoeff());
+          I.Inside[i] = inside ? 1 : 0;
+        }
+      }
+      outside += missed;
+    });
+    this->UpdateBindProgress(static_cast<double>(end) / n);
+  }
+  this->NumberOfPointsOutside = needInside ? static_cast<vtkIdType>(outside) : -1;
+  if (I.Type == GREEN && this->NumberOfPointsOutside > 0)
+  {
+    vtkWarningMacro(<< this->NumberOfPointsOutside << " of " << n
+                    << " points are outside the cage; Green coordinates extend across each "
+                    << "one's nearest cage face (Lipman et al. 2008), which is continuous "
+                    << "across that face but can jump where the nearest face changes. "
+                    << "Enlarge the cage to enclose the data.");
+  }
   return std::string();
+}
+
+bool vtkCageDeformation::IsIdentity(vtkDataObject*, vtkDataObject* deformed)
+{
+  return !deformed && !this->ComputeDiagnostics;
 }
 
 std::string vtkCageDeformation::PrepareEvaluation(vtkDataObject*, vtkDataObject* deformed)
 {
-  this->Internal->Deformed = deform::PointsToEigen(vtkPolyData::SafeDownCast(deformed));
+  Internals& I = *this->Internal;
+  auto* moved = vtkPolyData::SafeDownCast(deformed);
+  const Eigen::MatrixX3d V = moved ? deform::PointsToEigen(moved) : I.Rest;
+  const Eigen::Index k = I.Rest.rows();
+  I.DX.assign(I.Stride, 0.0);
+  I.DY.assign(I.Stride, 0.0);
+  I.DZ.assign(I.Stride, 0.0);
+  for (Eigen::Index j = 0; j < k; ++j)
+  {
+    I.DX[j] = V(j, 0) - I.Rest(j, 0);
+    I.DY[j] = V(j, 1) - I.Rest(j, 1);
+    I.DZ[j] = V(j, 2) - I.Rest(j, 2);
+  }
+  if (I.Type == GREEN)
+  {
+    const Eigen::MatrixX3d scaled = deform::GreenScaledNormals(I.Rest, V, I.Triangles);
+    for (Eigen::Index j = 0; j < I.Triangles.rows(); ++j)
+    {
+      I.DX[k + j] = scaled(j, 0) - I.RestNormals(j, 0);
+      I.DY[k + j] = scaled(j, 1) - I.RestNormals(j, 1);
+      I.DZ[k + j] = scaled(j, 2) - I.RestNormals(j, 2);
+    }
+  }
+#ifdef DEFORM_HAS_TETGEN
+  if (I.Type == HARMONIC)
+  {
+    // The mesh nodes move by their harmonic coordinates: H (N x k) times the vertex moves.
+    const Eigen::MatrixXd& H = I.Harmonic->NodeCoordinates();
+    Eigen::MatrixX3d D(k, 3);
+    D.col(0) = Eigen::Map<const Eigen::VectorXd>(I.DX.data(), k);
+    D.col(1) = Eigen::Map<const Eigen::VectorXd>(I.DY.data(), k);
+    D.col(2) = Eigen::Map<const Eigen::VectorXd>(I.DZ.data(), k);
+    I.NodeDisplacement.resize(H.rows(), 3);
+    vtkSMPTools::For(0, H.rows(), 1024, [&](vtkIdType b, vtkIdType e) {
+      I.NodeDisplacement.middleRows(b, e - b).noalias() = H.middleRows(b, e - b) * D;
+    });
+  }
+#endif
   return std::string();
 }
 
@@ -216,12 +646,12 @@ void vtkCageDeformation::EvaluatePositions(
   Eigen::VectorXd w;
   for (vtkIdType i = 0; i < n; ++i)
   {
-    deform::MeanValueCoordinates(
-      I.Rest, I.Triangles, Eigen::Vector3d(in[3 * i], in[3 * i + 1], in[3 * i + 2]), w);
-    const Eigen::Vector3d y = I.Deformed.transpose() * w;
-    out[3 * i] = y[0];
-    out[3 * i + 1] = y[1];
-    out[3 * i + 2] = y[2];
+    double d[3];
+    I.DisplacementAt(Eigen::Vector3d(in[3 * i], in[3 * i + 1], in[3 * i + 2]), w, d);
+    for (int c = 0; c < 3; ++c)
+    {
+      out[3 * i + c] = in[3 * i + c] + d[c];
+    }
   }
 }
 
@@ -229,31 +659,101 @@ void vtkCageDeformation::EvaluateBoundPoints(
   vtkIdType first, vtkIdType n, const double* in, double* out, double* jacobians) const
 {
   const Internals& I = *this->Internal;
-  if (I.Weights.empty())
+#ifdef DEFORM_HAS_TETGEN
+  if (I.Type == HARMONIC)
+  {
+    const std::size_t k = static_cast<std::size_t>(I.Rest.rows());
+    Eigen::VectorXd w;
+    for (vtkIdType i = 0; i < n; ++i)
+    {
+      const int t = I.Tet[first + i];
+      double* y = out + 3 * i;
+      if (t >= 0)
+      {
+        const std::size_t offset = 4 * static_cast<std::size_t>(first + i);
+        if (I.Double)
+          I.Interpolate(t, I.BarycentricD.data() + offset, y);
+        else
+          I.Interpolate(t, I.Barycentric.data() + offset, y);
+      }
+      else if (I.OutsideCached)
+      {
+        const std::size_t offset = static_cast<std::size_t>(-1 - t) * k;
+        if (I.Double)
+          deform::WeightedSums(I.WeightsD.data() + offset, 1, k, k, I.DX.data(), I.DY.data(),
+            I.DZ.data(), y);
+        else
+          deform::WeightedSums(I.WeightsF.data() + offset, 1, k, k, I.DX.data(), I.DY.data(),
+            I.DZ.data(), y);
+      }
+      else
+      {
+        I.DisplacementAt(Eigen::Vector3d(in[3 * i], in[3 * i + 1], in[3 * i + 2]), w, y);
+      }
+      for (int c = 0; c < 3; ++c)
+      {
+        y[c] += in[3 * i + c];
+      }
+    }
+    return;
+  }
+#endif
+  if (!this->CoordinatesCached)
   {
     this->EvaluatePositions(n, in, out, jacobians);
     return;
   }
-  const Eigen::Index k = I.Deformed.rows();
-  for (vtkIdType i = 0; i < n; ++i)
+  if (I.Double)
   {
-    const double* w = I.Weights.data() + static_cast<std::size_t>(first + i) * k;
-    double y[3] = { 0, 0, 0 };
-    for (Eigen::Index j = 0; j < k; ++j)
-    {
-      y[0] += w[j] * I.Deformed(j, 0);
-      y[1] += w[j] * I.Deformed(j, 1);
-      y[2] += w[j] * I.Deformed(j, 2);
-    }
-    out[3 * i] = y[0];
-    out[3 * i + 1] = y[1];
-    out[3 * i + 2] = y[2];
+    deform::WeightedSums(I.Row<double>(first), static_cast<std::size_t>(n), I.Stride, I.Stride,
+      I.DX.data(), I.DY.data(), I.DZ.data(), out);
   }
+  else
+  {
+    deform::WeightedSums(I.Row<float>(first), static_cast<std::size_t>(n), I.Stride, I.Stride,
+      I.DX.data(), I.DY.data(), I.DZ.data(), out);
+  }
+  for (vtkIdType i = 0; i < 3 * n; ++i)
+  {
+    out[i] += in[i];
+  }
+}
+
+void vtkCageDeformation::AddOutputPointArrays(vtkPointSet* output)
+{
+  const Internals& I = *this->Internal;
+  const vtkIdType n = output->GetNumberOfPoints();
+  if (!this->ComputeDiagnostics || static_cast<vtkIdType>(I.WeightSum.size()) != n)
+  {
+    return;
+  }
+  vtkNew<vtkFloatArray> sum;
+  sum->SetName("CageWeightSum");
+  vtkNew<vtkFloatArray> minimum;
+  minimum->SetName("CageMinimumWeight");
+  vtkNew<vtkUnsignedCharArray> inside;
+  inside->SetName("InsideCage");
+  sum->SetNumberOfValues(n);
+  minimum->SetNumberOfValues(n);
+  inside->SetNumberOfValues(n);
+  std::copy(I.WeightSum.begin(), I.WeightSum.end(), sum->GetPointer(0));
+  std::copy(I.MinimumWeight.begin(), I.MinimumWeight.end(), minimum->GetPointer(0));
+  std::copy(I.Inside.begin(), I.Inside.end(), inside->GetPointer(0));
+  output->GetPointData()->AddArray(sum);
+  output->GetPointData()->AddArray(minimum);
+  output->GetPointData()->AddArray(inside);
 }
 
 void vtkCageDeformation::PrintSelf(ostream& os, vtkIndent indent)
 {
   this->Superclass::PrintSelf(os, indent);
+  static const char* names[] = { "MeanValue", "Green", "Harmonic" };
+  os << indent << "Coordinates: " << names[this->Coordinates] << "\n";
+  os << indent << "HarmonicEdgeLength: " << this->HarmonicEdgeLength << "\n";
   os << indent << "MemoryBudget: " << this->MemoryBudget << " MiB\n";
+  os << indent << "DoublePrecisionCoordinates: " << this->DoublePrecisionCoordinates << "\n";
+  os << indent << "ComputeDiagnostics: " << this->ComputeDiagnostics << "\n";
   os << indent << "CoordinatesCached: " << this->CoordinatesCached << "\n";
+  os << indent << "BytesPerPoint: " << this->BytesPerPoint << "\n";
+  os << indent << "NumberOfPointsOutside: " << this->NumberOfPointsOutside << "\n";
 }

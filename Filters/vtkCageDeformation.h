@@ -1,22 +1,49 @@
 /**
  * @class   vtkCageDeformation
- * @brief   Cage-based deformation with mean value coordinates.
+ * @brief   Cage-based deformation with mean value, Green or harmonic coordinates.
  *
- * Each point x of the input is written in mean value coordinates w_j(x) of a closed
- * triangle cage in its rest pose (port 1) and mapped to x' = sum_j w_j(x) p'_j with the
- * deformed cage's vertices p'_j (port 2). T. Ju, S. Schaefer and J. Warren, "Mean value
- * coordinates for closed triangular meshes", SIGGRAPH 2005 (after M. Floater, "Mean value
- * coordinates", CAGD 2003). MVC are defined inside and outside the cage, interpolate the
- * cage vertices, and reproduce affine maps of the cage exactly.
+ * Each point x of the input is written in coordinates of a closed triangle cage in its
+ * rest pose (port 1) and rebuilt from the deformed cage (port 2: the same cage with moved
+ * points), so moving the cage's vertices moves space with them. Coordinates:
  *
- * Bind computes the coordinates of every input point once (threaded) and keeps them if
- * they fit in MemoryBudget; re-deforming is then one product with the deformed cage. If
- * they do not fit, the coordinates are recomputed at every evaluation (with a warning).
- * Polygonal cages are triangulated. The cage must be closed and manifold, without
- * degenerate faces; the deformed cage must have the same connectivity. Normals use the
- * base class's finite-difference Jacobian.
+ * - MeanValue (default): T. Ju, S. Schaefer and J. Warren, "Mean value coordinates for
+ *   closed triangular meshes", SIGGRAPH 2005 (after M. Floater, CAGD 2003), evaluated
+ *   robustly on vertices, faces and face planes. x' = sum_j w_j(x) p'_j. Defined inside and
+ *   outside the cage; interpolate the cage and reproduce affine maps of it exactly. They go
+ *   negative in non-convex cages (see the diagnostics).
+ * - Green: Y. Lipman, D. Levin and D. Cohen-Or, "Green Coordinates", SIGGRAPH 2008.
+ *   x' = sum_i phi_i(x) v'_i + sum_j psi_j(x) s_j n'_j, with the deformed face normals n'_j
+ *   scaled by the paper's stretch factors s_j (eq. 18): shape-preserving (quasi-conformal),
+ *   and a similarity of the cage maps space by that similarity. The cage must be
+ *   consistently oriented; a wholly inward-oriented cage is flipped. Points outside the
+ *   cage use the paper's extension across the face nearest to them (continuous across that
+ *   face; it can jump where the nearest face changes, away from the cage): a warning
+ *   counts them.
+ * - Harmonic: P. Joshi, M. Meyer, T. DeRose, B. Green and T. Sanocki, "Harmonic coordinates
+ *   for character articulation", SIGGRAPH 2007. Laplace's equation is solved inside the
+ *   cage with linear finite elements on a TetGen mesh (HarmonicEdgeLength sets its
+ *   resolution), factored once with a sparse Cholesky factorisation for all cage vertices.
+ *   Each point is bound to its tetrahedron and barycentric coordinates (20 bytes a point,
+ *   36 in double precision),
+ *   and redeforming interpolates the deformed tetrahedral mesh. Points outside the cage
+ *   use mean value coordinates, which agree with the harmonic ones on the cage (both are
+ *   linear on its faces), so the map stays continuous across it. Available when Deform is
+ *   built with TetGen (DEFORM_USE_TETGEN).
  *
- * Green and harmonic coordinates are not implemented yet.
+ * Bind computes the coordinates of every input point once (threaded). Re-deforming is
+ * then one product of the stored coordinates with the cage's displacement, x' = x + sum_j
+ * w_j (p'_j - p_j) (and the normals' change for Green), which keeps the identity exact and
+ * lets the coordinates be stored as float (DoublePrecisionCoordinates for double) with an
+ * error relative to the displacement only. Coordinates that would not fit in MemoryBudget
+ * are recomputed at every evaluation instead (with a warning).
+ *
+ * The cage must be closed, manifold, consistently oriented and without degenerate faces;
+ * polygons are fan-triangulated. Normals and vectors use the base class's
+ * finite-difference Jacobian (six coordinate evaluations per point). With
+ * ComputeDiagnostics the output gets `CageWeightSum` (1 where the coordinates are a
+ * partition of unity; for Green the sum of the vertex coordinates), `CageMinimumWeight`
+ * (negative where MVC or Green coordinates are not convex) and `InsideCage` (1 or 0, from
+ * the cage's winding number).
  */
 #ifndef vtkCageDeformation_h
 #define vtkCageDeformation_h
@@ -31,33 +58,92 @@ public:
   vtkTypeMacro(vtkCageDeformation, vtkDeformationFilter);
   void PrintSelf(ostream& os, vtkIndent indent) override;
 
+  enum CoordinatesType
+  {
+    MEAN_VALUE = 0,
+    GREEN = 1,
+    HARMONIC = 2
+  };
+
+  ///@{
+  /** Which coordinates: MEAN_VALUE (default), GREEN or HARMONIC. */
+  void SetCoordinates(int type);
+  vtkGetMacro(Coordinates, int);
+  void SetCoordinatesToMeanValue() { this->SetCoordinates(MEAN_VALUE); }
+  void SetCoordinatesToGreen() { this->SetCoordinates(GREEN); }
+  void SetCoordinatesToHarmonic() { this->SetCoordinates(HARMONIC); }
+  ///@}
+
+  /** Whether this build has harmonic coordinates (built with TetGen). */
+  static bool HasHarmonicCoordinates();
+
   ///@{
   /**
-   * Most memory, in MiB, that the cached coordinates of the input may take (8 bytes per
-   * input point and cage vertex). Beyond it they are recomputed at every evaluation.
-   * Default 2048.
+   * Harmonic only: the target edge length of the tetrahedral mesh of the cage's inside, as
+   * a fraction of the cage's bounding-box diagonal. Smaller is more accurate and slower to
+   * bind. Default 1/24.
+   */
+  void SetHarmonicEdgeLength(double fraction);
+  vtkGetMacro(HarmonicEdgeLength, double);
+  ///@}
+
+  ///@{
+  /**
+   * Most memory, in MiB, that the stored coordinates may take (per input point: 4 bytes,
+   * or 8 in double precision, per cage vertex, and for Green per cage face too). Beyond it
+   * they are recomputed at every evaluation. Default 2048.
    */
   void SetMemoryBudget(double mebibytes);
   vtkGetMacro(MemoryBudget, double);
   ///@}
 
-  /** Whether the last bind cached the coordinates (false: over the memory budget). */
+  ///@{
+  /** Store the coordinates in double instead of float precision. Default off. */
+  void SetDoublePrecisionCoordinates(bool enable);
+  vtkGetMacro(DoublePrecisionCoordinates, bool);
+  vtkBooleanMacro(DoublePrecisionCoordinates, bool);
+  ///@}
+
+  ///@{
+  /**
+   * Add the point arrays CageWeightSum, CageMinimumWeight and InsideCage. The output is
+   * then computed (and the cage bound) even when no deformed cage is connected. Default off.
+   */
+  void SetComputeDiagnostics(bool enable);
+  vtkGetMacro(ComputeDiagnostics, bool);
+  vtkBooleanMacro(ComputeDiagnostics, bool);
+  ///@}
+
+  /** Whether the last bind stored the coordinates (false: over the memory budget). */
   vtkGetMacro(CoordinatesCached, bool);
+  /** Bytes the last bind stored per input point. */
+  vtkGetMacro(BytesPerPoint, double);
+  /** Number of input points outside the cage at the last bind. */
+  vtkGetMacro(NumberOfPointsOutside, vtkIdType);
 
 protected:
   vtkCageDeformation();
   ~vtkCageDeformation() override;
 
+  std::string ValidateParameters() override;
   std::string ValidateControl(vtkDataObject* rest, vtkDataObject* deformed) override;
   std::string Bind(vtkPointSet* input, vtkDataObject* rest) override;
+  bool IsIdentity(vtkDataObject* rest, vtkDataObject* deformed) override;
   std::string PrepareEvaluation(vtkDataObject* rest, vtkDataObject* deformed) override;
   void EvaluatePositions(
     vtkIdType n, const double* in, double* out, double* jacobians) const override;
   void EvaluateBoundPoints(vtkIdType first, vtkIdType n, const double* in, double* out,
     double* jacobians) const override;
+  void AddOutputPointArrays(vtkPointSet* output) override;
 
+  int Coordinates = MEAN_VALUE;
+  double HarmonicEdgeLength = 1.0 / 24.0;
   double MemoryBudget = 2048.0;
+  bool DoublePrecisionCoordinates = false;
+  bool ComputeDiagnostics = false;
   bool CoordinatesCached = false;
+  double BytesPerPoint = 0.0;
+  vtkIdType NumberOfPointsOutside = 0;
 
 private:
   vtkCageDeformation(const vtkCageDeformation&) = delete;

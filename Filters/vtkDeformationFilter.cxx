@@ -1198,6 +1198,7 @@ bool vtkDeformationFilter::DeformDataSet(vtkDataSet* original, vtkPointSet* outp
   if (!identity)
   {
     this->MapCellArrays(input, output);
+    this->AddOutputPointArrays(output);
   }
   return true;
 }

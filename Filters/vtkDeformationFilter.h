@@ -226,6 +226,12 @@ protected:
   virtual void EvaluateBoundPoints(
     vtkIdType first, vtkIdType n, const double* in, double* out, double* jacobians) const;
 
+  /**
+   * Add method-specific point arrays (diagnostics) to a deformed output whose points are
+   * those of the bound input, in order. Called after the points are mapped; default none.
+   */
+  virtual void AddOutputPointArrays(vtkPointSet* output) { (void)output; }
+
   /** Subclasses call this from the setters of parameters that Bind depends on. */
   void BindingParametersModified();
 

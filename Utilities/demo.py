@@ -6,7 +6,6 @@ Run through Utilities/demo.sh, or directly:
 """
 import os
 import sys
-import tarfile
 
 from paraview.simple import (Box, Calculator, Clean, ColorBy, GetActiveViewOrCreate, LoadPlugin, Render,
                              ResetCamera, SaveData, SaveScreenshot, Show, Transform,
@@ -18,40 +17,15 @@ os.makedirs(out_dir, exist_ok=True)
 LoadPlugin(plugin, ns=globals())
 
 
+sys.path.insert(0, os.path.join(repo, "Data", "Examples"))
+from cgal_meshes import cgal_mesh_vtp  # noqa: E402
+
+
 def armadillo_vtp():
     """The armadillo from Debian's libcgal-demo, converted from OFF to .vtp."""
-    archive = "/usr/share/doc/libcgal-dev/data.tar.gz"
-    target = os.path.join(out_dir, "armadillo.vtp")
-    if os.path.exists(target):
-        return target
-    if not os.path.exists(archive):
-        print("skipping the armadillo: %s is missing (install libcgal-demo)" % archive)
-        return None
-    with tarfile.open(archive) as tar:
-        member = next(m for m in tar.getmembers() if m.name.endswith("meshes/armadillo.off"))
-        words = tar.extractfile(member).read().decode().split()
-    from vtkmodules.vtkCommonCore import vtkPoints
-    from vtkmodules.vtkCommonDataModel import vtkCellArray, vtkPolyData
-    from vtkmodules.vtkIOXML import vtkXMLPolyDataWriter
-    assert words[0] == "OFF"
-    nv, nf = int(words[1]), int(words[2])
-    points = vtkPoints()
-    at = 4
-    for i in range(nv):
-        points.InsertNextPoint(float(words[at]), float(words[at + 1]), float(words[at + 2]))
-        at += 3
-    polys = vtkCellArray()
-    for i in range(nf):
-        n = int(words[at])
-        polys.InsertNextCell(n, [int(w) for w in words[at + 1:at + 1 + n]])
-        at += 1 + n
-    mesh = vtkPolyData()
-    mesh.SetPoints(points)
-    mesh.SetPolys(polys)
-    writer = vtkXMLPolyDataWriter()
-    writer.SetFileName(target)
-    writer.SetInputData(mesh)
-    writer.Write()
+    target = cgal_mesh_vtp("armadillo", out_dir)
+    if target is None:
+        print("skipping the armadillo: install libcgal-demo")
     return target
 
 
@@ -145,8 +119,14 @@ if armadillo_file:
                             " * (%g * iHat + %g * jHat)"
                             % (centre[1], centre[0], centre[2], 0.4 * height, 0.3 * height))
     caged = CageDeformation(Input=armadillo, Cage=cage, DeformedCage=moved_cage)  # noqa: F821
+    # The same edit with Green coordinates (shape-preserving) and harmonic coordinates.
+    green = CageDeformation(Input=armadillo, Cage=cage, DeformedCage=moved_cage,  # noqa: F821
+                            Coordinates="Green")
+    harmonic = CageDeformation(Input=armadillo, Cage=cage, DeformedCage=moved_cage,  # noqa: F821
+                               Coordinates="Harmonic")
     for name, f in (("armadillo_twist", twisted), ("armadillo_bend", bent),
-                    ("armadillo_rbf", pulled), ("armadillo_cage", caged)):
+                    ("armadillo_rbf", pulled), ("armadillo_cage", caged),
+                    ("armadillo_cage_green", green), ("armadillo_cage_harmonic", harmonic)):
         path = os.path.join(out_dir, name + ".vtp")
         SaveData(path, proxy=f)
         print("wrote", path)
@@ -161,6 +141,6 @@ if armadillo_file:
             v.CameraFocalPoint = centre
             v.CameraViewUp = [0, 1, 0]
 
-        render([f], name, camera=front if name.endswith(("twist", "cage")) else side,
+        render([f], name, camera=front if "twist" in name or "cage" in name else side,
                colour_by=("POINTS", "Region") if name.endswith("rbf") else None)
 print("demo done: results in", out_dir)

@@ -15,6 +15,8 @@ packages=(
   libx11-dev libgl-dev zlib1g-dev
   # Build tools and the math core
   cmake ninja-build g++ libeigen3-dev libgtest-dev
+  # Harmonic cage coordinates mesh the cage interior with TetGen (optional, AGPL-3.0)
+  libtet1.5-dev
   # Tests: Python, GUI under a virtual screen
   python3-numpy python3-pytest xvfb xauth
   # Real meshes for the demo (the armadillo), from CGAL's demo data

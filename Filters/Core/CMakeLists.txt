@@ -1,12 +1,18 @@
 # Deform::Core: the VTK-free math of every method (Eigen in, Eigen out).
 set(sources
+  CageGeometry.cxx
   GlobalDeformation.cxx
+  GreenCoordinates.cxx
   MeanValueCoordinates.cxx
-  RadialBasisFunctions.cxx)
+  RadialBasisFunctions.cxx
+  VectorMath.cxx)
 set(headers
+  CageGeometry.h
   GlobalDeformation.h
+  GreenCoordinates.h
   MeanValueCoordinates.h
-  RadialBasisFunctions.h)
+  RadialBasisFunctions.h
+  VectorMath.h)
 
 add_library(DeformCore STATIC ${sources} ${headers})
 add_library(Deform::Core ALIAS DeformCore)
@@ -17,11 +23,12 @@ target_compile_features(DeformCore PUBLIC cxx_std_17)
 target_include_directories(DeformCore PUBLIC
   "$<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}>"
   "$<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/Deform/Core>")
-target_link_libraries(DeformCore PUBLIC Eigen3::Eigen)
+# libmvec: glibc's vector math (VectorMath.cxx).
+target_link_libraries(DeformCore PUBLIC Eigen3::Eigen PRIVATE mvec m)
 target_compile_options(DeformCore PRIVATE -Wall -Wextra)
 # The RBF sums vectorise across query points (omp simd, no OpenMP runtime); sqrt needs no
 # errno for that.
-set_source_files_properties(RadialBasisFunctions.cxx PROPERTIES COMPILE_OPTIONS "-O3;-fno-math-errno;-fopenmp-simd")
+set_source_files_properties(RadialBasisFunctions.cxx CageGeometry.cxx PROPERTIES COMPILE_OPTIONS "-O3;-fno-math-errno;-fopenmp-simd")
 
 install(TARGETS DeformCore EXPORT DeformCore
   ARCHIVE DESTINATION "${CMAKE_INSTALL_LIBDIR}")
@@ -31,3 +38,4 @@ install(EXPORT DeformCore NAMESPACE Deform:: FILE DeformCore-targets.cmake
 # The build tree is usable with find_package(Deform) too (-DDeform_DIR=build/lib/cmake/Deform).
 export(EXPORT DeformCore NAMESPACE Deform::
   FILE "${CMAKE_BINARY_DIR}/${Deform_CMAKE_DESTINATION}/DeformCore-targets.cmake")
+set_source_files_properties(VectorMath.cxx PROPERTIES COMPILE_OPTIONS "-O3;-ffast-math;-fopenmp-simd")

@@ -8,6 +8,11 @@
 // "3D Mean Value Coordinates"): a point on a vertex gets that vertex's weight 1, a point
 // on a face gets the face's barycentric coordinates, and a face whose plane holds the
 // point (outside the face) contributes nothing.
+//
+// Speed: the angle theta of each cage edge seen from x is shared by its two triangles, so
+// it is computed once per edge (one atan2); the sines of the half-angle sums the paper's
+// c_i need come from the half-angles' sines l/2 and cosines by the addition formulas,
+// without further trigonometric calls.
 #ifndef deform_MeanValueCoordinates_h
 #define deform_MeanValueCoordinates_h
 
@@ -16,14 +21,45 @@
 namespace deform
 {
 /**
- * Mean value coordinates of one point.
+ * A cage prepared for evaluating the mean value coordinates of many points: its vertices,
+ * triangles and edge table. Evaluation is const and thread-safe.
+ */
+class MeanValueCage
+{
+public:
+  MeanValueCage() = default;
+  /**
+   * vertices:  n x 3 cage vertex positions.
+   * triangles: m x 3 vertex indices of the cage's triangles, consistently oriented.
+   */
+  MeanValueCage(const Eigen::MatrixX3d& vertices, const Eigen::MatrixX3i& triangles);
+
+  /**
+   * Mean value coordinates of x.
+   * weights: out, n weights summing to 1 (resized).
+   * epsilon: the distance (relative to the cage's size, see the paper's eps) under which x
+   *          is taken to be on a vertex or on a face.
+   */
+  void Coordinates(const Eigen::Vector3d& x, Eigen::VectorXd& weights, double epsilon = 1e-10) const;
+
+  Eigen::Index NumberOfVertices() const { return this->Vertices.rows(); }
+
+private:
+  Eigen::MatrixX3d Vertices;
+  Eigen::MatrixX3i Triangles;
+  Eigen::MatrixX2i Edges;         // E x 2 vertex indices
+  Eigen::MatrixX3i TriangleEdges; // m x 3: the edge opposite each corner
+};
+
+/**
+ * Mean value coordinates of one point (prepares the cage each call; use MeanValueCage
+ * for many points).
  *
  * vertices:  n x 3 cage vertex positions.
  * triangles: m x 3 vertex indices of the cage's triangles, consistently oriented.
  * x:         the query point.
  * weights:   out, n weights summing to 1 (resized).
- * epsilon:   the distance (relative to the cage's size, see the paper's eps) under which x
- *            is taken to be on a vertex or on a face.
+ * epsilon:   as in MeanValueCage::Coordinates.
  */
 void MeanValueCoordinates(const Eigen::MatrixX3d& vertices, const Eigen::MatrixX3i& triangles,
   const Eigen::Vector3d& x, Eigen::VectorXd& weights, double epsilon = 1e-10);

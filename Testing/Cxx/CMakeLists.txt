@@ -1,8 +1,10 @@
 # Filter tests: VTK objects in, VTK objects out, checked against analytic maps,
 # finite differences and VTK's own classes.
 add_executable(TestDeformFilters
+  TestCageCoordinatesFilter.cxx
   TestCageDeformationFilter.cxx
   TestGlobalDeformationFilter.cxx
+  TestHarmonicCageFilter.cxx
   TestDeformationFilterControl.cxx
   TestMeanValueCoordinates.cxx
   TestRBFDeformationFilter.cxx

@@ -5,12 +5,21 @@
 
 #include "vtkCellArray.h"
 #include "vtkDeformPointSet.h"
+#include "vtkMath.h"
+#include "vtkInformation.h"
+#include "vtkInformationVector.h"
+#include "vtkObjectFactory.h"
 #include "vtkPolyData.h"
+#include "vtkPolyDataAlgorithm.h"
 #include "vtkSphereSource.h"
+#include "vtkStreamingDemandDrivenPipeline.h"
 #include "vtkTrivialProducer.h"
 
 #include <Eigen/Dense>
 #include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
 
 #include <functional>
 #include <random>
@@ -54,7 +63,90 @@ vtkSmartPointer<vtkPolyData> RandomlyMoved(vtkPolyData* cage)
     return Eigen::Vector3d(p[0] + u(rng), p[1] + u(rng), p[2] + u(rng));
   });
 }
+// The cube cage twisted about z by t * 15 degrees per unit height, at time steps 0..4: an
+// animated cage, as a reader of a cage time series would deliver it.
+Eigen::Vector3d Twisted(const Eigen::Vector3d& p, double t)
+{
+  const double a = t * 15.0 * M_PI / 180.0 * p[2];
+  return Eigen::Vector3d(std::cos(a) * p[0] - std::sin(a) * p[1],
+    std::sin(a) * p[0] + std::cos(a) * p[1], p[2]);
+}
+
+class AnimatedCageSource : public vtkPolyDataAlgorithm
+{
+public:
+  static AnimatedCageSource* New();
+  vtkTypeMacro(AnimatedCageSource, vtkPolyDataAlgorithm);
+  int Executions = 0;
+
+protected:
+  AnimatedCageSource() { this->SetNumberOfInputPorts(0); }
+  int RequestInformation(vtkInformation*, vtkInformationVector**, vtkInformationVector* out) override
+  {
+    double steps[5] = { 0, 1, 2, 3, 4 };
+    double range[2] = { 0, 4 };
+    vtkInformation* info = out->GetInformationObject(0);
+    info->Set(vtkStreamingDemandDrivenPipeline::TIME_STEPS(), steps, 5);
+    info->Set(vtkStreamingDemandDrivenPipeline::TIME_RANGE(), range, 2);
+    return 1;
+  }
+  int RequestData(vtkInformation*, vtkInformationVector**, vtkInformationVector* out) override
+  {
+    ++this->Executions;
+    vtkInformation* info = out->GetInformationObject(0);
+    const double t = info->Has(vtkStreamingDemandDrivenPipeline::UPDATE_TIME_STEP())
+      ? info->Get(vtkStreamingDemandDrivenPipeline::UPDATE_TIME_STEP())
+      : 0.0;
+    vtkPolyData::GetData(out)->ShallowCopy(
+      Moved(CubeCage(), [t](const Eigen::Vector3d& p) { return Twisted(p, t); }));
+    return 1;
+  }
+};
+vtkStandardNewMacro(AnimatedCageSource);
 } // namespace
+
+TEST(CageDeformationFilter, ATimeSeriesOfCagesAnimatesTheMeshBindingOnce)
+{
+  auto sphere = Sphere();
+  auto rest = CubeCage();
+  vtkNew<AnimatedCageSource> animation;
+  for (int type : { vtkCageDeformation::MEAN_VALUE, vtkCageDeformation::GREEN })
+  {
+    vtkNew<vtkCageDeformation> filter;
+    filter->SetCoordinates(type);
+    filter->SetInputData(0, sphere);
+    filter->SetInputData(1, rest);
+    filter->SetInputConnection(2, animation->GetOutputPort());
+    filter->UpdateInformation();
+    vtkInformation* outInfo = filter->GetOutputInformation(0);
+    ASSERT_TRUE(outInfo->Has(vtkStreamingDemandDrivenPipeline::TIME_STEPS()));
+    EXPECT_EQ(outInfo->Length(vtkStreamingDemandDrivenPipeline::TIME_STEPS()), 5);
+    double previous = -1;
+    const double times[] = { 0.0, 1.0, 2.0, 3.0, 4.0, 2.0 }; // played, then stepped back
+    for (int step = 0; step < 6; ++step)
+    {
+      const double t = times[step];
+      filter->UpdateTimeStep(t);
+      auto* frame = vtkPointSet::SafeDownCast(filter->GetOutputDataObject(0));
+      // Each frame equals a fresh deformation with that frame's cage.
+      vtkNew<vtkCageDeformation> fresh;
+      fresh->SetCoordinates(type);
+      fresh->SetInputData(0, sphere);
+      fresh->SetInputData(1, rest);
+      fresh->SetInputData(2, Moved(rest, [t](const Eigen::Vector3d& p) { return Twisted(p, t); }));
+      fresh->Update();
+      EXPECT_LT(deformtest::MaxPointDistance(frame, vtkPointSet::SafeDownCast(fresh->GetOutputDataObject(0))), 1e-12)
+        << "time " << t;
+      const double moved = deformtest::MaxPointDistance(frame, sphere);
+      if (step > 0 && step < 5)
+      {
+        EXPECT_GT(moved, previous) << "the twist grows with time";
+      }
+      previous = moved;
+    }
+    EXPECT_EQ(filter->GetBindCount(), 1) << "playing the animation must only re-evaluate";
+  }
+}
 
 TEST(CageDeformationFilter, MatchesVTKsDeformPointSet)
 {
@@ -139,9 +231,27 @@ TEST(CageDeformationFilter, OverTheMemoryBudgetGivesTheSameResultWithAWarning)
   EXPECT_FALSE(uncached->GetCoordinatesCached());
   ASSERT_EQ(messages->Warnings.size(), 1u);
   EXPECT_NE(messages->Warnings[0].find("memory budget"), std::string::npos);
+  // The uncached path evaluates in double; the stored coordinates are float, whose error is
+  // relative to the cage's displacement (x' = x + sum_j w_j (p'_j - p_j)), and double when
+  // asked for.
+  double displacement = 0.0;
+  for (vtkIdType j = 0; j < rest->GetNumberOfPoints(); ++j)
+  {
+    double a[3], b[3];
+    rest->GetPoint(j, a);
+    deformed->GetPoint(j, b);
+    displacement = std::max(displacement, std::sqrt(vtkMath::Distance2BetweenPoints(a, b)));
+  }
+  const double floatError =
+    deformtest::MaxPointDistance(vtkPointSet::SafeDownCast(cached->GetOutputDataObject(0)),
+      vtkPointSet::SafeDownCast(uncached->GetOutputDataObject(0)));
+  EXPECT_LT(floatError, 1e-6 * displacement);
+  EXPECT_GT(floatError, 0.0); // float storage is really in use
+  cached->DoublePrecisionCoordinatesOn();
+  cached->Update();
   EXPECT_LT(deformtest::MaxPointDistance(vtkPointSet::SafeDownCast(cached->GetOutputDataObject(0)),
               vtkPointSet::SafeDownCast(uncached->GetOutputDataObject(0))),
-    1e-12);
+    1e-12 * displacement);
 }
 
 TEST(CageDeformationFilter, OpenOrMismatchedCagesAreErrors)

@@ -14,6 +14,10 @@ add_test(NAME Python.RBF
   COMMAND /usr/bin/python3 -m pytest -q -p no:cacheprovider "${CMAKE_CURRENT_SOURCE_DIR}/test_rbf_python.py")
 set_tests_properties(Python.RBF PROPERTIES ENVIRONMENT "PYTHONPATH=${DEFORM_PYTHONPATH}")
 
+add_test(NAME Python.Cage
+  COMMAND /usr/bin/python3 -m pytest -q -p no:cacheprovider "${CMAKE_CURRENT_SOURCE_DIR}/test_cage_python.py")
+set_tests_properties(Python.Cage PROPERTIES ENVIRONMENT "PYTHONPATH=${DEFORM_PYTHONPATH}")
+
 # The example state file (pin the bottom of a mesh, drag its top) loads and works.
 find_program(DEFORM_XVFB_RUN_PY NAMES xvfb-run REQUIRED)
 add_test(NAME Python.ExampleStatePinAndDrag
@@ -22,3 +26,12 @@ add_test(NAME Python.ExampleStatePinAndDrag
 set_tests_properties(Python.ExampleStatePinAndDrag PROPERTIES
   ENVIRONMENT "PV_PLUGIN_PATH=$<TARGET_FILE_DIR:Deform>;PYTHONPATH=${DEFORM_PYTHONPATH}"
   TIMEOUT 120 RUN_SERIAL ON)
+
+# The cage example state (the armadillo, a cage moved by ParaView's Transform filter).
+add_test(NAME Python.ExampleStateCageTransform
+  COMMAND "${DEFORM_XVFB_RUN_PY}" -a "${DEFORM_PVPYTHON}" "${CMAKE_CURRENT_SOURCE_DIR}/example_cage_state.py"
+    "${CMAKE_SOURCE_DIR}/Data/Examples/cage_armadillo_transform.py")
+set_tests_properties(Python.ExampleStateCageTransform PROPERTIES
+  ENVIRONMENT "PV_PLUGIN_PATH=$<TARGET_FILE_DIR:Deform>;PYTHONPATH=${DEFORM_PYTHONPATH}"
+  TIMEOUT 300 RUN_SERIAL ON)
+

@@ -1,8 +1,10 @@
 """Deform: space and skeletal deformation filters for VTK and ParaView.
 
     from deform import vtkGlobalDeformation
+    moved = deform.cage_deform(mesh, cage, moved_cage, coordinates="green")
 """
 # vtkmodules first, so that the wrapped base classes are registered.
 import vtkmodules.vtkCommonExecutionModel  # noqa: F401
 
 from .DeformFilters import *  # noqa: F401,F403
+from .cage import cage_deform  # noqa: F401,E402

@@ -1,0 +1,233 @@
+#include "CageGeometry.h"
+
+#include <Eigen/Geometry>
+
+#include <immintrin.h>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <map>
+#include <utility>
+
+namespace deform
+{
+double SignedVolume(const Eigen::MatrixX3d& vertices, const Eigen::MatrixX3i& triangles)
+{
+  double volume = 0.0;
+  for (Eigen::Index t = 0; t < triangles.rows(); ++t)
+  {
+    const Eigen::Vector3d a = vertices.row(triangles(t, 0));
+    const Eigen::Vector3d b = vertices.row(triangles(t, 1));
+    const Eigen::Vector3d c = vertices.row(triangles(t, 2));
+    volume += a.dot(b.cross(c));
+  }
+  return volume / 6.0;
+}
+
+Eigen::Index CountInconsistentEdges(const Eigen::MatrixX3i& triangles)
+{
+  std::map<std::pair<int, int>, int> directed;
+  for (Eigen::Index t = 0; t < triangles.rows(); ++t)
+  {
+    for (int i = 0; i < 3; ++i)
+    {
+      ++directed[std::make_pair(triangles(t, i), triangles(t, (i + 1) % 3))];
+    }
+  }
+  Eigen::Index bad = 0;
+  for (const auto& e : directed)
+  {
+    bad += e.second > 1 ? 1 : 0;
+  }
+  return bad;
+}
+
+double WindingNumber(
+  const Eigen::MatrixX3d& vertices, const Eigen::MatrixX3i& triangles, const Eigen::Vector3d& x)
+{
+  double total = 0.0;
+  for (Eigen::Index t = 0; t < triangles.rows(); ++t)
+  {
+    const Eigen::Vector3d a = vertices.row(triangles(t, 0)).transpose() - x;
+    const Eigen::Vector3d b = vertices.row(triangles(t, 1)).transpose() - x;
+    const Eigen::Vector3d c = vertices.row(triangles(t, 2)).transpose() - x;
+    const double la = a.norm(), lb = b.norm(), lc = c.norm();
+    const double numerator = a.dot(b.cross(c));
+    const double denominator = la * lb * lc + a.dot(b) * lc + a.dot(c) * lb + b.dot(c) * la;
+    total += 2.0 * std::atan2(numerator, denominator);
+  }
+  return total / (4.0 * M_PI);
+}
+
+// Squared distance from x to triangle (a, b, c) (Ericson, Real-Time Collision Detection 5.1.5).
+double PointTriangleDistance2(const Eigen::Vector3d& x, const Eigen::Vector3d& a,
+  const Eigen::Vector3d& b, const Eigen::Vector3d& c)
+{
+  const Eigen::Vector3d ab = b - a, ac = c - a, ap = x - a;
+  const double d1 = ab.dot(ap), d2 = ac.dot(ap);
+  if (d1 <= 0 && d2 <= 0)
+    return ap.squaredNorm();
+  const Eigen::Vector3d bp = x - b;
+  const double d3 = ab.dot(bp), d4 = ac.dot(bp);
+  if (d3 >= 0 && d4 <= d3)
+    return bp.squaredNorm();
+  const double vc = d1 * d4 - d3 * d2;
+  if (vc <= 0 && d1 >= 0 && d3 <= 0)
+    return (x - (a + ab * (d1 / (d1 - d3)))).squaredNorm();
+  const Eigen::Vector3d cp = x - c;
+  const double d5 = ab.dot(cp), d6 = ac.dot(cp);
+  if (d6 >= 0 && d5 <= d6)
+    return cp.squaredNorm();
+  const double vb = d5 * d2 - d1 * d6;
+  if (vb <= 0 && d2 >= 0 && d6 <= 0)
+    return (x - (a + ac * (d2 / (d2 - d6)))).squaredNorm();
+  const double va = d3 * d6 - d5 * d4;
+  if (va <= 0 && (d4 - d3) >= 0 && (d5 - d6) >= 0)
+    return (x - (b + (c - b) * ((d4 - d3) / ((d4 - d3) + (d5 - d6))))).squaredNorm();
+  const double denom = 1.0 / (va + vb + vc);
+  return (x - (a + ab * (vb * denom) + ac * (vc * denom))).squaredNorm();
+}
+
+bool InsideClosedMesh(const Eigen::MatrixX3d& vertices, const Eigen::MatrixX3i& triangles,
+  const Eigen::Vector3d& x, double tolerance)
+{
+  double distance2;
+  NearestTriangle(vertices, triangles, x, distance2);
+  return distance2 <= tolerance * tolerance || WindingNumber(vertices, triangles, x) >= 0.5;
+}
+
+Eigen::Index NearestTriangle(const Eigen::MatrixX3d& vertices,
+  const Eigen::MatrixX3i& triangles, const Eigen::Vector3d& x, double& distance2)
+{
+  Eigen::Index best = -1;
+  distance2 = std::numeric_limits<double>::infinity();
+  for (Eigen::Index t = 0; t < triangles.rows(); ++t)
+  {
+    const double d = PointTriangleDistance2(x, vertices.row(triangles(t, 0)),
+      vertices.row(triangles(t, 1)), vertices.row(triangles(t, 2)));
+    if (d < distance2)
+    {
+      distance2 = d;
+      best = t;
+    }
+  }
+  return best;
+}
+
+Eigen::MatrixX3d TriangleNormals(const Eigen::MatrixX3d& vertices, const Eigen::MatrixX3i& triangles)
+{
+  Eigen::MatrixX3d normals(triangles.rows(), 3);
+  for (Eigen::Index t = 0; t < triangles.rows(); ++t)
+  {
+    const Eigen::Vector3d a = vertices.row(triangles(t, 0));
+    const Eigen::Vector3d n =
+      (vertices.row(triangles(t, 1)).transpose() - a).cross(vertices.row(triangles(t, 2)).transpose() - a);
+    const double length = n.norm();
+    normals.row(t) = length > 0 ? Eigen::RowVector3d(n.transpose() / length)
+                                : Eigen::RowVector3d::Zero();
+  }
+  return normals;
+}
+
+namespace
+{
+// One pass over the weights, scalar (any CPU).
+template <typename T>
+void WeightedSumsScalar(const T* weights, std::size_t n, std::size_t k, std::size_t stride,
+  const double* x, const double* y, const double* z, double* out)
+{
+  for (std::size_t i = 0; i < n; ++i)
+  {
+    const T* w = weights + i * stride;
+    double sx = 0.0, sy = 0.0, sz = 0.0;
+    for (std::size_t j = 0; j < k; ++j)
+    {
+      const double wj = static_cast<double>(w[j]);
+      sx += wj * x[j];
+      sy += wj * y[j];
+      sz += wj * z[j];
+    }
+    out[3 * i] = sx;
+    out[3 * i + 1] = sy;
+    out[3 * i + 2] = sz;
+  }
+}
+
+// AVX2: 16 weights an iteration into 12 independent accumulators (4 per coordinate), which
+// hides the latency of the fused multiply-adds; the loop then runs at the speed of the loads.
+__attribute__((target("avx2,fma"))) inline __m256d Load4(const float* w)
+{
+  return _mm256_cvtps_pd(_mm_loadu_ps(w));
+}
+__attribute__((target("avx2,fma"))) inline __m256d Load4(const double* w)
+{
+  return _mm256_loadu_pd(w);
+}
+__attribute__((target("avx2,fma"))) inline double Sum4(__m256d a)
+{
+  const __m128d s = _mm_add_pd(_mm256_castpd256_pd128(a), _mm256_extractf128_pd(a, 1));
+  return _mm_cvtsd_f64(_mm_add_sd(s, _mm_unpackhi_pd(s, s)));
+}
+
+template <typename T>
+__attribute__((target("avx2,fma"))) void WeightedSumsAVX2(const T* weights, std::size_t n,
+  std::size_t k, std::size_t stride, const double* x, const double* y, const double* z, double* out)
+{
+  for (std::size_t i = 0; i < n; ++i)
+  {
+    const T* w = weights + i * stride;
+    __m256d ax[4], ay[4], az[4];
+    for (int q = 0; q < 4; ++q)
+    {
+      ax[q] = ay[q] = az[q] = _mm256_setzero_pd();
+    }
+    std::size_t j = 0;
+    for (; j + 16 <= k; j += 16)
+    {
+      for (int q = 0; q < 4; ++q)
+      {
+        const __m256d wq = Load4(w + j + 4 * q);
+        ax[q] = _mm256_fmadd_pd(wq, _mm256_loadu_pd(x + j + 4 * q), ax[q]);
+        ay[q] = _mm256_fmadd_pd(wq, _mm256_loadu_pd(y + j + 4 * q), ay[q]);
+        az[q] = _mm256_fmadd_pd(wq, _mm256_loadu_pd(z + j + 4 * q), az[q]);
+      }
+    }
+    for (; j + 4 <= k; j += 4)
+    {
+      const __m256d wq = Load4(w + j);
+      ax[0] = _mm256_fmadd_pd(wq, _mm256_loadu_pd(x + j), ax[0]);
+      ay[0] = _mm256_fmadd_pd(wq, _mm256_loadu_pd(y + j), ay[0]);
+      az[0] = _mm256_fmadd_pd(wq, _mm256_loadu_pd(z + j), az[0]);
+    }
+    double sx = Sum4(_mm256_add_pd(_mm256_add_pd(ax[0], ax[1]), _mm256_add_pd(ax[2], ax[3])));
+    double sy = Sum4(_mm256_add_pd(_mm256_add_pd(ay[0], ay[1]), _mm256_add_pd(ay[2], ay[3])));
+    double sz = Sum4(_mm256_add_pd(_mm256_add_pd(az[0], az[1]), _mm256_add_pd(az[2], az[3])));
+    for (; j < k; ++j)
+    {
+      const double wj = static_cast<double>(w[j]);
+      sx += wj * x[j];
+      sy += wj * y[j];
+      sz += wj * z[j];
+    }
+    out[3 * i] = sx;
+    out[3 * i + 1] = sy;
+    out[3 * i + 2] = sz;
+  }
+}
+
+const bool HasAVX2 = __builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma");
+} // namespace
+
+void WeightedSums(const float* weights, std::size_t n, std::size_t k, std::size_t stride,
+  const double* x, const double* y, const double* z, double* out)
+{
+  (HasAVX2 ? WeightedSumsAVX2<float> : WeightedSumsScalar<float>)(weights, n, k, stride, x, y, z, out);
+}
+
+void WeightedSums(const double* weights, std::size_t n, std::size_t k, std::size_t stride,
+  const double* x, const double* y, const double* z, double* out)
+{
+  (HasAVX2 ? WeightedSumsAVX2<double> : WeightedSumsScalar<double>)(weights, n, k, stride, x, y, z, out);
+}
+} // namespace deform

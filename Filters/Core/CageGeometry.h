@@ -1,0 +1,72 @@
+// Geometry of closed triangle cages shared by the cage coordinates: orientation, inside
+// tests, nearest faces and the dense weighted sums that redeform bound points.
+#ifndef deform_CageGeometry_h
+#define deform_CageGeometry_h
+
+#include <Eigen/Core>
+
+#include <cstddef>
+
+namespace deform
+{
+/**
+ * Signed volume of a closed triangle mesh (positive when its faces are oriented outward).
+ * vertices: n x 3; triangles: m x 3 vertex indices.
+ */
+double SignedVolume(const Eigen::MatrixX3d& vertices, const Eigen::MatrixX3i& triangles);
+
+/**
+ * Number of edges that two triangles traverse in the same direction: 0 for a consistently
+ * oriented closed manifold mesh.
+ */
+Eigen::Index CountInconsistentEdges(const Eigen::MatrixX3i& triangles);
+
+/**
+ * Winding number of a closed mesh around x: the solid angles of its triangles seen from x,
+ * summed, over 4 pi (A. Van Oosterom and J. Strackee, IEEE TBME 30(2), 1983). 1 inside an
+ * outward-oriented cage, 0 outside (on the surface itself it is not meaningful: see
+ * InsideClosedMesh).
+ */
+double WindingNumber(
+  const Eigen::MatrixX3d& vertices, const Eigen::MatrixX3i& triangles, const Eigen::Vector3d& x);
+
+/**
+ * Squared distance from x to the triangle (a, b, c).
+ */
+double PointTriangleDistance2(const Eigen::Vector3d& x, const Eigen::Vector3d& a,
+  const Eigen::Vector3d& b, const Eigen::Vector3d& c);
+
+/**
+ * Whether x is inside the closed, outward-oriented mesh: on it (within `tolerance`) counts
+ * as inside, otherwise the winding number decides (it is ambiguous on the surface itself).
+ */
+bool InsideClosedMesh(const Eigen::MatrixX3d& vertices, const Eigen::MatrixX3i& triangles,
+  const Eigen::Vector3d& x, double tolerance);
+
+/**
+ * The triangle nearest to x, and the squared distance to it in `distance2`.
+ */
+Eigen::Index NearestTriangle(const Eigen::MatrixX3d& vertices,
+  const Eigen::MatrixX3i& triangles, const Eigen::Vector3d& x, double& distance2);
+
+/**
+ * Unit normals (m x 3) of the triangles, (p1 - p0) x (p2 - p0) normalised.
+ */
+Eigen::MatrixX3d TriangleNormals(const Eigen::MatrixX3d& vertices, const Eigen::MatrixX3i& triangles);
+
+/**
+ * Dense weighted sums of a table of 3-vectors, the inner loop of every bound cage:
+ *
+ *     out[i] = sum_j weights[i * stride + j] * (x[j], y[j], z[j]),   i < n, j < k.
+ *
+ * weights: n rows of k coefficients (float or double), `stride` apart; x, y, z: k values
+ * each (the table as separate columns, so the loop vectorises); out: n x 3, row-major.
+ * Accumulates in double.
+ */
+void WeightedSums(const float* weights, std::size_t n, std::size_t k, std::size_t stride,
+  const double* x, const double* y, const double* z, double* out);
+void WeightedSums(const double* weights, std::size_t n, std::size_t k, std::size_t stride,
+  const double* x, const double* y, const double* z, double* out);
+} // namespace deform
+
+#endif

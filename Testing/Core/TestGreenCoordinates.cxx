@@ -1,0 +1,253 @@
+// Green coordinates (Lipman, Levin & Cohen-Or 2008) against their defining identities:
+// reproduction of the point inside (Green's third identity), the constant and linear
+// reproduction outside with the extension, similarity invariance through the
+// stretch-scaled normals, and the cage geometry helpers.
+#include "CageGeometry.h"
+#include "GreenCoordinates.h"
+
+#include <Eigen/Geometry>
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
+
+namespace
+{
+// A unit cube [0,1]^3, 12 triangles oriented outward.
+void Cube(Eigen::MatrixX3d& V, Eigen::MatrixX3i& F)
+{
+  V.resize(8, 3);
+  for (int i = 0; i < 8; ++i)
+  {
+    V.row(i) << (i & 1), (i >> 1) & 1, (i >> 2) & 1;
+  }
+  F.resize(12, 3);
+  F << 0, 2, 1, 1, 2, 3, // z = 0
+    4, 5, 6, 5, 7, 6,     // z = 1
+    0, 1, 4, 1, 5, 4,     // y = 0
+    2, 6, 3, 3, 6, 7,     // y = 1
+    0, 4, 2, 2, 4, 6,     // x = 0
+    1, 3, 5, 3, 7, 5;     // x = 1
+}
+
+// A non-convex L-shaped prism: the unit cube with the quadrant x > 0.5, y > 0.5 removed,
+// built as the boundary of a 2x2x1 voxel set minus one voxel (each square split in two).
+void LPrism(Eigen::MatrixX3d& V, Eigen::MatrixX3i& F)
+{
+  // Profile polygon (counter-clockwise in xy) extruded along z from 0 to 1.
+  const double profile[6][2] = { { 0, 0 }, { 1, 0 }, { 1, 0.5 }, { 0.5, 0.5 }, { 0.5, 1 },
+    { 0, 1 } };
+  V.resize(12, 3);
+  for (int i = 0; i < 6; ++i)
+  {
+    V.row(i) << profile[i][0], profile[i][1], 0;
+    V.row(6 + i) << profile[i][0], profile[i][1], 1;
+  }
+  std::vector<Eigen::Vector3i> tris;
+  // Bottom (normal -z) and top (+z): the L split into 4 triangles from vertex 0 / 3.
+  const int cap[4][3] = { { 0, 1, 2 }, { 0, 2, 3 }, { 0, 3, 4 }, { 0, 4, 5 } };
+  for (const auto& t : cap)
+  {
+    tris.emplace_back(t[0], t[2], t[1]);
+    tris.emplace_back(6 + t[0], 6 + t[1], 6 + t[2]);
+  }
+  for (int i = 0; i < 6; ++i)
+  {
+    const int a = i, b = (i + 1) % 6;
+    tris.emplace_back(a, b, 6 + b);
+    tris.emplace_back(a, 6 + b, 6 + a);
+  }
+  F.resize(static_cast<Eigen::Index>(tris.size()), 3);
+  for (std::size_t t = 0; t < tris.size(); ++t)
+  {
+    F.row(static_cast<Eigen::Index>(t)) = tris[t].transpose();
+  }
+}
+
+Eigen::Vector3d Reproduce(const Eigen::MatrixX3d& V, const Eigen::MatrixX3d& scaledNormals,
+  const Eigen::VectorXd& phi, const Eigen::VectorXd& psi)
+{
+  return V.transpose() * phi + scaledNormals.transpose() * psi;
+}
+
+std::vector<Eigen::Vector3d> RandomPoints(int n, double lo, double hi, unsigned seed)
+{
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> u(lo, hi);
+  std::vector<Eigen::Vector3d> points;
+  for (int i = 0; i < n; ++i)
+  {
+    points.emplace_back(u(rng), u(rng), u(rng));
+  }
+  return points;
+}
+} // namespace
+
+TEST(CageGeometry, VolumeOrientationAndWindingNumber)
+{
+  Eigen::MatrixX3d V;
+  Eigen::MatrixX3i F;
+  LPrism(V, F);
+  EXPECT_NEAR(deform::SignedVolume(V, F), 0.75, 1e-12);
+  EXPECT_EQ(deform::CountInconsistentEdges(F), 0);
+  EXPECT_NEAR(deform::WindingNumber(V, F, Eigen::Vector3d(0.25, 0.25, 0.5)), 1.0, 1e-12);
+  EXPECT_NEAR(deform::WindingNumber(V, F, Eigen::Vector3d(0.75, 0.75, 0.5)), 0.0, 1e-12);
+  Eigen::MatrixX3i flipped = F;
+  flipped.col(1).swap(flipped.col(2));
+  EXPECT_NEAR(deform::SignedVolume(V, flipped), -0.75, 1e-12);
+  Eigen::MatrixX3i mixed = F;
+  mixed.row(0) = flipped.row(0);
+  EXPECT_GT(deform::CountInconsistentEdges(mixed), 0);
+  double d2;
+  const Eigen::Index t = deform::NearestTriangle(V, F, Eigen::Vector3d(0.3, 0.2, 1.5), d2);
+  EXPECT_NEAR(d2, 0.25, 1e-12);
+  EXPECT_NEAR(V(F(t, 0), 2), 1.0, 0.0); // a top face
+}
+
+TEST(CageGeometry, WeightedSumsMatchEigen)
+{
+  const std::size_t n = 37, k = 19, stride = 23;
+  std::mt19937 rng(3);
+  std::uniform_real_distribution<double> u(-1, 1);
+  std::vector<float> wf(n * stride);
+  std::vector<double> wd(n * stride);
+  for (std::size_t i = 0; i < wf.size(); ++i)
+  {
+    wd[i] = wf[i] = static_cast<float>(u(rng));
+  }
+  std::vector<double> x(k), y(k), z(k);
+  for (std::size_t j = 0; j < k; ++j)
+  {
+    x[j] = u(rng), y[j] = u(rng), z[j] = u(rng);
+  }
+  std::vector<double> of(3 * n), od(3 * n);
+  deform::WeightedSums(wf.data(), n, k, stride, x.data(), y.data(), z.data(), of.data());
+  deform::WeightedSums(wd.data(), n, k, stride, x.data(), y.data(), z.data(), od.data());
+  for (std::size_t i = 0; i < n; ++i)
+  {
+    double e[3] = { 0, 0, 0 };
+    for (std::size_t j = 0; j < k; ++j)
+    {
+      e[0] += wd[i * stride + j] * x[j];
+      e[1] += wd[i * stride + j] * y[j];
+      e[2] += wd[i * stride + j] * z[j];
+    }
+    for (int c = 0; c < 3; ++c)
+    {
+      EXPECT_NEAR(of[3 * i + c], e[c], 1e-12);
+      EXPECT_NEAR(od[3 * i + c], e[c], 1e-12);
+    }
+  }
+}
+
+class GreenCages : public ::testing::TestWithParam<int>
+{
+protected:
+  void SetUp() override
+  {
+    if (GetParam() == 0)
+      Cube(V, F);
+    else
+      LPrism(V, F);
+    N = deform::TriangleNormals(V, F);
+  }
+  Eigen::MatrixX3d V, N;
+  Eigen::MatrixX3i F;
+};
+
+TEST_P(GreenCages, ReproduceInteriorAndExteriorPoints)
+{
+  int inside = 0, outside = 0;
+  for (const Eigen::Vector3d& x : RandomPoints(400, -0.5, 1.5, 11))
+  {
+    Eigen::VectorXd phi, psi;
+    const bool in = deform::GreenCoordinates(V, F, x, phi, psi);
+    EXPECT_EQ(in, deform::WindingNumber(V, F, x) > 0.5);
+    EXPECT_LT((Reproduce(V, N, phi, psi) - x).norm(), 1e-9) << x.transpose() << " in " << in;
+    EXPECT_NEAR(phi.sum(), 1.0, 1e-9);
+    (in ? inside : outside)++;
+    if (in)
+    {
+      // Without the extension an interior point has psi_j = -integral of G > 0.
+      EXPECT_GT(psi.minCoeff(), 0.0);
+    }
+  }
+  EXPECT_GT(inside, 20);
+  EXPECT_GT(outside, 20);
+}
+
+TEST_P(GreenCages, ExteriorPointsUseTheExtensionAcrossTheirNearestFace)
+{
+  // Green's third identity gives 0 outside; the extension adds the point's affine frame
+  // coordinates in its nearest face, whose vertex part sums to 1.
+  const Eigen::Vector3d x(1.8, 0.3, 0.4);
+  Eigen::VectorXd phi, psi;
+  EXPECT_FALSE(deform::GreenCoordinates(V, F, x, phi, psi));
+  EXPECT_NEAR(phi.sum(), 1.0, 1e-9);
+  EXPECT_LT((Reproduce(V, N, phi, psi) - x).norm(), 1e-9);
+  // Without the extension (as from a point just inside the far side's mirror) the vertex
+  // coordinates of an outside point sum to 0: check it through the nearest face's share.
+  double d2;
+  const Eigen::Index j = deform::NearestTriangle(V, F, x, d2);
+  EXPECT_NEAR(std::sqrt(d2), 0.8, 1e-12);
+  double extension = 0.0;
+  for (int l = 0; l < 3; ++l)
+  {
+    extension += phi[F(j, l)];
+  }
+  EXPECT_GT(extension, 0.5) << "the nearest face carries the extension";
+}
+
+TEST_P(GreenCages, PointsOnFacesAndInFacePlanes)
+{
+  // On a face (inner limit) and in the plane of a face beside it (the L's notch walls).
+  std::vector<Eigen::Vector3d> points = { { 0.3, 0.2, 0.0 }, { 0.0, 0.4, 0.6 },
+    { 0.25, 0.25, 1.0 }, { 0.3, 0.3, 0.5 }, { 0.2, 0.5, 0.5 }, { 0.4, 0.5, 0.3 } };
+  // The cage's vertices, edge midpoints and points within 5e-8 of them (inside and out).
+  for (Eigen::Index t = 0; t < F.rows(); ++t)
+  {
+    for (int l = 0; l < 3; ++l)
+    {
+      const Eigen::Vector3d a = V.row(F(t, l)), b = V.row(F(t, (l + 1) % 3));
+      const Eigen::Vector3d centre(0.4, 0.3, 0.5);
+      for (const Eigen::Vector3d& p : { a, Eigen::Vector3d(0.5 * (a + b)) })
+      {
+        points.push_back(p);
+        points.push_back(p + 5e-8 * (centre - p));
+        points.push_back(p - 5e-8 * (centre - p));
+      }
+    }
+  }
+  for (const Eigen::Vector3d& x : points)
+  {
+    Eigen::VectorXd phi, psi;
+    deform::GreenCoordinates(V, F, x, phi, psi);
+    EXPECT_TRUE(phi.allFinite() && psi.allFinite());
+    EXPECT_LT((Reproduce(V, N, phi, psi) - x).norm(), 1e-7) << x.transpose();
+    EXPECT_NEAR(phi.sum(), 1.0, 1e-7) << x.transpose();
+  }
+}
+
+TEST_P(GreenCages, SimilarityOfTheCageIsReproduced)
+{
+  const Eigen::Matrix3d R =
+    Eigen::AngleAxisd(0.7, Eigen::Vector3d(1, 2, -1).normalized()).toRotationMatrix();
+  const double scale = 1.7;
+  const Eigen::Vector3d t(0.3, -2.0, 5.0);
+  Eigen::MatrixX3d moved(V.rows(), 3);
+  for (Eigen::Index i = 0; i < V.rows(); ++i)
+  {
+    moved.row(i) = (scale * R * V.row(i).transpose() + t).transpose();
+  }
+  const Eigen::MatrixX3d scaled = deform::GreenScaledNormals(V, moved, F);
+  const Eigen::MatrixX3d identity = deform::GreenScaledNormals(V, V, F);
+  EXPECT_LT((identity - N).cwiseAbs().maxCoeff(), 1e-12);
+  for (const Eigen::Vector3d& x : RandomPoints(200, -0.3, 1.3, 5))
+  {
+    Eigen::VectorXd phi, psi;
+    deform::GreenCoordinates(V, F, x, phi, psi);
+    EXPECT_LT((Reproduce(moved, scaled, phi, psi) - (scale * R * x + t)).norm(), 1e-8);
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(CubeAndL, GreenCages, ::testing::Values(0, 1));

@@ -1,0 +1,740 @@
+// vtkCageDeformation's harmonic coordinates at the filter level: identity, affine precision
+// (inside, and outside through mean value coordinates), interpolation of the cage, partition
+// of unity and non-negativity (diagnostics, against MVC on a non-convex cage), continuity
+// across the cage, convergence with the mesh resolution, storage, bind reuse, a
+// self-intersecting cage, and composite inputs. A convex (cube) and a non-convex (L-shaped
+// prism) cage; every expected value is analytic or computed independently of the filter.
+// Every test is skipped in a build without TetGen.
+#include "DeformTestUtilities.h"
+#include "vtkCageDeformation.h"
+
+#include "vtkCellArray.h"
+#include "vtkFloatArray.h"
+#include "vtkIdList.h"
+#include "vtkMultiBlockDataSet.h"
+#include "vtkPointData.h"
+#include "vtkPoints.h"
+#include "vtkPolyData.h"
+#include "vtkUnsignedCharArray.h"
+
+#include <Eigen/Dense>
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <functional>
+#include <limits>
+#include <random>
+#include <string>
+#include <vector>
+
+using deformtest::MessageObserver;
+
+namespace
+{
+using Points = std::vector<Eigen::Vector3d>;
+using Polys = std::vector<std::vector<vtkIdType>>;
+using Map = std::function<Eigen::Vector3d(const Eigen::Vector3d&)>;
+
+// --- Geometry helpers (after TestCageCoordinatesFilter.cxx) ------------------------------
+
+vtkSmartPointer<vtkPolyData> MakePolyData(const Points& points, const Polys& polys)
+{
+  vtkNew<vtkPoints> p;
+  p->SetDataTypeToDouble();
+  for (const auto& x : points)
+  {
+    p->InsertNextPoint(x.data());
+  }
+  vtkNew<vtkCellArray> cells;
+  for (const auto& poly : polys)
+  {
+    cells->InsertNextCell(static_cast<vtkIdType>(poly.size()), poly.data());
+  }
+  auto mesh = vtkSmartPointer<vtkPolyData>::New();
+  mesh->SetPoints(p);
+  mesh->SetPolys(cells);
+  return mesh;
+}
+
+Points PointsOf(vtkPointSet* set)
+{
+  Points x(static_cast<std::size_t>(set->GetNumberOfPoints()));
+  for (vtkIdType i = 0; i < set->GetNumberOfPoints(); ++i)
+  {
+    set->GetPoint(i, x[i].data());
+  }
+  return x;
+}
+
+Polys PolysOf(vtkPolyData* mesh)
+{
+  Polys polys;
+  vtkNew<vtkIdList> ids;
+  for (vtkIdType c = 0; c < mesh->GetPolys()->GetNumberOfCells(); ++c)
+  {
+    mesh->GetPolys()->GetCellAtId(c, ids);
+    polys.emplace_back(ids->begin(), ids->end());
+  }
+  return polys;
+}
+
+// A copy of `cage` (double points) with its points moved by `move`, same cells.
+vtkSmartPointer<vtkPolyData> Moved(vtkPolyData* cage, const Map& move)
+{
+  Points x = PointsOf(cage);
+  for (auto& p : x)
+  {
+    p = move(p);
+  }
+  return MakePolyData(x, PolysOf(cage));
+}
+
+// The cube cage [-1, 1]^3 (8 vertices, 12 outward triangles), with double points.
+vtkSmartPointer<vtkPolyData> Cube()
+{
+  return Moved(deformtest::CubeCage(), [](const Eigen::Vector3d& p) { return p; });
+}
+
+// Whether (x, y) is inside the L-shaped polygon [0,2]x[0,1] U [0,1]x[0,2] by at least m.
+bool InsideL(double x, double y, double m = 0.0)
+{
+  return x > m && y > m && x < 2 - m && y < 2 - m && (x < 1 - m || y < 1 - m);
+}
+
+// A non-convex cage: the L-shaped polygon extruded over z in [0, 1] (12 vertices, 20
+// triangles, the re-entrant edge at x = y = 1), oriented outward. The caps are fanned from
+// the re-entrant corner (1, 1), from which the L is star-shaped: four right isosceles
+// triangles, none thin (TetGen's mesh quality near the cage, and so the discrete maximum
+// principle, depends on it).
+vtkSmartPointer<vtkPolyData> LPrism()
+{
+  const double L[6][2] = { { 0, 0 }, { 2, 0 }, { 2, 1 }, { 1, 1 }, { 1, 2 }, { 0, 2 } }; // CCW
+  Points x;
+  for (int z = 0; z < 2; ++z)
+  {
+    for (const auto& c : L)
+    {
+      x.emplace_back(c[0], c[1], z);
+    }
+  }
+  Polys tris;
+  const vtkIdType corner = 3;
+  for (vtkIdType k = 0; k < 4; ++k)
+  {
+    const vtkIdType a = (corner + 1 + k) % 6, b = (corner + 2 + k) % 6;
+    tris.push_back({ 6 + corner, 6 + a, 6 + b }); // top, +z
+    tris.push_back({ corner, b, a });             // bottom, -z
+  }
+  // Sides: edge a -> b of the CCW polygon, outward to its right.
+  for (vtkIdType a = 0; a < 6; ++a)
+  {
+    const vtkIdType b = (a + 1) % 6;
+    tris.push_back({ a, b, b + 6 });
+    tris.push_back({ a, b + 6, a + 6 });
+  }
+  return MakePolyData(x, tris);
+}
+
+// Signed volume of a triangle cage, independently of the library (positive: outward).
+double SignedVolume(vtkPolyData* cage)
+{
+  const Points x = PointsOf(cage);
+  double v = 0;
+  for (const auto& t : PolysOf(cage))
+  {
+    for (std::size_t k = 1; k + 1 < t.size(); ++k)
+    {
+      v += x[t[0]].dot(x[t[k]].cross(x[t[k + 1]])) / 6.0;
+    }
+  }
+  return v;
+}
+
+double Diagonal(vtkPolyData* cage)
+{
+  double b[6];
+  cage->GetBounds(b);
+  return std::sqrt((b[1] - b[0]) * (b[1] - b[0]) + (b[3] - b[2]) * (b[3] - b[2]) +
+    (b[5] - b[4]) * (b[5] - b[4]));
+}
+
+vtkSmartPointer<vtkPolyData> PointCloud(const Points& points)
+{
+  vtkNew<vtkPoints> p;
+  p->SetDataTypeToDouble();
+  vtkNew<vtkCellArray> verts;
+  for (const auto& x : points)
+  {
+    const vtkIdType id = p->InsertNextPoint(x.data());
+    verts->InsertNextCell(1, &id);
+  }
+  auto cloud = vtkSmartPointer<vtkPolyData>::New();
+  cloud->SetPoints(p);
+  cloud->SetVerts(verts);
+  return cloud;
+}
+
+// Random points inside the cube [-a, a]^3.
+Points InCube(int n, double a, unsigned seed)
+{
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> u(-a, a);
+  Points x;
+  for (int i = 0; i < n; ++i)
+  {
+    x.emplace_back(u(rng), u(rng), u(rng));
+  }
+  return x;
+}
+
+// Random points outside the cube [-1, 1]^3: max-norm in [lo, hi].
+Points OutsideCube(int n, double lo, double hi, unsigned seed)
+{
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> u(-1, 1), r(lo, hi);
+  Points x;
+  while (static_cast<int>(x.size()) < n)
+  {
+    const Eigen::Vector3d d(u(rng), u(rng), u(rng));
+    if (d.lpNorm<Eigen::Infinity>() > 1e-3)
+    {
+      x.push_back(d / d.lpNorm<Eigen::Infinity>() * r(rng));
+    }
+  }
+  return x;
+}
+
+// Random points inside the L prism, at least `margin` from its boundary.
+Points InL(int n, double margin, unsigned seed)
+{
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> u(0, 2), w(margin, 1 - margin);
+  Points x;
+  while (static_cast<int>(x.size()) < n)
+  {
+    const double a = u(rng), b = u(rng);
+    const double c = w(rng);
+    if (InsideL(a, b, margin))
+    {
+      x.emplace_back(a, b, c);
+    }
+  }
+  return x;
+}
+
+// Random points outside the L prism: in its notch (inside its bounding box), and around it.
+Points OutsideL(int n, unsigned seed)
+{
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> notch(1.05, 1.95), z(0.05, 0.95), around(-1.5, 3.5);
+  Points x;
+  for (int i = 0; i < n; ++i)
+  {
+    if (i % 2 == 0)
+    {
+      x.emplace_back(notch(rng), notch(rng), z(rng));
+    }
+    else
+    {
+      Eigen::Vector3d p(around(rng), around(rng), around(rng) - 1.0);
+      // Push it off the prism [0,2]^2 x [0,1] enlarged by 0.05: above or below it.
+      if (p[0] > -0.05 && p[0] < 2.05 && p[1] > -0.05 && p[1] < 2.05)
+      {
+        p[2] = p[2] > 0.5 ? 1.1 + std::abs(p[2]) : -0.1 - std::abs(p[2]);
+      }
+      x.push_back(p);
+    }
+  }
+  return x;
+}
+
+Points Concat(Points a, const Points& b)
+{
+  a.insert(a.end(), b.begin(), b.end());
+  return a;
+}
+
+vtkSmartPointer<vtkPolyData> RandomlyMoved(vtkPolyData* cage, double amplitude, unsigned seed)
+{
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> u(-amplitude, amplitude);
+  return Moved(cage, [&](const Eigen::Vector3d& p) {
+    return Eigen::Vector3d(p[0] + u(rng), p[1] + u(rng), p[2] + u(rng));
+  });
+}
+
+// Largest distance between the output points [first, first + expected.size()) and the
+// expected ones.
+double MaxError(vtkPointSet* out, const Points& expected, std::size_t first = 0)
+{
+  EXPECT_GE(out->GetNumberOfPoints(), static_cast<vtkIdType>(first + expected.size()));
+  double worst = 0;
+  for (std::size_t i = 0; i < expected.size(); ++i)
+  {
+    const vtkIdType id = static_cast<vtkIdType>(first + i);
+    if (id >= out->GetNumberOfPoints())
+    {
+      return std::numeric_limits<double>::infinity();
+    }
+    Eigen::Vector3d y;
+    out->GetPoint(id, y.data());
+    worst = std::max(worst, (y - expected[i]).norm());
+  }
+  return worst;
+}
+
+Points Apply(const Points& x, const Map& f)
+{
+  Points y;
+  for (const auto& p : x)
+  {
+    y.push_back(f(p));
+  }
+  return y;
+}
+
+bool AnyContains(const std::vector<std::string>& messages, const std::string& what)
+{
+  return std::any_of(messages.begin(), messages.end(),
+    [&](const std::string& m) { return m.find(what) != std::string::npos; });
+}
+
+// A filter with its messages captured, harmonic by default.
+struct Deformer
+{
+  vtkNew<vtkCageDeformation> Filter;
+  vtkNew<MessageObserver> Messages;
+  Deformer(vtkDataObject* input, vtkPolyData* rest, vtkPolyData* deformed,
+    double edgeLength = 1.0 / 24.0, bool doublePrecision = false,
+    int type = vtkCageDeformation::HARMONIC)
+  {
+    this->Messages->Watch(this->Filter);
+    this->Filter->SetCoordinates(type);
+    this->Filter->SetHarmonicEdgeLength(edgeLength);
+    this->Filter->SetDoublePrecisionCoordinates(doublePrecision);
+    this->Filter->SetInputData(0, input);
+    this->Filter->SetInputData(1, rest);
+    if (deformed)
+    {
+      this->Filter->SetInputData(2, deformed);
+    }
+  }
+  vtkPointSet* Update()
+  {
+    this->Filter->Update();
+    return vtkPointSet::SafeDownCast(this->Filter->GetOutputDataObject(0));
+  }
+};
+
+// A general (non-similarity) affine map.
+Eigen::Vector3d Affine(const Eigen::Vector3d& p)
+{
+  Eigen::Matrix3d A;
+  A << 1.2, 0.3, -0.2, 0.05, 0.8, 0.4, -0.25, 0.2, 1.4;
+  return A * p + Eigen::Vector3d(0.3, -0.4, 0.5);
+}
+
+const char* Name(vtkPolyData* cage)
+{
+  return cage->GetNumberOfPoints() == 8 ? "cube" : "L";
+}
+} // namespace
+
+// 1. The rest cage as the deformed one, or no deformed cage but the diagnostics on (the
+// output is then computed): the input points come back, inside and outside the cage.
+TEST(HarmonicCageFilter, IdentityGivesTheInputBack)
+{
+  if (!vtkCageDeformation::HasHarmonicCoordinates()) GTEST_SKIP() << "built without TetGen";
+  for (auto rest : { Cube(), LPrism() })
+  {
+    ASSERT_GT(SignedVolume(rest), 0) << "the test cages are oriented outward";
+    const bool cube = rest->GetNumberOfPoints() == 8;
+    auto input = PointCloud(cube ? Concat(InCube(200, 0.97, 1), OutsideCube(30, 1.1, 2.5, 2))
+                                 : Concat(InL(200, 0.02, 1), OutsideL(20, 2)));
+    const double tolerance = 1e-9 * Diagonal(rest);
+    auto copy = vtkSmartPointer<vtkPolyData>::New();
+    copy->DeepCopy(rest);
+    Deformer same(input, rest, copy);
+    EXPECT_LT(deformtest::MaxPointDistance(same.Update(), input), tolerance) << Name(rest);
+    EXPECT_EQ(same.Update()->GetNumberOfPoints(), input->GetNumberOfPoints());
+    EXPECT_EQ(same.Filter->GetBindCount(), 1);
+    EXPECT_TRUE(same.Messages->Errors.empty());
+
+    Deformer diagnostics(input, rest, nullptr);
+    diagnostics.Filter->ComputeDiagnosticsOn();
+    vtkPointSet* out = diagnostics.Update();
+    EXPECT_EQ(diagnostics.Filter->GetBindCount(), 1) << "the output was computed, not passed";
+    ASSERT_NE(out->GetPointData()->GetArray("CageWeightSum"), nullptr);
+    ASSERT_EQ(out->GetNumberOfPoints(), input->GetNumberOfPoints());
+    EXPECT_LT(deformtest::MaxPointDistance(out, input), tolerance) << Name(rest);
+    EXPECT_TRUE(diagnostics.Messages->Errors.empty());
+  }
+}
+
+// 2. Affine precision. P1 elements reproduce linear functions, so the harmonic coordinates
+// reproduce an affine map of the cage inside it; outside, mean value coordinates do too.
+// Precision: a point inside is stored as its tetrahedron and 4 barycentric coordinates, in
+// float by default, so its displacement sum_c b_c d_c carries the float rounding of b_c
+// (relative 6e-8) times the mesh nodes' displacements (of the cage's size here): 1-2e-8 of
+// the cage's size measured, bound by 1e-6 (as the MVC table's float rows outside). With
+// DoublePrecisionCoordinates the barycentric coordinates are doubles (36 bytes a point)
+// and what is left is the round-off of TetGen's nodes, the linear solve and the MVC sums:
+// measured 4e-15 inside and 1e-12 outside, bound by 1e-9.
+TEST(HarmonicCageFilter, AffineMapsAreReproducedInsideAndOutside)
+{
+  if (!vtkCageDeformation::HasHarmonicCoordinates()) GTEST_SKIP() << "built without TetGen";
+  for (auto rest : { Cube(), LPrism() })
+  {
+    const bool cube = rest->GetNumberOfPoints() == 8;
+    const Points inside = cube ? InCube(300, 0.99, 3) : InL(300, 0.01, 3);
+    const Points outside = cube ? OutsideCube(40, 1.05, 3.0, 4) : OutsideL(40, 4);
+    auto input = PointCloud(Concat(inside, outside));
+    auto deformed = Moved(rest, Affine);
+    const double size = Diagonal(rest);
+    for (bool dbl : { false, true })
+    {
+      Deformer d(input, rest, deformed, 1.0 / 24.0, dbl);
+      vtkPointSet* out = d.Update();
+      ASSERT_EQ(out->GetNumberOfPoints(), input->GetNumberOfPoints());
+      const double in = MaxError(out, Apply(inside, Affine));
+      const double outErr = MaxError(out, Apply(outside, Affine), inside.size());
+      EXPECT_LT(in, (dbl ? 1e-9 : 1e-6) * size)
+        << Name(rest) << (dbl ? " double" : " float") << " inside";
+      EXPECT_LT(outErr, (dbl ? 1e-9 : 1e-6) * size)
+        << Name(rest) << (dbl ? " double" : " float") << " outside";
+      EXPECT_EQ(d.Filter->GetNumberOfPointsOutside(), static_cast<vtkIdType>(outside.size()))
+        << Name(rest);
+      EXPECT_TRUE(AnyContains(d.Messages->Warnings, "outside")) << Name(rest);
+      EXPECT_TRUE(d.Messages->Errors.empty());
+    }
+  }
+}
+
+// 3. The coordinates interpolate the cage: its vertices map onto the deformed vertices, and
+// points on its triangles onto the same barycentric combination of the deformed triangle
+// (the boundary data is linear on each cage triangle). All of them are found inside the
+// mesh, so this is the harmonic path, not the mean value fallback.
+TEST(HarmonicCageFilter, InterpolateTheCageVerticesAndFaces)
+{
+  if (!vtkCageDeformation::HasHarmonicCoordinates()) GTEST_SKIP() << "built without TetGen";
+  const double bary[3][3] = { { 1. / 3, 1. / 3, 1. / 3 }, { 0.6, 0.1, 0.3 }, { 0.05, 0.15, 0.8 } };
+  for (auto rest : { Cube(), LPrism() })
+  {
+    const Points v = PointsOf(rest);
+    auto deformed = RandomlyMoved(rest, 0.3, 5);
+    const Points dv = PointsOf(deformed);
+    Points x = v, expected = dv;
+    for (const auto& t : PolysOf(rest))
+    {
+      for (const auto& b : bary)
+      {
+        x.push_back(b[0] * v[t[0]] + b[1] * v[t[1]] + b[2] * v[t[2]]);
+        expected.push_back(b[0] * dv[t[0]] + b[1] * dv[t[1]] + b[2] * dv[t[2]]);
+      }
+    }
+    const double size = Diagonal(rest);
+    Deformer d(PointCloud(x), rest, deformed, 1.0 / 24.0, true);
+    vtkPointSet* out = d.Update();
+    ASSERT_EQ(out->GetNumberOfPoints(), static_cast<vtkIdType>(x.size()));
+    EXPECT_EQ(d.Filter->GetNumberOfPointsOutside(), 0) << Name(rest);
+    for (std::size_t i = 0; i < x.size(); ++i)
+    {
+      Eigen::Vector3d y;
+      out->GetPoint(static_cast<vtkIdType>(i), y.data());
+      const double tolerance = (i < v.size() ? 1e-9 : 1e-6) * size;
+      EXPECT_LT((y - expected[i]).norm(), tolerance)
+        << Name(rest) << ": point " << x[i].transpose() << " went to " << y.transpose()
+        << ", not " << expected[i].transpose();
+    }
+  }
+}
+
+// 4. Diagnostics: the coordinates sum to 1 everywhere (inside: harmonic, outside: MVC), are
+// non-negative inside both cages (discrete maximum principle on TetGen's mesh), and the
+// inside flag is right. On the L, mean value coordinates go negative (by more than 1e-3)
+// at points where the harmonic ones do not: the check tells the two apart.
+TEST(HarmonicCageFilter, PartitionOfUnityAndNonNegativity)
+{
+  if (!vtkCageDeformation::HasHarmonicCoordinates()) GTEST_SKIP() << "built without TetGen";
+  for (auto rest : { Cube(), LPrism() })
+  {
+    const bool cube = rest->GetNumberOfPoints() == 8;
+    const Points inside = cube ? InCube(400, 0.999, 6) : InL(600, 0.001, 6);
+    const Points outside = cube ? OutsideCube(40, 1.02, 3.0, 7) : OutsideL(40, 7);
+    auto input = PointCloud(Concat(inside, outside));
+    const vtkIdType n = static_cast<vtkIdType>(inside.size());
+    auto diagnose = [&](int type, std::vector<double>& minima) {
+      Deformer d(input, rest, nullptr, 1.0 / 24.0, false, type);
+      d.Filter->ComputeDiagnosticsOn();
+      vtkPointSet* out = d.Update();
+      auto* sum = vtkFloatArray::SafeDownCast(out->GetPointData()->GetArray("CageWeightSum"));
+      auto* minimum =
+        vtkFloatArray::SafeDownCast(out->GetPointData()->GetArray("CageMinimumWeight"));
+      auto* flag =
+        vtkUnsignedCharArray::SafeDownCast(out->GetPointData()->GetArray("InsideCage"));
+      ASSERT_TRUE(sum && minimum && flag);
+      ASSERT_EQ(sum->GetNumberOfTuples(), input->GetNumberOfPoints());
+      minima.clear();
+      double worstSum = 0;
+      int wrongFlags = 0;
+      for (vtkIdType i = 0; i < input->GetNumberOfPoints(); ++i)
+      {
+        worstSum = std::max(worstSum, std::abs(sum->GetValue(i) - 1.0));
+        wrongFlags += flag->GetValue(i) == (i < n ? 1 : 0) ? 0 : 1;
+        minima.push_back(minimum->GetValue(i));
+      }
+      EXPECT_LT(worstSum, 1e-6) << Name(rest) << " type " << type;
+      EXPECT_EQ(wrongFlags, 0) << Name(rest) << " type " << type;
+      EXPECT_EQ(d.Filter->GetNumberOfPointsOutside(), static_cast<vtkIdType>(outside.size()));
+    };
+    std::vector<double> harmonic, mvc;
+    diagnose(vtkCageDeformation::HARMONIC, harmonic);
+    ASSERT_EQ(harmonic.size(), static_cast<std::size_t>(input->GetNumberOfPoints()));
+    const double smallest = *std::min_element(harmonic.begin(), harmonic.begin() + n);
+    EXPECT_GE(smallest, -1e-6) << Name(rest) << ": harmonic coordinates are non-negative";
+    if (!cube)
+    {
+      diagnose(vtkCageDeformation::MEAN_VALUE, mvc);
+      ASSERT_EQ(mvc.size(), harmonic.size());
+      int discriminating = 0;
+      for (vtkIdType i = 0; i < n; ++i)
+      {
+        discriminating += mvc[i] < -1e-3 && harmonic[i] >= -1e-6 ? 1 : 0;
+      }
+      EXPECT_GT(discriminating, 0) << "MVC are negative somewhere inside the L";
+    }
+  }
+}
+
+// 5. Continuity across the cage: under a random deformation, a point 1e-7 inside a face
+// (harmonic, interpolated in the mesh) and its mirror 1e-7 outside (mean value
+// coordinates) map to nearly the same place, which is the barycentric combination of the
+// deformed face: both coordinates are linear on the cage's faces.
+TEST(HarmonicCageFilter, ContinuousAcrossTheCage)
+{
+  if (!vtkCageDeformation::HasHarmonicCoordinates()) GTEST_SKIP() << "built without TetGen";
+  const double bary[3][3] = { { 1. / 3, 1. / 3, 1. / 3 }, { 0.6, 0.15, 0.25 }, { 0.1, 0.2, 0.7 } };
+  for (auto rest : { Cube(), LPrism() })
+  {
+    const Points v = PointsOf(rest);
+    auto deformed = RandomlyMoved(rest, 0.25, 8);
+    const Points dv = PointsOf(deformed);
+    Points in, out, onDeformed;
+    for (const auto& t : PolysOf(rest))
+    {
+      const Eigen::Vector3d normal = (v[t[1]] - v[t[0]]).cross(v[t[2]] - v[t[0]]).normalized();
+      for (const auto& b : bary)
+      {
+        const Eigen::Vector3d p = b[0] * v[t[0]] + b[1] * v[t[1]] + b[2] * v[t[2]];
+        in.push_back(p - 1e-7 * normal);
+        out.push_back(p + 1e-7 * normal);
+        onDeformed.push_back(b[0] * dv[t[0]] + b[1] * dv[t[1]] + b[2] * dv[t[2]]);
+      }
+    }
+    Deformer d(PointCloud(Concat(in, out)), rest, deformed);
+    vtkPointSet* result = d.Update();
+    ASSERT_EQ(result->GetNumberOfPoints(), static_cast<vtkIdType>(2 * in.size()));
+    EXPECT_EQ(d.Filter->GetNumberOfPointsOutside(), static_cast<vtkIdType>(out.size()))
+      << Name(rest) << ": the mirrors are outside, the others inside";
+    const double size = Diagonal(rest);
+    double jump = 0, moved = 0;
+    for (std::size_t i = 0; i < in.size(); ++i)
+    {
+      Eigen::Vector3d a, b;
+      result->GetPoint(static_cast<vtkIdType>(i), a.data());
+      result->GetPoint(static_cast<vtkIdType>(in.size() + i), b.data());
+      jump = std::max(jump, (a - b).norm());
+      moved = std::max(moved, (a - in[i]).norm());
+    }
+    EXPECT_LT(jump, 1e-5 * size) << Name(rest);
+    EXPECT_LT(MaxError(result, onDeformed), 1e-5 * size) << Name(rest) << " inside";
+    EXPECT_LT(MaxError(result, onDeformed, in.size()), 1e-5 * size) << Name(rest) << " outside";
+    EXPECT_GT(moved, 0.05) << "the points really moved";
+  }
+}
+
+// 6. Convergence: under a non-affine edit of the L cage, the map at edge lengths 1/6, 1/12
+// and 1/24 approaches the one at 1/40.
+TEST(HarmonicCageFilter, ConvergesAsTheMeshIsRefined)
+{
+  if (!vtkCageDeformation::HasHarmonicCoordinates()) GTEST_SKIP() << "built without TetGen";
+  auto rest = LPrism();
+  auto deformed = Moved(rest, [](const Eigen::Vector3d& p) -> Eigen::Vector3d {
+    // Bend and twist: quadratic in the vertex positions, so not affine on them.
+    return p + Eigen::Vector3d(0.3 * p[1] * p[2], -0.25 * p[0] * p[0] + 0.2 * p[2],
+                 0.35 * p[0] * p[1]);
+  });
+  auto input = PointCloud(InL(300, 0.02, 9));
+  Deformer reference(input, rest, deformed, 1.0 / 40.0, true);
+  const Points exact = PointsOf(reference.Update());
+  ASSERT_EQ(exact.size(), static_cast<std::size_t>(input->GetNumberOfPoints()));
+  EXPECT_GT(deformtest::MaxPointDistance(reference.Update(), input), 0.1) << "the points moved";
+  std::vector<double> errors;
+  for (double fraction : { 1.0 / 6.0, 1.0 / 12.0, 1.0 / 24.0 })
+  {
+    Deformer d(input, rest, deformed, fraction, true);
+    errors.push_back(MaxError(d.Update(), exact));
+  }
+  EXPECT_GT(errors[0], errors[1]);
+  EXPECT_GT(errors[1], errors[2]);
+  EXPECT_LT(errors[2], errors[0] / 2) << errors[0] << " " << errors[1] << " " << errors[2];
+  EXPECT_GT(errors[0], 1e-6) << "the resolution matters: the test can fail";
+}
+
+// 7. Storage: a tetrahedron index and 4 barycentric coordinates a point inside, 20 bytes
+// in float, 36 in double; points outside add a row of k mean value coordinates.
+TEST(HarmonicCageFilter, StoresTwentyBytesAPointInside)
+{
+  if (!vtkCageDeformation::HasHarmonicCoordinates()) GTEST_SKIP() << "built without TetGen";
+  auto rest = Cube();
+  const Points inside = InCube(200, 0.95, 10);
+  const Points outside = OutsideCube(50, 1.1, 2.0, 12);
+  auto deformed = RandomlyMoved(rest, 0.2, 11);
+  const double n = static_cast<double>(inside.size() + outside.size()), k = 8;
+  for (bool dbl : { false, true })
+  {
+    const double scalar = dbl ? 8 : 4;
+    Deformer d(PointCloud(inside), rest, deformed, 1.0 / 12.0, dbl);
+    d.Update();
+    EXPECT_TRUE(d.Filter->GetCoordinatesCached());
+    EXPECT_EQ(d.Filter->GetBytesPerPoint(), 4 + 4 * scalar) << (dbl ? "double" : "float");
+    EXPECT_EQ(d.Filter->GetNumberOfPointsOutside(), 0);
+    EXPECT_TRUE(d.Messages->Warnings.empty());
+
+    Deformer mixed(PointCloud(Concat(inside, outside)), rest, deformed, 1.0 / 12.0, dbl);
+    mixed.Update();
+    EXPECT_TRUE(mixed.Filter->GetCoordinatesCached());
+    EXPECT_EQ(mixed.Filter->GetNumberOfPointsOutside(), static_cast<vtkIdType>(outside.size()));
+    EXPECT_NEAR(mixed.Filter->GetBytesPerPoint(),
+      4 + 4 * scalar + static_cast<double>(outside.size()) * k * scalar / n, 1e-9)
+      << (dbl ? "double" : "float");
+  }
+}
+
+// 8. Bind reuse: animating the deformed cage binds once (each frame the same as a fresh
+// filter's); the edge length and the coordinates' type bind again; the edge length does
+// not while the coordinates are mean value ones (it is not used then).
+TEST(HarmonicCageFilter, BindsOnlyWhenTheHarmonicSetupChanges)
+{
+  if (!vtkCageDeformation::HasHarmonicCoordinates()) GTEST_SKIP() << "built without TetGen";
+  auto rest = LPrism();
+  auto input = PointCloud(InL(150, 0.02, 13));
+  Deformer d(input, rest, nullptr, 1.0 / 12.0);
+  for (int frame = 0; frame < 4; ++frame)
+  {
+    auto deformed = RandomlyMoved(rest, 0.1 + 0.03 * frame, 200 + frame);
+    d.Filter->SetInputData(2, deformed);
+    vtkPointSet* out = d.Update();
+    Deformer fresh(input, rest, deformed, 1.0 / 12.0);
+    EXPECT_LT(deformtest::MaxPointDistance(out, fresh.Update()), 1e-12) << "frame " << frame;
+    EXPECT_GT(deformtest::MaxPointDistance(out, input), 0.02) << "frame " << frame;
+    EXPECT_EQ(d.Filter->GetBindCount(), 1) << "frame " << frame;
+  }
+  const Points coarse = PointsOf(d.Update());
+  d.Filter->SetHarmonicEdgeLength(1.0 / 16.0);
+  d.Update();
+  EXPECT_EQ(d.Filter->GetBindCount(), 2) << "a new edge length binds again";
+  EXPECT_GT(MaxError(d.Update(), coarse), 1e-6) << "on a new mesh";
+  d.Filter->SetHarmonicEdgeLength(1.0 / 16.0); // unchanged
+  d.Update();
+  EXPECT_EQ(d.Filter->GetBindCount(), 2);
+  d.Filter->SetCoordinatesToMeanValue();
+  d.Update();
+  EXPECT_EQ(d.Filter->GetBindCount(), 3);
+  d.Filter->SetCoordinatesToHarmonic();
+  d.Update();
+  EXPECT_EQ(d.Filter->GetBindCount(), 4);
+  d.Filter->SetCoordinatesToMeanValue();
+  d.Update();
+  EXPECT_EQ(d.Filter->GetBindCount(), 5);
+  d.Filter->SetHarmonicEdgeLength(1.0 / 10.0);
+  EXPECT_EQ(d.Filter->GetHarmonicEdgeLength(), 1.0 / 10.0);
+  d.Update();
+  EXPECT_EQ(d.Filter->GetBindCount(), 5) << "the edge length does not matter to MVC";
+  // ... but it is used when going back to harmonic.
+  d.Filter->SetCoordinatesToHarmonic();
+  vtkPointSet* out = d.Update();
+  EXPECT_EQ(d.Filter->GetBindCount(), 6);
+  Deformer fresh(input, rest, vtkPolyData::SafeDownCast(d.Filter->GetInputDataObject(2, 0)),
+    1.0 / 10.0);
+  EXPECT_LT(deformtest::MaxPointDistance(out, fresh.Update()), 1e-12);
+  EXPECT_TRUE(d.Messages->Errors.empty());
+}
+
+// 9. A self-intersecting cage that passes the filter's own checks (closed, manifold,
+// consistently oriented, no degenerate face: the cube with vertex (1, 1, 1) pushed through
+// the bottom face) cannot be meshed: one error that says so, an empty output.
+TEST(HarmonicCageFilter, SelfIntersectingCageIsAnError)
+{
+  if (!vtkCageDeformation::HasHarmonicCoordinates()) GTEST_SKIP() << "built without TetGen";
+  auto cube = Cube();
+  Points v = PointsOf(cube);
+  int moved = -1;
+  for (std::size_t i = 0; i < v.size(); ++i)
+  {
+    if ((v[i] - Eigen::Vector3d(1, 1, 1)).norm() < 1e-12)
+    {
+      moved = static_cast<int>(i);
+    }
+  }
+  ASSERT_GE(moved, 0);
+  v[moved] = Eigen::Vector3d(0.3, 0.4, -1.6);
+  auto rest = MakePolyData(v, PolysOf(cube));
+  auto deformed = RandomlyMoved(rest, 0.05, 14);
+  auto input = PointCloud(InCube(50, 0.5, 15));
+
+  // The filter's checks accept it: mean value coordinates deform with it.
+  Deformer mvc(input, rest, deformed, 1.0 / 24.0, false, vtkCageDeformation::MEAN_VALUE);
+  EXPECT_EQ(mvc.Update()->GetNumberOfPoints(), input->GetNumberOfPoints());
+  EXPECT_TRUE(mvc.Messages->Errors.empty()) << mvc.Messages->Errors.front();
+
+  Deformer d(input, rest, deformed);
+  vtkPointSet* out = d.Update();
+  ASSERT_EQ(d.Messages->Errors.size(), 1u);
+  EXPECT_NE(d.Messages->Errors[0].find("intersect"), std::string::npos) << d.Messages->Errors[0];
+  EXPECT_EQ(out->GetNumberOfPoints(), 0);
+
+  // The same filter recovers with a valid cage.
+  auto good = Cube();
+  d.Filter->SetInputData(1, good);
+  d.Filter->SetInputData(2, Moved(good, Affine));
+  out = d.Update();
+  EXPECT_EQ(d.Messages->Errors.size(), 1u) << "no new error";
+  ASSERT_EQ(out->GetNumberOfPoints(), input->GetNumberOfPoints());
+  EXPECT_LT(MaxError(out, Apply(PointsOf(input), Affine)), 1e-6 * Diagonal(good));
+}
+
+// 10. A composite input: two point clouds (of different sizes) inside the cage, both
+// deformed by an affine map of the cage, over two frames.
+TEST(HarmonicCageFilter, CompositeInputFollowsTheCage)
+{
+  if (!vtkCageDeformation::HasHarmonicCoordinates()) GTEST_SKIP() << "built without TetGen";
+  auto rest = LPrism();
+  const Points a = InL(120, 0.02, 16), b = InL(70, 0.02, 17);
+  vtkNew<vtkMultiBlockDataSet> blocks;
+  blocks->SetNumberOfBlocks(2);
+  blocks->SetBlock(0, PointCloud(a));
+  blocks->SetBlock(1, PointCloud(b));
+  const double size = Diagonal(rest);
+  Deformer d(blocks, rest, nullptr);
+  const Map second = [](const Eigen::Vector3d& p) -> Eigen::Vector3d {
+    return 0.9 * Affine(p) + Eigen::Vector3d(-0.2, 0.1, 0.3);
+  };
+  for (const Map& map : { Map(Affine), second })
+  {
+    d.Filter->SetInputData(2, Moved(rest, map));
+    d.Filter->Update();
+    auto* out = vtkMultiBlockDataSet::SafeDownCast(d.Filter->GetOutputDataObject(0));
+    ASSERT_NE(out, nullptr);
+    ASSERT_EQ(out->GetNumberOfBlocks(), 2u);
+    auto* outA = vtkPointSet::SafeDownCast(out->GetBlock(0));
+    auto* outB = vtkPointSet::SafeDownCast(out->GetBlock(1));
+    ASSERT_TRUE(outA && outB);
+    ASSERT_EQ(outA->GetNumberOfPoints(), static_cast<vtkIdType>(a.size()));
+    ASSERT_EQ(outB->GetNumberOfPoints(), static_cast<vtkIdType>(b.size()));
+    EXPECT_LT(MaxError(outA, Apply(a, map)), 1e-6 * size);
+    EXPECT_LT(MaxError(outB, Apply(b, map)), 1e-6 * size);
+  }
+  EXPECT_TRUE(d.Messages->Errors.empty());
+}

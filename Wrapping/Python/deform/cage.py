@@ -1,0 +1,68 @@
+"""One-call cage deformation on VTK objects, next to the raw vtkCageDeformation class.
+
+    import deform
+    moved = deform.cage_deform(mesh, cage, moved_cage, coordinates="green")
+
+is the same as
+
+    f = deform.vtkCageDeformation()
+    f.SetInputData(0, mesh); f.SetInputData(1, cage); f.SetInputData(2, moved_cage)
+    f.SetCoordinatesToGreen(); f.Update(); moved = f.GetOutputDataObject(0)
+
+but raises ValueError with the filter's message instead of returning an empty output.
+"""
+from vtkmodules.util.misc import calldata_type
+from vtkmodules.vtkCommonCore import VTK_STRING, vtkCommand
+
+from .DeformFilters import vtkCageDeformation
+
+_COORDINATES = {
+    "mean_value": vtkCageDeformation.MEAN_VALUE,
+    "meanvalue": vtkCageDeformation.MEAN_VALUE,
+    "mvc": vtkCageDeformation.MEAN_VALUE,
+    "green": vtkCageDeformation.GREEN,
+    "harmonic": vtkCageDeformation.HARMONIC,
+}
+
+
+def cage_deform(dataset, rest_cage, deformed_cage, coordinates="mean_value", **properties):
+    """Deform `dataset` (any vtkPointSet, vtkImageData or vtkRectilinearGrid, or a
+    composite of those) by the motion of `rest_cage` to `deformed_cage` (closed triangle
+    vtkPolyData with the same cells).
+
+    coordinates: "mean_value" (default), "green" or "harmonic".
+    properties:  any vtkCageDeformation setting by name, for example
+                 ComputeDiagnostics=True, DoublePrecisionCoordinates=True,
+                 HarmonicEdgeLength=0.03, ComputeJacobianDeterminant=True.
+
+    Returns a new data object (the inputs are not modified). Raises ValueError for bad
+    input, with the filter's explanation.
+    """
+    key = str(coordinates).lower().replace(" ", "_")
+    if key not in _COORDINATES:
+        raise ValueError("coordinates must be one of %s, not %r"
+                         % (", ".join(sorted(set(_COORDINATES) - {"meanvalue", "mvc"})),
+                            coordinates))
+    f = vtkCageDeformation()
+    f.SetCoordinates(_COORDINATES[key])
+    for name, value in properties.items():
+        setter = getattr(f, "Set" + name, None)
+        if setter is None:
+            raise ValueError("vtkCageDeformation has no property %r" % name)
+        setter(value)
+    errors = []
+
+    @calldata_type(VTK_STRING)
+    def on_error(caller, event, message):
+        errors.append(message)
+
+    f.AddObserver(vtkCommand.ErrorEvent, on_error)
+    f.SetInputData(0, dataset)
+    f.SetInputData(1, rest_cage)
+    f.SetInputData(2, deformed_cage)
+    f.Update()
+    if errors:
+        raise ValueError(errors[-1].strip())
+    result = f.GetOutputDataObject(0).NewInstance()
+    result.ShallowCopy(f.GetOutputDataObject(0))
+    return result
