@@ -2,6 +2,9 @@ set(classes
   vtkCageDeformation
   vtkDeformationFilter
   vtkGlobalDeformation
+  vtkLatticeBuilder
+  vtkLatticeDeformation
+  vtkLatticeDirectManipulation
   vtkRBFDeformation)
 
 vtk_module_add_module(Deform::Filters

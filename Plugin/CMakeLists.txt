@@ -10,4 +10,7 @@ paraview_add_plugin(Deform
     DeformationFilter.xml
     CageDeformation.xml
     GlobalDeformation.xml
+    LatticeBuilder.xml
+    LatticeDeformation.xml
+    LatticeDirectManipulation.xml
     RBFDeformation.xml)

@@ -3,6 +3,7 @@ set(sources
   CageGeometry.cxx
   GlobalDeformation.cxx
   GreenCoordinates.cxx
+  LatticeDeformation.cxx
   MeanValueCoordinates.cxx
   RadialBasisFunctions.cxx
   VectorMath.cxx)
@@ -10,6 +11,7 @@ set(headers
   CageGeometry.h
   GlobalDeformation.h
   GreenCoordinates.h
+  LatticeDeformation.h
   MeanValueCoordinates.h
   RadialBasisFunctions.h
   VectorMath.h)

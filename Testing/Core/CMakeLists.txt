@@ -1,6 +1,7 @@
 add_executable(TestDeformCore
   TestGlobalDeformation.cxx
   TestGreenCoordinates.cxx
+  TestLatticeDeformation.cxx
   TestRadialBasisFunctions.cxx)
 target_link_libraries(TestDeformCore PRIVATE Deform::Core GTest::gtest_main)
 gtest_discover_tests(TestDeformCore TEST_PREFIX "Core." DISCOVERY_MODE PRE_TEST)

@@ -5,13 +5,15 @@ add_executable(TestDeformFilters
   TestCageDeformationFilter.cxx
   TestGlobalDeformationFilter.cxx
   TestHarmonicCageFilter.cxx
+  TestLatticeBuilder.cxx
+  TestLatticeDeformationFilter.cxx
   TestDeformationFilterControl.cxx
   TestMeanValueCoordinates.cxx
   TestRBFDeformationFilter.cxx
   vtkTestControlTranslation.cxx)
 target_link_libraries(TestDeformFilters PRIVATE
   Deform::Filters Deform::Core GTest::gtest_main
-  VTK::CommonCore VTK::CommonDataModel VTK::CommonExecutionModel VTK::FiltersSources
+  VTK::CommonCore VTK::CommonDataModel VTK::CommonExecutionModel VTK::FiltersSources VTK::FiltersHybrid
   VTK::FiltersCore VTK::FiltersGeneral VTK::CommonTransforms)
 target_include_directories(TestDeformFilters PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}")
 gtest_discover_tests(TestDeformFilters TEST_PREFIX "Filters." DISCOVERY_MODE PRE_TEST)

@@ -35,3 +35,12 @@ set_tests_properties(Python.ExampleStateCageTransform PROPERTIES
   ENVIRONMENT "PV_PLUGIN_PATH=$<TARGET_FILE_DIR:Deform>;PYTHONPATH=${DEFORM_PYTHONPATH}"
   TIMEOUT 300 RUN_SERIAL ON)
 
+# The GUI itself loads the plugin and runs every filter (menus are rebuilt per XML file).
+find_program(DEFORM_PARAVIEW_GUI NAMES paraview REQUIRED)
+add_test(NAME Python.GuiLoadsThePlugin
+  COMMAND "${DEFORM_XVFB_RUN_PY}" -a -s "-screen 0 1280x1024x24" "${DEFORM_PARAVIEW_GUI}"
+    "--script=${CMAKE_CURRENT_SOURCE_DIR}/gui_load_plugin.py" --exit)
+set_tests_properties(Python.GuiLoadsThePlugin PROPERTIES
+  ENVIRONMENT "DEFORM_PLUGIN=$<TARGET_FILE:Deform>;PYTHONPATH=${DEFORM_PYTHONPATH}"
+  PASS_REGULAR_EXPRESSION "1 passed, 0 failed"
+  TIMEOUT 120 RUN_SERIAL ON)

@@ -1,0 +1,407 @@
+#include "vtkLatticeBuilder.h"
+
+#include "LatticeDeformation.h"
+
+#include "vtkCommunicator.h"
+#include "vtkCompositeDataIterator.h"
+#include "vtkCompositeDataSet.h"
+#include "vtkDataSet.h"
+#include "vtkDoubleArray.h"
+#include "vtkFieldData.h"
+#include "vtkInformation.h"
+#include "vtkInformationVector.h"
+#include "vtkMultiProcessController.h"
+#include "vtkNew.h"
+#include "vtkObjectFactory.h"
+#include "vtkPoints.h"
+#include "vtkSmartPointer.h"
+#include "vtkStreamingDemandDrivenPipeline.h"
+#include "vtkStructuredGrid.h"
+
+#include <Eigen/Dense>
+
+#include <algorithm>
+#include <cmath>
+#include <functional>
+#include <limits>
+#include <sstream>
+#include <string>
+
+vtkStandardNewMacro(vtkLatticeBuilder);
+
+namespace
+{
+// An axis whose extent is below this fraction of the diagonal counts as flat.
+constexpr double FlatTolerance = 1e-6;
+// Margin on each side of a flat axis, as a fraction of the diagonal.
+constexpr double FlatPadding = 0.05;
+
+// Calls f on every dataset of a dataset or composite dataset.
+void ForEachDataSet(vtkDataObject* object, const std::function<void(vtkDataSet*)>& f)
+{
+  if (auto* ds = vtkDataSet::SafeDownCast(object))
+  {
+    f(ds);
+    return;
+  }
+  auto* composite = vtkCompositeDataSet::SafeDownCast(object);
+  if (!composite)
+  {
+    return;
+  }
+  vtkSmartPointer<vtkCompositeDataIterator> it =
+    vtkSmartPointer<vtkCompositeDataIterator>::Take(composite->NewIterator());
+  it->SkipEmptyNodesOn();
+  for (it->InitTraversal(); !it->IsDoneWithTraversal(); it->GoToNextItem())
+  {
+    if (auto* block = vtkDataSet::SafeDownCast(it->GetCurrentDataObject()))
+    {
+      f(block);
+    }
+  }
+}
+
+// Sum, min or max of n doubles over the ranks of a distributed run (in place).
+void Reduce(double* values, int n, int operation)
+{
+  vtkMultiProcessController* controller = vtkMultiProcessController::GetGlobalController();
+  if (!controller || controller->GetNumberOfProcesses() < 2)
+  {
+    return;
+  }
+  std::vector<double> local(values, values + n);
+  controller->AllReduce(local.data(), values, n, operation);
+}
+
+// The extents [lo, hi] per axis padded on each side: Padding times the extent, or, for a
+// flat axis, FlatPadding times the diagonal. Returns the diagonal.
+double PadExtents(double lo[3], double hi[3], double padding)
+{
+  double diagonal2 = 0;
+  for (int a = 0; a < 3; ++a)
+  {
+    diagonal2 += (hi[a] - lo[a]) * (hi[a] - lo[a]);
+  }
+  const double diagonal = std::sqrt(diagonal2);
+  for (int a = 0; a < 3; ++a)
+  {
+    const double extent = hi[a] - lo[a];
+    const double pad = extent < FlatTolerance * diagonal ? FlatPadding * diagonal : padding * extent;
+    lo[a] -= pad;
+    hi[a] += pad;
+  }
+  return diagonal;
+}
+
+// Eigen rotation of vtkTransform's RotateZ(r[2]) RotateX(r[0]) RotateY(r[1]), degrees.
+Eigen::Matrix3d BoxRotationMatrix(const double r[3])
+{
+  const double toRadians = std::acos(-1.0) / 180.0;
+  return (Eigen::AngleAxisd(r[2] * toRadians, Eigen::Vector3d::UnitZ()) *
+    Eigen::AngleAxisd(r[0] * toRadians, Eigen::Vector3d::UnitX()) *
+    Eigen::AngleAxisd(r[1] * toRadians, Eigen::Vector3d::UnitY()))
+    .toRotationMatrix();
+}
+} // namespace
+
+//------------------------------------------------------------------------------
+vtkLatticeBuilder::vtkLatticeBuilder() = default;
+
+//------------------------------------------------------------------------------
+const char* vtkLatticeBuilder::GetFrameAsString() const
+{
+  return this->Frame == ORIENTED ? "Oriented" : "AxisAligned";
+}
+
+//------------------------------------------------------------------------------
+int vtkLatticeBuilder::FillInputPortInformation(int, vtkInformation* info)
+{
+  info->Set(vtkAlgorithm::INPUT_REQUIRED_DATA_TYPE(), "vtkDataSet");
+  info->Append(vtkAlgorithm::INPUT_REQUIRED_DATA_TYPE(), "vtkCompositeDataSet");
+  return 1;
+}
+
+//------------------------------------------------------------------------------
+int vtkLatticeBuilder::RequestInformation(
+  vtkInformation*, vtkInformationVector**, vtkInformationVector* outputVector)
+{
+  // The output's extent does not depend on the data (a Resolution below 2 is reported
+  // by RequestData).
+  int extent[6];
+  for (int a = 0; a < 3; ++a)
+  {
+    extent[2 * a] = 0;
+    extent[2 * a + 1] = std::max(this->Resolution[a], 1) - 1;
+  }
+  vtkInformation* outInfo = outputVector->GetInformationObject(0);
+  outInfo->Set(vtkStreamingDemandDrivenPipeline::WHOLE_EXTENT(), extent, 6);
+  return 1;
+}
+
+//------------------------------------------------------------------------------
+int vtkLatticeBuilder::RequestUpdateExtent(
+  vtkInformation*, vtkInformationVector**, vtkInformationVector*)
+{
+  // The executive already passed the piece request to the unstructured input; the
+  // lattice is reduced over all pieces in RequestData, so nothing more is needed here.
+  return 1;
+}
+
+//------------------------------------------------------------------------------
+int vtkLatticeBuilder::RequestData(
+  vtkInformation*, vtkInformationVector** inputVector, vtkInformationVector* outputVector)
+{
+  vtkDataObject* input = vtkDataObject::GetData(inputVector[0], 0);
+  vtkStructuredGrid* output = vtkStructuredGrid::GetData(outputVector, 0);
+  if (!output)
+  {
+    return 0;
+  }
+  output->Initialize();
+
+  // Every rank runs the same reductions below, in the same order, whatever its data, so
+  // that errors never leave a rank waiting for the others.
+  for (int a = 0; a < 3; ++a)
+  {
+    if (this->Resolution[a] < 2)
+    {
+      vtkErrorMacro(<< "Resolution is (" << this->Resolution[0] << ", " << this->Resolution[1]
+                    << ", " << this->Resolution[2] << "); a lattice needs at least 2 control "
+                    << "points along each axis.");
+      return 1;
+    }
+  }
+  const bool unitBox = this->UseBox && !this->BoxRelativeToInput;
+
+  // Pass 1: number of points, their sum and bounds; the bounds of the datasets (what a
+  // ParaView widget calls the input's bounds).
+  double stats[4] = { 0, 0, 0, 0 }; // count, sum x, sum y, sum z
+  double lo[3] = { VTK_DOUBLE_MAX, VTK_DOUBLE_MAX, VTK_DOUBLE_MAX };
+  double hi[3] = { VTK_DOUBLE_MIN, VTK_DOUBLE_MIN, VTK_DOUBLE_MIN };
+  bool finite = true;
+  ForEachDataSet(input, [&](vtkDataSet* ds) {
+    const vtkIdType n = ds->GetNumberOfPoints();
+    for (vtkIdType i = 0; i < n; ++i)
+    {
+      double x[3];
+      ds->GetPoint(i, x);
+      if (!std::isfinite(x[0]) || !std::isfinite(x[1]) || !std::isfinite(x[2]))
+      {
+        finite = false;
+        continue;
+      }
+      stats[0] += 1;
+      for (int a = 0; a < 3; ++a)
+      {
+        stats[1 + a] += x[a];
+        lo[a] = std::min(lo[a], x[a]);
+        hi[a] = std::max(hi[a], x[a]);
+      }
+    }
+  });
+  double notFinite = finite ? 0 : 1;
+  if (!unitBox)
+  {
+    Reduce(stats, 4, vtkCommunicator::SUM_OP);
+    Reduce(lo, 3, vtkCommunicator::MIN_OP);
+    Reduce(hi, 3, vtkCommunicator::MAX_OP);
+    Reduce(&notFinite, 1, vtkCommunicator::MAX_OP);
+    if (stats[0] == 0)
+    {
+      vtkErrorMacro(<< "The input has no points; connect a dataset with points to build a "
+                    << "lattice around.");
+      return 1;
+    }
+    if (notFinite > 0)
+    {
+      vtkErrorMacro(<< "The input has NaN or infinite point coordinates; fix its points.");
+      return 1;
+    }
+  }
+
+  deform::LatticeParameters p;
+  p.Dimensions = { { this->Resolution[0], this->Resolution[1], this->Resolution[2] } };
+  if (this->UseBox)
+  {
+    double reference[6] = { 0, 1, 0, 1, 0, 1 };
+    if (this->BoxRelativeToInput)
+    {
+      // The bounding box of the points; flat axes thickened so the box has a volume.
+      double blo[3] = { lo[0], lo[1], lo[2] };
+      double bhi[3] = { hi[0], hi[1], hi[2] };
+      const double diagonal = PadExtents(blo, bhi, 0.0);
+      if (!(diagonal > 0))
+      {
+        vtkErrorMacro(<< "All input points are at one place; the box needs input bounds "
+                      << "with an extent (or turn BoxRelativeToInput off).");
+        return 1;
+      }
+      for (int a = 0; a < 3; ++a)
+      {
+        reference[2 * a] = blo[a];
+        reference[2 * a + 1] = bhi[a];
+      }
+    }
+    const Eigen::Matrix3d R = BoxRotationMatrix(this->BoxRotation);
+    const Eigen::Vector3d scale(this->BoxScale[0], this->BoxScale[1], this->BoxScale[2]);
+    const Eigen::Vector3d corner(reference[0], reference[2], reference[4]);
+    p.Origin = Eigen::Vector3d(this->BoxPosition[0], this->BoxPosition[1], this->BoxPosition[2]) +
+      R * scale.cwiseProduct(corner);
+    for (int a = 0; a < 3; ++a)
+    {
+      p.Axes.col(a) = R.col(a) * (scale[a] * (reference[2 * a + 1] - reference[2 * a]));
+    }
+  }
+  else if (this->Frame == AXIS_ALIGNED)
+  {
+    const double diagonal = PadExtents(lo, hi, this->Padding);
+    if (!(diagonal > 0))
+    {
+      vtkErrorMacro(<< "All " << stats[0] << " input points are at one place; a lattice "
+                    << "needs points that span some extent.");
+      return 1;
+    }
+    p.Origin = Eigen::Vector3d(lo[0], lo[1], lo[2]);
+    p.Axes = Eigen::Vector3d(hi[0] - lo[0], hi[1] - lo[1], hi[2] - lo[2]).asDiagonal();
+  }
+  else
+  {
+    // Pass 2: covariance about the mean.
+    const Eigen::Vector3d mean = Eigen::Vector3d(stats[1], stats[2], stats[3]) / stats[0];
+    double c[6] = { 0, 0, 0, 0, 0, 0 }; // xx, xy, xz, yy, yz, zz
+    ForEachDataSet(input, [&](vtkDataSet* ds) {
+      const vtkIdType n = ds->GetNumberOfPoints();
+      for (vtkIdType i = 0; i < n; ++i)
+      {
+        double x[3];
+        ds->GetPoint(i, x);
+        const Eigen::Vector3d d = Eigen::Vector3d(x[0], x[1], x[2]) - mean;
+        c[0] += d[0] * d[0];
+        c[1] += d[0] * d[1];
+        c[2] += d[0] * d[2];
+        c[3] += d[1] * d[1];
+        c[4] += d[1] * d[2];
+        c[5] += d[2] * d[2];
+      }
+    });
+    Reduce(c, 6, vtkCommunicator::SUM_OP);
+    Eigen::Matrix3d covariance;
+    covariance << c[0], c[1], c[2], c[1], c[3], c[4], c[2], c[4], c[5];
+    covariance /= stats[0];
+    const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eigen(covariance);
+    // Eigenvalues ascending: S along the largest variance, T the middle, U = S x T.
+    Eigen::Matrix3d frame;
+    frame.col(0) = eigen.eigenvectors().col(2);
+    frame.col(1) = eigen.eigenvectors().col(1);
+    for (int a = 0; a < 2; ++a)
+    {
+      // A deterministic sign: the largest component positive.
+      Eigen::Index largest = 0;
+      frame.col(a).cwiseAbs().maxCoeff(&largest);
+      if (frame(largest, a) < 0)
+      {
+        frame.col(a) = -frame.col(a);
+      }
+    }
+    frame.col(1) = (frame.col(1) - frame.col(1).dot(frame.col(0)) * frame.col(0)).normalized();
+    frame.col(2) = frame.col(0).cross(frame.col(1));
+
+    // Pass 3: the extents of the projections (about the mean, for precision).
+    double plo[3] = { VTK_DOUBLE_MAX, VTK_DOUBLE_MAX, VTK_DOUBLE_MAX };
+    double phi[3] = { VTK_DOUBLE_MIN, VTK_DOUBLE_MIN, VTK_DOUBLE_MIN };
+    ForEachDataSet(input, [&](vtkDataSet* ds) {
+      const vtkIdType n = ds->GetNumberOfPoints();
+      for (vtkIdType i = 0; i < n; ++i)
+      {
+        double x[3];
+        ds->GetPoint(i, x);
+        const Eigen::Vector3d local = frame.transpose() * (Eigen::Vector3d(x[0], x[1], x[2]) - mean);
+        for (int a = 0; a < 3; ++a)
+        {
+          plo[a] = std::min(plo[a], local[a]);
+          phi[a] = std::max(phi[a], local[a]);
+        }
+      }
+    });
+    Reduce(plo, 3, vtkCommunicator::MIN_OP);
+    Reduce(phi, 3, vtkCommunicator::MAX_OP);
+    const double diagonal = PadExtents(plo, phi, this->Padding);
+    if (!(diagonal > 0))
+    {
+      vtkErrorMacro(<< "All " << stats[0] << " input points are at one place; a lattice "
+                    << "needs points that span some extent.");
+      return 1;
+    }
+    p.Origin = mean + frame * Eigen::Vector3d(plo[0], plo[1], plo[2]);
+    for (int a = 0; a < 3; ++a)
+    {
+      p.Axes.col(a) = frame.col(a) * (phi[a] - plo[a]);
+    }
+  }
+
+  const std::string problem = deform::LatticeDeformation::Validate(p);
+  if (!problem.empty())
+  {
+    vtkErrorMacro(<< "Cannot build the lattice: " << problem
+                  << (this->UseBox ? " Check BoxScale (no zero factor)." : ""));
+    return 1;
+  }
+
+  // The control points, i fastest: o + (i/l) S + (j/m) T + (k/n) U.
+  const int* r = this->Resolution;
+  vtkNew<vtkPoints> points;
+  points->SetDataTypeToDouble();
+  points->SetNumberOfPoints(static_cast<vtkIdType>(r[0]) * r[1] * r[2]);
+  vtkIdType id = 0;
+  for (int k = 0; k < r[2]; ++k)
+  {
+    for (int j = 0; j < r[1]; ++j)
+    {
+      for (int i = 0; i < r[0]; ++i)
+      {
+        const Eigen::Vector3d x = p.Origin +
+          p.Axes * Eigen::Vector3d(static_cast<double>(i) / (r[0] - 1),
+                     static_cast<double>(j) / (r[1] - 1), static_cast<double>(k) / (r[2] - 1));
+        points->SetPoint(id++, x[0], x[1], x[2]);
+      }
+    }
+  }
+  output->SetDimensions(r[0], r[1], r[2]);
+  output->SetPoints(points);
+
+  vtkNew<vtkDoubleArray> origin;
+  origin->SetName("LatticeOrigin");
+  origin->SetNumberOfComponents(3);
+  origin->SetNumberOfTuples(1);
+  origin->SetTuple(0, p.Origin.data());
+  vtkNew<vtkDoubleArray> axes;
+  axes->SetName("LatticeAxes");
+  axes->SetNumberOfComponents(3);
+  axes->SetNumberOfTuples(3);
+  for (int a = 0; a < 3; ++a)
+  {
+    const Eigen::Vector3d edge = p.Axes.col(a);
+    axes->SetTuple(a, edge.data());
+  }
+  output->GetFieldData()->AddArray(origin);
+  output->GetFieldData()->AddArray(axes);
+  return 1;
+}
+
+//------------------------------------------------------------------------------
+void vtkLatticeBuilder::PrintSelf(ostream& os, vtkIndent indent)
+{
+  this->Superclass::PrintSelf(os, indent);
+  os << indent << "Resolution: (" << this->Resolution[0] << ", " << this->Resolution[1] << ", "
+     << this->Resolution[2] << ")\n";
+  os << indent << "Padding: " << this->Padding << "\n";
+  os << indent << "Frame: " << this->GetFrameAsString() << "\n";
+  os << indent << "UseBox: " << (this->UseBox ? "On" : "Off") << "\n";
+  os << indent << "BoxPosition: (" << this->BoxPosition[0] << ", " << this->BoxPosition[1]
+     << ", " << this->BoxPosition[2] << ")\n";
+  os << indent << "BoxRotation: (" << this->BoxRotation[0] << ", " << this->BoxRotation[1]
+     << ", " << this->BoxRotation[2] << ")\n";
+  os << indent << "BoxScale: (" << this->BoxScale[0] << ", " << this->BoxScale[1] << ", "
+     << this->BoxScale[2] << ")\n";
+  os << indent << "BoxRelativeToInput: " << (this->BoxRelativeToInput ? "On" : "Off") << "\n";
+}

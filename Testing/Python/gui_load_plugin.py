@@ -1,0 +1,33 @@
+"""The real ParaView GUI (under xvfb-run) loads the plugin with LoadPlugin and builds a
+pipeline of every Deform filter: the GUI registers the plugin's XML files one by one and
+rebuilds its menus in between, which pvpython does not (a filter listed before the base
+proxy it inherits aborted the GUI).
+Usage: paraview --script=gui_load_plugin.py --exit, with DEFORM_PLUGIN set to the plugin.
+"""
+import os
+import sys
+
+from paraview.simple import (GetActiveViewOrCreate, LoadPlugin, Render, Show, Sphere,
+                             Transform)
+
+LoadPlugin(os.environ["DEFORM_PLUGIN"], ns=globals())
+deform = globals()
+sphere = Sphere(ThetaResolution=16, PhiResolution=12)
+lattice = deform["LatticeBuilder"](Input=sphere, Resolution=[4, 4, 4])
+moved_lattice = Transform(Input=lattice)
+moved_lattice.Transform = "Transform"
+moved_lattice.Transform.Scale = [1.2, 1.0, 1.0]
+ffd = deform["LatticeDeformation"](Input=sphere, Lattice=lattice, DeformedLattice=moved_lattice)
+cage = Sphere(Radius=1.0, ThetaResolution=8, PhiResolution=6)
+caged = deform["CageDeformation"](Input=sphere, Cage=cage, DeformedCage=Transform(Input=cage),
+                               Coordinates="Green")
+twisted = deform["TwistBendTaper"](Input=sphere)
+view = GetActiveViewOrCreate("RenderView")
+for proxy in (ffd, caged, twisted):
+    Show(proxy, view)
+    proxy.UpdatePipeline()
+    if proxy.GetDataInformation().GetNumberOfPoints() != sphere.GetDataInformation().GetNumberOfPoints():
+        print("FAILED: %s lost points" % proxy.GetXMLLabel())
+        sys.exit(1)
+Render(view)
+print("GUI plugin load: 1 passed, 0 failed")
