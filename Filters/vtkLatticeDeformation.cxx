@@ -70,7 +70,9 @@ std::string LatticeFrame(vtkStructuredGrid* grid, const char* port, deform::Latt
 vtkLatticeDeformation::vtkLatticeDeformation()
   : Internal(new Internals)
 {
-  this->SetControlPorts("vtkStructuredGrid");
+  // Any dataset is accepted on the lattice ports so that a wrong type gets this filter's
+  // error (and an empty output) rather than the executive's.
+  this->SetControlPorts("vtkDataSet");
 }
 
 vtkLatticeDeformation::~vtkLatticeDeformation()
@@ -98,6 +100,16 @@ std::string vtkLatticeDeformation::ValidateParameters()
 std::string vtkLatticeDeformation::ValidateControl(vtkDataObject* rest, vtkDataObject* deformed)
 {
   auto* lattice = vtkStructuredGrid::SafeDownCast(rest);
+  for (vtkDataObject* control : { rest, deformed })
+  {
+    if (control && !vtkStructuredGrid::SafeDownCast(control))
+    {
+      return std::string(this->GetClassName()) + ": the " +
+        (control == rest ? "lattice (port 1)" : "deformed lattice (port 2)") + " is a " +
+        control->GetClassName() +
+        "; it must be a vtkStructuredGrid of control points (Lattice Builder makes one).";
+    }
+  }
   deform::LatticeParameters p;
   std::string problem = LatticeFrame(lattice, "port 1", p);
   if (!problem.empty())
@@ -137,6 +149,8 @@ std::string vtkLatticeDeformation::PrepareEvaluation(vtkDataObject* rest, vtkDat
     }
     p.Outside = this->OutsidePolicy == CONTINUED ? deform::LatticeOutside::Continued
                                                  : deform::LatticeOutside::Unchanged;
+    p.Border = this->BSplineBorder == ZERO ? deform::LatticeBorder::Zero
+                                           : deform::LatticeBorder::Extrapolated;
     problem = deform::LatticeDeformation::Validate(p);
   }
   if (!problem.empty())
@@ -165,4 +179,5 @@ void vtkLatticeDeformation::PrintSelf(ostream& os, vtkIndent indent)
   os << indent << "Degree: " << this->Degree[0] << " " << this->Degree[1] << " "
      << this->Degree[2] << "\n";
   os << indent << "OutsidePolicy: " << this->OutsidePolicy << "\n";
+  os << indent << "BSplineBorder: " << this->BSplineBorder << "\n";
 }

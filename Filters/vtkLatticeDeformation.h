@@ -13,10 +13,11 @@
  *
  * with one 1D basis per axis: Bernstein polynomials of degree l (Sederberg & Parry's
  * eq. 1), uniform B-splines of a chosen degree (local support; the cubic is
- * vtkBSplineTransform's kernel with BorderMode Zero), or trilinear interpolation. The
- * displacement form makes the rest lattice the exact identity for every basis; Bernstein
- * and trilinear bases also reproduce affine maps of the lattice, B-splines away from the
- * lattice's boundary (within (d-1)/2 node spacings of it their weights sum to less than 1).
+ * vtkBSplineTransform's kernel), or trilinear interpolation. The displacement form makes
+ * the rest lattice the exact identity for every basis; all bases reproduce affine maps of
+ * the lattice (B-splines with the default BSplineBorder EXTRAPOLATED, which continues the
+ * lattice linearly beyond its faces; with ZERO, as vtkBSplineTransform's BorderMode Zero,
+ * only away from the faces).
  *
  * The frame (origin o and edges S, T, U) comes from the rest lattice's field data
  * (LatticeOrigin, LatticeAxes) when present, else from its corner points; either way every
@@ -54,6 +55,11 @@ public:
     UNCHANGED = 0,
     CONTINUED = 1
   };
+  enum BSplineBorderType
+  {
+    EXTRAPOLATED = 0,
+    ZERO = 1
+  };
 
   ///@{
   /** The basis along S, T and U (BERNSTEIN, BSPLINE or TRILINEAR). Default B-spline. */
@@ -79,6 +85,19 @@ public:
   vtkGetMacro(OutsidePolicy, int);
   ///@}
 
+  ///@{
+  /**
+   * B-splines of degree 2 and more reach nodes beyond the lattice near its faces.
+   * EXTRAPOLATED (default): those continue the boundary's displacement linearly, so the
+   * weights sum to one and affine maps are reproduced on the whole lattice, and (up to
+   * cubics) the corners follow their control points. ZERO: they have no displacement, as in
+   * vtkBSplineTransform's BorderMode Zero (identical results); the deformation then fades
+   * within (Degree - 1) / 2 node spacings of the faces.
+   */
+  vtkSetClampMacro(BSplineBorder, int, EXTRAPOLATED, ZERO);
+  vtkGetMacro(BSplineBorder, int);
+  ///@}
+
 protected:
   vtkLatticeDeformation();
   ~vtkLatticeDeformation() override;
@@ -94,6 +113,7 @@ protected:
   int Basis[3] = { BSPLINE, BSPLINE, BSPLINE };
   int Degree[3] = { 3, 3, 3 };
   int OutsidePolicy = UNCHANGED;
+  int BSplineBorder = EXTRAPOLATED;
 
 private:
   vtkLatticeDeformation(const vtkLatticeDeformation&) = delete;

@@ -170,6 +170,7 @@ int vtkLatticeDirectManipulation::RequestData(
     p.Degree[a] = this->Degree[a];
   }
   p.Outside = static_cast<deform::LatticeOutside>(this->OutsidePolicy);
+  p.Border = static_cast<deform::LatticeBorder>(this->BSplineBorder);
   const Eigen::MatrixX3d restPoints = deform::PointsToEigen(rest);
   std::string problem = RestFrame(rest, restPoints, p);
   if (problem.empty())
@@ -223,6 +224,7 @@ void vtkLatticeDirectManipulation::PrintSelf(ostream& os, vtkIndent indent)
      << this->Basis[2] << ")\n";
   os << indent << "Degree: (" << this->Degree[0] << ", " << this->Degree[1] << ", "
      << this->Degree[2] << ")\n";
+  os << indent << "BSplineBorder: " << this->BSplineBorder << "\n";
   os << indent << "OutsidePolicy: " << (this->OutsidePolicy == CONTINUED ? "Continued" : "Unchanged")
      << "\n";
 }

@@ -88,6 +88,13 @@ public:
   /** Points outside the lattice: UNCHANGED (default) or CONTINUED. */
   vtkSetClampMacro(OutsidePolicy, int, UNCHANGED, CONTINUED);
   vtkGetMacro(OutsidePolicy, int);
+
+  /**
+   * B-splines' nodes beyond the lattice: 0 extrapolated (default), 1 zero; as
+   * vtkLatticeDeformation's BSplineBorder, which must match.
+   */
+  vtkSetClampMacro(BSplineBorder, int, 0, 1);
+  vtkGetMacro(BSplineBorder, int);
   ///@}
 
   /** Convenience: port 1 and port 2. */
@@ -109,6 +116,7 @@ protected:
   int Basis[3] = { BSPLINE, BSPLINE, BSPLINE };
   int Degree[3] = { 3, 3, 3 };
   int OutsidePolicy = UNCHANGED;
+  int BSplineBorder = 0;
 
 private:
   vtkLatticeDirectManipulation(const vtkLatticeDirectManipulation&) = delete;

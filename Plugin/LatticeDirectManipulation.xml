@@ -84,6 +84,25 @@
           Degree of the B-splines (1 to 5; 3 is cubic); must match the Lattice Deformation's.
         </Documentation>
       </IntVectorProperty>
+      <IntVectorProperty name="BSplineBorder" command="SetBSplineBorder" number_of_elements="1"
+                         default_values="0" panel_visibility="advanced">
+        <EnumerationDomain name="enum">
+          <Entry value="0" text="Extrapolated" />
+          <Entry value="1" text="Zero" />
+        </EnumerationDomain>
+        <Hints>
+          <PropertyWidgetDecorator type="GenericDecorator" mode="visibility"
+                                   property="Basis" value="1" />
+        </Hints>
+        <Documentation>
+          B-splines of Degree 2 and more reach control points beyond the lattice near its
+          faces. Extrapolated continues the lattice linearly there, so moving the whole
+          lattice moves the data with it everywhere and (up to cubics) corners follow their
+          control points. Zero gives them no motion (as VTK's vtkBSplineTransform with BorderMode
+          Zero): the deformation fades near the faces. Lattice Deformation and Lattice
+          Direct Manipulation must use the same setting.
+        </Documentation>
+      </IntVectorProperty>
       <IntVectorProperty name="OutsidePolicy" command="SetOutsidePolicy" number_of_elements="1"
                          default_values="0">
         <EnumerationDomain name="enum">

@@ -163,6 +163,10 @@ std::string LatticeDeformation::Validate(const LatticeParameters& p)
   {
     return "Axes has a NaN or infinite component; give finite edge vectors S, T, U.";
   }
+  if (p.Border != LatticeBorder::Extrapolated && p.Border != LatticeBorder::Zero)
+  {
+    return "Border is not Extrapolated (0) or Zero (1); choose one of these.";
+  }
   if (p.Outside != LatticeOutside::Unchanged && p.Outside != LatticeOutside::Continued)
   {
     return "Outside is not Unchanged (0) or Continued (1); choose one of these.";
@@ -293,7 +297,10 @@ void LatticeDeformation::EvaluateAxis(int axis, double s, bool clamped, AxisWeig
     const int first = (degree % 2 == 1 && s >= 1.0)
       ? CardinalSpan(degree, l - 1, 1.0, w, dw)
       : CardinalBSplineBasis(degree, l * s, w, dw);
-    // Keep the nodes that exist (0..l); the others have zero displacement.
+    // Keep the nodes that exist (0..l). The missing ones have zero displacement (Border
+    // Zero) or continue the boundary's linearly (Extrapolated): node q < 0 has
+    // D_q = (1 - q) D_0 + q D_1, node q > l has D_q = (1 + q - l) D_l - (q - l) D_(l-1), so
+    // their weights fold onto the two boundary nodes (which lie in [lo, hi]: see below).
     const int lo = std::max(first, 0);
     const int hi = std::min(first + degree, l);
     a.First = lo;
@@ -302,6 +309,27 @@ void LatticeDeformation::EvaluateAxis(int axis, double s, bool clamped, AxisWeig
     {
       a.W[r] = w[lo - first + r];
       a.DW[r] = l * dw[lo - first + r]; // d/ds = l d/dx
+    }
+    if (this->Parameters.Border == LatticeBorder::Extrapolated && a.Count >= 2)
+    {
+      // first >= 1 - d and l >= 1 put nodes 0 and 1 in range when first < 0; likewise
+      // l - 1 and l when first + d > l (first <= l - 1 for d >= 2).
+      for (int r = 0; r <= degree; ++r)
+      {
+        const int q = first + r;
+        if (q >= 0 && q <= l)
+        {
+          continue;
+        }
+        const int near = q < 0 ? 0 : l;                 // boundary node
+        const int next = q < 0 ? 1 : l - 1;             // its neighbour inside
+        const double t = q < 0 ? -q : q - l;            // node spacings beyond
+        const double wq = w[r], dwq = l * dw[r];
+        a.W[near - lo] += (1.0 + t) * wq;
+        a.W[next - lo] -= t * wq;
+        a.DW[near - lo] += (1.0 + t) * dwq;
+        a.DW[next - lo] -= t * dwq;
+      }
     }
   }
   if (clamped)
@@ -671,6 +699,19 @@ LatticeManipulationResult LatticeDirectManipulation(const LatticeDeformation& la
   if (!constraints.allFinite() || !targets.allFinite() || (current && !current->allFinite()))
   {
     result.Message = "A constraint point, target or current displacement is NaN or infinite.";
+    return result;
+  }
+  // The solve is dense: Q x N doubles and O(Q N min(Q, N)) work. Refuse what would not fit
+  // rather than exhaust the memory (64 M entries: 512 MiB).
+  const double entries = static_cast<double>(q) * static_cast<double>(lattice.GetNumberOfControlPoints());
+  if (entries > 64.0 * 1024 * 1024)
+  {
+    std::ostringstream os;
+    os << q << " constraint points on a lattice of " << lattice.GetNumberOfControlPoints()
+       << " control points make a dense system of " << entries
+       << " entries, more than this direct solve handles (67108864); use fewer constraint "
+          "points (a few per region you want to move) or a coarser lattice.";
+    result.Message = os.str();
     return result;
   }
   const Eigen::SparseMatrix<double, Eigen::RowMajor> B = lattice.WeightMatrix(constraints);

@@ -60,11 +60,13 @@ enum class LatticeBasis
   Bernstein = 0,
   /// Uniform (cardinal, centred) B-spline of degree d (1..5, LatticeParameters::Degree):
   /// b_i(s) = N_d(l s - i), N_d the centred cardinal B-spline (support |x| < (d+1)/2).
-  /// Nodes beyond 0..l do not exist (their displacement is zero), so the weights sum to
-  /// 1 only where no missing node reaches: l s in [(d-1)/2, l - (d-1)/2] ([1, l-1] for
-  /// cubics); nearer the boundary they sum to less. C^(d-1); knots at the nodes (odd d) or
+  /// Nodes beyond 0..l (reached within (d-1)/2 node spacings of a face) follow
+  /// LatticeParameters::Border: by default their displacement continues the boundary's
+  /// linearly (partition of unity and linear precision everywhere); with Border Zero they
+  /// have none, and the weights sum to 1 only for l s in [(d-1)/2, l - (d-1)/2]. C^(d-1); knots at the nodes (odd d) or
   /// halfway between them (even d); d+1 nodes per axis influence a point.
-  /// Cubic = vtkBSplineTransform's kernel with BorderMode Zero (see LatticeDeformation).
+  /// Cubic with Border Zero = vtkBSplineTransform's kernel with BorderMode Zero (see
+  /// LatticeDeformation).
   BSpline = 1,
   /// The hat function on the nodes: linear interpolation (the B-spline of degree 1).
   Trilinear = 2
@@ -79,6 +81,21 @@ enum class LatticeOutside
   /// (s, t, u) clamped to [0, 1]: the displacement of the nearest boundary point, so the
   /// map is continuous across the boundary.
   Continued = 1
+};
+
+/// How B-splines treat the nodes beyond the lattice (degree >= 2 reaches them within
+/// (d-1)/2 node spacings of a face).
+enum class LatticeBorder
+{
+  /// The missing nodes' displacements continue the boundary's linearly,
+  /// D_-q = (1 + q) D_0 - q D_1 (and likewise at the far face), folded into the weights of
+  /// the two boundary nodes: partition of unity and linear precision hold on the whole
+  /// lattice, and (up to cubics) a corner follows its control point. From quartics on a
+  /// little negative weight folds onto the node next to the boundary.
+  Extrapolated = 0,
+  /// The missing nodes have zero displacement (vtkBSplineTransform's BorderMode Zero): the
+  /// weights sum to less than 1 near the faces, so the deformation fades there.
+  Zero = 1
 };
 
 /// A lattice: frame, resolution, bases and outside policy.
@@ -96,6 +113,8 @@ struct LatticeParameters
   /// B-spline degree per axis, 1..5 (only read where Basis is BSpline).
   std::array<int, 3> Degree = { { 3, 3, 3 } };
   LatticeOutside Outside = LatticeOutside::Unchanged;
+  /// Nodes beyond the lattice, for B-splines of degree >= 2.
+  LatticeBorder Border = LatticeBorder::Extrapolated;
 };
 
 /// Bernstein polynomials of one degree at one parameter, by the de Casteljau-type

@@ -2,19 +2,36 @@
 // points, with every core and with one, side by side with vtkWarpVector run in the same
 // process (the memory-bound "touch every point once" floor), as ratios.
 //
-// Usage: DeformBenchmark [barr|rbf|all] [--vtk-2000] [--mesh FILE.vtp] [number of points ...]
-//   --mesh: also run the RBF table on this surface (the demo writes the armadillo to
-//           build/demo/armadillo.vtp)
+// Usage: DeformBenchmark [barr|rbf|cage|all] [--vtk-2000] [--mesh FILE.vtp] [number of points ...]
+//   --mesh: also run the RBF and cage tables on this surface (the demo writes the
+//           armadillo to build/demo/armadillo.vtp)
 //   barr: Barr's twist/bend/taper vs vtkWarpVector     (default sizes 1M and 10M)
 //   rbf:  RBF handle deformation vs vtkThinPlateSplineTransform + vtkTransformFilter,
 //         with 500, 1000 and 2000 triharmonic centres and 10000 Wendland centres
 //         (default 1M points; VTK at 2000 centres only with --vtk-2000: many minutes)
+//   cage: cage deformation with a 322-vertex cage (a sphere around the data) for each
+//         coordinate type vs vtkDeformPointSet (its first execution binds, the next
+//         follows the moved cage), with memory per point and the redeform's bandwidth
+//         against a plain threaded copy of the same number of bytes (default: 1M points
+//         in a ball)
+//   ffd:  lattice deformation with 4^3, 8^3 and 16^3 control points and each basis vs
+//         vtkBSplineTransform through vtkTransformFilter (cubic B-spline, BorderMode Zero)
+//         (default 1M points)
 #include "RadialBasisFunctions.h"
+#include "vtkCageDeformation.h"
+#include "vtkLatticeDeformation.h"
 #include "vtkDeformationFilter.h"
 #include "vtkGlobalDeformation.h"
 #include "vtkRBFDeformation.h"
 
+#include "vtkBSplineTransform.h"
+#include "vtkDeformPointSet.h"
+#include "vtkDoubleArray.h"
+#include "vtkImageData.h"
+#include "vtkStructuredGrid.h"
 #include "vtkFloatArray.h"
+#include "vtkMath.h"
+#include "vtkSphereSource.h"
 #include "vtkMinimalStandardRandomSequence.h"
 #include "vtkNew.h"
 #include "vtkPointData.h"
@@ -294,6 +311,313 @@ void BenchmarkRBF(vtkPolyData* cloud, const std::string& what, int cores, bool v
               "thread; VTK TPS: vtkThinPlateSplineTransform (basis R) through vtkTransformFilter,\n"
               "end to end, compared with our bind+eval.\n");
 }
+// A sphere cage of 322 vertices (640 triangles) around `bounds`, and the same cage moved:
+// each vertex displaced smoothly (a twist about z plus a bulge), a non-affine edit.
+void MakeCage(const double bounds[6], vtkPolyData* rest, vtkPolyData* moved)
+{
+  const double centre[3] = { 0.5 * (bounds[0] + bounds[1]), 0.5 * (bounds[2] + bounds[3]),
+    0.5 * (bounds[4] + bounds[5]) };
+  const double halfDiagonal = 0.5 *
+    std::sqrt(std::pow(bounds[1] - bounds[0], 2) + std::pow(bounds[3] - bounds[2], 2) +
+      std::pow(bounds[5] - bounds[4], 2));
+  vtkNew<vtkSphereSource> sphere;
+  sphere->SetCenter(centre[0], centre[1], centre[2]);
+  sphere->SetRadius(1.1 * halfDiagonal);
+  sphere->SetThetaResolution(20);
+  sphere->SetPhiResolution(18);
+  sphere->Update();
+  rest->DeepCopy(sphere->GetOutput());
+  rest->GetPointData()->Initialize();
+  moved->DeepCopy(rest);
+  for (vtkIdType i = 0; i < moved->GetNumberOfPoints(); ++i)
+  {
+    double p[3];
+    rest->GetPoint(i, p);
+    const double z = (p[2] - centre[2]) / halfDiagonal;
+    const double angle = 0.4 * z;
+    const double x = p[0] - centre[0], y = p[1] - centre[1];
+    const double bulge = 1.0 + 0.15 * (1.0 - z * z);
+    moved->GetPoints()->SetPoint(i,
+      centre[0] + bulge * (std::cos(angle) * x - std::sin(angle) * y),
+      centre[1] + bulge * (std::sin(angle) * x + std::cos(angle) * y), p[2] + 0.1 * halfDiagonal * z);
+  }
+}
+
+// n random points in the unit ball (those of MakeCloud outside it pulled onto its sphere).
+vtkSmartPointer<vtkPolyData> MakeBall(vtkIdType n)
+{
+  auto cloud = MakeCloud(n);
+  cloud->GetPointData()->SetVectors(nullptr);
+  float* x = static_cast<vtkFloatArray*>(cloud->GetPoints()->GetData())->GetPointer(0);
+  for (vtkIdType i = 0; i < n; ++i)
+  {
+    float* p = x + 3 * i;
+    const float r = std::sqrt(p[0] * p[0] + p[1] * p[1] + p[2] * p[2]);
+    if (r > 1.0f)
+    {
+      p[0] /= r, p[1] /= r, p[2] /= r; // onto the unit sphere, inside the cage
+    }
+  }
+  cloud->GetPoints()->Modified();
+  return cloud;
+}
+
+double MaxDistance(vtkPointSet* a, vtkPointSet* b)
+{
+  double worst = 0;
+  for (vtkIdType i = 0; i < a->GetNumberOfPoints(); ++i)
+  {
+    double x[3], y[3];
+    a->GetPoint(i, x);
+    b->GetPoint(i, y);
+    worst = std::max(worst, std::sqrt(vtkMath::Distance2BetweenPoints(x, y)));
+  }
+  return worst;
+}
+
+// Best-of-3 time of a threaded copy of `bytes` bytes: the memory bandwidth floor.
+double CopySeconds(std::size_t bytes)
+{
+  const std::size_t n = bytes / sizeof(double);
+  std::vector<double> from(n, 1.0), to(n, 0.0);
+  double best = 1e300;
+  for (int r = 0; r < 4; ++r)
+  {
+    const double t = Seconds([&] {
+      vtkSMPTools::For(0, static_cast<vtkIdType>(n), 1 << 16, [&](vtkIdType b, vtkIdType e) {
+        std::copy(from.data() + b, from.data() + e, to.data() + b);
+      });
+    });
+    best = r > 0 ? std::min(best, t) : best; // the first run pays the page faults
+  }
+  return best;
+}
+
+void BenchmarkCage(vtkPointSet* input, const std::string& label, int cores, bool withVTK)
+{
+  const vtkIdType n = input->GetNumberOfPoints();
+  double bounds[6];
+  input->GetBounds(bounds);
+  vtkNew<vtkPolyData> rest, moved, movedAgain;
+  MakeCage(bounds, rest, moved);
+  movedAgain->DeepCopy(moved);
+  for (vtkIdType i = 0; i < movedAgain->GetNumberOfPoints(); ++i)
+  {
+    double p[3];
+    movedAgain->GetPoint(i, p);
+    movedAgain->GetPoints()->SetPoint(i, p[0], p[1], p[2] + 0.01 * (bounds[5] - bounds[4]));
+  }
+  const vtkIdType k = rest->GetNumberOfPoints();
+  std::printf("\nCage deformation: %s, %lld points, cage of %lld vertices and %lld triangles, "
+              "%d cores, backend %s\n",
+    label.c_str(), static_cast<long long>(n), static_cast<long long>(k),
+    static_cast<long long>(rest->GetNumberOfPolys()), cores, vtkSMPTools::GetBackend());
+
+  // vtkDeformPointSet: its first execution computes (serially) and stores the dense double
+  // weights, later ones multiply them with the control mesh's points.
+  double vtkBind = 0, vtkRedeform = 0;
+  vtkSmartPointer<vtkPointSet> vtkResult;
+  if (withVTK)
+  {
+    vtkNew<vtkPolyData> control;
+    control->DeepCopy(rest);
+    vtkNew<vtkDeformPointSet> vtk;
+    vtk->SetInputData(input);
+    vtk->SetControlMeshData(control);
+    vtkBind = Seconds([&] { vtk->Update(); });
+    control->GetPoints()->DeepCopy(moved->GetPoints());
+    control->Modified();
+    vtk->Update(); // the first update after the move
+    vtkRedeform = 1e300;
+    for (int r = 0; r < 3; ++r)
+    {
+      control->GetPoints()->DeepCopy((r % 2 ? moved : movedAgain)->GetPoints());
+      control->Modified();
+      vtkRedeform = std::min(vtkRedeform, Seconds([&] { vtk->Update(); }));
+    }
+    control->GetPoints()->DeepCopy(moved->GetPoints());
+    control->Modified();
+    vtk->Update();
+    vtkResult = vtk->GetOutput();
+  }
+
+  std::printf("%-22s %9s %10s %10s %10s %9s %9s %8s %9s %11s\n", "coordinates", "bind",
+    "re-deform", "1 thread", "bytes/pt", "GB/s", "x copy", "x VTK b", "x VTK re", "vs VTK");
+  const char* names[] = { "mean value (float)", "mean value (double)", "green (float)",
+    "harmonic (float)" };
+  const int types[] = { vtkCageDeformation::MEAN_VALUE, vtkCageDeformation::MEAN_VALUE,
+    vtkCageDeformation::GREEN, vtkCageDeformation::HARMONIC };
+  for (int row = 0; row < 4; ++row)
+  {
+    if (types[row] == vtkCageDeformation::HARMONIC && !vtkCageDeformation::HasHarmonicCoordinates())
+    {
+      std::printf("%-22s (this build has no TetGen)\n", names[row]);
+      continue;
+    }
+    vtkNew<vtkCageDeformation> filter;
+    filter->SetCoordinates(types[row]);
+    filter->SetDoublePrecisionCoordinates(row == 1);
+    filter->SetMemoryBudget(1e6);
+    filter->SetInputData(0, input);
+    filter->SetInputData(1, rest);
+    filter->SetInputData(2, moved);
+    const double bind = Seconds([&] { filter->Update(); });
+    double redeform = 1e300, single = 1e300;
+    for (int r = 0; r < 4; ++r)
+    {
+      filter->SetInputData(2, r % 2 ? moved : movedAgain);
+      const int threads = r < 2 ? cores : 1;
+      vtkSMPTools::LocalScope(vtkSMPTools::Config{ threads }, [&] {
+        const double t = Seconds([&] { filter->Update(); });
+        (r < 2 ? redeform : single) = std::min(r < 2 ? redeform : single, t);
+      });
+    }
+    filter->SetInputData(2, moved);
+    filter->Update();
+    const double bytesPerPoint = filter->GetBytesPerPoint();
+    // Bytes the redeform must move: the stored coordinates, the input and output points.
+    const double bytes = n * (bytesPerPoint + 2.0 * 3.0 * sizeof(float));
+    const double copy = CopySeconds(static_cast<std::size_t>(bytes / 2)); // read + write
+    const double gbs = bytes / redeform / 1e9;
+    char vsVTK[32] = "-";
+    if (vtkResult && types[row] == vtkCageDeformation::MEAN_VALUE)
+    {
+      std::snprintf(vsVTK, sizeof vsVTK, "%.1e",
+        MaxDistance(vtkPointSet::SafeDownCast(filter->GetOutputDataObject(0)), vtkResult));
+    }
+    if (withVTK && types[row] == vtkCageDeformation::MEAN_VALUE)
+    {
+      std::printf("%-22s %8.3fs %9.4fs %9.4fs %10.0f %9.2f %9.2f %7.1fx %8.1fx %11s\n",
+        names[row], bind, redeform, single, bytesPerPoint, gbs, copy / redeform,
+        vtkBind / bind, vtkRedeform / redeform, vsVTK);
+    }
+    else
+    {
+      std::printf("%-22s %8.3fs %9.4fs %9.4fs %10.0f %9.2f %9.2f %8s %9s %11s\n", names[row],
+        bind, redeform, single, bytesPerPoint, gbs, copy / redeform, "-", "-", vsVTK);
+    }
+  }
+  if (withVTK)
+  {
+    std::printf("%-22s %8.3fs %9.4fs %10s %10.0f\n", "vtkDeformPointSet", vtkBind, vtkRedeform,
+      "(serial)", 8.0 * k);
+  }
+  std::printf("bind: first update (coordinates of every point); re-deform: update after the\n"
+              "cage moves (best of 2); GB/s: bytes moved (stored coordinates, input and output\n"
+              "points) per second of re-deform; x copy: the re-deform's share of the bandwidth\n"
+              "of a threaded copy of as many bytes (1.00 = as fast as a copy); x VTK: VTK's\n"
+              "time over ours; vs VTK: largest distance from vtkDeformPointSet's points.\n");
+}
+// An axis-aligned lattice of r^3 control points around `bounds` (2% padding), and the same
+// lattice with every control point displaced smoothly (a sine wave).
+void MakeLattice(const double bounds[6], int r, vtkStructuredGrid* rest, vtkStructuredGrid* moved,
+  double o[3], double spacing[3])
+{
+  vtkNew<vtkPoints> points;
+  points->SetDataTypeToDouble();
+  for (int c = 0; c < 3; ++c)
+  {
+    const double pad = 0.02 * (bounds[2 * c + 1] - bounds[2 * c]);
+    o[c] = bounds[2 * c] - pad;
+    spacing[c] = (bounds[2 * c + 1] - bounds[2 * c] + 2 * pad) / (r - 1);
+  }
+  for (int k = 0; k < r; ++k)
+    for (int j = 0; j < r; ++j)
+      for (int i = 0; i < r; ++i)
+        points->InsertNextPoint(o[0] + i * spacing[0], o[1] + j * spacing[1], o[2] + k * spacing[2]);
+  rest->SetDimensions(r, r, r);
+  rest->SetPoints(points);
+  moved->DeepCopy(rest);
+  for (vtkIdType i = 0; i < moved->GetNumberOfPoints(); ++i)
+  {
+    double p[3];
+    rest->GetPoint(i, p);
+    const double a = 0.3 * spacing[0] * std::sin(7.0 * i);
+    moved->GetPoints()->SetPoint(i, p[0] + a, p[1] - 0.5 * a, p[2] + 0.25 * a);
+  }
+}
+
+void BenchmarkLattice(vtkPointSet* input, const std::string& label, int cores)
+{
+  const vtkIdType n = input->GetNumberOfPoints();
+  double bounds[6];
+  input->GetBounds(bounds);
+  std::printf("\nLattice deformation: %s, %lld points, %d cores, backend %s\n", label.c_str(),
+    static_cast<long long>(n), cores, vtkSMPTools::GetBackend());
+  std::printf("%-10s %-16s %9s %10s %10s %10s %12s %9s %9s %11s\n", "lattice", "basis", "bind",
+    "deform", "1 thread", "Mpts/s", "VTK deform", "x VTK", "x VTK 1T", "vs VTK");
+  for (int r : { 4, 8, 16 })
+  {
+    vtkNew<vtkStructuredGrid> rest, moved;
+    double o[3], spacing[3];
+    MakeLattice(bounds, r, rest, moved, o, spacing);
+    // vtkBSplineTransform with the same displacements as its coefficients.
+    vtkNew<vtkImageData> coefficients;
+    coefficients->SetDimensions(r, r, r);
+    coefficients->SetOrigin(o);
+    coefficients->SetSpacing(spacing);
+    vtkNew<vtkDoubleArray> d;
+    d->SetNumberOfComponents(3);
+    d->SetNumberOfTuples(rest->GetNumberOfPoints());
+    for (vtkIdType i = 0; i < rest->GetNumberOfPoints(); ++i)
+    {
+      double a[3], b[3];
+      rest->GetPoint(i, a);
+      moved->GetPoint(i, b);
+      d->SetTuple3(i, b[0] - a[0], b[1] - a[1], b[2] - a[2]);
+    }
+    coefficients->GetPointData()->SetScalars(d);
+    vtkNew<vtkBSplineTransform> spline;
+    spline->SetCoefficientData(coefficients);
+    spline->SetBorderModeToZero();
+    vtkNew<vtkTransformFilter> vtk;
+    vtk->SetInputData(input);
+    vtk->SetTransform(spline);
+    const Timing vtkTime = Measure(1, [&] {
+      spline->Modified();
+      vtk->Update();
+    });
+
+    const char* names[] = { "B-spline cubic", "trilinear", "Bernstein" };
+    const int bases[] = { vtkLatticeDeformation::BSPLINE, vtkLatticeDeformation::TRILINEAR,
+      vtkLatticeDeformation::BERNSTEIN };
+    for (int b = 0; b < 3; ++b)
+    {
+      vtkNew<vtkLatticeDeformation> filter;
+      filter->SetAllBases(bases[b]);
+      filter->SetBSplineBorder(vtkLatticeDeformation::ZERO); // as vtkBSplineTransform
+      filter->SetInputData(0, input);
+      filter->SetInputData(1, rest);
+      filter->SetInputData(2, moved);
+      const double bind = Seconds([&] { filter->Update(); });
+      const Timing all = Measure(cores, [&] {
+        moved->Modified();
+        filter->Update();
+      });
+      const Timing one = Measure(1, [&] {
+        moved->Modified();
+        filter->Update();
+      });
+      char versus[32] = "-";
+      if (bases[b] == vtkLatticeDeformation::BSPLINE)
+      {
+        std::snprintf(versus, sizeof versus, "%.1e",
+          MaxDistance(vtkPointSet::SafeDownCast(filter->GetOutputDataObject(0)), vtk->GetOutput()));
+      }
+      char lattice[16];
+      std::snprintf(lattice, sizeof lattice, "%d^3", r);
+      std::printf("%-10s %-16s %8.3fs %9.4fs %9.4fs %10.1f %11.4fs %8.1fx %8.1fx %11s\n",
+        lattice, names[b], bind, all.Wall, one.Wall, n / all.Wall / 1e6, vtkTime.Wall,
+        vtkTime.Wall / all.Wall, vtkTime.Wall / one.Wall, versus);
+    }
+  }
+  std::printf("bind: first update; deform: update after the lattice moves (best of 3, all\n"
+              "cores; then one thread); VTK: vtkBSplineTransform (cubic, BorderMode Zero)\n"
+              "through vtkTransformFilter, serial; x VTK: VTK's deform time over ours (x VTK 1T:\n"
+              "over ours on one thread); vs VTK: largest distance between VTK's points and our\n"
+              "cubic B-spline's (Border Zero here, as VTK; the default Extrapolated border costs\n"
+              "the same). Bernstein 16^3 uses all 4096 control points for every point.\n");
+}
 } // namespace
 
 int main(int argc, char* argv[])
@@ -307,7 +631,7 @@ int main(int argc, char* argv[])
   for (int i = 1; i < argc; ++i)
   {
     const std::string arg = argv[i];
-    if (arg == "barr" || arg == "rbf" || arg == "all")
+    if (arg == "barr" || arg == "rbf" || arg == "cage" || arg == "ffd" || arg == "all")
     {
       which = arg;
     }
@@ -347,6 +671,37 @@ int main(int argc, char* argv[])
     auto cloud = MakeCloud(sizes.empty() ? 1000000 : sizes.front());
     cloud->GetPointData()->SetVectors(nullptr); // points only, as vtkTransformFilter
     BenchmarkRBF(cloud, "a random point cloud (float)", cores, vtk2000);
+  }
+  if (which == "ffd" || which == "all")
+  {
+    if (!mesh.empty())
+    {
+      vtkNew<vtkXMLPolyDataReader> reader;
+      reader->SetFileName(mesh.c_str());
+      reader->Update();
+      vtkNew<vtkPolyData> surface;
+      surface->ShallowCopy(reader->GetOutput());
+      surface->GetPointData()->Initialize(); // points only, as vtkTransformFilter
+      BenchmarkLattice(surface, mesh, cores);
+    }
+    auto cloud = MakeCloud(sizes.empty() ? 1000000 : sizes.front());
+    cloud->GetPointData()->SetVectors(nullptr);
+    BenchmarkLattice(cloud, "a random point cloud (float)", cores);
+  }
+  if (which == "cage" || which == "all")
+  {
+    if (!mesh.empty())
+    {
+      vtkNew<vtkXMLPolyDataReader> reader;
+      reader->SetFileName(mesh.c_str());
+      reader->Update();
+      vtkNew<vtkPolyData> surface;
+      surface->ShallowCopy(reader->GetOutput());
+      surface->GetPointData()->Initialize(); // points only, as vtkDeformPointSet
+      BenchmarkCage(surface, mesh, cores, true);
+    }
+    auto ball = MakeBall(sizes.empty() ? 1000000 : sizes.front());
+    BenchmarkCage(ball, "a random point cloud in a ball (float)", cores, true);
   }
   return 0;
 }

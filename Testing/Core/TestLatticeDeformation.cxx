@@ -32,6 +32,7 @@ namespace
 {
 
 using deform::LatticeBasis;
+using deform::LatticeBorder;
 using deform::LatticeDeformation;
 using deform::LatticeOutside;
 using deform::LatticeParameters;
@@ -75,10 +76,13 @@ const BasisConfig AllConfigs[] = {
   { "Mixed2", { { Spline, Bern, Spline } }, { { 3, 3, 4 } } },
 };
 
+// Border Zero (missing nodes have no displacement) unless asked: the dense references
+// below model that border; the Extrapolated default has tests of its own.
 LatticeParameters Params(const BasisConfig& c, std::array<int, 3> dims = { { 4, 3, 5 } },
-  LatticeOutside outside = LatticeOutside::Unchanged)
+  LatticeOutside outside = LatticeOutside::Unchanged, LatticeBorder border = LatticeBorder::Zero)
 {
   LatticeParameters p;
+  p.Border = border;
   p.Origin = ObliqueOrigin;
   p.Axes = ObliqueAxes();
   p.Dimensions = dims;
@@ -1147,3 +1151,94 @@ TEST(LatticeValidation, ParameterChecks)
 }
 
 } // namespace
+
+// The Extrapolated border (the default): missing nodes continue the boundary's displacement
+// linearly, so B-splines of every degree keep partition of unity and linear precision on the
+// whole lattice, and corners follow their control points.
+TEST(LatticeBorder, ExtrapolatedBSplinesArePartitionOfUnityAndAffineEverywhere)
+{
+  std::mt19937 rng(21);
+  Vector3d b;
+  const Matrix3d M = SomeAffine(b);
+  for (const BasisConfig& c : AllConfigs)
+  {
+    const LatticeParameters p =
+      Params(c, { { 6, 5, 7 } }, LatticeOutside::Unchanged, LatticeBorder::Extrapolated);
+    EXPECT_EQ(LatticeDeformation::Validate(p), "");
+    const LatticeDeformation lat(p);
+    const MatrixX3d D = AffineDisplacements(lat.GetRestControlPoints(), M, b);
+    std::vector<Eigen::Index> idx(lat.GetMaximumSupportSize());
+    std::vector<double> w(idx.size());
+    double worstSum = 0.0, worstAffine = 0.0, worstJ = 0.0, minWeight = 1.0;
+    for (int trial = 0; trial < 300; ++trial)
+    {
+      Vector3d s = RandomLocal(rng, 0.0, 1.0);
+      s[trial % 3] = trial % 2 ? 0.05 * s[trial % 3] : 1.0 - 0.05 * s[trial % 3]; // near a face
+      const Vector3d x = World(p, s);
+      const int n = lat.Support(x, idx.data(), w.data(), nullptr);
+      double sum = 0.0;
+      for (int e = 0; e < n; ++e)
+      {
+        sum += w[e];
+        minWeight = std::min(minWeight, w[e]);
+      }
+      worstSum = std::max(worstSum, std::abs(sum - 1.0));
+      Matrix3d J;
+      const Vector3d y = lat.Map(x, D, &J);
+      worstAffine = std::max(worstAffine, (y - (M * x + b)).norm());
+      worstJ = std::max(worstJ, (J - M).norm());
+    }
+    EXPECT_LT(worstSum, 1e-13) << c.Name;
+    EXPECT_LT(worstAffine, 1e-10) << c.Name;
+    EXPECT_LT(worstJ, 1e-9) << c.Name;
+    // Cubic and lower stay non-negative; quartic and quintic fold a little negative weight
+    // onto the node next to the boundary.
+    const int maxDegree = *std::max_element(c.Degree.begin(), c.Degree.end());
+    if (maxDegree <= 3)
+    {
+      EXPECT_GE(minWeight, -1e-15) << c.Name;
+    }
+  }
+}
+
+TEST(LatticeBorder, ExtrapolatedCornersFollowTheirControlPointsAndJacobiansMatch)
+{
+  std::mt19937 rng(22);
+  std::uniform_real_distribution<double> u(-0.3, 0.3);
+  for (const BasisConfig& c : AllConfigs)
+  {
+    const LatticeParameters p =
+      Params(c, { { 4, 3, 5 } }, LatticeOutside::Unchanged, LatticeBorder::Extrapolated);
+    const LatticeDeformation lat(p);
+    MatrixX3d D(lat.GetNumberOfControlPoints(), 3);
+    for (Eigen::Index i = 0; i < D.rows(); ++i)
+    {
+      D.row(i) << u(rng), u(rng), u(rng);
+    }
+    const MatrixX3d P = lat.GetRestControlPoints();
+    const int li = p.Dimensions[0] - 1, lj = p.Dimensions[1] - 1, lk = p.Dimensions[2] - 1;
+    // Interpolation at the corners needs kernels that vanish beyond the neighbouring
+    // nodes (B-splines up to cubic): N_d(+-2) != 0 from quartics on.
+    const int maxDegree = *std::max_element(c.Degree.begin(), c.Degree.end());
+    const bool anySpline = std::any_of(c.Basis.begin(), c.Basis.end(),
+      [](LatticeBasis b) { return b == LatticeBasis::BSpline; });
+    for (int corner = 0; corner < 8 && !(anySpline && maxDegree > 3); ++corner)
+    {
+      const int i = corner & 1 ? li : 0, j = corner & 2 ? lj : 0, k = corner & 4 ? lk : 0;
+      const Eigen::Index f = lat.FlatIndex(i, j, k);
+      const Vector3d x = P.row(f).transpose();
+      EXPECT_LT((lat.Map(x, D) - (x + D.row(f).transpose())).norm(), 1e-12)
+        << c.Name << " corner " << corner;
+    }
+    for (int trial = 0; trial < 40; ++trial)
+    {
+      Vector3d s = RandomLocal(rng, 0.02, 0.98);
+      s[trial % 3] = 0.03 + 0.05 * (trial % 2); // near a face, inside
+      const Vector3d x = World(p, s);
+      Matrix3d J;
+      lat.Map(x, D, &J);
+      const Matrix3d fd = FiniteDifferenceJacobian(lat, D, x, 1e-6);
+      EXPECT_LT((J - fd).norm(), 1e-6 * std::max(1.0, J.norm())) << c.Name;
+    }
+  }
+}

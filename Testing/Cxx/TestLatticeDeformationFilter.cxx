@@ -5,9 +5,12 @@
 #include "DeformTestUtilities.h"
 #include "vtkLatticeDeformation.h"
 
+#include "LatticeDeformation.h"
+
 #include "vtkBSplineTransform.h"
 #include "vtkDoubleArray.h"
 #include "vtkFieldData.h"
+#include "vtkFloatArray.h"
 #include "vtkImageData.h"
 #include "vtkPointData.h"
 #include "vtkPoints.h"
@@ -161,6 +164,7 @@ TEST(LatticeDeformationFilter, CubicBSplinesMatchVTKsBSplineTransform)
 
   const auto x = LocalRandom(o, extent.asDiagonal(), 500, 0.0, 1.0, 7);
   vtkNew<vtkLatticeDeformation> filter;
+  filter->SetBSplineBorder(vtkLatticeDeformation::ZERO);
   vtkPointSet* out = Deform(filter, Cloud(x), rest, deformed);
   ASSERT_EQ(out->GetNumberOfPoints(), 500);
   double worst = 0, moved = 0;
@@ -174,6 +178,67 @@ TEST(LatticeDeformationFilter, CubicBSplinesMatchVTKsBSplineTransform)
   }
   EXPECT_LT(worst, 1e-12 * extent.norm());
   EXPECT_GT(moved, 0.05) << "the points really moved";
+
+  // The default border (extrapolated) agrees with it where no node beyond the lattice
+  // reaches (one node spacing in from each face, for cubics), and differs nearer the faces.
+  vtkNew<vtkLatticeDeformation> extrapolated;
+  vtkPointSet* ext = Deform(extrapolated, Cloud(x), rest, deformed);
+  double interior = 0, border = 0;
+  for (vtkIdType i = 0; i < 500; ++i)
+  {
+    const Eigen::Vector3d s = (x[i] - o).cwiseQuotient(extent);
+    bool inner = true;
+    for (int c = 0; c < 3; ++c)
+    {
+      const double ls = s[c] * (dims[c] - 1);
+      inner = inner && ls >= 1.0 && ls <= dims[c] - 2.0;
+    }
+    double expected[3], got[3];
+    vtk->TransformPoint(x[i].data(), expected);
+    ext->GetPoint(i, got);
+    const double d = (Eigen::Vector3d(got) - Eigen::Vector3d(expected)).norm();
+    (inner ? interior : border) = std::max(inner ? interior : border, d);
+  }
+  EXPECT_LT(interior, 1e-12 * extent.norm());
+  EXPECT_GT(border, 1e-4);
+}
+
+TEST(LatticeDeformationFilter, MovingTheWholeLatticeMovesEveryInsidePoint)
+{
+  // With the default border every basis is a partition of unity on the whole lattice:
+  // a rigid motion of the lattice moves every inside point by it (also near the faces,
+  // where the vtkBSplineTransform-compatible Zero border fades).
+  const Eigen::Vector3d o(0.2, -0.1, 0.3);
+  auto rest = Lattice(o, Oblique(), 4, 4, 4);
+  const Eigen::Matrix3d R =
+    Eigen::AngleAxisd(0.5, Eigen::Vector3d(1, 1, 0).normalized()).toRotationMatrix();
+  const Eigen::Vector3d t(1.0, -2.0, 0.5);
+  auto moved = Moved(rest, [&](const Eigen::Vector3d& p) -> Eigen::Vector3d { return R * p + t; });
+  const auto x = LocalRandom(o, Oblique(), 300, 0.0, 1.0, 13);
+  for (int degree : { 2, 3, 4, 5 })
+  {
+    vtkNew<vtkLatticeDeformation> filter;
+    filter->SetAllDegrees(degree);
+    vtkPointSet* out = Deform(filter, Cloud(x), rest, moved);
+    double worst = 0;
+    for (vtkIdType i = 0; i < 300; ++i)
+    {
+      Eigen::Vector3d y;
+      out->GetPoint(i, y.data());
+      worst = std::max(worst, (y - (R * x[i] + t)).norm());
+    }
+    EXPECT_LT(worst, 1e-10) << "degree " << degree;
+    filter->SetBSplineBorder(vtkLatticeDeformation::ZERO);
+    out = Deform(filter, Cloud(x), rest, moved);
+    worst = 0;
+    for (vtkIdType i = 0; i < 300; ++i)
+    {
+      Eigen::Vector3d y;
+      out->GetPoint(i, y.data());
+      worst = std::max(worst, (y - (R * x[i] + t)).norm());
+    }
+    EXPECT_GT(worst, 0.1) << "degree " << degree << ": the Zero border fades";
+  }
 }
 
 TEST(LatticeDeformationFilter, RestLatticeIsTheIdentityForEveryBasis)
@@ -301,6 +366,8 @@ TEST(LatticeDeformationFilter, FrameFromFieldDataOrPointsAndBadLattices)
     vtkNew<vtkLatticeDeformation> f;
     vtkNew<MessageObserver> messages;
     messages->Watch(f);
+    // A good run first, so that an empty output proves the error path cleared it.
+    ASSERT_EQ(Deform(f, input, withFrame, deformed)->GetNumberOfPoints(), 100);
     f->SetAllDegrees(degree);
     vtkPointSet* out = Deform(f, input, rest, moved);
     ASSERT_EQ(messages->Errors.size(), 1u) << what;
@@ -325,6 +392,21 @@ TEST(LatticeDeformationFilter, FrameFromFieldDataOrPointsAndBadLattices)
   expectError(degenerate, degenerate, "egenerate");
   // A B-spline degree out of range.
   expectError(withFrame, deformed, "Degree", 7);
+  // A lattice that is not a structured grid.
+  vtkNew<vtkPolyData> notAGrid;
+  notAGrid->ShallowCopy(Cloud(LocalRandom(o, Oblique(), 36, 0.0, 1.0, 4)));
+  {
+    vtkNew<vtkLatticeDeformation> f;
+    vtkNew<MessageObserver> messages;
+    messages->Watch(f);
+    ASSERT_EQ(Deform(f, input, withFrame, deformed)->GetNumberOfPoints(), 100);
+    f->SetInputData(1, notAGrid);
+    f->SetInputData(2, notAGrid);
+    f->Update();
+    ASSERT_EQ(messages->Errors.size(), 1u);
+    EXPECT_NE(messages->Errors[0].find("vtkStructuredGrid"), std::string::npos) << messages->Errors[0];
+    EXPECT_EQ(vtkPointSet::SafeDownCast(f->GetOutputDataObject(0))->GetNumberOfPoints(), 0);
+  }
 }
 
 TEST(LatticeDeformationFilter, BindsOnceAcrossInputsAndBases)
@@ -348,4 +430,59 @@ TEST(LatticeDeformationFilter, BindsOnceAcrossInputsAndBases)
   bernstein->DeepCopy(Deform(filter, input, rest, deformed));
   filter->SetBasisToBSpline();
   EXPECT_GT(deformtest::MaxPointDistance(Deform(filter, input, rest, deformed), bernstein), 1e-4);
+}
+
+TEST(LatticeDeformationFilter, ThreadedEvaluationMatchesTheCoreOnManyPoints)
+{
+  // Enough points for the base class's threaded blocks, with normals (analytic Jacobians
+  // from several threads at once); compared with the core's serial map.
+  const Eigen::Vector3d o(-0.5, -0.5, -0.5);
+  auto rest = Lattice(o, Oblique(), 5, 4, 6);
+  std::mt19937 rng(31);
+  std::uniform_real_distribution<double> u(-0.15, 0.15);
+  auto deformed = Moved(rest, [&](const Eigen::Vector3d& p) {
+    return Eigen::Vector3d(p[0] + u(rng), p[1] + u(rng), p[2] + u(rng));
+  });
+  const auto x = LocalRandom(o, Oblique(), 60000, -0.1, 1.1, 17);
+  auto input = Cloud(x);
+  vtkNew<vtkFloatArray> normals;
+  normals->SetNumberOfComponents(3);
+  normals->SetNumberOfTuples(60000);
+  for (vtkIdType i = 0; i < 60000; ++i)
+  {
+    normals->SetTuple3(i, 0.0, 0.0, 1.0);
+  }
+  input->GetPointData()->SetNormals(normals);
+  vtkNew<vtkLatticeDeformation> filter;
+  filter->SetOutsidePolicy(vtkLatticeDeformation::CONTINUED);
+  vtkPointSet* out = Deform(filter, input, rest, deformed);
+
+  deform::LatticeParameters p;
+  p.Origin = o;
+  p.Axes = Oblique();
+  p.Dimensions = { { 5, 4, 6 } };
+  p.Outside = deform::LatticeOutside::Continued;
+  const deform::LatticeDeformation lattice(p);
+  Eigen::MatrixX3d D(rest->GetNumberOfPoints(), 3);
+  for (vtkIdType i = 0; i < rest->GetNumberOfPoints(); ++i)
+  {
+    Eigen::Vector3d a, b;
+    rest->GetPoint(i, a.data());
+    deformed->GetPoint(i, b.data());
+    D.row(i) = (b - a).transpose();
+  }
+  double worstPoint = 0, worstNormal = 0;
+  for (vtkIdType i = 0; i < 60000; i += 7)
+  {
+    Eigen::Matrix3d J;
+    const Eigen::Vector3d y = lattice.Map(x[i], D, &J);
+    Eigen::Vector3d got, n;
+    out->GetPoint(i, got.data());
+    out->GetPointData()->GetNormals()->GetTuple(i, n.data());
+    worstPoint = std::max(worstPoint, (got - y).norm());
+    const Eigen::Vector3d expected = (J.inverse().transpose() * Eigen::Vector3d(0, 0, 1)).normalized();
+    worstNormal = std::max(worstNormal, (n - expected).norm());
+  }
+  EXPECT_LT(worstPoint, 1e-12);
+  EXPECT_LT(worstNormal, 1e-6);
 }
