@@ -159,6 +159,34 @@ std::string vtkLatticeDeformation::PrepareEvaluation(vtkDataObject* rest, vtkDat
     return std::string(this->GetClassName()) + ": " + problem;
   }
   this->Internal->Lattice = std::make_unique<deform::LatticeDeformation>(p);
+  // A deformed lattice from Lattice Direct Manipulation says which settings it assumed.
+  if (auto* moved = vtkStructuredGrid::SafeDownCast(deformed))
+  {
+    vtkDataArray* used = moved->GetFieldData()->GetArray("LatticeBasisSettings");
+    if (used && used->GetNumberOfComponents() == 8 && used->GetNumberOfTuples() == 1)
+    {
+      const int mine[8] = { this->Basis[0], this->Basis[1], this->Basis[2], this->Degree[0],
+        this->Degree[1], this->Degree[2], this->BSplineBorder, this->OutsidePolicy };
+      bool same = true;
+      for (int c = 0; c < 8; ++c)
+      {
+        const bool isDegree = c >= 3 && c < 6;
+        // Degrees matter only on B-spline axes.
+        if (isDegree && mine[c - 3] != BSPLINE && static_cast<int>(used->GetComponent(0, c - 3)) != BSPLINE)
+        {
+          continue;
+        }
+        same = same && static_cast<int>(used->GetComponent(0, c)) == mine[c];
+      }
+      if (!same)
+      {
+        vtkWarningMacro(<< "The deformed lattice (port 2) was solved by Lattice Direct "
+                           "Manipulation for other Basis, Degree, B-Spline Border or Outside "
+                           "Policy settings than this filter's, so its constraints are not met "
+                           "here; use the same settings in both filters.");
+      }
+    }
+  }
   this->Internal->Displacement = deform::PointsToEigen(vtkStructuredGrid::SafeDownCast(deformed)) -
     deform::PointsToEigen(lattice);
   return std::string();

@@ -213,6 +213,15 @@ int vtkLatticeDirectManipulation::RequestData(
   rank->SetNumberOfTuples(1);
   rank->SetValue(0, static_cast<int>(result.Rank));
   fd->AddArray(rank);
+  // The settings the solve assumed: vtkLatticeDeformation warns when it uses others, since
+  // the constraints are then not met.
+  vtkNew<vtkIntArray> settings;
+  settings->SetName("LatticeBasisSettings");
+  settings->SetNumberOfComponents(8); // basis S T U, degree S T U, border, outside policy
+  const int values[8] = { this->Basis[0], this->Basis[1], this->Basis[2], this->Degree[0],
+    this->Degree[1], this->Degree[2], this->BSplineBorder, this->OutsidePolicy };
+  settings->InsertNextTypedTuple(values);
+  fd->AddArray(settings);
   return 1;
 }
 

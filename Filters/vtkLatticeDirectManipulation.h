@@ -15,7 +15,9 @@
  * are consistent, the least-squares compromise otherwise (two constraints at one point
  * with different targets go to the mean). The output is the deformed lattice, P + D: feed
  * it to vtkLatticeDeformation's port 2 (with the same rest lattice on port 1 and the same
- * Basis, Degree and OutsidePolicy) to deform the shape.
+ * Basis, Degree, BSplineBorder and OutsidePolicy) to deform the shape. Those settings
+ * travel in the output's field array "LatticeBasisSettings" (8 ints: basis S T U, degree
+ * S T U, border, outside policy), and vtkLatticeDeformation warns when its own differ.
  *
  * Port 0 is the rest lattice: a vtkStructuredGrid such as vtkLatticeBuilder's output, or
  * any regular parallelepiped structured grid. Its frame comes from the field arrays

@@ -13,7 +13,8 @@
         deformed lattice: the smallest change of the control points (pseudo-inverse) that
         brings every constraint onto its target, or, when the constraints conflict, the
         least-squares compromise. Give it to Lattice Deformation as the Deformed Lattice,
-        with the same Lattice and the same Basis, Degree and Outside Policy. The field
+        with the same Lattice and the same Basis, Degree, B-Spline Border and Outside Policy
+        (Lattice Deformation warns when they differ: the output records them). The field
         arrays ConstraintRMSResidual and ConstraintMaxResidual tell how far the constraints
         remain from their targets (zero when all are met) and ConstraintRank how many
         independent constraints there are.

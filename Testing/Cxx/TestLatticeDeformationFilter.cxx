@@ -4,6 +4,7 @@
 // the errors a user can act on.
 #include "DeformTestUtilities.h"
 #include "vtkLatticeDeformation.h"
+#include "vtkLatticeDirectManipulation.h"
 
 #include "LatticeDeformation.h"
 
@@ -485,4 +486,48 @@ TEST(LatticeDeformationFilter, ThreadedEvaluationMatchesTheCoreOnManyPoints)
   }
   EXPECT_LT(worstPoint, 1e-12);
   EXPECT_LT(worstNormal, 1e-6);
+}
+
+TEST(LatticeDeformationFilter, DirectManipulationPipelineMeetsTheConstraintsAndWarnsOnMismatch)
+{
+  // Lattice Direct Manipulation -> Lattice Deformation: the shape's constraint points
+  // reach their targets with the same settings; other settings get a warning (the output
+  // carries the settings the solve assumed).
+  const Eigen::Vector3d o(-1, -1, -1);
+  auto rest = Lattice(o, 2.0 * Eigen::Matrix3d::Identity(), 5, 5, 5);
+  const std::vector<Eigen::Vector3d> c = { { 0.2, 0.1, 0.3 }, { -0.5, 0.4, -0.2 } };
+  const std::vector<Eigen::Vector3d> t = { { 0.4, 0.0, 0.35 }, { -0.55, 0.6, -0.1 } };
+  vtkNew<vtkLatticeDirectManipulation> dm;
+  dm->SetInputData(0, rest);
+  dm->SetInputData(1, Cloud(c));
+  dm->SetInputData(2, Cloud(t));
+  dm->Update();
+  auto* solved = vtkStructuredGrid::SafeDownCast(dm->GetOutputDataObject(0));
+  ASSERT_EQ(solved->GetNumberOfPoints(), rest->GetNumberOfPoints());
+  for (int basis : { vtkLatticeDeformation::BSPLINE, vtkLatticeDeformation::BERNSTEIN })
+  {
+    vtkNew<vtkLatticeDeformation> f;
+    vtkNew<MessageObserver> messages;
+    messages->Watch(f);
+    f->SetAllBases(basis);
+    vtkPointSet* out = Deform(f, Cloud(c), rest, solved);
+    double worst = 0;
+    for (int q = 0; q < 2; ++q)
+    {
+      Eigen::Vector3d y;
+      out->GetPoint(q, y.data());
+      worst = std::max(worst, (y - t[q]).norm());
+    }
+    if (basis == vtkLatticeDeformation::BSPLINE) // the settings of the solve
+    {
+      EXPECT_LT(worst, 1e-9);
+      EXPECT_TRUE(messages->Warnings.empty());
+    }
+    else
+    {
+      EXPECT_GT(worst, 1e-3);
+      ASSERT_EQ(messages->Warnings.size(), 1u);
+      EXPECT_NE(messages->Warnings[0].find("Direct Manipulation"), std::string::npos);
+    }
+  }
 }
