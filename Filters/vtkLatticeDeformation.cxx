@@ -1,6 +1,7 @@
 #include "vtkLatticeDeformation.h"
 
 #include "DeformEigenAdapters.h"
+#include "DeformLatticeSettings.h"
 #include "LatticeDeformation.h"
 
 #include "vtkDataArray.h"
@@ -8,6 +9,7 @@
 #include "vtkObjectFactory.h"
 #include "vtkStructuredGrid.h"
 
+#include <array>
 #include <memory>
 #include <sstream>
 
@@ -16,56 +18,9 @@ vtkStandardNewMacro(vtkLatticeDeformation);
 struct vtkLatticeDeformation::Internals
 {
   std::unique_ptr<deform::LatticeDeformation> Lattice;
+  deform::LatticeParameters Frame; // the rest lattice's, read by ValidateControl
   Eigen::MatrixX3d Displacement; // N x 3, P' - P
 };
-
-namespace
-{
-// The lattice's frame: from its field data (LatticeOrigin, LatticeAxes: S, T, U) when both
-// are there, checked against the points, else from the points. "" or a message.
-std::string LatticeFrame(vtkStructuredGrid* grid, const char* port, deform::LatticeParameters& p)
-{
-  int dims[3];
-  grid->GetDimensions(dims);
-  p.Dimensions = { { dims[0], dims[1], dims[2] } };
-  const Eigen::MatrixX3d points = deform::PointsToEigen(grid);
-  Eigen::Vector3d origin;
-  Eigen::Matrix3d axes;
-  std::string problem = deform::ValidateLatticeFrame(points, p.Dimensions, &origin, &axes);
-  if (!problem.empty())
-  {
-    return std::string("the lattice (") + port + ") is not a regular parallelepiped grid: " +
-      problem;
-  }
-  vtkDataArray* o = grid->GetFieldData()->GetArray("LatticeOrigin");
-  vtkDataArray* a = grid->GetFieldData()->GetArray("LatticeAxes");
-  if (o && a && o->GetNumberOfTuples() >= 1 && o->GetNumberOfComponents() == 3 &&
-    a->GetNumberOfTuples() == 3 && a->GetNumberOfComponents() == 3)
-  {
-    Eigen::Vector3d fieldOrigin;
-    Eigen::Matrix3d fieldAxes;
-    o->GetTuple(0, fieldOrigin.data());
-    for (int c = 0; c < 3; ++c)
-    {
-      double edge[3];
-      a->GetTuple(c, edge);
-      fieldAxes.col(c) = Eigen::Vector3d(edge[0], edge[1], edge[2]);
-    }
-    const double scale = axes.norm();
-    if ((fieldOrigin - origin).norm() > 1e-6 * scale || (fieldAxes - axes).norm() > 1e-6 * scale)
-    {
-      return std::string("the lattice's (") + port +
-        ") LatticeOrigin/LatticeAxes field data do not match its points; rebuild the "
-        "lattice (Lattice Builder) or remove the field arrays.";
-    }
-    origin = fieldOrigin;
-    axes = fieldAxes;
-  }
-  p.Origin = origin;
-  p.Axes = axes;
-  return std::string();
-}
-} // namespace
 
 vtkLatticeDeformation::vtkLatticeDeformation()
   : Internal(new Internals)
@@ -110,8 +65,8 @@ std::string vtkLatticeDeformation::ValidateControl(vtkDataObject* rest, vtkDataO
         "; it must be a vtkStructuredGrid of control points (Lattice Builder makes one).";
     }
   }
-  deform::LatticeParameters p;
-  std::string problem = LatticeFrame(lattice, "port 1", p);
+  std::string problem =
+    deform::ReadLatticeFrame(lattice, "the lattice (port 1)", this->Internal->Frame);
   if (!problem.empty())
   {
     return std::string(this->GetClassName()) + ": " + problem;
@@ -135,24 +90,11 @@ std::string vtkLatticeDeformation::ValidateControl(vtkDataObject* rest, vtkDataO
 
 std::string vtkLatticeDeformation::PrepareEvaluation(vtkDataObject* rest, vtkDataObject* deformed)
 {
-  // Building the lattice is a few 3x3 operations: done at every execution, so that the
-  // basis settings need no rebinding.
-  auto* lattice = vtkStructuredGrid::SafeDownCast(rest);
-  deform::LatticeParameters p;
-  std::string problem = LatticeFrame(lattice, "port 1", p);
-  if (problem.empty())
-  {
-    for (int c = 0; c < 3; ++c)
-    {
-      p.Basis[c] = static_cast<deform::LatticeBasis>(this->Basis[c]);
-      p.Degree[c] = this->Degree[c];
-    }
-    p.Outside = this->OutsidePolicy == CONTINUED ? deform::LatticeOutside::Continued
-                                                 : deform::LatticeOutside::Unchanged;
-    p.Border = this->BSplineBorder == ZERO ? deform::LatticeBorder::Zero
-                                           : deform::LatticeBorder::Extrapolated;
-    problem = deform::LatticeDeformation::Validate(p);
-  }
+  // Building the lattice is a few 3x3 operations: done at every execution (on the frame
+  // ValidateControl read), so that the basis settings need no rebinding.
+  deform::LatticeParameters p = this->Internal->Frame;
+  deform::SetLatticeBasis(this->Basis, this->Degree, this->BSplineBorder, this->OutsidePolicy, p);
+  const std::string problem = deform::LatticeDeformation::Validate(p);
   if (!problem.empty())
   {
     this->Internal->Lattice.reset();
@@ -160,35 +102,33 @@ std::string vtkLatticeDeformation::PrepareEvaluation(vtkDataObject* rest, vtkDat
   }
   this->Internal->Lattice = std::make_unique<deform::LatticeDeformation>(p);
   // A deformed lattice from Lattice Direct Manipulation says which settings it assumed.
-  if (auto* moved = vtkStructuredGrid::SafeDownCast(deformed))
+  auto* moved = vtkStructuredGrid::SafeDownCast(deformed);
+  vtkDataArray* used = moved->GetFieldData()->GetArray("LatticeBasisSettings");
+  if (used && used->GetNumberOfComponents() == 8 && used->GetNumberOfTuples() == 1)
   {
-    vtkDataArray* used = moved->GetFieldData()->GetArray("LatticeBasisSettings");
-    if (used && used->GetNumberOfComponents() == 8 && used->GetNumberOfTuples() == 1)
+    const std::array<int, 8> mine = deform::LatticeSettingsTuple(
+      this->Basis, this->Degree, this->BSplineBorder, this->OutsidePolicy);
+    bool same = true;
+    for (int c = 0; c < 8; ++c)
     {
-      const int mine[8] = { this->Basis[0], this->Basis[1], this->Basis[2], this->Degree[0],
-        this->Degree[1], this->Degree[2], this->BSplineBorder, this->OutsidePolicy };
-      bool same = true;
-      for (int c = 0; c < 8; ++c)
+      // Degrees (components 3..5) matter only on B-spline axes.
+      if (c >= 3 && c < 6 && mine[c - 3] != BSPLINE &&
+        static_cast<int>(used->GetComponent(0, c - 3)) != BSPLINE)
       {
-        const bool isDegree = c >= 3 && c < 6;
-        // Degrees matter only on B-spline axes.
-        if (isDegree && mine[c - 3] != BSPLINE && static_cast<int>(used->GetComponent(0, c - 3)) != BSPLINE)
-        {
-          continue;
-        }
-        same = same && static_cast<int>(used->GetComponent(0, c)) == mine[c];
+        continue;
       }
-      if (!same)
-      {
-        vtkWarningMacro(<< "The deformed lattice (port 2) was solved by Lattice Direct "
-                           "Manipulation for other Basis, Degree, B-Spline Border or Outside "
-                           "Policy settings than this filter's, so its constraints are not met "
-                           "here; use the same settings in both filters.");
-      }
+      same = same && static_cast<int>(used->GetComponent(0, c)) == mine[c];
+    }
+    if (!same)
+    {
+      vtkWarningMacro(<< "The deformed lattice (port 2) was solved by Lattice Direct "
+                         "Manipulation for other Basis, Degree, B-Spline Border or Outside "
+                         "Policy settings than this filter's, so its constraints are not met "
+                         "here; use the same settings in both filters.");
     }
   }
-  this->Internal->Displacement = deform::PointsToEigen(vtkStructuredGrid::SafeDownCast(deformed)) -
-    deform::PointsToEigen(lattice);
+  this->Internal->Displacement =
+    deform::PointsToEigen(moved) - deform::PointsToEigen(vtkStructuredGrid::SafeDownCast(rest));
   return std::string();
 }
 

@@ -1,6 +1,7 @@
 #include "vtkLatticeDirectManipulation.h"
 
 #include "DeformEigenAdapters.h"
+#include "DeformLatticeSettings.h"
 #include "LatticeDeformation.h"
 
 #include "vtkDataArray.h"
@@ -24,47 +25,6 @@ vtkStandardNewMacro(vtkLatticeDirectManipulation);
 
 namespace
 {
-// The rest lattice's frame: its field data (LatticeOrigin, LatticeAxes) when both are
-// there, checked against the points, else its corner points. "" or a message.
-std::string RestFrame(vtkStructuredGrid* grid, const Eigen::MatrixX3d& points,
-  deform::LatticeParameters& p)
-{
-  Eigen::Vector3d origin;
-  Eigen::Matrix3d axes;
-  const std::string problem = deform::ValidateLatticeFrame(points, p.Dimensions, &origin, &axes);
-  if (!problem.empty())
-  {
-    return "The rest lattice (port 0) is not a regular parallelepiped grid: " + problem;
-  }
-  vtkDataArray* o = grid->GetFieldData()->GetArray("LatticeOrigin");
-  vtkDataArray* a = grid->GetFieldData()->GetArray("LatticeAxes");
-  if (o && a && o->GetNumberOfTuples() >= 1 && o->GetNumberOfComponents() == 3 &&
-    a->GetNumberOfTuples() == 3 && a->GetNumberOfComponents() == 3)
-  {
-    Eigen::Vector3d fieldOrigin;
-    Eigen::Matrix3d fieldAxes;
-    o->GetTuple(0, fieldOrigin.data());
-    for (int c = 0; c < 3; ++c)
-    {
-      double edge[3];
-      a->GetTuple(c, edge);
-      fieldAxes.col(c) = Eigen::Vector3d(edge[0], edge[1], edge[2]);
-    }
-    const double scale = axes.norm();
-    if ((fieldOrigin - origin).norm() > 1e-6 * scale || (fieldAxes - axes).norm() > 1e-6 * scale)
-    {
-      return "The rest lattice's (port 0) LatticeOrigin/LatticeAxes field data do not match "
-             "its points (was it transformed?); rebuild the lattice (Lattice Builder) or "
-             "remove the field arrays.";
-    }
-    origin = fieldOrigin;
-    axes = fieldAxes;
-  }
-  p.Origin = origin;
-  p.Axes = axes;
-  return std::string();
-}
-
 vtkSmartPointer<vtkDoubleArray> FieldArray(
   const char* name, int components, int tuples, const double* values)
 {
@@ -161,18 +121,8 @@ int vtkLatticeDirectManipulation::RequestData(
   }
 
   deform::LatticeParameters p;
-  int dims[3];
-  rest->GetDimensions(dims);
-  p.Dimensions = { { dims[0], dims[1], dims[2] } };
-  for (int a = 0; a < 3; ++a)
-  {
-    p.Basis[a] = static_cast<deform::LatticeBasis>(this->Basis[a]);
-    p.Degree[a] = this->Degree[a];
-  }
-  p.Outside = static_cast<deform::LatticeOutside>(this->OutsidePolicy);
-  p.Border = static_cast<deform::LatticeBorder>(this->BSplineBorder);
-  const Eigen::MatrixX3d restPoints = deform::PointsToEigen(rest);
-  std::string problem = RestFrame(rest, restPoints, p);
+  deform::SetLatticeBasis(this->Basis, this->Degree, this->BSplineBorder, this->OutsidePolicy, p);
+  std::string problem = deform::ReadLatticeFrame(rest, "The rest lattice (port 0)", p);
   if (problem.empty())
   {
     problem = deform::LatticeDeformation::Validate(p);
@@ -217,10 +167,10 @@ int vtkLatticeDirectManipulation::RequestData(
   // the constraints are then not met.
   vtkNew<vtkIntArray> settings;
   settings->SetName("LatticeBasisSettings");
-  settings->SetNumberOfComponents(8); // basis S T U, degree S T U, border, outside policy
-  const int values[8] = { this->Basis[0], this->Basis[1], this->Basis[2], this->Degree[0],
-    this->Degree[1], this->Degree[2], this->BSplineBorder, this->OutsidePolicy };
-  settings->InsertNextTypedTuple(values);
+  settings->SetNumberOfComponents(8);
+  settings->InsertNextTypedTuple(
+    deform::LatticeSettingsTuple(this->Basis, this->Degree, this->BSplineBorder, this->OutsidePolicy)
+      .data());
   fd->AddArray(settings);
   return 1;
 }

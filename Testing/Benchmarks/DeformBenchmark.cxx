@@ -618,6 +618,17 @@ void BenchmarkLattice(vtkPointSet* input, const std::string& label, int cores)
               "cubic B-spline's (Border Zero here, as VTK; the default Extrapolated border costs\n"
               "the same). Bernstein 16^3 uses all 4096 control points for every point.\n");
 }
+// The surface in a .vtp file, points only (as the VTK filters compared with compute).
+vtkSmartPointer<vtkPolyData> ReadSurface(const std::string& path)
+{
+  vtkNew<vtkXMLPolyDataReader> reader;
+  reader->SetFileName(path.c_str());
+  reader->Update();
+  auto surface = vtkSmartPointer<vtkPolyData>::New();
+  surface->ShallowCopy(reader->GetOutput());
+  surface->GetPointData()->Initialize();
+  return surface;
+}
 } // namespace
 
 int main(int argc, char* argv[])
@@ -660,13 +671,7 @@ int main(int argc, char* argv[])
   {
     if (!mesh.empty())
     {
-      vtkNew<vtkXMLPolyDataReader> reader;
-      reader->SetFileName(mesh.c_str());
-      reader->Update();
-      vtkNew<vtkPolyData> surface;
-      surface->ShallowCopy(reader->GetOutput());
-      surface->GetPointData()->Initialize(); // points only, as vtkTransformFilter
-      BenchmarkRBF(surface, mesh, cores, vtk2000);
+      BenchmarkRBF(ReadSurface(mesh), mesh, cores, vtk2000);
     }
     auto cloud = MakeCloud(sizes.empty() ? 1000000 : sizes.front());
     cloud->GetPointData()->SetVectors(nullptr); // points only, as vtkTransformFilter
@@ -676,13 +681,7 @@ int main(int argc, char* argv[])
   {
     if (!mesh.empty())
     {
-      vtkNew<vtkXMLPolyDataReader> reader;
-      reader->SetFileName(mesh.c_str());
-      reader->Update();
-      vtkNew<vtkPolyData> surface;
-      surface->ShallowCopy(reader->GetOutput());
-      surface->GetPointData()->Initialize(); // points only, as vtkTransformFilter
-      BenchmarkLattice(surface, mesh, cores);
+      BenchmarkLattice(ReadSurface(mesh), mesh, cores);
     }
     auto cloud = MakeCloud(sizes.empty() ? 1000000 : sizes.front());
     cloud->GetPointData()->SetVectors(nullptr);
@@ -692,13 +691,7 @@ int main(int argc, char* argv[])
   {
     if (!mesh.empty())
     {
-      vtkNew<vtkXMLPolyDataReader> reader;
-      reader->SetFileName(mesh.c_str());
-      reader->Update();
-      vtkNew<vtkPolyData> surface;
-      surface->ShallowCopy(reader->GetOutput());
-      surface->GetPointData()->Initialize(); // points only, as vtkDeformPointSet
-      BenchmarkCage(surface, mesh, cores, true);
+      BenchmarkCage(ReadSurface(mesh), mesh, cores, true);
     }
     auto ball = MakeBall(sizes.empty() ? 1000000 : sizes.front());
     BenchmarkCage(ball, "a random point cloud in a ball (float)", cores, true);

@@ -5,6 +5,7 @@
 // self-intersecting cage, and composite inputs. A convex (cube) and a non-convex (L-shaped
 // prism) cage; every expected value is analytic or computed independently of the filter.
 // Every test is skipped in a build without TetGen.
+#include "CageTestUtilities.h"
 #include "DeformTestUtilities.h"
 #include "vtkCageDeformation.h"
 
@@ -29,72 +30,11 @@
 #include <vector>
 
 using deformtest::MessageObserver;
+using namespace cagetest;
 
 namespace
 {
-using Points = std::vector<Eigen::Vector3d>;
-using Polys = std::vector<std::vector<vtkIdType>>;
-using Map = std::function<Eigen::Vector3d(const Eigen::Vector3d&)>;
-
 // --- Geometry helpers (after TestCageCoordinatesFilter.cxx) ------------------------------
-
-vtkSmartPointer<vtkPolyData> MakePolyData(const Points& points, const Polys& polys)
-{
-  vtkNew<vtkPoints> p;
-  p->SetDataTypeToDouble();
-  for (const auto& x : points)
-  {
-    p->InsertNextPoint(x.data());
-  }
-  vtkNew<vtkCellArray> cells;
-  for (const auto& poly : polys)
-  {
-    cells->InsertNextCell(static_cast<vtkIdType>(poly.size()), poly.data());
-  }
-  auto mesh = vtkSmartPointer<vtkPolyData>::New();
-  mesh->SetPoints(p);
-  mesh->SetPolys(cells);
-  return mesh;
-}
-
-Points PointsOf(vtkPointSet* set)
-{
-  Points x(static_cast<std::size_t>(set->GetNumberOfPoints()));
-  for (vtkIdType i = 0; i < set->GetNumberOfPoints(); ++i)
-  {
-    set->GetPoint(i, x[i].data());
-  }
-  return x;
-}
-
-Polys PolysOf(vtkPolyData* mesh)
-{
-  Polys polys;
-  vtkNew<vtkIdList> ids;
-  for (vtkIdType c = 0; c < mesh->GetPolys()->GetNumberOfCells(); ++c)
-  {
-    mesh->GetPolys()->GetCellAtId(c, ids);
-    polys.emplace_back(ids->begin(), ids->end());
-  }
-  return polys;
-}
-
-// A copy of `cage` (double points) with its points moved by `move`, same cells.
-vtkSmartPointer<vtkPolyData> Moved(vtkPolyData* cage, const Map& move)
-{
-  Points x = PointsOf(cage);
-  for (auto& p : x)
-  {
-    p = move(p);
-  }
-  return MakePolyData(x, PolysOf(cage));
-}
-
-// The cube cage [-1, 1]^3 (8 vertices, 12 outward triangles), with double points.
-vtkSmartPointer<vtkPolyData> Cube()
-{
-  return Moved(deformtest::CubeCage(), [](const Eigen::Vector3d& p) { return p; });
-}
 
 // Whether (x, y) is inside the L-shaped polygon [0,2]x[0,1] U [0,1]x[0,2] by at least m.
 bool InsideL(double x, double y, double m = 0.0)
@@ -134,75 +74,6 @@ vtkSmartPointer<vtkPolyData> LPrism()
     tris.push_back({ a, b + 6, a + 6 });
   }
   return MakePolyData(x, tris);
-}
-
-// Signed volume of a triangle cage, independently of the library (positive: outward).
-double SignedVolume(vtkPolyData* cage)
-{
-  const Points x = PointsOf(cage);
-  double v = 0;
-  for (const auto& t : PolysOf(cage))
-  {
-    for (std::size_t k = 1; k + 1 < t.size(); ++k)
-    {
-      v += x[t[0]].dot(x[t[k]].cross(x[t[k + 1]])) / 6.0;
-    }
-  }
-  return v;
-}
-
-double Diagonal(vtkPolyData* cage)
-{
-  double b[6];
-  cage->GetBounds(b);
-  return std::sqrt((b[1] - b[0]) * (b[1] - b[0]) + (b[3] - b[2]) * (b[3] - b[2]) +
-    (b[5] - b[4]) * (b[5] - b[4]));
-}
-
-vtkSmartPointer<vtkPolyData> PointCloud(const Points& points)
-{
-  vtkNew<vtkPoints> p;
-  p->SetDataTypeToDouble();
-  vtkNew<vtkCellArray> verts;
-  for (const auto& x : points)
-  {
-    const vtkIdType id = p->InsertNextPoint(x.data());
-    verts->InsertNextCell(1, &id);
-  }
-  auto cloud = vtkSmartPointer<vtkPolyData>::New();
-  cloud->SetPoints(p);
-  cloud->SetVerts(verts);
-  return cloud;
-}
-
-// Random points inside the cube [-a, a]^3.
-Points InCube(int n, double a, unsigned seed)
-{
-  std::mt19937 rng(seed);
-  std::uniform_real_distribution<double> u(-a, a);
-  Points x;
-  for (int i = 0; i < n; ++i)
-  {
-    x.emplace_back(u(rng), u(rng), u(rng));
-  }
-  return x;
-}
-
-// Random points outside the cube [-1, 1]^3: max-norm in [lo, hi].
-Points OutsideCube(int n, double lo, double hi, unsigned seed)
-{
-  std::mt19937 rng(seed);
-  std::uniform_real_distribution<double> u(-1, 1), r(lo, hi);
-  Points x;
-  while (static_cast<int>(x.size()) < n)
-  {
-    const Eigen::Vector3d d(u(rng), u(rng), u(rng));
-    if (d.lpNorm<Eigen::Infinity>() > 1e-3)
-    {
-      x.push_back(d / d.lpNorm<Eigen::Infinity>() * r(rng));
-    }
-  }
-  return x;
 }
 
 // Random points inside the L prism, at least `margin` from its boundary.
@@ -249,21 +120,6 @@ Points OutsideL(int n, unsigned seed)
   return x;
 }
 
-Points Concat(Points a, const Points& b)
-{
-  a.insert(a.end(), b.begin(), b.end());
-  return a;
-}
-
-vtkSmartPointer<vtkPolyData> RandomlyMoved(vtkPolyData* cage, double amplitude, unsigned seed)
-{
-  std::mt19937 rng(seed);
-  std::uniform_real_distribution<double> u(-amplitude, amplitude);
-  return Moved(cage, [&](const Eigen::Vector3d& p) {
-    return Eigen::Vector3d(p[0] + u(rng), p[1] + u(rng), p[2] + u(rng));
-  });
-}
-
 // Largest distance between the output points [first, first + expected.size()) and the
 // expected ones.
 double MaxError(vtkPointSet* out, const Points& expected, std::size_t first = 0)
@@ -282,22 +138,6 @@ double MaxError(vtkPointSet* out, const Points& expected, std::size_t first = 0)
     worst = std::max(worst, (y - expected[i]).norm());
   }
   return worst;
-}
-
-Points Apply(const Points& x, const Map& f)
-{
-  Points y;
-  for (const auto& p : x)
-  {
-    y.push_back(f(p));
-  }
-  return y;
-}
-
-bool AnyContains(const std::vector<std::string>& messages, const std::string& what)
-{
-  return std::any_of(messages.begin(), messages.end(),
-    [&](const std::string& m) { return m.find(what) != std::string::npos; });
 }
 
 // A filter with its messages captured, harmonic by default.
