@@ -4,6 +4,7 @@
 #include "CageBuilder.h"
 #include "DeformEigenAdapters.h"
 #endif
+#include "DeformParallel.h"
 
 #include "vtkCell.h"
 #include "vtkCellArray.h"
@@ -14,6 +15,7 @@
 #include "vtkIdTypeArray.h"
 #include "vtkInformation.h"
 #include "vtkInformationVector.h"
+#include "vtkMultiProcessController.h"
 #include "vtkNew.h"
 #include "vtkObjectFactory.h"
 #include "vtkPointSet.h"
@@ -26,7 +28,17 @@
 vtkStandardNewMacro(vtkCageBuilder);
 
 //------------------------------------------------------------------------------
-vtkCageBuilder::vtkCageBuilder() = default;
+vtkCageBuilder::vtkCageBuilder()
+{
+  this->SetController(vtkMultiProcessController::GetGlobalController());
+}
+
+vtkCageBuilder::~vtkCageBuilder()
+{
+  this->SetController(nullptr);
+}
+
+vtkCxxSetObjectMacro(vtkCageBuilder, Controller, vtkMultiProcessController);
 
 //------------------------------------------------------------------------------
 bool vtkCageBuilder::HasCGAL()
@@ -122,13 +134,28 @@ int vtkCageBuilder::RequestData(
   output->Initialize();
   this->MinimumClearance = 0.0;
   this->CageIsValid = false;
+  // Communicate only when the pipeline asks for one piece of several.
+  vtkMultiProcessController* parallel =
+    deform::ParallelControllerFor(this->Controller, outputVector->GetInformationObject(0));
 #ifndef DEFORM_HAS_CGAL
   (void)input;
+  (void)parallel;
   vtkErrorMacro(<< "Deform was built without CGAL (DEFORM_USE_CGAL=OFF), so it cannot build "
                 << "cages; rebuild it with -DDEFORM_USE_CGAL=ON (Debian: libcgal-dev).");
   return 1;
 #else
-  if (!input || input->GetNumberOfPoints() == 0)
+  // The whole input (every rank's piece), in canonical form: the cage does not depend on
+  // the order or the partition of the points.
+  Eigen::MatrixX3d localPoints(0, 3);
+  Eigen::MatrixXi localTriangles(0, 3);
+  if (input && input->GetNumberOfPoints() > 0)
+  {
+    localPoints = deform::PointsToEigen(input);
+    localTriangles = InputTriangles(input);
+  }
+  const deform::CanonicalMesh whole =
+    deform::GatherCanonicalMesh(parallel, localPoints, localTriangles);
+  if (whole.Points.rows() == 0)
   {
     vtkErrorMacro(<< "The input is empty (no points): connect a mesh, a polygon soup or a "
                   << "point cloud to build a cage around.");
@@ -143,13 +170,33 @@ int vtkCageBuilder::RequestData(
   options.ReductionRatio = this->TargetMode == REDUCTION_RATIO ? this->ReductionRatio : 0.0;
   options.SmoothingIterations = this->SmoothingIterations;
 
-  const Eigen::MatrixX3d points = deform::PointsToEigen(input);
-  const Eigen::MatrixX3i triangles = InputTriangles(input);
-  const deform::CageBuilderResult r =
-    deform::BuildCage(points, triangles, options, [this](double fraction) {
-      this->UpdateProgress(fraction);
-      return this->CheckAbort();
-    });
+  // Rank 0 builds (alone in a serial run), then every rank gets its cage.
+  const bool builds = !parallel || parallel->GetLocalProcessId() == 0;
+  deform::CageBuilderResult r;
+  if (builds)
+  {
+    r = deform::BuildCage(whole.Points, Eigen::MatrixX3i(whole.Cells), options,
+      [this](double fraction) {
+        this->UpdateProgress(fraction);
+        return this->CheckAbort();
+      });
+    if (r.Error.empty() && r.Vertices.rows() == 0)
+    {
+      r.Error = "the cage came out empty.";
+    }
+  }
+  if (parallel)
+  {
+    const std::string error = deform::AgreeOnMessage(parallel, r.Error);
+    if (!error.empty())
+    {
+      if (builds && error != "Aborted.")
+      {
+        vtkErrorMacro(<< "Cannot build a cage: " << error);
+      }
+      return 1;
+    }
+  }
   if (!r.Error.empty())
   {
     if (r.Error != "Aborted.")
@@ -161,6 +208,17 @@ int vtkCageBuilder::RequestData(
   for (const std::string& w : r.Warnings)
   {
     vtkWarningMacro(<< w);
+  }
+  if (!builds)
+  {
+    parallel->Broadcast(output, 0);
+    auto value = [output](const char* name) {
+      vtkDataArray* a = output->GetFieldData()->GetArray(name);
+      return a && a->GetNumberOfTuples() > 0 ? a->GetComponent(0, 0) : 0.0;
+    };
+    this->MinimumClearance = value("CageMinimumClearance");
+    this->CageIsValid = value("CageIsValid") != 0;
+    return 1;
   }
 
   vtkNew<vtkPoints> cagePoints;
@@ -189,6 +247,10 @@ int vtkCageBuilder::RequestData(
   AddValue<vtkUnsignedCharArray>(fd, "CageIsValid", static_cast<unsigned char>(r.Valid ? 1 : 0));
   this->MinimumClearance = r.MinimumClearance;
   this->CageIsValid = r.Valid;
+  if (parallel)
+  {
+    parallel->Broadcast(output, 0);
+  }
   return 1;
 #endif
 }
@@ -207,4 +269,5 @@ void vtkCageBuilder::PrintSelf(ostream& os, vtkIndent indent)
   os << indent << "SmoothingIterations: " << this->SmoothingIterations << "\n";
   os << indent << "MinimumClearance: " << this->MinimumClearance << "\n";
   os << indent << "CageIsValid: " << (this->CageIsValid ? "true" : "false") << "\n";
+  os << indent << "Controller: " << this->Controller << "\n";
 }

@@ -31,6 +31,12 @@
  * when it has some, with its other points; otherwise its points (point clouds, vertex and
  * line cells). Soups, duplicated and non-manifold faces are fine.
  *
+ * The input is first put in a canonical form (points sorted, each position once, each
+ * triangle once), so the cage does not depend on the order of points and cells. In a
+ * distributed run (the pipeline asks for one piece of several) every rank's piece is
+ * gathered in that form, rank 0 builds the cage around the whole dataset and every rank
+ * gets it: the cage is the serial one, whatever the number of ranks.
+ *
  * Errors (an error message, empty output): an empty input, all points at one place (no
  * extent to size a cage by), bad parameters, a build without CGAL (DEFORM_USE_CGAL=OFF).
  * Warnings: collinear or coplanar input (a thin tube or slab: a degenerate envelope), a
@@ -43,6 +49,8 @@
 
 #include "DeformFiltersModule.h" // for export macro
 #include "vtkPolyDataAlgorithm.h"
+
+class vtkMultiProcessController;
 
 class DEFORMFILTERS_EXPORT vtkCageBuilder : public vtkPolyDataAlgorithm
 {
@@ -121,9 +129,18 @@ public:
   vtkGetMacro(CageIsValid, bool);
   ///@}
 
+  ///@{
+  /**
+   * The controller used in distributed runs (default: the global controller), only when
+   * the pipeline asks for one piece of several.
+   */
+  virtual void SetController(vtkMultiProcessController* controller);
+  vtkGetObjectMacro(Controller, vtkMultiProcessController);
+  ///@}
+
 protected:
   vtkCageBuilder();
-  ~vtkCageBuilder() override = default;
+  ~vtkCageBuilder() override;
 
   int FillInputPortInformation(int port, vtkInformation* info) override;
   int RequestData(vtkInformation* request, vtkInformationVector** inputVector,
@@ -138,6 +155,7 @@ protected:
   int SmoothingIterations = 0;
   double MinimumClearance = 0.0;
   bool CageIsValid = false;
+  vtkMultiProcessController* Controller = nullptr;
 
 private:
   vtkCageBuilder(const vtkCageBuilder&) = delete;

@@ -31,15 +31,13 @@
 
 vtkStandardNewMacro(vtkCageDeformation);
 
-struct vtkCageDeformation::Internals
+namespace
 {
-  int Type = MEAN_VALUE;      // the coordinates bound
-  Eigen::MatrixX3d Rest;      // k x 3 rest cage vertices
-  Eigen::MatrixX3i Triangles; // the cage triangulated, oriented outward
-  Eigen::MatrixX3d RestNormals; // m x 3 unit face normals (Green)
-  deform::MeanValueCage MeanValue; // the cage prepared for mean value coordinates
-  double Tolerance = 0.0;            // on the cage: 1e-6 of its size
-  std::size_t Stride = 0;     // coefficients per point: k, or k + m for Green
+// What a bind computed for one input: each point's coordinates (unless over the memory
+// budget), or for harmonic coordinates its tetrahedron; and the diagnostics.
+struct CageBinding : vtkDeformationFilter::Binding
+{
+  bool Cached = false;        // coefficients stored (false: recomputed at every evaluation)
   bool Double = false;        // coefficients stored in double
   std::vector<float> WeightsF; // n x Stride, row-major, when cached
   std::vector<double> WeightsD;
@@ -50,6 +48,46 @@ struct vtkCageDeformation::Internals
   std::vector<float> Barycentric;    // 4 per point (float storage)
   std::vector<double> BarycentricD;  // or double
   bool OutsideCached = false;
+
+  // Diagnostics, per bound point.
+  std::vector<float> WeightSum;
+  std::vector<float> MinimumWeight;
+  std::vector<unsigned char> Inside;
+
+  std::size_t GetMemorySize() const override
+  {
+    return WeightsF.size() * sizeof(float) + WeightsD.size() * sizeof(double) +
+      Tet.size() * sizeof(int) + Barycentric.size() * sizeof(float) +
+      BarycentricD.size() * sizeof(double) + WeightSum.size() * sizeof(float) +
+      MinimumWeight.size() * sizeof(float) + Inside.size();
+  }
+
+  template <typename T>
+  const T* Row(vtkIdType i, std::size_t stride) const;
+};
+
+template <>
+const float* CageBinding::Row<float>(vtkIdType i, std::size_t stride) const
+{
+  return this->WeightsF.data() + static_cast<std::size_t>(i) * stride;
+}
+template <>
+const double* CageBinding::Row<double>(vtkIdType i, std::size_t stride) const
+{
+  return this->WeightsD.data() + static_cast<std::size_t>(i) * stride;
+}
+} // namespace
+
+struct vtkCageDeformation::Internals
+{
+  // The rest cage, prepared (the same for every block of a composite input).
+  int Type = MEAN_VALUE;      // the coordinates bound
+  Eigen::MatrixX3d Rest;      // k x 3 rest cage vertices
+  Eigen::MatrixX3i Triangles; // the cage triangulated, oriented outward
+  Eigen::MatrixX3d RestNormals; // m x 3 unit face normals (Green)
+  deform::MeanValueCage MeanValue; // the cage prepared for mean value coordinates
+  double Tolerance = 0.0;            // on the cage: 1e-6 of its size
+  std::size_t Stride = 0;     // coefficients per point: k, or k + m for Green
 #ifdef DEFORM_HAS_TETGEN
   std::unique_ptr<deform::HarmonicCoordinates> Harmonic;
   Eigen::MatrixX3d HarmonicCage; // what Harmonic was built for, to reuse it
@@ -57,18 +95,13 @@ struct vtkCageDeformation::Internals
   double HarmonicEdge = 0.0;
 #endif
 
-  // Diagnostics, per bound point.
-  std::vector<float> WeightSum;
-  std::vector<float> MinimumWeight;
-  std::vector<unsigned char> Inside;
+  // The input being evaluated (one per block).
+  std::shared_ptr<CageBinding> Bound = std::make_shared<CageBinding>();
 
   // The deformed state: the displacement of each coefficient's vector (vertex moves, and
   // for Green the change of the scaled normals), as columns; for Harmonic the mesh nodes'.
   std::vector<double> DX, DY, DZ;
   Eigen::MatrixX3d NodeDisplacement;
-
-  template <typename T>
-  const T* Row(vtkIdType i) const;
 
   // The coefficients of x: MVC (k), or Green phi then psi (k + m). Returns whether x is
   // inside the cage (only computed for Green, or when `needInside`).
@@ -133,17 +166,6 @@ struct vtkCageDeformation::Internals
   }
 #endif
 };
-
-template <>
-const float* vtkCageDeformation::Internals::Row<float>(vtkIdType i) const
-{
-  return this->WeightsF.data() + static_cast<std::size_t>(i) * this->Stride;
-}
-template <>
-const double* vtkCageDeformation::Internals::Row<double>(vtkIdType i) const
-{
-  return this->WeightsD.data() + static_cast<std::size_t>(i) * this->Stride;
-}
 
 namespace
 {
@@ -348,28 +370,25 @@ std::string vtkCageDeformation::Bind(vtkPointSet* input, vtkDataObject* rest)
   I.RestNormals = deform::TriangleNormals(I.Rest, I.Triangles);
   I.MeanValue = deform::MeanValueCage(I.Rest, I.Triangles);
   I.Tolerance = 1e-6 * (I.Rest.colwise().maxCoeff() - I.Rest.colwise().minCoeff()).norm();
-  I.WeightsF = std::vector<float>();
-  I.WeightsD = std::vector<double>();
-  I.Tet = std::vector<int>();
-  I.Barycentric = std::vector<float>();
-  I.BarycentricD = std::vector<double>();
-  I.WeightSum.clear();
-  I.MinimumWeight.clear();
-  I.Inside.clear();
-  I.Double = this->DoublePrecisionCoordinates;
+  // A new binding for this input (the previous one may still serve another block).
+  I.Bound = std::make_shared<CageBinding>();
+  CageBinding& B = *I.Bound;
+  B.Double = this->DoublePrecisionCoordinates;
 
   const vtkIdType n = input->GetNumberOfPoints();
   const std::size_t k = static_cast<std::size_t>(I.Rest.rows());
   const std::size_t m = static_cast<std::size_t>(I.Triangles.rows());
   I.Stride = I.Type == GREEN ? k + m : k;
-  const double scalar = I.Double ? 8.0 : 4.0;
-  const double budget = this->MemoryBudget * 1024.0 * 1024.0;
+  const double scalar = B.Double ? 8.0 : 4.0;
+  // The budget covers the coordinates of every block of a composite input.
+  const double budget = this->MemoryBudget * 1024.0 * 1024.0 -
+    static_cast<double>(this->GetBindingMemoryOfOtherBlocks());
   const bool diagnostics = this->ComputeDiagnostics;
   if (diagnostics)
   {
-    I.WeightSum.resize(n);
-    I.MinimumWeight.resize(n);
-    I.Inside.resize(n);
+    B.WeightSum.resize(n);
+    B.MinimumWeight.resize(n);
+    B.Inside.resize(n);
   }
   std::atomic<vtkIdType> outside{ 0 };
 
@@ -397,9 +416,9 @@ std::string vtkCageDeformation::Bind(vtkPointSet* input, vtkDataObject* rest)
       I.HarmonicEdge = this->HarmonicEdgeLength;
     }
     this->UpdateBindProgress(0.5);
-    I.Tet.resize(n);
-    (I.Double ? I.BarycentricD.resize(4 * static_cast<std::size_t>(n))
-              : I.Barycentric.resize(4 * static_cast<std::size_t>(n)));
+    B.Tet.resize(n);
+    (B.Double ? B.BarycentricD.resize(4 * static_cast<std::size_t>(n))
+              : B.Barycentric.resize(4 * static_cast<std::size_t>(n)));
     vtkSMPTools::For(0, n, 1024, [&](vtkIdType b, vtkIdType e) {
       Eigen::Vector4d bary;
       vtkIdType missed = 0;
@@ -408,14 +427,14 @@ std::string vtkCageDeformation::Bind(vtkPointSet* input, vtkDataObject* rest)
         double x[3];
         input->GetPoint(i, x);
         const int t = I.Harmonic->Locate(Eigen::Vector3d(x[0], x[1], x[2]), bary);
-        I.Tet[i] = t;
+        B.Tet[i] = t;
         for (int c = 0; c < 4; ++c)
         {
           const double value = t >= 0 ? bary[c] : 0.0;
-          if (I.Double)
-            I.BarycentricD[4 * i + c] = value;
+          if (B.Double)
+            B.BarycentricD[4 * i + c] = value;
           else
-            I.Barycentric[4 * i + c] = static_cast<float>(value);
+            B.Barycentric[4 * i + c] = static_cast<float>(value);
         }
         missed += t < 0 ? 1 : 0;
       }
@@ -423,21 +442,21 @@ std::string vtkCageDeformation::Bind(vtkPointSet* input, vtkDataObject* rest)
     });
     // Outside points: a table of mean value coordinates, one row each, in point order.
     const vtkIdType rows = outside;
-    I.OutsideCached = static_cast<double>(rows) * k * scalar <= budget;
+    B.OutsideCached = static_cast<double>(rows) * k * scalar <= budget;
     int row = 0;
     std::vector<vtkIdType> outsidePoints;
     for (vtkIdType i = 0; i < n; ++i)
     {
-      if (I.Tet[i] < 0)
+      if (B.Tet[i] < 0)
       {
-        I.Tet[i] = -1 - row++;
+        B.Tet[i] = -1 - row++;
         outsidePoints.push_back(i);
       }
     }
-    if (I.OutsideCached)
+    if (B.OutsideCached)
     {
-      (I.Double ? I.WeightsD.resize(static_cast<std::size_t>(rows) * k)
-                : I.WeightsF.resize(static_cast<std::size_t>(rows) * k));
+      (B.Double ? B.WeightsD.resize(static_cast<std::size_t>(rows) * k)
+                : B.WeightsF.resize(static_cast<std::size_t>(rows) * k));
       vtkSMPTools::For(0, rows, 64, [&](vtkIdType b, vtkIdType e) {
         Eigen::VectorXd w;
         for (vtkIdType r = b; r < e; ++r)
@@ -446,17 +465,18 @@ std::string vtkCageDeformation::Bind(vtkPointSet* input, vtkDataObject* rest)
           input->GetPoint(outsidePoints[r], x);
           I.MeanValue.Coordinates(Eigen::Vector3d(x[0], x[1], x[2]), w);
           const std::size_t offset = static_cast<std::size_t>(r) * k;
-          if (I.Double)
-            std::copy(w.data(), w.data() + k, I.WeightsD.data() + offset);
+          if (B.Double)
+            std::copy(w.data(), w.data() + k, B.WeightsD.data() + offset);
           else
-            std::transform(w.data(), w.data() + k, I.WeightsF.data() + offset,
+            std::transform(w.data(), w.data() + k, B.WeightsF.data() + offset,
               [](double v) { return static_cast<float>(v); });
         }
       });
     }
-    this->CoordinatesCached = I.OutsideCached;
+    B.Cached = B.OutsideCached;
+    this->CoordinatesCached = B.Cached;
     this->BytesPerPoint = 4.0 + 4.0 * scalar +
-      (I.OutsideCached && n > 0 ? static_cast<double>(rows) * k * scalar / n : 0.0);
+      (B.OutsideCached && n > 0 ? static_cast<double>(rows) * k * scalar / n : 0.0);
     this->NumberOfPointsOutside = rows;
     if (diagnostics)
     {
@@ -467,13 +487,13 @@ std::string vtkCageDeformation::Bind(vtkPointSet* input, vtkDataObject* rest)
           double x[3];
           input->GetPoint(i, x);
           const Eigen::Vector3d p(x[0], x[1], x[2]);
-          if (I.Tet[i] < 0 || !I.Harmonic->Evaluate(p, w))
+          if (B.Tet[i] < 0 || !I.Harmonic->Evaluate(p, w))
           {
             I.MeanValue.Coordinates(p, w);
           }
-          I.WeightSum[i] = static_cast<float>(w.sum());
-          I.MinimumWeight[i] = static_cast<float>(w.minCoeff());
-          I.Inside[i] = I.Tet[i] >= 0 ? 1 : 0;
+          B.WeightSum[i] = static_cast<float>(w.sum());
+          B.MinimumWeight[i] = static_cast<float>(w.minCoeff());
+          B.Inside[i] = B.Tet[i] >= 0 ? 1 : 0;
         }
       });
     }
@@ -488,10 +508,11 @@ std::string vtkCageDeformation::Bind(vtkPointSet* input, vtkDataObject* rest)
 #endif
 
   const double bytes = static_cast<double>(n) * I.Stride * scalar;
-  this->CoordinatesCached = bytes <= budget;
-  this->BytesPerPoint = this->CoordinatesCached ? I.Stride * scalar : 0.0;
+  B.Cached = bytes <= budget;
+  this->CoordinatesCached = B.Cached;
+  this->BytesPerPoint = B.Cached ? I.Stride * scalar : 0.0;
   const bool needInside = I.Type == GREEN || diagnostics;
-  if (!this->CoordinatesCached)
+  if (!B.Cached)
   {
     vtkWarningMacro(<< "The coordinates of " << n << " points and " << I.Stride
                     << " cage coefficients would take " << bytes / (1024.0 * 1024.0)
@@ -504,13 +525,13 @@ std::string vtkCageDeformation::Bind(vtkPointSet* input, vtkDataObject* rest)
       return std::string();
     }
   }
-  else if (I.Double)
+  else if (B.Double)
   {
-    I.WeightsD.resize(static_cast<std::size_t>(n) * I.Stride);
+    B.WeightsD.resize(static_cast<std::size_t>(n) * I.Stride);
   }
   else
   {
-    I.WeightsF.resize(static_cast<std::size_t>(n) * I.Stride);
+    B.WeightsF.resize(static_cast<std::size_t>(n) * I.Stride);
   }
   // In chunks, so that the progress bar moves (from this thread only).
   const vtkIdType chunk = std::max<vtkIdType>(4096, n / 20);
@@ -527,25 +548,25 @@ std::string vtkCageDeformation::Bind(vtkPointSet* input, vtkDataObject* rest)
         const bool inside = I.Coefficients(Eigen::Vector3d(x[0], x[1], x[2]), w, needInside);
         missed += inside ? 0 : 1;
         const std::size_t offset = static_cast<std::size_t>(i) * I.Stride;
-        if (!this->CoordinatesCached)
+        if (!B.Cached)
         {
           // only counting the points outside (and diagnostics)
         }
-        else if (I.Double)
+        else if (B.Double)
         {
-          std::copy(w.data(), w.data() + I.Stride, I.WeightsD.data() + offset);
+          std::copy(w.data(), w.data() + I.Stride, B.WeightsD.data() + offset);
         }
         else
         {
-          std::transform(w.data(), w.data() + I.Stride, I.WeightsF.data() + offset,
+          std::transform(w.data(), w.data() + I.Stride, B.WeightsF.data() + offset,
             [](double v) { return static_cast<float>(v); });
         }
         if (diagnostics)
         {
           const auto vertexWeights = w.head(static_cast<Eigen::Index>(k));
-          I.WeightSum[i] = static_cast<float>(vertexWeights.sum());
-          I.MinimumWeight[i] = static_cast<float>(vertexWeights.minCoeff());
-          I.Inside[i] = inside ? 1 : 0;
+          B.WeightSum[i] = static_cast<float>(vertexWeights.sum());
+          B.MinimumWeight[i] = static_cast<float>(vertexWeights.minCoeff());
+          B.Inside[i] = inside ? 1 : 0;
         }
       }
       outside += missed;
@@ -562,6 +583,19 @@ std::string vtkCageDeformation::Bind(vtkPointSet* input, vtkDataObject* rest)
                     << "Enlarge the cage to enclose the data.");
   }
   return std::string();
+}
+
+std::shared_ptr<vtkDeformationFilter::Binding> vtkCageDeformation::GetCurrentBinding() const
+{
+  return this->Internal->Bound;
+}
+
+void vtkCageDeformation::SetCurrentBinding(const std::shared_ptr<Binding>& binding)
+{
+  if (auto bound = std::dynamic_pointer_cast<CageBinding>(binding))
+  {
+    this->Internal->Bound = bound;
+  }
 }
 
 bool vtkCageDeformation::IsIdentity(vtkDataObject*, vtkDataObject* deformed)
@@ -632,6 +666,7 @@ void vtkCageDeformation::EvaluateBoundPoints(
   vtkIdType first, vtkIdType n, const double* in, double* out, double* jacobians) const
 {
   const Internals& I = *this->Internal;
+  const CageBinding& B = *I.Bound;
 #ifdef DEFORM_HAS_TETGEN
   if (I.Type == HARMONIC)
   {
@@ -639,24 +674,24 @@ void vtkCageDeformation::EvaluateBoundPoints(
     Eigen::VectorXd w;
     for (vtkIdType i = 0; i < n; ++i)
     {
-      const int t = I.Tet[first + i];
+      const int t = B.Tet[first + i];
       double* y = out + 3 * i;
       if (t >= 0)
       {
         const std::size_t offset = 4 * static_cast<std::size_t>(first + i);
-        if (I.Double)
-          I.Interpolate(t, I.BarycentricD.data() + offset, y);
+        if (B.Double)
+          I.Interpolate(t, B.BarycentricD.data() + offset, y);
         else
-          I.Interpolate(t, I.Barycentric.data() + offset, y);
+          I.Interpolate(t, B.Barycentric.data() + offset, y);
       }
-      else if (I.OutsideCached)
+      else if (B.OutsideCached)
       {
         const std::size_t offset = static_cast<std::size_t>(-1 - t) * k;
-        if (I.Double)
-          deform::WeightedSums(I.WeightsD.data() + offset, 1, k, k, I.DX.data(), I.DY.data(),
+        if (B.Double)
+          deform::WeightedSums(B.WeightsD.data() + offset, 1, k, k, I.DX.data(), I.DY.data(),
             I.DZ.data(), y);
         else
-          deform::WeightedSums(I.WeightsF.data() + offset, 1, k, k, I.DX.data(), I.DY.data(),
+          deform::WeightedSums(B.WeightsF.data() + offset, 1, k, k, I.DX.data(), I.DY.data(),
             I.DZ.data(), y);
       }
       else
@@ -671,19 +706,19 @@ void vtkCageDeformation::EvaluateBoundPoints(
     return;
   }
 #endif
-  if (!this->CoordinatesCached)
+  if (!B.Cached)
   {
     this->EvaluatePositions(n, in, out, jacobians);
     return;
   }
-  if (I.Double)
+  if (B.Double)
   {
-    deform::WeightedSums(I.Row<double>(first), static_cast<std::size_t>(n), I.Stride, I.Stride,
+    deform::WeightedSums(B.Row<double>(first, I.Stride), static_cast<std::size_t>(n), I.Stride, I.Stride,
       I.DX.data(), I.DY.data(), I.DZ.data(), out);
   }
   else
   {
-    deform::WeightedSums(I.Row<float>(first), static_cast<std::size_t>(n), I.Stride, I.Stride,
+    deform::WeightedSums(B.Row<float>(first, I.Stride), static_cast<std::size_t>(n), I.Stride, I.Stride,
       I.DX.data(), I.DY.data(), I.DZ.data(), out);
   }
   for (vtkIdType i = 0; i < 3 * n; ++i)
@@ -695,8 +730,9 @@ void vtkCageDeformation::EvaluateBoundPoints(
 void vtkCageDeformation::AddOutputPointArrays(vtkPointSet* output)
 {
   const Internals& I = *this->Internal;
+  const CageBinding& B = *I.Bound;
   const vtkIdType n = output->GetNumberOfPoints();
-  if (!this->ComputeDiagnostics || static_cast<vtkIdType>(I.WeightSum.size()) != n)
+  if (!this->ComputeDiagnostics || static_cast<vtkIdType>(B.WeightSum.size()) != n)
   {
     return;
   }
@@ -709,9 +745,9 @@ void vtkCageDeformation::AddOutputPointArrays(vtkPointSet* output)
   sum->SetNumberOfValues(n);
   minimum->SetNumberOfValues(n);
   inside->SetNumberOfValues(n);
-  std::copy(I.WeightSum.begin(), I.WeightSum.end(), sum->GetPointer(0));
-  std::copy(I.MinimumWeight.begin(), I.MinimumWeight.end(), minimum->GetPointer(0));
-  std::copy(I.Inside.begin(), I.Inside.end(), inside->GetPointer(0));
+  std::copy(B.WeightSum.begin(), B.WeightSum.end(), sum->GetPointer(0));
+  std::copy(B.MinimumWeight.begin(), B.MinimumWeight.end(), minimum->GetPointer(0));
+  std::copy(B.Inside.begin(), B.Inside.end(), inside->GetPointer(0));
   output->GetPointData()->AddArray(sum);
   output->GetPointData()->AddArray(minimum);
   output->GetPointData()->AddArray(inside);

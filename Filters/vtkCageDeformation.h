@@ -128,6 +128,8 @@ protected:
   std::string ValidateParameters() override;
   std::string ValidateControl(vtkDataObject* rest, vtkDataObject* deformed) override;
   std::string Bind(vtkPointSet* input, vtkDataObject* rest) override;
+  std::shared_ptr<Binding> GetCurrentBinding() const override;
+  void SetCurrentBinding(const std::shared_ptr<Binding>& binding) override;
   bool IsIdentity(vtkDataObject* rest, vtkDataObject* deformed) override;
   std::string PrepareEvaluation(vtkDataObject* rest, vtkDataObject* deformed) override;
   void EvaluatePositions(

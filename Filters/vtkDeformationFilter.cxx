@@ -1,9 +1,15 @@
 #include "vtkDeformationFilter.h"
 
+#include "DeformFingerprint.h"
+#include "DeformParallel.h"
+
 #include "vtkArrayDispatch.h"
 #include "vtkCellData.h"
 #include "vtkCompositeDataIterator.h"
 #include "vtkCompositeDataSet.h"
+#include "vtkDataObjectTreeIterator.h"
+#include "vtkPartitionedDataSet.h"
+#include "vtkPartitionedDataSetCollection.h"
 #include "vtkDataArrayRange.h"
 #include "vtkDataObjectTypes.h"
 #include "vtkDoubleArray.h"
@@ -28,6 +34,7 @@
 #include <cmath>
 #include <cstdint>
 #include <cstdlib>
+#include <map>
 #include <mutex>
 #include <sstream>
 
@@ -38,90 +45,6 @@ namespace
 constexpr vtkIdType BlockSize = 256;
 // Work is split into this many sequential chunks, between which progress is reported.
 constexpr int ProgressChunks = 10;
-
-// FNV-1a over raw bytes: a content fingerprint of a (small) control object.
-struct Fnv1a
-{
-  std::uint64_t Value = 1469598103934665603ull;
-  void Add(const void* data, std::size_t bytes)
-  {
-    const auto* p = static_cast<const unsigned char*>(data);
-    for (std::size_t i = 0; i < bytes; ++i)
-    {
-      this->Value = (this->Value ^ p[i]) * 1099511628211ull;
-    }
-  }
-  template <typename T>
-  void AddValue(const T& v)
-  {
-    this->Add(&v, sizeof(T));
-  }
-};
-
-std::uint64_t HashDataObject(vtkDataObject* object, const std::vector<std::string>& arrays = {})
-{
-  Fnv1a hash;
-  if (!object)
-  {
-    return hash.Value;
-  }
-  hash.AddValue(object->GetDataObjectType());
-  if (auto* ps = vtkPointSet::SafeDownCast(object))
-  {
-    const vtkIdType n = ps->GetNumberOfPoints();
-    hash.AddValue(n);
-    for (vtkIdType i = 0; i < n; ++i)
-    {
-      double x[3];
-      ps->GetPoint(i, x);
-      hash.Add(x, sizeof(x));
-    }
-  }
-  if (auto* ds = vtkDataSet::SafeDownCast(object))
-  {
-    const vtkIdType nc = ds->GetNumberOfCells();
-    hash.AddValue(nc);
-    vtkNew<vtkIdList> ids;
-    for (vtkIdType c = 0; c < nc; ++c)
-    {
-      hash.AddValue(ds->GetCellType(c));
-      ds->GetCellPoints(c, ids);
-      hash.AddValue(ids->GetNumberOfIds());
-      hash.Add(ids->GetPointer(0), sizeof(vtkIdType) * ids->GetNumberOfIds());
-    }
-    // The point or cell arrays whose values the bind reads (per-control parameters).
-    for (const std::string& name : arrays)
-    {
-      for (vtkDataSetAttributes* attributes :
-        { static_cast<vtkDataSetAttributes*>(ds->GetPointData()),
-          static_cast<vtkDataSetAttributes*>(ds->GetCellData()) })
-      {
-        vtkDataArray* array = attributes->GetArray(name.c_str());
-        hash.AddValue(array ? array->GetNumberOfTuples() : -1);
-        for (vtkIdType t = 0; array && t < array->GetNumberOfTuples(); ++t)
-        {
-          for (int c = 0; c < array->GetNumberOfComponents(); ++c)
-          {
-            hash.AddValue(array->GetComponent(t, c));
-          }
-        }
-      }
-    }
-  }
-  return hash.Value;
-}
-
-vtkIdType NumberOfPoints(vtkDataObject* object)
-{
-  auto* ds = vtkDataSet::SafeDownCast(object);
-  return ds ? ds->GetNumberOfPoints() : 0;
-}
-
-vtkIdType NumberOfCells(vtkDataObject* object)
-{
-  auto* ds = vtkDataSet::SafeDownCast(object);
-  return ds ? ds->GetNumberOfCells() : 0;
-}
 
 bool AllFinite(vtkDataSet* ds)
 {
@@ -383,36 +306,38 @@ struct MapPointsWorker
   }
 };
 
-double BoundsDiagonal(vtkDataSet* ds)
+// One binding: what it was made from, and the method's results (null for a method that
+// keeps one binding only, in its own members).
+struct BindingSlot
 {
-  double b[6];
-  ds->GetBounds(b);
-  const double d = std::sqrt((b[1] - b[0]) * (b[1] - b[0]) + (b[3] - b[2]) * (b[3] - b[2]) +
-    (b[5] - b[4]) * (b[5] - b[4]));
-  return d > 0 && std::isfinite(d) ? d : 1.0;
-}
+  vtkDataSet* Input = nullptr; // identity and time first: the cheap check
+  vtkMTimeType InputMTime = 0;
+  std::uint64_t InputContent = 0; // then the content
+  std::uint64_t RestContent = 0;
+  vtkMTimeType ParametersTime = 0;
+  std::shared_ptr<vtkDeformationFilter::Binding> Data;
+  bool Used = false; // by the current execution
+};
 
 } // namespace
 
-struct vtkDeformationFilter::BindKey
+// A leaf of the input (or the input itself) and its output.
+struct vtkDeformationFilter::Block
 {
-  bool Valid = false;
-  vtkDataSet* Input = nullptr;
-  vtkMTimeType InputMTime = 0;
-  std::uint64_t RestHash = 0;
-  vtkMTimeType ParametersTime = 0;
-
-  bool operator==(const BindKey& o) const
-  {
-    return this->Valid && o.Valid && this->Input == o.Input &&
-      this->InputMTime == o.InputMTime && this->RestHash == o.RestHash &&
-      this->ParametersTime == o.ParametersTime;
-  }
+  long long Index = 0;          // flat index in a composite input, 0 otherwise
+  vtkDataSet* Input = nullptr;  // as given
+  vtkPointSet* Output = nullptr;
+  std::string Label;            // "block 3 ('wing'): " in a composite input, else ""
+  double ProgressBase = 0.0;    // its share of the progress range
+  double ProgressSpan = 1.0;
 };
 
 struct vtkDeformationFilter::Internals
 {
-  BindKey Bound;
+  // By flat index; -1 is the one binding of a method whose bind ignores the input.
+  std::map<long long, BindingSlot> Slots;
+  long long Binding = 0;        // the slot being bound
+  std::uint64_t RestContent = 0; // this execution's rest control
 };
 
 //------------------------------------------------------------------------------
@@ -439,11 +364,49 @@ vtkDeformationFilter::vtkDeformationFilter()
   vtkDeformationFilter::UseParallelBackend();
   this->SetNumberOfInputPorts(1);
   this->SetNumberOfOutputPorts(1);
+  this->SetController(vtkMultiProcessController::GetGlobalController());
 }
 
 vtkDeformationFilter::~vtkDeformationFilter()
 {
+  this->SetController(nullptr);
   delete this->Internal;
+}
+
+vtkCxxSetObjectMacro(vtkDeformationFilter, Controller, vtkMultiProcessController);
+
+int vtkDeformationFilter::GetNumberOfBindings() const
+{
+  return static_cast<int>(this->Internal->Slots.size());
+}
+
+double vtkDeformationFilter::GetBindingMemorySize() const
+{
+  double bytes = 0.0;
+  for (const auto& slot : this->Internal->Slots)
+  {
+    bytes += slot.second.Data ? static_cast<double>(slot.second.Data->GetMemorySize()) : 0.0;
+  }
+  return bytes;
+}
+
+std::size_t vtkDeformationFilter::GetBindingMemoryOfOtherBlocks() const
+{
+  std::size_t bytes = 0;
+  for (const auto& slot : this->Internal->Slots)
+  {
+    if (slot.first != this->Internal->Binding && slot.second.Data)
+    {
+      bytes += slot.second.Data->GetMemorySize();
+    }
+  }
+  return bytes;
+}
+
+std::string vtkDeformationFilter::ControlFromInput(
+  vtkDataObject*, vtkMultiProcessController*, vtkSmartPointer<vtkDataObject>&)
+{
+  return std::string();
 }
 
 //------------------------------------------------------------------------------
@@ -456,7 +419,8 @@ void vtkDeformationFilter::SetControlPorts(const char* controlType, bool restOpt
 
 void vtkDeformationFilter::UpdateBindProgress(double fraction)
 {
-  this->UpdateProgress(0.5 * std::min(1.0, std::max(0.0, fraction)));
+  this->UpdateProgress(
+    this->ProgressBase + this->ProgressSpan * 0.5 * std::min(1.0, std::max(0.0, fraction)));
 }
 
 void vtkDeformationFilter::BindingParametersModified()
@@ -659,52 +623,14 @@ int vtkDeformationFilter::ComputeInputUpdateExtent(
       info->Set(SDDP::UPDATE_PIECE_NUMBER(), 0);
       info->Set(SDDP::UPDATE_NUMBER_OF_PIECES(), 1);
       info->Set(SDDP::UPDATE_NUMBER_OF_GHOST_LEVELS(), 0);
+      // A structured control (a lattice) whole too, not cropped to port 0's extent.
+      if (info->Has(SDDP::WHOLE_EXTENT()))
+      {
+        info->Set(SDDP::UPDATE_EXTENT(), info->Get(SDDP::WHOLE_EXTENT()), 6);
+      }
     }
   }
   return 1;
-}
-
-//------------------------------------------------------------------------------
-vtkSmartPointer<vtkDataObject> vtkDeformationFilter::SynchronizeControl(vtkDataObject* control)
-{
-  vtkMultiProcessController* controller = vtkMultiProcessController::GetGlobalController();
-  if (!controller || controller->GetNumberOfProcesses() < 2)
-  {
-    return control;
-  }
-  const int ranks = controller->GetNumberOfProcesses();
-  const int rank = controller->GetLocalProcessId();
-  long long local[2] = { NumberOfPoints(control), NumberOfCells(control) };
-  std::vector<long long> all(2 * ranks);
-  controller->AllGather(local, all.data(), 2);
-  int root = 0;
-  bool same = true;
-  for (int r = 1; r < ranks; ++r)
-  {
-    same &= all[2 * r] == all[0] && all[2 * r + 1] == all[1];
-    if (all[2 * r] > all[2 * root] || (all[2 * r] == all[2 * root] && all[2 * r + 1] > all[2 * root + 1]))
-    {
-      root = r;
-    }
-  }
-  if (same)
-  {
-    return control;
-  }
-  int type = control ? control->GetDataObjectType() : -1;
-  controller->Broadcast(&type, 1, root);
-  if (rank == root)
-  {
-    controller->Broadcast(control, root);
-    return control;
-  }
-  auto received = vtkSmartPointer<vtkDataObject>::Take(vtkDataObjectTypes::NewDataObject(type));
-  if (!received)
-  {
-    return control;
-  }
-  controller->Broadcast(received, root);
-  return received;
 }
 
 //------------------------------------------------------------------------------
@@ -759,7 +685,15 @@ std::string vtkDeformationFilter::CheckControl(vtkDataObject* rest, vtkDataObjec
 void vtkDeformationFilter::Fail(vtkPointSet* output, const std::string& message)
 {
   output->Initialize();
-  vtkErrorMacro(<< message);
+  if (this->CurrentBlockLabel.empty())
+  {
+    vtkErrorMacro(<< message);
+  }
+  else
+  {
+    // Name the block of a composite input that the message is about.
+    vtkErrorMacro(<< "In " << this->CurrentBlockLabel << message);
+  }
 }
 
 //------------------------------------------------------------------------------
@@ -936,7 +870,7 @@ bool vtkDeformationFilter::MapPoints(vtkPointSet* input, vtkPointSet* output, bo
 
   const bool needJacobian = determinant || !arrays.empty();
   const bool analytic = this->HasAnalyticJacobian();
-  const double step = this->FiniteDifferenceStep * BoundsDiagonal(input);
+  const double step = this->FiniteDifferenceStep * this->FiniteDifferenceLength;
   std::atomic<vtkIdType> inverted{ 0 };
   auto process = [&](vtkIdType first, vtkIdType m, const double* in, double* out) {
     double J[9 * BlockSize];
@@ -990,8 +924,9 @@ bool vtkDeformationFilter::MapPoints(vtkPointSet* input, vtkPointSet* output, bo
       worker(inPoints->GetData(), outPoints->GetData());
     }
     nonFinite = worker.NonFinite;
-    this->UpdateProgress(
-      this->ProgressOffset + (1.0 - this->ProgressOffset) * static_cast<double>(end) / n);
+    this->UpdateProgress(this->ProgressBase +
+      this->ProgressSpan *
+        (this->ProgressOffset + (1.0 - this->ProgressOffset) * static_cast<double>(end) / n));
     if (this->CheckAbort())
     {
       output->Initialize();
@@ -1055,7 +990,7 @@ void vtkDeformationFilter::MapCellArrays(vtkPointSet* input, vtkPointSet* output
       }
     }
   }
-  const double step = this->FiniteDifferenceStep * BoundsDiagonal(input);
+  const double step = this->FiniteDifferenceStep * this->FiniteDifferenceLength;
   vtkSMPTools::For(0, nc, BlockSize, [&](vtkIdType b, vtkIdType e) {
     double J[9 * BlockSize];
     for (vtkIdType s = b; s < e; s += BlockSize)
@@ -1070,6 +1005,40 @@ void vtkDeformationFilter::MapCellArrays(vtkPointSet* input, vtkPointSet* output
 
 
 //------------------------------------------------------------------------------
+namespace
+{
+// The name of a leaf: its own metadata's, or that of the partitioned dataset holding it.
+std::string LeafName(vtkCompositeDataSet* composite, vtkCompositeDataIterator* it)
+{
+  if (it->HasCurrentMetaData() && it->GetCurrentMetaData()->Has(vtkCompositeDataSet::NAME()))
+  {
+    return it->GetCurrentMetaData()->Get(vtkCompositeDataSet::NAME());
+  }
+  if (auto* collection = vtkPartitionedDataSetCollection::SafeDownCast(composite))
+  {
+    vtkDataObject* leaf = it->GetCurrentDataObject();
+    for (unsigned int p = 0; p < collection->GetNumberOfPartitionedDataSets(); ++p)
+    {
+      vtkPartitionedDataSet* partitioned = collection->GetPartitionedDataSet(p);
+      for (unsigned int k = 0; partitioned && k < partitioned->GetNumberOfPartitions(); ++k)
+      {
+        if (partitioned->GetPartitionAsDataObject(k) == leaf && collection->HasMetaData(p) &&
+          collection->GetMetaData(p)->Has(vtkCompositeDataSet::NAME()))
+        {
+          return collection->GetMetaData(p)->Get(vtkCompositeDataSet::NAME());
+        }
+      }
+    }
+  }
+  return std::string();
+}
+
+vtkIdType PointsOf(vtkDataSet* ds)
+{
+  return ds ? ds->GetNumberOfPoints() : 0;
+}
+} // namespace
+
 int vtkDeformationFilter::RequestData(
   vtkInformation*, vtkInformationVector** inputVector, vtkInformationVector* outputVector)
 {
@@ -1080,23 +1049,44 @@ int vtkDeformationFilter::RequestData(
     vtkErrorMacro(<< "No input or output data object; this is a pipeline set-up error.");
     return 0;
   }
+  // Communicate only when the pipeline asks for one piece of several.
+  this->ParallelController =
+    deform::ParallelControllerFor(this->Controller, outputVector->GetInformationObject(0));
+  this->CurrentBlockLabel.clear();
 
-  // 1. Control objects, made available on every rank first: collective, so once per
-  //    execution and before any rank-local early return.
+  // 1. What every rank must do together, once per execution and before any rank-local
+  //    early return: the control objects made whole on every rank (or made from the
+  //    whole input), and the extent of the whole input (the finite-difference step).
   vtkSmartPointer<vtkDataObject> rest;
   vtkSmartPointer<vtkDataObject> deformed;
+  std::string problem;
   if (this->GetNumberOfControlPorts() > 0)
   {
-    rest = this->SynchronizeControl(inputVector[1]->GetNumberOfInformationObjects() > 0
-        ? vtkDataObject::GetData(inputVector[1], 0)
-        : nullptr);
+    rest = deform::ShareControl(this->ParallelController,
+      inputVector[1]->GetNumberOfInformationObjects() > 0 ? vtkDataObject::GetData(inputVector[1], 0)
+                                                           : nullptr);
     deformed = inputVector[2]->GetNumberOfInformationObjects() > 0
-      ? this->SynchronizeControl(vtkDataObject::GetData(inputVector[2], 0))
+      ? deform::ShareControl(this->ParallelController, vtkDataObject::GetData(inputVector[2], 0))
       : nullptr;
+    if (this->RestControlOptional)
+    {
+      problem = this->ControlFromInput(inputObject, this->ParallelController, rest);
+    }
   }
+  double bounds[6];
+  deform::GlobalBounds(this->ParallelController, inputObject, bounds);
+  const double diagonal = bounds[0] <= bounds[1]
+    ? std::sqrt((bounds[1] - bounds[0]) * (bounds[1] - bounds[0]) +
+        (bounds[3] - bounds[2]) * (bounds[3] - bounds[2]) +
+        (bounds[5] - bounds[4]) * (bounds[5] - bounds[4]))
+    : 0.0;
+  this->FiniteDifferenceLength = diagonal > 0 && std::isfinite(diagonal) ? diagonal : 1.0;
 
   // 2. Check the parameters and the control objects, once.
-  std::string problem = this->ValidateParameters();
+  if (problem.empty())
+  {
+    problem = this->ValidateParameters();
+  }
   if (problem.empty() && this->GetNumberOfControlPorts() > 0)
   {
     problem = this->CheckControl(rest, deformed);
@@ -1108,51 +1098,230 @@ int vtkDeformationFilter::RequestData(
     return 1;
   }
   const bool identity = this->GetNumberOfControlPorts() > 0 && this->IsIdentity(rest, deformed);
+  this->Internal->RestContent =
+    rest ? deform::ControlFingerprint(rest, this->BindingControlArrays()) : 0;
+  if (!identity)
+  {
+    // Bindings of another rest control or other parameters are stale: every block binds
+    // again, and the method's shared state (the prepared control) is rebuilt by that.
+    const vtkMTimeType parameters = this->BindingParametersTime.GetMTime();
+    for (auto s = this->Internal->Slots.begin(); s != this->Internal->Slots.end();)
+    {
+      const bool stale = s->second.RestContent != this->Internal->RestContent ||
+        s->second.ParametersTime != parameters;
+      s = stale ? this->Internal->Slots.erase(s) : std::next(s);
+    }
+  }
 
-  // 3. Deform the dataset, or each dataset of a composite one.
+  // 3. The blocks: the dataset, or each leaf of a composite one.
+  std::vector<Block> blocks;
   auto* inputs = vtkCompositeDataSet::SafeDownCast(inputObject);
+  auto* outputs = vtkCompositeDataSet::SafeDownCast(outputObject);
+  std::vector<vtkSmartPointer<vtkPointSet>> made; // the output leaves
+  vtkSmartPointer<vtkCompositeDataIterator> it;
   if (!inputs)
   {
-    this->DeformDataSet(vtkDataSet::SafeDownCast(inputObject),
-      vtkPointSet::SafeDownCast(outputObject), rest, deformed, identity);
+    Block block;
+    block.Input = vtkDataSet::SafeDownCast(inputObject);
+    block.Output = vtkPointSet::SafeDownCast(outputObject);
+    blocks.push_back(block);
+  }
+  else
+  {
+    outputs->CopyStructure(inputs);
+    it = vtkSmartPointer<vtkCompositeDataIterator>::Take(inputs->NewIterator());
+    it->SkipEmptyNodesOn();
+    for (it->InitTraversal(); !it->IsDoneWithTraversal(); it->GoToNextItem())
+    {
+      auto* leaf = vtkDataSet::SafeDownCast(it->GetCurrentDataObject());
+      if (!leaf)
+      {
+        continue; // not a dataset (a table, say): nothing to deform, left out
+      }
+      vtkSmartPointer<vtkPointSet> out;
+      if (vtkPointSet::SafeDownCast(leaf))
+      {
+        out = vtkSmartPointer<vtkPointSet>::Take(vtkPointSet::SafeDownCast(leaf->NewInstance()));
+      }
+      else
+      {
+        out = vtkSmartPointer<vtkStructuredGrid>::New();
+      }
+      Block block;
+      block.Index = static_cast<long long>(it->GetCurrentFlatIndex());
+      block.Input = leaf;
+      block.Output = out;
+      const std::string name = LeafName(inputs, it);
+      std::ostringstream label;
+      label << "block " << block.Index;
+      if (!name.empty())
+      {
+        label << " ('" << name << "')";
+      }
+      label << ": ";
+      block.Label = label.str();
+      blocks.push_back(block);
+      made.push_back(out);
+      outputs->SetDataSet(it, out);
+    }
+  }
+  vtkIdType total = 0;
+  for (const Block& block : blocks)
+  {
+    total += PointsOf(block.Input);
+  }
+  vtkIdType done = 0;
+  for (Block& block : blocks)
+  {
+    const vtkIdType n = PointsOf(block.Input);
+    block.ProgressBase = total > 0 ? static_cast<double>(done) / total : 0.0;
+    block.ProgressSpan = total > 0 ? static_cast<double>(n) / total : 1.0;
+    done += n;
+  }
+
+  // 4. Bind each block that needs it, prepare the evaluation once, map each block.
+  for (auto& slot : this->Internal->Slots)
+  {
+    slot.second.Used = false;
+  }
+  bool prepared = false;
+  bool ok = true;
+  for (const Block& block : blocks)
+  {
+    this->CurrentBlockLabel = block.Label;
+    // Empty leaves have nothing to bind or map: they pass through.
+    const bool empty = inputs && PointsOf(block.Input) == 0;
+    if (!this->DeformBlock(block, rest, deformed, identity || empty, prepared))
+    {
+      ok = false;
+      break;
+    }
+  }
+  this->CurrentBlockLabel.clear();
+  this->ProgressBase = 0.0;
+  this->ProgressSpan = 1.0;
+  if (!ok)
+  {
+    outputObject->Initialize();
     return 1;
   }
-  auto* outputs = vtkCompositeDataSet::SafeDownCast(outputObject);
-  outputs->CopyStructure(inputs);
-  vtkSmartPointer<vtkCompositeDataIterator> it =
-    vtkSmartPointer<vtkCompositeDataIterator>::Take(inputs->NewIterator());
-  it->SkipEmptyNodesOn();
-  for (it->InitTraversal(); !it->IsDoneWithTraversal(); it->GoToNextItem())
+  // The bindings of blocks that are gone.
+  if (!identity)
   {
-    auto* block = vtkDataSet::SafeDownCast(it->GetCurrentDataObject());
-    if (!block)
+    for (auto s = this->Internal->Slots.begin(); s != this->Internal->Slots.end();)
     {
-      continue; // not a dataset (a table, say): nothing to deform, left out
+      s = s->second.Used ? std::next(s) : this->Internal->Slots.erase(s);
     }
-    vtkSmartPointer<vtkPointSet> deformedBlock;
-    if (vtkPointSet::SafeDownCast(block))
-    {
-      deformedBlock = vtkSmartPointer<vtkPointSet>::Take(vtkPointSet::SafeDownCast(block->NewInstance()));
-    }
-    else
-    {
-      deformedBlock = vtkSmartPointer<vtkStructuredGrid>::New();
-    }
-    if (!this->DeformDataSet(block, deformedBlock, rest, deformed, identity))
-    {
-      outputs->Initialize();
-      return 1;
-    }
-    outputs->SetDataSet(it, deformedBlock);
   }
   return 1;
 }
 
 //------------------------------------------------------------------------------
-bool vtkDeformationFilter::DeformDataSet(vtkDataSet* original, vtkPointSet* output,
-  vtkDataObject* rest, vtkDataObject* deformed, bool identity)
+bool vtkDeformationFilter::BindBlock(const Block& block, vtkPointSet* input, vtkDataObject* rest)
 {
-  vtkSmartPointer<vtkPointSet> input = original ? AsPointSet(original) : nullptr;
+  Internals& I = *this->Internal;
+  const bool perInput = this->BindDependsOnInput();
+  const long long index = perInput ? block.Index : -1;
+  const vtkMTimeType parameters = this->BindingParametersTime.GetMTime();
+  auto sameControl = [&](const BindingSlot& slot) {
+    return slot.RestContent == I.RestContent && slot.ParametersTime == parameters;
+  };
+  auto use = [&](BindingSlot& slot) {
+    slot.Used = true;
+    if (slot.Data)
+    {
+      this->SetCurrentBinding(slot.Data);
+    }
+    return true;
+  };
+
+  // The binding of this block, by identity and time, then by content (a new object with
+  // the same points, as readers make at every time step; or a renumbered block).
+  auto found = I.Slots.find(index);
+  if (found != I.Slots.end() && sameControl(found->second) &&
+    (!perInput ||
+      (found->second.Input == block.Input &&
+        found->second.InputMTime == block.Input->GetMTime())))
+  {
+    return use(found->second);
+  }
+  const std::uint64_t content =
+    perInput ? deform::InputFingerprint(input, this->BindingInputArrays()) : 0;
+  if (perInput)
+  {
+    BindingSlot* same = nullptr;
+    if (found != I.Slots.end() && sameControl(found->second) &&
+      found->second.InputContent == content)
+    {
+      same = &found->second;
+    }
+    for (auto& slot : I.Slots)
+    {
+      if (!same && slot.second.Data && sameControl(slot.second) &&
+        slot.second.InputContent == content)
+      {
+        same = &slot.second;
+      }
+    }
+    if (same)
+    {
+      BindingSlot& slot = I.Slots[index];
+      if (&slot != same)
+      {
+        slot = *same;
+      }
+      slot.Input = block.Input;
+      slot.InputMTime = block.Input->GetMTime();
+      return use(slot);
+    }
+  }
+
+  // Bind.
+  I.Binding = index;
+  I.Slots.erase(index);
+  this->SetProgressText("Binding");
+  this->UpdateBindProgress(0.0);
+  const std::string problem = this->Bind(input, rest);
+  ++this->BindCount;
+  this->UpdateBindProgress(1.0);
+  this->ProgressOffset = 0.5;
+  if (!problem.empty() || this->CheckAbort())
+  {
+    // A failed or aborted bind may leave the method's shared state half made: bind every
+    // block again next time. Aborted: an empty output, without an error.
+    I.Slots.clear();
+    if (problem.empty())
+    {
+      block.Output->Initialize();
+    }
+    else
+    {
+      this->Fail(block.Output, problem);
+    }
+    return false;
+  }
+  BindingSlot slot;
+  slot.Input = block.Input;
+  slot.InputMTime = block.Input->GetMTime();
+  slot.InputContent = content;
+  slot.RestContent = I.RestContent;
+  slot.ParametersTime = parameters;
+  slot.Data = this->GetCurrentBinding();
+  slot.Used = true;
+  if (!slot.Data)
+  {
+    I.Slots.clear(); // the method keeps one binding: the others are gone
+  }
+  I.Slots[index] = slot;
+  return true;
+}
+
+//------------------------------------------------------------------------------
+bool vtkDeformationFilter::DeformBlock(const Block& block, vtkDataObject* rest,
+  vtkDataObject* deformed, bool identity, bool& prepared)
+{
+  vtkSmartPointer<vtkPointSet> input = block.Input ? AsPointSet(block.Input) : nullptr;
+  vtkPointSet* output = block.Output;
   if (!input || !output)
   {
     if (output)
@@ -1162,48 +1331,31 @@ bool vtkDeformationFilter::DeformDataSet(vtkDataSet* original, vtkPointSet* outp
     }
     return false;
   }
-
-  // Bind, only when the input, the rest control or a binding parameter changed.
+  this->ProgressBase = block.ProgressBase;
+  this->ProgressSpan = block.ProgressSpan;
   this->ProgressOffset = 0.0;
-  BindKey key;
-  key.Valid = true;
-  key.Input = this->BindDependsOnInput() ? original : nullptr;
-  key.InputMTime = this->BindDependsOnInput() ? original->GetMTime() : 0;
-  key.RestHash = rest ? HashDataObject(rest, this->BindingControlArrays()) : 0;
-  key.ParametersTime = this->BindingParametersTime.GetMTime();
-  std::string problem;
-  if (!identity && !(key == this->Internal->Bound))
+
+  // Bind (only when the block, the rest control or a binding parameter changed), then
+  // prepare the evaluation once per execution: it depends on the controls alone.
+  if (!identity)
   {
-    this->Internal->Bound = BindKey();
-    this->SetProgressText("Binding");
-    this->UpdateProgress(0.0);
-    problem = this->Bind(input, rest);
-    ++this->BindCount;
-    this->UpdateProgress(0.5);
-    this->ProgressOffset = 0.5;
-    if (problem.empty() && this->CheckAbort())
+    if (!this->BindBlock(block, input, rest))
     {
-      output->Initialize(); // aborted: an empty output, and bind again next time
       return false;
     }
-    if (!problem.empty())
+    if (!prepared)
     {
-      this->Fail(output, problem);
-      return false;
+      const std::string problem = this->PrepareEvaluation(rest, deformed);
+      if (!problem.empty())
+      {
+        this->Fail(output, problem);
+        return false;
+      }
+      prepared = true;
     }
-    this->Internal->Bound = key;
   }
 
   // Evaluate: map the points, and carry the geometric arrays through the map.
-  if (!identity)
-  {
-    problem = this->PrepareEvaluation(rest, deformed);
-    if (!problem.empty())
-    {
-      this->Fail(output, problem);
-      return false;
-    }
-  }
   this->SetProgressText("Deforming");
   output->CopyStructure(input);
   output->GetPointData()->PassData(input->GetPointData());
@@ -1243,4 +1395,6 @@ void vtkDeformationFilter::PrintSelf(ostream& os, vtkIndent indent)
   os << "\n" << indent << "BindCount: " << this->BindCount << "\n";
   os << indent << "NumberOfInvertedPoints: " << this->NumberOfInvertedPoints << "\n";
   os << indent << "NumberOfControlPorts: " << this->GetNumberOfControlPorts() << "\n";
+  os << indent << "NumberOfBindings: " << this->GetNumberOfBindings() << "\n";
+  os << indent << "Controller: " << this->Controller << "\n";
 }

@@ -27,11 +27,19 @@
  *   FiniteDifferenceStep times the input's bounding-box diagonal. Optional output arrays:
  *   `Displacement` and `JacobianDeterminant`; inverted points (det J <= 0) are counted and
  *   reported in a warning.
- * - Bind once, deform many times. A bind happens only when the input data object (its
- *   identity or modification time), the content of the rest control object (a hash of
- *   its points and cells, so a moved rest pose with the same counts binds again) or a
- *   binding parameter changes; never when only the deformed control changes. Time steps
- *   of a temporal deformed control are propagated to the output.
+ * - Bind once, deform many times. A bind happens only when the content of the input (its
+ *   points, and the arrays the bind reads; identity and modification time are checked
+ *   first, so an unchanged object costs nothing), the content of the rest control object
+ *   (a hash of its points and cells, so a moved rest pose with the same counts binds
+ *   again) or a binding parameter changes; never when only the deformed control changes.
+ *   Time steps of a temporal deformed control are propagated to the output.
+ * - Composite inputs (vtkMultiBlockDataSet, vtkPartitionedDataSet,
+ *   vtkPartitionedDataSetCollection) keep one binding per leaf, keyed by its flat index and
+ *   content, so an animated control re-evaluates every block without binding any again;
+ *   a block that appears or changes binds alone, and the bindings of blocks that vanish
+ *   are dropped. A method whose bind ignores the input (BindDependsOnInput() false)
+ *   keeps one binding for all blocks. Empty leaves pass through untouched. An error in
+ *   one block names it (flat index and name) and empties the whole output.
  * - Threads. Evaluation runs in vtkSMPTools loops. Debian's VTK defaults vtkSMPTools to
  *   its Sequential backend; unless VTK_SMP_BACKEND_IN_USE is set, the first Deform filter
  *   created switches it to STDThread, so every core is used in ParaView, pvpython,
@@ -40,8 +48,13 @@
  * - Errors: one vtkErrorMacro line saying what is wrong and how to fix it, then an empty
  *   output. The input is never modified.
  * - Distributed runs. Control ports request the whole control object (piece 0 of 1) on
- *   every rank. If a rank still lacks it (a reader that delivers on one rank only), it
- *   is broadcast from the rank that has the most points before binding.
+ *   every rank. The filter communicates through its Controller (the global controller
+ *   by default) only when the request is for one piece of several, as VTK's parallel
+ *   filters do; a filter run on one rank alone never enters a collective. Then a control
+ *   object that a rank still lacks (a reader that delivers on one rank only) is broadcast
+ *   from the rank that has the most points, and the finite-difference step comes from
+ *   the bounds of the whole distributed input, so every rank computes what a serial run
+ *   computes.
  */
 
 #ifndef vtkDeformationFilter_h
@@ -51,10 +64,13 @@
 #include "vtkPointSetAlgorithm.h"
 #include "vtkSmartPointer.h" // for members
 
+#include <cstddef> // for std::size_t
+#include <memory> // for the subclass API (bindings)
 #include <string> // for the subclass API
 #include <vector> // for members
 
 class vtkDataArray;
+class vtkMultiProcessController;
 class vtkDataSet;
 class vtkDataSetAttributes;
 class vtkPointSet;
@@ -127,11 +143,30 @@ public:
   vtkGetMacro(FiniteDifferenceStep, double);
   ///@}
 
+  ///@{
+  /**
+   * The controller used in distributed runs (default: the global controller). It is only
+   * used when the pipeline asks for one piece of several.
+   */
+  virtual void SetController(vtkMultiProcessController* controller);
+  vtkGetObjectMacro(Controller, vtkMultiProcessController);
+  ///@}
+
   /**
    * Number of binds done so far (diagnostics: shows that only the deformed control
-   * changing does not bind again).
+   * changing does not bind again; a composite input binds once per block).
    */
   vtkGetMacro(BindCount, vtkIdType);
+
+  /**
+   * Number of bindings held (one per bound block of a composite input, or one).
+   */
+  int GetNumberOfBindings() const;
+
+  /**
+   * Bytes held by the bindings of every block, as the methods report them.
+   */
+  double GetBindingMemorySize() const;
 
   /**
    * Number of points with det J <= 0 in the last execution (only counted when J is
@@ -157,6 +192,17 @@ public:
 
   /** Internal: a 3-component array being carried through the map. */
   struct GeometricArray;
+
+  /**
+   * Internal (for subclasses): what Bind computed for one input dataset (coordinates,
+   * weights, influences). See GetCurrentBinding.
+   */
+  struct Binding
+  {
+    virtual ~Binding() = default;
+    /** Bytes held, for memory budgets (see GetBindingMemoryOfOtherBlocks). */
+    virtual std::size_t GetMemorySize() const { return 0; }
+  };
 
 protected:
   vtkDeformationFilter();
@@ -201,6 +247,45 @@ protected:
    * example per-wire radii): a change of their values binds again. Default none.
    */
   virtual std::vector<std::string> BindingControlArrays() const { return {}; }
+
+  /**
+   * Names of point arrays of the input whose values Bind reads (for example skinning
+   * weights): part of the input's content fingerprint. Default none.
+   */
+  virtual std::vector<std::string> BindingInputArrays() const { return {}; }
+
+  /**
+   * A method whose bind depends on the input keeps its per-input results in a Binding of
+   * its own (see the struct), made anew by every Bind and never modified after it: the
+   * base class keeps one per block of a composite input and hands it back
+   * (SetCurrentBinding) before that block is evaluated. A method that returns null keeps
+   * one binding only: each block then binds again whenever another block was bound since.
+   */
+  virtual std::shared_ptr<Binding> GetCurrentBinding() const { return nullptr; }
+  virtual void SetCurrentBinding(const std::shared_ptr<Binding>& binding) { (void)binding; }
+
+  /**
+   * During Bind: the bytes the bindings of the other blocks hold, so that a memory budget
+   * covers their sum.
+   */
+  std::size_t GetBindingMemoryOfOtherBlocks() const;
+
+  /**
+   * For a method whose rest control may come from the input itself (SetControlPorts
+   * with restOptional): called at every execution with `rest` holding port 1's control (or
+   * null), which the method may replace by one made from the whole input: every block of
+   * a composite input and, when `controller` is not null, every rank's piece (a collective
+   * call: every rank calls it, whatever its piece holds). Return "" or a message.
+   * Default: nothing changes.
+   */
+  virtual std::string ControlFromInput(vtkDataObject* input,
+    vtkMultiProcessController* controller, vtkSmartPointer<vtkDataObject>& rest);
+
+  /**
+   * During RequestData: the controller to communicate with, or null when this execution
+   * is serial (one piece, or one rank).
+   */
+  vtkMultiProcessController* GetParallelController() const { return this->ParallelController; }
 
   /**
    * Whether this execution is the identity, so that nothing is bound or evaluated.
@@ -268,7 +353,12 @@ protected:
   std::string ControlDataType;
   bool RestControlOptional = false;
   double ProgressOffset = 0.0; // where the evaluation's progress starts (after a bind)
+  double ProgressBase = 0.0;   // the current block's share of the progress range
+  double ProgressSpan = 1.0;
+  double FiniteDifferenceLength = 1.0; // the whole input's bounding-box diagonal
   vtkTimeStamp BindingParametersTime;
+  vtkMultiProcessController* Controller = nullptr;
+  vtkMultiProcessController* ParallelController = nullptr; // this execution's, or null
 
 private:
   vtkDeformationFilter(const vtkDeformationFilter&) = delete;
@@ -278,11 +368,13 @@ private:
   struct Internals;
   Internals* Internal;
 
+  struct Block;
+
   // Steps of RequestData.
-  vtkSmartPointer<vtkDataObject> SynchronizeControl(vtkDataObject* control);
   std::string CheckControl(vtkDataObject* rest, vtkDataObject* deformed);
-  bool DeformDataSet(vtkDataSet* input, vtkPointSet* output, vtkDataObject* rest,
-    vtkDataObject* deformed, bool identity);
+  bool DeformBlock(const Block& block, vtkDataObject* rest, vtkDataObject* deformed,
+    bool identity, bool& prepared);
+  bool BindBlock(const Block& block, vtkPointSet* input, vtkDataObject* rest);
   bool MapPoints(vtkPointSet* input, vtkPointSet* output, bool identity);
   void MapCellArrays(vtkPointSet* input, vtkPointSet* output);
   std::vector<GeometricArray> CollectGeometricArrays(
@@ -292,6 +384,7 @@ private:
   void JacobiansOfPositions(
     vtkIdType n, const double* positions, double* jacobians, double step) const;
   void Fail(vtkPointSet* output, const std::string& message);
+  std::string CurrentBlockLabel; // "block 3 ('wing'): " for a block of a composite input
 };
 
 #endif

@@ -1,5 +1,6 @@
 #include "vtkLatticeBuilder.h"
 
+#include "DeformParallel.h"
 #include "LatticeDeformation.h"
 
 #include "vtkCommunicator.h"
@@ -26,6 +27,7 @@
 #include <limits>
 #include <sstream>
 #include <string>
+#include <vector>
 
 vtkStandardNewMacro(vtkLatticeBuilder);
 
@@ -61,11 +63,11 @@ void ForEachDataSet(vtkDataObject* object, const std::function<void(vtkDataSet*)
   }
 }
 
-// Sum, min or max of n doubles over the ranks of a distributed run (in place).
-void Reduce(double* values, int n, int operation)
+// Sum, min or max of n doubles over the ranks of a distributed run (in place); nothing
+// without a controller (a serial execution).
+void Reduce(vtkMultiProcessController* controller, double* values, int n, int operation)
 {
-  vtkMultiProcessController* controller = vtkMultiProcessController::GetGlobalController();
-  if (!controller || controller->GetNumberOfProcesses() < 2)
+  if (!controller)
   {
     return;
   }
@@ -105,7 +107,17 @@ Eigen::Matrix3d BoxRotationMatrix(const double r[3])
 } // namespace
 
 //------------------------------------------------------------------------------
-vtkLatticeBuilder::vtkLatticeBuilder() = default;
+vtkLatticeBuilder::vtkLatticeBuilder()
+{
+  this->SetController(vtkMultiProcessController::GetGlobalController());
+}
+
+vtkLatticeBuilder::~vtkLatticeBuilder()
+{
+  this->SetController(nullptr);
+}
+
+vtkCxxSetObjectMacro(vtkLatticeBuilder, Controller, vtkMultiProcessController);
 
 //------------------------------------------------------------------------------
 const char* vtkLatticeBuilder::GetFrameAsString() const
@@ -158,6 +170,9 @@ int vtkLatticeBuilder::RequestData(
     return 0;
   }
   output->Initialize();
+  // Communicate only when the pipeline asks for one piece of several.
+  vtkMultiProcessController* parallel =
+    deform::ParallelControllerFor(this->Controller, outputVector->GetInformationObject(0));
 
   // Every rank runs the same reductions below, in the same order, whatever its data, so
   // that errors never leave a rank waiting for the others.
@@ -202,10 +217,10 @@ int vtkLatticeBuilder::RequestData(
   double notFinite = finite ? 0 : 1;
   if (!unitBox)
   {
-    Reduce(stats, 4, vtkCommunicator::SUM_OP);
-    Reduce(lo, 3, vtkCommunicator::MIN_OP);
-    Reduce(hi, 3, vtkCommunicator::MAX_OP);
-    Reduce(&notFinite, 1, vtkCommunicator::MAX_OP);
+    Reduce(parallel, stats, 4, vtkCommunicator::SUM_OP);
+    Reduce(parallel, lo, 3, vtkCommunicator::MIN_OP);
+    Reduce(parallel, hi, 3, vtkCommunicator::MAX_OP);
+    Reduce(parallel, &notFinite, 1, vtkCommunicator::MAX_OP);
     if (stats[0] == 0)
     {
       vtkErrorMacro(<< "The input has no points; connect a dataset with points to build a "
@@ -266,28 +281,30 @@ int vtkLatticeBuilder::RequestData(
   }
   else
   {
-    // Pass 2: covariance about the mean.
-    const Eigen::Vector3d mean = Eigen::Vector3d(stats[1], stats[2], stats[3]) / stats[0];
-    double c[6] = { 0, 0, 0, 0, 0, 0 }; // xx, xy, xz, yy, yz, zz
+    // The principal axes of the distinct point positions of the whole input (every
+    // block, every rank's piece), in canonical order: pieces share boundary points, and
+    // the sums must not depend on the partition.
+    std::vector<Eigen::Vector3d> local;
     ForEachDataSet(input, [&](vtkDataSet* ds) {
       const vtkIdType n = ds->GetNumberOfPoints();
       for (vtkIdType i = 0; i < n; ++i)
       {
         double x[3];
         ds->GetPoint(i, x);
-        const Eigen::Vector3d d = Eigen::Vector3d(x[0], x[1], x[2]) - mean;
-        c[0] += d[0] * d[0];
-        c[1] += d[0] * d[1];
-        c[2] += d[0] * d[2];
-        c[3] += d[1] * d[1];
-        c[4] += d[1] * d[2];
-        c[5] += d[2] * d[2];
+        local.emplace_back(x[0], x[1], x[2]);
       }
     });
-    Reduce(c, 6, vtkCommunicator::SUM_OP);
-    Eigen::Matrix3d covariance;
-    covariance << c[0], c[1], c[2], c[1], c[3], c[4], c[2], c[4], c[5];
-    covariance /= stats[0];
+    Eigen::MatrixX3d localPoints(static_cast<Eigen::Index>(local.size()), 3);
+    for (std::size_t i = 0; i < local.size(); ++i)
+    {
+      localPoints.row(static_cast<Eigen::Index>(i)) = local[i].transpose();
+    }
+    const Eigen::MatrixX3d unique =
+      deform::GatherCanonicalMesh(parallel, localPoints, Eigen::MatrixXi(0, 0)).Points;
+    const Eigen::Vector3d mean = unique.colwise().mean().transpose();
+    const Eigen::MatrixX3d centred = unique.rowwise() - mean.transpose();
+    const Eigen::Matrix3d covariance =
+      (centred.transpose() * centred) / static_cast<double>(unique.rows());
     const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eigen(covariance);
     // Eigenvalues ascending: S along the largest variance, T the middle, U = S x T.
     Eigen::Matrix3d frame;
@@ -306,25 +323,15 @@ int vtkLatticeBuilder::RequestData(
     frame.col(1) = (frame.col(1) - frame.col(1).dot(frame.col(0)) * frame.col(0)).normalized();
     frame.col(2) = frame.col(0).cross(frame.col(1));
 
-    // Pass 3: the extents of the projections (about the mean, for precision).
-    double plo[3] = { VTK_DOUBLE_MAX, VTK_DOUBLE_MAX, VTK_DOUBLE_MAX };
-    double phi[3] = { VTK_DOUBLE_MIN, VTK_DOUBLE_MIN, VTK_DOUBLE_MIN };
-    ForEachDataSet(input, [&](vtkDataSet* ds) {
-      const vtkIdType n = ds->GetNumberOfPoints();
-      for (vtkIdType i = 0; i < n; ++i)
-      {
-        double x[3];
-        ds->GetPoint(i, x);
-        const Eigen::Vector3d local = frame.transpose() * (Eigen::Vector3d(x[0], x[1], x[2]) - mean);
-        for (int a = 0; a < 3; ++a)
-        {
-          plo[a] = std::min(plo[a], local[a]);
-          phi[a] = std::max(phi[a], local[a]);
-        }
-      }
-    });
-    Reduce(plo, 3, vtkCommunicator::MIN_OP);
-    Reduce(phi, 3, vtkCommunicator::MAX_OP);
+    // The extents of the projections (about the mean, for precision).
+    const Eigen::MatrixX3d projected = centred * frame;
+    double plo[3];
+    double phi[3];
+    for (int a = 0; a < 3; ++a)
+    {
+      plo[a] = projected.col(a).minCoeff();
+      phi[a] = projected.col(a).maxCoeff();
+    }
     const double diagonal = PadExtents(plo, phi, this->Padding);
     if (!(diagonal > 0))
     {
@@ -404,4 +411,5 @@ void vtkLatticeBuilder::PrintSelf(ostream& os, vtkIndent indent)
   os << indent << "BoxScale: (" << this->BoxScale[0] << ", " << this->BoxScale[1] << ", "
      << this->BoxScale[2] << ")\n";
   os << indent << "BoxRelativeToInput: " << (this->BoxRelativeToInput ? "On" : "Off") << "\n";
+  os << indent << "Controller: " << this->Controller << "\n";
 }

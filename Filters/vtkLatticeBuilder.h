@@ -44,6 +44,8 @@
 #include "DeformFiltersModule.h" // for export macro
 #include "vtkStructuredGridAlgorithm.h"
 
+class vtkMultiProcessController;
+
 class DEFORMFILTERS_EXPORT vtkLatticeBuilder : public vtkStructuredGridAlgorithm
 {
 public:
@@ -119,9 +121,19 @@ public:
   vtkBooleanMacro(BoxRelativeToInput, bool);
   ///@}
 
+  ///@{
+  /**
+   * The controller used in distributed runs (default: the global controller): when the
+   * pipeline asks for one piece of several, bounds and principal axes are reduced over
+   * every rank's piece, so every rank builds the lattice of the whole dataset.
+   */
+  virtual void SetController(vtkMultiProcessController* controller);
+  vtkGetObjectMacro(Controller, vtkMultiProcessController);
+  ///@}
+
 protected:
   vtkLatticeBuilder();
-  ~vtkLatticeBuilder() override = default;
+  ~vtkLatticeBuilder() override;
 
   int FillInputPortInformation(int port, vtkInformation* info) override;
   int RequestInformation(vtkInformation* request, vtkInformationVector** inputVector,
@@ -139,6 +151,7 @@ protected:
   double BoxRotation[3] = { 0, 0, 0 };
   double BoxScale[3] = { 1, 1, 1 };
   bool BoxRelativeToInput = true;
+  vtkMultiProcessController* Controller = nullptr;
 
 private:
   vtkLatticeBuilder(const vtkLatticeBuilder&) = delete;

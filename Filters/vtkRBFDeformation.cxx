@@ -2,13 +2,22 @@
 
 #include "RadialBasisFunctions.h"
 
-#include "vtkDataArray.h"
-#include "vtkMultiProcessController.h"
 #include "DeformEigenAdapters.h"
+#include "DeformParallel.h"
+
+#include "vtkCompositeDataIterator.h"
+#include "vtkCompositeDataSet.h"
+#include "vtkDataArray.h"
+#include "vtkNew.h"
+#include "vtkPoints.h"
+#include "vtkPolyData.h"
+#include "vtkUnsignedCharArray.h"
 #include "vtkObjectFactory.h"
 #include "vtkPointData.h"
 #include "vtkPointSet.h"
 
+#include <algorithm>
+#include <array>
 #include <cmath>
 #include <sstream>
 #include <vector>
@@ -212,48 +221,141 @@ bool vtkRBFDeformation::IsIdentity(vtkDataObject*, vtkDataObject* deformed)
     this->HandleIndex < 0;
 }
 
-std::string vtkRBFDeformation::Bind(vtkPointSet* input, vtkDataObject* rest)
+namespace
 {
-  this->Internal->IsHandle.clear();
-  if (!this->ConstraintArray.empty())
+// The point array of the centres made from a Constraint Array: 1 pinned, 2 handle.
+constexpr const char* ConstraintMarks = "ConstraintMark";
+} // namespace
+
+std::vector<std::string> vtkRBFDeformation::BindingControlArrays() const
+{
+  return { ConstraintMarks };
+}
+
+std::string vtkRBFDeformation::ControlFromInput(
+  vtkDataObject* input, vtkMultiProcessController* controller, vtkSmartPointer<vtkDataObject>& rest)
+{
+  if (this->ConstraintArray.empty())
   {
-    vtkMultiProcessController* controller = vtkMultiProcessController::GetGlobalController();
-    if (controller && controller->GetNumberOfProcesses() > 1)
+    return std::string(); // the centres are port 1's
+  }
+  // The marked points (x, y, z, mark) of every block of this rank's piece.
+  std::vector<double> local;
+  long long missing = 0;  // a non-empty dataset without the array
+  long long infinite = 0; // marked points with NaN or infinite coordinates
+  auto collect = [&](vtkDataSet* ds) {
+    if (!ds || ds->GetNumberOfPoints() == 0)
     {
-      vtkWarningMacro(<< "Constraint Array takes the centres from this rank's piece of the "
-                      << "input, so pieces deform independently; in parallel runs give the "
-                      << "centres on port 1 instead (for example Extract Selection).");
+      return;
     }
-    vtkDataArray* marks = input->GetPointData()->GetArray(this->ConstraintArray.c_str());
+    vtkDataArray* marks = ds->GetPointData()->GetArray(this->ConstraintArray.c_str());
     if (!marks || marks->GetNumberOfComponents() != 1)
     {
-      return std::string(this->GetClassName()) + ": the input has no 1-component point array '" +
-        this->ConstraintArray + "'; name an array whose value is 1 on pinned points and 2 on "
-        "handle points.";
+      missing = 1;
+      return;
     }
-    std::vector<vtkIdType> ids;
     for (vtkIdType i = 0; i < marks->GetNumberOfTuples(); ++i)
     {
       const double v = marks->GetTuple1(i);
       if (v == 1 || v == 2)
       {
-        ids.push_back(i);
+        double x[3];
+        ds->GetPoint(i, x);
+        if (!std::isfinite(x[0]) || !std::isfinite(x[1]) || !std::isfinite(x[2]))
+        {
+          infinite = 1;
+          continue;
+        }
+        local.insert(local.end(), { x[0], x[1], x[2], v });
       }
     }
-    Eigen::MatrixX3d marked(static_cast<Eigen::Index>(ids.size()), 3);
-    for (std::size_t j = 0; j < ids.size(); ++j)
+  };
+  if (auto* composite = vtkCompositeDataSet::SafeDownCast(input))
+  {
+    vtkSmartPointer<vtkCompositeDataIterator> it =
+      vtkSmartPointer<vtkCompositeDataIterator>::Take(composite->NewIterator());
+    for (it->InitTraversal(); !it->IsDoneWithTraversal(); it->GoToNextItem())
     {
-      double x[3];
-      input->GetPoint(ids[j], x);
-      marked.row(static_cast<Eigen::Index>(j)) << x[0], x[1], x[2];
+      collect(vtkDataSet::SafeDownCast(it->GetCurrentDataObject()));
     }
+  }
+  else
+  {
+    collect(vtkDataSet::SafeDownCast(input));
+  }
+  // Every rank learns the same, so that every rank reports the same.
+  missing = deform::MaximumOverRanks(controller, missing);
+  infinite = deform::MaximumOverRanks(controller, infinite);
+  const std::vector<double> all = deform::GatherOnAllRanks(controller, local);
+  if (missing)
+  {
+    return std::string(this->GetClassName()) + ": the input has no 1-component point array '" +
+      this->ConstraintArray + "' (Constraint Array) in every non-empty block; name an array "
+      "whose value is 1 on pinned points and 2 on handle points.";
+  }
+  if (infinite)
+  {
+    return std::string(this->GetClassName()) + ": points marked in '" + this->ConstraintArray +
+      "' have non-finite (NaN or infinite) coordinates; fix them or unmark them.";
+  }
+  // Sorted, and each position once (a handle mark wins): independent of the order and
+  // partition of blocks and ranks, and without the duplicates that pieces share.
+  std::vector<std::array<double, 4>> marked(all.size() / 4);
+  for (std::size_t j = 0; j < marked.size(); ++j)
+  {
+    marked[j] = { all[4 * j], all[4 * j + 1], all[4 * j + 2], all[4 * j + 3] };
+  }
+  std::sort(marked.begin(), marked.end());
+  std::vector<std::array<double, 4>> unique;
+  for (const auto& m : marked)
+  {
+    if (!unique.empty() && unique.back()[0] == m[0] && unique.back()[1] == m[1] &&
+      unique.back()[2] == m[2])
+    {
+      unique.back()[3] = std::max(unique.back()[3], m[3]);
+      continue;
+    }
+    unique.push_back(m);
+  }
+  if (unique.empty())
+  {
+    return std::string(this->GetClassName()) + ": no point of the input is marked 1 (pinned) "
+      "or 2 (handle) in '" + this->ConstraintArray + "' (Constraint Array); mark some.";
+  }
+  vtkNew<vtkPoints> points;
+  points->SetDataTypeToDouble();
+  points->SetNumberOfPoints(static_cast<vtkIdType>(unique.size()));
+  vtkNew<vtkUnsignedCharArray> marks;
+  marks->SetName(ConstraintMarks);
+  marks->SetNumberOfValues(static_cast<vtkIdType>(unique.size()));
+  for (std::size_t j = 0; j < unique.size(); ++j)
+  {
+    points->SetPoint(static_cast<vtkIdType>(j), unique[j].data());
+    marks->SetValue(static_cast<vtkIdType>(j), static_cast<unsigned char>(unique[j][3]));
+  }
+  auto centres = vtkSmartPointer<vtkPolyData>::New();
+  centres->SetPoints(points);
+  centres->GetPointData()->AddArray(marks);
+  rest = centres;
+  return std::string();
+}
+
+std::string vtkRBFDeformation::Bind(vtkPointSet*, vtkDataObject* rest)
+{
+  this->Internal->IsHandle.clear();
+  if (!this->ConstraintArray.empty())
+  {
+    // The marked points of the whole input (ControlFromInput).
+    auto* centres = vtkPointSet::SafeDownCast(rest);
+    vtkDataArray* marks = centres->GetPointData()->GetArray(ConstraintMarks);
+    const Eigen::MatrixX3d marked = deform::PointsToEigen(centres);
     const auto sample =
       deform::FarthestPointSample(marked, static_cast<std::size_t>(this->MaximumNumberOfCentres));
     this->Internal->Rest.resize(static_cast<Eigen::Index>(sample.size()), 3);
     for (std::size_t j = 0; j < sample.size(); ++j)
     {
       this->Internal->Rest.row(static_cast<Eigen::Index>(j)) = marked.row(sample[j]);
-      this->Internal->IsHandle.push_back(marks->GetTuple1(ids[sample[j]]) == 2);
+      this->Internal->IsHandle.push_back(marks->GetTuple1(static_cast<vtkIdType>(sample[j])) == 2);
     }
     const std::string problem = this->Internal->Interpolant.Fit(this->Internal->Rest,
       MakeParameters(this->Kernel, this->ShapeParameter, this->SupportRadius, this->Smoothing),

@@ -18,9 +18,13 @@
  *
  * Centres come from port 1, or, with ConstraintArray, from the input itself: the points
  * of an integer point array of the input with value 1 are pinned and those with value 2
- * are a handle moved by HandleTranslation (0: free). If there are more such points than
- * MaximumNumberOfCentres, a farthest-point sample of them is used. In that mode ports 1
- * and 2, TargetOverrides and HandleIndex are not used, and the bind depends on the input.
+ * are a handle moved by HandleTranslation (0: free). They are taken from every block of a
+ * composite input and, in a distributed run, gathered from every rank's piece; points at
+ * the same position count once (pieces share their boundary points) and they are sorted,
+ * so the result depends neither on the blocks' nor on the ranks' partition. If there are
+ * more such points than MaximumNumberOfCentres, a farthest-point sample of them is used.
+ * In that mode ports 1 and 2, TargetOverrides and HandleIndex are not used, and the bind
+ * is redone only when the marked points change.
  *
  * Targets (centres from port 1), in order of precedence:
  * 1. the points of port 2, if connected; else the rest centres moved by the point array
@@ -171,7 +175,10 @@ protected:
 
   std::string ValidateParameters() override;
   std::string ValidateControl(vtkDataObject* rest, vtkDataObject* deformed) override;
-  bool BindDependsOnInput() const override { return !this->ConstraintArray.empty(); }
+  bool BindDependsOnInput() const override { return false; } // on the centres alone
+  std::string ControlFromInput(vtkDataObject* input, vtkMultiProcessController* controller,
+    vtkSmartPointer<vtkDataObject>& rest) override;
+  std::vector<std::string> BindingControlArrays() const override;
   bool IsIdentity(vtkDataObject* rest, vtkDataObject* deformed) override;
   std::string Bind(vtkPointSet* input, vtkDataObject* rest) override;
   std::string PrepareEvaluation(vtkDataObject* rest, vtkDataObject* deformed) override;

@@ -27,20 +27,37 @@
 
 vtkStandardNewMacro(vtkSkinningDeformation);
 
+namespace
+{
+// What a bind read from one input: each point's sparse weights (and blend factor), and the
+// points themselves for the nearest-point look-up of arbitrary positions (cell centres).
+struct SkinningBinding : vtkDeformationFilter::Binding
+{
+  int Handles = 0;                        // handle count at the bind
+  deform::SparseSkinningWeights Weights;  // per bound point
+  std::vector<double> Alpha;              // Blended with an array: per bound point
+  vtkSmartPointer<vtkPolyData> Points;
+  vtkSmartPointer<vtkStaticPointLocator> Locator; // built on first use
+  std::once_flag LocatorOnce;
+
+  std::size_t GetMemorySize() const override
+  {
+    return this->Weights.Value.size() * sizeof(this->Weights.Value[0]) +
+      this->Weights.Index.size() * sizeof(this->Weights.Index[0]) +
+      this->Weights.Start.size() * sizeof(this->Weights.Start[0]) +
+      this->Alpha.size() * sizeof(double) +
+      (this->Points ? static_cast<std::size_t>(this->Points->GetActualMemorySize()) * 1024 : 0);
+  }
+};
+} // namespace
+
 struct vtkSkinningDeformation::Internals
 {
   deform::SkinningHandles Handles;        // read from the rest handles (every execution)
-  int BoundHandles = 0;                   // handle count at the last bind
-  deform::SparseSkinningWeights Weights;  // per bound point
-  std::vector<double> Alpha;              // Blended with an array: per bound point
   deform::SkinningTransforms Transforms;  // per execution
   deform::SkinningMethod Method = deform::SkinningMethod::Linear;
   double DefaultAlpha = 0.5;
-
-  // Nearest bound point, for positions that are not bound points (cell centres).
-  vtkSmartPointer<vtkPolyData> BoundPoints;
-  vtkSmartPointer<vtkStaticPointLocator> Locator;
-  std::unique_ptr<std::once_flag> LocatorOnce = std::make_unique<std::once_flag>();
+  std::shared_ptr<SkinningBinding> Bound = std::make_shared<SkinningBinding>(); // the block evaluated
 };
 
 namespace
@@ -126,17 +143,40 @@ const char* vtkSkinningDeformation::GetMethodAsString() const
 
 int vtkSkinningDeformation::GetNumberOfHandles() const
 {
-  return this->Internal->BoundHandles;
+  return this->Internal->Bound->Handles;
 }
 
 vtkIdType vtkSkinningDeformation::GetNumberOfNonZeroWeights() const
 {
-  return static_cast<vtkIdType>(this->Internal->Weights.NumberOfNonZeros());
+  return static_cast<vtkIdType>(this->Internal->Bound->Weights.NumberOfNonZeros());
 }
 
 int vtkSkinningDeformation::GetMaximumInfluences() const
 {
-  return this->Internal->Weights.MaximumInfluences;
+  return this->Internal->Bound->Weights.MaximumInfluences;
+}
+
+std::vector<std::string> vtkSkinningDeformation::BindingInputArrays() const
+{
+  std::vector<std::string> arrays{ this->WeightsArrayName };
+  if (!this->BlendArrayName.empty())
+  {
+    arrays.push_back(this->BlendArrayName);
+  }
+  return arrays;
+}
+
+std::shared_ptr<vtkDeformationFilter::Binding> vtkSkinningDeformation::GetCurrentBinding() const
+{
+  return this->Internal->Bound;
+}
+
+void vtkSkinningDeformation::SetCurrentBinding(const std::shared_ptr<Binding>& binding)
+{
+  if (auto bound = std::dynamic_pointer_cast<SkinningBinding>(binding))
+  {
+    this->Internal->Bound = bound;
+  }
 }
 
 //------------------------------------------------------------------------------
@@ -238,37 +278,37 @@ std::string vtkSkinningDeformation::Bind(vtkPointSet* input, vtkDataObject*)
     }
   }
 
+  // A new binding for this input (the previous one may still serve another block).
+  I.Bound = std::make_shared<SkinningBinding>();
+  SkinningBinding& B = *I.Bound;
   const vtkIdType n = input->GetNumberOfPoints();
-  I.Weights.Clear(m);
-  I.Weights.Start.reserve(n + 1);
+  B.Weights.Clear(m);
+  B.Weights.Start.reserve(n + 1);
   std::vector<double> row(m);
   for (vtkIdType i = 0; i < n; ++i)
   {
     weights->GetTuple(i, row.data());
-    I.Weights.AppendDenseRow(row.data(), this->WeightThreshold);
+    B.Weights.AppendDenseRow(row.data(), this->WeightThreshold);
     if ((i & 0xffff) == 0)
     {
       this->UpdateBindProgress(static_cast<double>(i) / n);
     }
   }
-  I.Alpha.clear();
   if (alpha)
   {
-    I.Alpha.resize(n);
+    B.Alpha.resize(n);
     for (vtkIdType i = 0; i < n; ++i)
     {
-      I.Alpha[i] = alpha->GetComponent(i, 0);
+      B.Alpha[i] = alpha->GetComponent(i, 0);
     }
   }
-  I.BoundHandles = m;
+  B.Handles = m;
 
   // Kept for the nearest-point look-up of arbitrary positions (built on first use).
-  I.BoundPoints = vtkSmartPointer<vtkPolyData>::New();
+  B.Points = vtkSmartPointer<vtkPolyData>::New();
   vtkNew<vtkPoints> points;
   points->DeepCopy(input->GetPoints());
-  I.BoundPoints->SetPoints(points);
-  I.Locator = nullptr;
-  I.LocatorOnce = std::make_unique<std::once_flag>();
+  B.Points->SetPoints(points);
   return std::string();
 }
 
@@ -281,9 +321,9 @@ std::string vtkSkinningDeformation::PrepareEvaluation(vtkDataObject* rest, vtkDa
   const auto& handles = I.Handles.Handles;
   std::ostringstream msg;
   msg << this->GetClassName() << ": ";
-  if (static_cast<int>(handles.size()) != I.BoundHandles)
+  if (static_cast<int>(handles.size()) != I.Bound->Handles)
   {
-    msg << "the handles changed from " << I.BoundHandles << " to " << handles.size()
+    msg << "the handles changed from " << I.Bound->Handles << " to " << handles.size()
         << " since the weights were bound (a changed RegionId array?); modify the input to bind "
            "again.";
     return msg.str();
@@ -458,30 +498,32 @@ void vtkSkinningDeformation::EvaluateBoundPoints(
   vtkIdType first, vtkIdType n, const double* in, double* out, double* jacobians) const
 {
   const Internals& I = *this->Internal;
-  deform::SkinPoints(I.Transforms, I.Weights, I.Method, I.Alpha.empty() ? nullptr : I.Alpha.data(),
+  const SkinningBinding& B = *I.Bound;
+  deform::SkinPoints(I.Transforms, B.Weights, I.Method, B.Alpha.empty() ? nullptr : B.Alpha.data(),
     I.DefaultAlpha, first, n, in, out, jacobians);
 }
 
 void vtkSkinningDeformation::EvaluatePositions(
   vtkIdType n, const double* in, double* out, double* jacobians) const
 {
-  Internals& I = *this->Internal;
-  std::call_once(*I.LocatorOnce, [&I] {
-    I.Locator = vtkSmartPointer<vtkStaticPointLocator>::New();
-    I.Locator->SetDataSet(I.BoundPoints);
-    I.Locator->BuildLocator();
+  const Internals& I = *this->Internal;
+  SkinningBinding& B = *I.Bound;
+  std::call_once(B.LocatorOnce, [&B] {
+    B.Locator = vtkSmartPointer<vtkStaticPointLocator>::New();
+    B.Locator->SetDataSet(B.Points);
+    B.Locator->BuildLocator();
   });
-  const auto& W = I.Weights;
+  const auto& W = B.Weights;
   for (vtkIdType i = 0; i < n; ++i)
   {
-    const vtkIdType p = I.Locator->FindClosestPoint(in + 3 * i);
+    const vtkIdType p = B.Locator->FindClosestPoint(in + 3 * i);
     if (p < 0)
     {
       std::copy(in + 3 * i, in + 3 * i + 3, out + 3 * i);
       continue;
     }
     const std::int64_t s = W.Start[p];
-    deform::SkinPoint(I.Transforms, I.Method, I.Alpha.empty() ? I.DefaultAlpha : I.Alpha[p],
+    deform::SkinPoint(I.Transforms, I.Method, B.Alpha.empty() ? I.DefaultAlpha : B.Alpha[p],
       in + 3 * i, static_cast<int>(W.Start[p + 1] - s), W.Index.data() + s, W.Value.data() + s,
       out + 3 * i, jacobians ? jacobians + 9 * i : nullptr);
   }
@@ -501,6 +543,6 @@ void vtkSkinningDeformation::PrintSelf(ostream& os, vtkIndent indent)
   os << indent << "BoneRollArrayName: " << this->BoneRollArrayName << "\n";
   os << indent << "BoneMatrixArrayName: " << this->BoneMatrixArrayName << "\n";
   os << indent << "PointMatrixArrayName: " << this->PointMatrixArrayName << "\n";
-  os << indent << "NumberOfHandles: " << this->Internal->BoundHandles << "\n";
+  os << indent << "NumberOfHandles: " << this->GetNumberOfHandles() << "\n";
   os << indent << "NumberOfNonZeroWeights: " << this->GetNumberOfNonZeroWeights() << "\n";
 }

@@ -170,6 +170,9 @@ protected:
 
   std::string ValidateControl(vtkDataObject* rest, vtkDataObject* deformed) override;
   std::string Bind(vtkPointSet* input, vtkDataObject* rest) override;
+  std::vector<std::string> BindingInputArrays() const override;
+  std::shared_ptr<Binding> GetCurrentBinding() const override;
+  void SetCurrentBinding(const std::shared_ptr<Binding>& binding) override;
   std::string PrepareEvaluation(vtkDataObject* rest, vtkDataObject* deformed) override;
   bool HasAnalyticJacobian() const override { return true; }
   void EvaluatePositions(

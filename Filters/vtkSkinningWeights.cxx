@@ -2,6 +2,7 @@
 #include "vtkSkinningWeights.h"
 
 #include "DeformEigenAdapters.h"
+#include "DeformParallel.h"
 #include "DeformSkinningHandles.h"
 #include "SkinningWeights.h"
 #include "TetrahedralFEM.h"
@@ -14,6 +15,9 @@
 #endif
 
 #include "vtkCell.h"
+#include "vtkCellArray.h"
+#include "vtkMultiProcessController.h"
+#include "vtkStreamingDemandDrivenPipeline.h"
 #include "vtkCellData.h"
 #include "vtkDoubleArray.h"
 #include "vtkFieldData.h"
@@ -33,6 +37,7 @@
 #include "vtkUnstructuredGrid.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <map>
 #include <set>
@@ -143,8 +148,8 @@ std::vector<Sample> SampleHandles(
   return samples;
 }
 
-// The 3D cells of `input` as tetrahedra (point ids of `input`).
-Eigen::MatrixX4i VolumeTetrahedra(vtkPointSet* input)
+// The 3D cells of `input` as tetrahedra (point ids of `input`), and the cell each came from.
+Eigen::MatrixX4i VolumeTetrahedra(vtkPointSet* input, std::vector<vtkIdType>* sources = nullptr)
 {
   std::vector<std::array<int, 4>> tets;
   vtkNew<vtkGenericCell> cell;
@@ -161,6 +166,10 @@ Eigen::MatrixX4i VolumeTetrahedra(vtkPointSet* input)
     {
       tets.push_back({ static_cast<int>(cell->GetPointId(0)), static_cast<int>(cell->GetPointId(1)),
         static_cast<int>(cell->GetPointId(2)), static_cast<int>(cell->GetPointId(3)) });
+      if (sources)
+      {
+        sources->push_back(c);
+      }
       continue;
     }
     cell->Triangulate(0, ids, points);
@@ -168,6 +177,10 @@ Eigen::MatrixX4i VolumeTetrahedra(vtkPointSet* input)
     {
       tets.push_back({ static_cast<int>(ids->GetId(k)), static_cast<int>(ids->GetId(k + 1)),
         static_cast<int>(ids->GetId(k + 2)), static_cast<int>(ids->GetId(k + 3)) });
+      if (sources)
+      {
+        sources->push_back(c);
+      }
     }
   }
   Eigen::MatrixX4i result(static_cast<Eigen::Index>(tets.size()), 4);
@@ -216,6 +229,144 @@ Eigen::MatrixX3i SurfaceTriangles(vtkPolyData* surface)
   return result;
 }
 
+// The 2D cells of any point set as triangles (polygons fanned, strips unrolled), and the
+// cell each came from.
+Eigen::MatrixX3i TrianglesOf(vtkPointSet* input, std::vector<vtkIdType>& sources)
+{
+  std::vector<std::array<int, 3>> triangles;
+  vtkNew<vtkIdList> ids;
+  for (vtkIdType c = 0; c < input->GetNumberOfCells(); ++c)
+  {
+    const int type = input->GetCellType(c);
+    if (type != VTK_TRIANGLE && type != VTK_POLYGON && type != VTK_QUAD &&
+      type != VTK_TRIANGLE_STRIP)
+    {
+      continue;
+    }
+    input->GetCellPoints(c, ids);
+    const vtkIdType n = ids->GetNumberOfIds();
+    for (vtkIdType k = 0; type == VTK_TRIANGLE_STRIP && k + 2 < n; ++k)
+    {
+      const int a = static_cast<int>(ids->GetId(k)), b = static_cast<int>(ids->GetId(k + 1)),
+                d = static_cast<int>(ids->GetId(k + 2));
+      triangles.push_back(k % 2 ? std::array<int, 3>{ b, a, d } : std::array<int, 3>{ a, b, d });
+      sources.push_back(c);
+    }
+    for (vtkIdType k = 1; type != VTK_TRIANGLE_STRIP && k + 1 < n; ++k)
+    {
+      triangles.push_back({ static_cast<int>(ids->GetId(0)), static_cast<int>(ids->GetId(k)),
+        static_cast<int>(ids->GetId(k + 1)) });
+      sources.push_back(c);
+    }
+  }
+  Eigen::MatrixX3i result(static_cast<Eigen::Index>(triangles.size()), 3);
+  for (std::size_t t = 0; t < triangles.size(); ++t)
+  {
+    result.row(static_cast<Eigen::Index>(t)) << triangles[t][0], triangles[t][1], triangles[t][2];
+  }
+  return result;
+}
+
+// The whole input, every rank's piece, in canonical form (deform::Canonicalize): its 3D
+// cells as tetrahedra (a vtkUnstructuredGrid), else its 2D cells as triangles (a
+// vtkPolyData), else its points; with the region array, if named. `rows` receives the row
+// of each of this rank's points. Collective when `parallel` is not null.
+vtkSmartPointer<vtkPointSet> WholeInput(vtkMultiProcessController* parallel, vtkPointSet* input,
+  const std::string& regionName, bool cellRegions, std::vector<Eigen::Index>& rows)
+{
+  const Eigen::MatrixX3d points =
+    input->GetNumberOfPoints() > 0 ? deform::PointsToEigen(input) : Eigen::MatrixX3d(0, 3);
+  std::vector<vtkIdType> tetSources;
+  std::vector<vtkIdType> triangleSources;
+  const Eigen::MatrixX4i tets = VolumeTetrahedra(input, &tetSources);
+  const Eigen::MatrixX3i triangles = TrianglesOf(input, triangleSources);
+  // One kind of cell for all ranks: tetrahedra if any rank has some.
+  const long long k = deform::MaximumOverRanks(
+    parallel, tets.rows() > 0 ? 4 : (triangles.rows() > 0 ? 3 : 0));
+  Eigen::MatrixXi cells(0, k);
+  const std::vector<vtkIdType>* sources = nullptr;
+  if (k == 4 && tets.rows() > 0)
+  {
+    cells = tets;
+    sources = &tetSources;
+  }
+  else if (k == 3)
+  {
+    cells = triangles;
+    sources = &triangleSources;
+  }
+  const deform::CanonicalMesh mesh = deform::GatherCanonicalMesh(parallel, points, cells, &rows);
+
+  vtkSmartPointer<vtkPointSet> whole;
+  vtkNew<vtkPoints> wholePoints;
+  wholePoints->SetDataTypeToDouble();
+  wholePoints->SetNumberOfPoints(mesh.Points.rows());
+  for (Eigen::Index i = 0; i < mesh.Points.rows(); ++i)
+  {
+    wholePoints->SetPoint(i, mesh.Points(i, 0), mesh.Points(i, 1), mesh.Points(i, 2));
+  }
+  if (k == 4)
+  {
+    auto grid = vtkSmartPointer<vtkUnstructuredGrid>::New();
+    grid->SetPoints(wholePoints);
+    grid->Allocate(mesh.Cells.rows());
+    for (Eigen::Index c = 0; c < mesh.Cells.rows(); ++c)
+    {
+      const vtkIdType ids[4] = { mesh.Cells(c, 0), mesh.Cells(c, 1), mesh.Cells(c, 2), mesh.Cells(c, 3) };
+      grid->InsertNextCell(VTK_TETRA, 4, ids);
+    }
+    whole = grid;
+  }
+  else
+  {
+    auto surface = vtkSmartPointer<vtkPolyData>::New();
+    surface->SetPoints(wholePoints);
+    if (k == 3)
+    {
+      vtkNew<vtkCellArray> polys;
+      for (Eigen::Index c = 0; c < mesh.Cells.rows(); ++c)
+      {
+        const vtkIdType ids[3] = { mesh.Cells(c, 0), mesh.Cells(c, 1), mesh.Cells(c, 2) };
+        polys->InsertNextCell(3, ids);
+      }
+      surface->SetPolys(polys);
+    }
+    whole = surface;
+  }
+
+  // The region ids: gathered in the order of the points (or cells), then put in place.
+  if (!regionName.empty())
+  {
+    vtkDataArray* region = cellRegions ? input->GetCellData()->GetArray(regionName.c_str())
+                                       : input->GetPointData()->GetArray(regionName.c_str());
+    const vtkIdType count = cellRegions ? cells.rows() : input->GetNumberOfPoints();
+    const long long missing =
+      deform::MaximumOverRanks(parallel, !region && input->GetNumberOfPoints() > 0 ? 1 : 0);
+    std::vector<double> local;
+    for (vtkIdType i = 0; region && i < count; ++i)
+    {
+      local.push_back(region->GetComponent(cellRegions ? (*sources)[i] : i, 0));
+    }
+    const std::vector<double> all = deform::GatherOnAllRanks(parallel, local);
+    const std::vector<Eigen::Index>& map = cellRegions ? mesh.CellMap : mesh.PointMap;
+    if (!missing && all.size() == map.size())
+    {
+      vtkNew<vtkDoubleArray> ids;
+      ids->SetName(regionName.c_str());
+      ids->SetNumberOfTuples(cellRegions ? mesh.Cells.rows() : mesh.Points.rows());
+      ids->Fill(-1);
+      for (std::size_t i = 0; i < all.size(); ++i)
+      {
+        ids->SetValue(map[i], all[i]);
+      }
+      (cellRegions ? static_cast<vtkDataSetAttributes*>(whole->GetCellData())
+                   : static_cast<vtkDataSetAttributes*>(whole->GetPointData()))
+        ->AddArray(ids);
+    }
+  }
+  return whole;
+}
+
 vtkSmartPointer<vtkDoubleArray> FieldArray(const char* name, const std::vector<double>& values)
 {
   auto array = vtkSmartPointer<vtkDoubleArray>::New();
@@ -250,7 +401,15 @@ bool vtkSkinningWeights::HasCGAL()
 vtkSkinningWeights::vtkSkinningWeights()
 {
   this->SetNumberOfInputPorts(2);
+  this->SetController(vtkMultiProcessController::GetGlobalController());
 }
+
+vtkSkinningWeights::~vtkSkinningWeights()
+{
+  this->SetController(nullptr);
+}
+
+vtkCxxSetObjectMacro(vtkSkinningWeights, Controller, vtkMultiProcessController);
 
 int vtkSkinningWeights::FillInputPortInformation(int port, vtkInformation* info)
 {
@@ -265,22 +424,118 @@ int vtkSkinningWeights::FillInputPortInformation(int port, vtkInformation* info)
   return 1;
 }
 
+//------------------------------------------------------------------------------
+int vtkSkinningWeights::ComputeInputUpdateExtent(
+  vtkInformation* request, vtkInformationVector** inputVector, vtkInformationVector* outputVector)
+{
+  // The input: the piece asked for; the handles: whole on every rank.
+  this->Superclass::ComputeInputUpdateExtent(request, inputVector, outputVector);
+  using SDDP = vtkStreamingDemandDrivenPipeline;
+  if (inputVector[1]->GetNumberOfInformationObjects() > 0)
+  {
+    vtkInformation* handleInfo = inputVector[1]->GetInformationObject(0);
+    handleInfo->Set(SDDP::UPDATE_PIECE_NUMBER(), 0);
+    handleInfo->Set(SDDP::UPDATE_NUMBER_OF_PIECES(), 1);
+    handleInfo->Set(SDDP::UPDATE_NUMBER_OF_GHOST_LEVELS(), 0);
+  }
+  return 1;
+}
+
+//------------------------------------------------------------------------------
 int vtkSkinningWeights::RequestData(
   vtkInformation*, vtkInformationVector** inputVector, vtkInformationVector* outputVector)
 {
   vtkPointSet* input = vtkPointSet::GetData(inputVector[0], 0);
-  vtkPolyData* handles = vtkPolyData::GetData(inputVector[1], 0);
   vtkPointSet* output = vtkPointSet::GetData(outputVector, 0);
   if (!input || !output)
   {
     return 0;
   }
-  auto fail = [&](const std::string& message)
+  // Communicate only when the pipeline asks for one piece of several. Every rank takes
+  // part in the collective steps below, whatever its piece holds.
+  vtkMultiProcessController* parallel =
+    deform::ParallelControllerFor(this->Controller, outputVector->GetInformationObject(0));
+  vtkSmartPointer<vtkDataObject> handleObject = deform::ShareControl(
+    parallel, inputVector[1]->GetNumberOfInformationObjects() > 0 ? vtkDataObject::GetData(inputVector[1], 0) : nullptr);
+  auto* handles = vtkPolyData::SafeDownCast(handleObject);
+  this->UpdateProgress(0.0);
+
+  // The whole input (every rank's piece) in canonical form, so that the weights do not
+  // depend on the partition or the numbering; and where each local point is in it.
+  std::vector<Eigen::Index> rows;
+  vtkSmartPointer<vtkPointSet> whole = WholeInput(
+    parallel, input, this->RegionArrayName, this->RegionAssociation == CELLS, rows);
+
+  // Rank 0 solves (alone in a serial run); every rank gets the weights of the whole.
+  vtkNew<vtkPolyData> solved;
+  std::string error;
+  const bool solves = !parallel || parallel->GetLocalProcessId() == 0;
+  if (solves)
   {
-    vtkErrorMacro(<< message);
+    error = !handles
+      ? std::string("Connect the handles (port 1): a polydata of vertices, lines or polygons.")
+      : this->ComputeWeights(whole, handles, solved->GetFieldData());
+  }
+  if (parallel)
+  {
+    error = deform::AgreeOnMessage(parallel, error);
+    if (error.empty())
+    {
+      parallel->Broadcast(solved, 0);
+    }
+  }
+  if (!error.empty())
+  {
+    if (error != "aborted" && solves)
+    {
+      vtkErrorMacro(<< error);
+    }
     output->Initialize();
     return 1;
-  };
+  }
+
+  // The weights of this rank's points.
+  vtkDataArray* all = solved->GetFieldData()->GetArray("SkinningWeights");
+  const vtkIdType numPoints = input->GetNumberOfPoints();
+  if (!all || all->GetNumberOfTuples() != whole->GetNumberOfPoints())
+  {
+    vtkErrorMacro(<< "The solved weights were lost on their way to this rank.");
+    output->Initialize();
+    return 1;
+  }
+  vtkNew<vtkDoubleArray> array;
+  array->SetName("SkinningWeights");
+  array->SetNumberOfComponents(all->GetNumberOfComponents());
+  for (int j = 0; j < all->GetNumberOfComponents(); ++j)
+  {
+    array->SetComponentName(j, all->GetComponentName(j));
+  }
+  array->SetNumberOfTuples(numPoints);
+  for (vtkIdType i = 0; i < numPoints; ++i)
+  {
+    array->SetTuple(i, all->GetTuple(rows[static_cast<std::size_t>(i)]));
+  }
+  output->ShallowCopy(input);
+  output->GetPointData()->AddArray(array);
+  vtkNew<vtkFieldData> field;
+  field->ShallowCopy(input->GetFieldData());
+  for (int a = 0; a < solved->GetFieldData()->GetNumberOfArrays(); ++a)
+  {
+    vtkAbstractArray* diagnostic = solved->GetFieldData()->GetAbstractArray(a);
+    if (diagnostic != all)
+    {
+      field->AddArray(diagnostic);
+    }
+  }
+  output->SetFieldData(field);
+  this->UpdateProgress(1.0);
+  return 1;
+}
+
+std::string vtkSkinningWeights::ComputeWeights(
+  vtkPointSet* input, vtkPolyData* handles, vtkFieldData* result)
+{
+  auto fail = [](const std::string& message) { return message; };
   const vtkIdType numPoints = input->GetNumberOfPoints();
   if (numPoints == 0)
   {
@@ -498,8 +753,7 @@ int vtkSkinningWeights::RequestData(
   this->UpdateProgress(0.2);
   if (this->CheckAbort())
   {
-    output->Initialize();
-    return 1;
+    return "aborted";
   }
 
   // 4. Handles outside the domain.
@@ -620,8 +874,7 @@ int vtkSkinningWeights::RequestData(
     nodes, tets, constrained, values, solveOptions, nodeWeights, report);
   if (solveError == "aborted")
   {
-    output->Initialize();
-    return 1;
+    return "aborted";
   }
   if (!solveError.empty())
   {
@@ -665,7 +918,6 @@ int vtkSkinningWeights::RequestData(
   }
   const double truncation = deform::KeepLargestWeights(weights, this->MaximumInfluences);
 
-  output->ShallowCopy(input);
   vtkNew<vtkDoubleArray> array;
   array->SetName("SkinningWeights");
   array->SetNumberOfComponents(m);
@@ -681,25 +933,20 @@ int vtkSkinningWeights::RequestData(
       array->SetTypedComponent(i, j, weights(i, j));
     }
   }
-  output->GetPointData()->AddArray(array);
-
-  vtkNew<vtkFieldData> field;
-  field->ShallowCopy(input->GetFieldData());
-  field->AddArray(FieldArray("SkinningWeightsTetrahedra", { static_cast<double>(tets.rows()) }));
+  result->AddArray(array);
+  result->AddArray(FieldArray("SkinningWeightsTetrahedra", { static_cast<double>(tets.rows()) }));
   std::vector<double> iterations(m), violated(m);
   for (int j = 0; j < m; ++j)
   {
     iterations[j] = report.Iterations[j];
     violated[j] = report.ViolatedBounds[j];
   }
-  field->AddArray(FieldArray("SkinningWeightsIterations", iterations));
-  field->AddArray(FieldArray("SkinningWeightsViolatedBounds", violated));
-  field->AddArray(FieldArray("SkinningWeightsResidual", report.Residual));
-  field->AddArray(FieldArray("SkinningWeightsPartitionError", { report.PartitionError }));
-  field->AddArray(FieldArray("SkinningWeightsTruncationError", { truncation }));
-  output->SetFieldData(field);
-  this->UpdateProgress(1.0);
-  return 1;
+  result->AddArray(FieldArray("SkinningWeightsIterations", iterations));
+  result->AddArray(FieldArray("SkinningWeightsViolatedBounds", violated));
+  result->AddArray(FieldArray("SkinningWeightsResidual", report.Residual));
+  result->AddArray(FieldArray("SkinningWeightsPartitionError", { report.PartitionError }));
+  result->AddArray(FieldArray("SkinningWeightsTruncationError", { truncation }));
+  return std::string();
 }
 
 void vtkSkinningWeights::PrintSelf(ostream& os, vtkIndent indent)

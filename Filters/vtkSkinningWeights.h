@@ -64,6 +64,10 @@
 
 #include <string> // for std::string
 
+class vtkFieldData;
+class vtkMultiProcessController;
+class vtkPolyData;
+
 class DEFORMFILTERS_EXPORT vtkSkinningWeights : public vtkPointSetAlgorithm
 {
 public:
@@ -145,12 +149,31 @@ public:
   vtkGetMacro(MaximumIterations, int);
   ///@}
 
+  ///@{
+  /**
+   * The controller used in distributed runs (default: the global controller), only when
+   * the pipeline asks for one piece of several: then every rank's piece is gathered, rank
+   * 0 solves on the whole domain and every rank gets the weights of its own points.
+   */
+  virtual void SetController(vtkMultiProcessController* controller);
+  vtkGetObjectMacro(Controller, vtkMultiProcessController);
+  ///@}
+
 protected:
   vtkSkinningWeights();
-  ~vtkSkinningWeights() override = default;
+  ~vtkSkinningWeights() override;
 
   int FillInputPortInformation(int port, vtkInformation* info) override;
+  int ComputeInputUpdateExtent(
+    vtkInformation*, vtkInformationVector**, vtkInformationVector*) override;
   int RequestData(vtkInformation*, vtkInformationVector**, vtkInformationVector*) override;
+
+  /**
+   * The weights of the handles on the (whole, canonical) input: "" and the arrays
+   * SkinningWeights (one tuple per input point) and the diagnostics in `result`, or a
+   * message ("aborted" when aborted).
+   */
+  std::string ComputeWeights(vtkPointSet* input, vtkPolyData* handles, vtkFieldData* result);
 
   int Method = BOUNDED_BIHARMONIC;
   std::string RegionArrayName;
@@ -161,6 +184,7 @@ protected:
   int MaximumInfluences = 0;
   double Tolerance = 1e-6;
   int MaximumIterations = 100;
+  vtkMultiProcessController* Controller = nullptr;
 
 private:
   vtkSkinningWeights(const vtkSkinningWeights&) = delete;

@@ -19,6 +19,7 @@
 
 #include <algorithm>
 #include <atomic>
+#include <memory>
 #include <cmath>
 #include <sstream>
 #include <vector>
@@ -45,13 +46,14 @@ double LineValue(vtkPolyData* curves, const char* name, vtkIdType line, double f
 }
 } // namespace
 
-struct vtkWireDeformation::Internals
+namespace
 {
-  deform::WireReference Reference;
-  deform::WireShape Shape;
-  // The bound influences, in blocks of BlockSize points (filled in parallel, kept as they
-  // are: no joined copy). Point i of block b has Blocks[b][Start[i] .. end), end being the
-  // next point's start, or the block's size for its last point.
+// What a bind found for one input: the influences of each point, in blocks of BlockSize
+// points (filled in parallel, kept as they are: no joined copy). Point i of block b has
+// Blocks[b][Start[i] .. end), end being the next point's start, or the block's size for its
+// last point.
+struct WireBinding : vtkDeformationFilter::Binding
+{
   static constexpr vtkIdType BlockSize = 4096;
   std::vector<std::vector<deform::WireInfluence>> Blocks;
   std::vector<std::uint32_t> Start;
@@ -65,6 +67,24 @@ struct vtkWireDeformation::Internals
     const std::size_t end = last ? block.size() : this->Start[i + 1];
     return { block.data() + begin, end - begin };
   }
+
+  std::size_t GetMemorySize() const override
+  {
+    std::size_t bytes = this->Start.size() * sizeof(std::uint32_t);
+    for (const auto& block : this->Blocks)
+    {
+      bytes += block.size() * sizeof(deform::WireInfluence);
+    }
+    return bytes;
+  }
+};
+} // namespace
+
+struct vtkWireDeformation::Internals
+{
+  deform::WireReference Reference; // the rest wires (the same for every block)
+  deform::WireShape Shape;         // the deformed wires
+  std::shared_ptr<WireBinding> Bound = std::make_shared<WireBinding>(); // the block evaluated
 };
 
 vtkWireDeformation::vtkWireDeformation()
@@ -165,8 +185,9 @@ std::string vtkWireDeformation::Bind(vtkPointSet* input, vtkDataObject* rest)
 {
   auto* curves = vtkPolyData::SafeDownCast(rest);
   Internals& I = *this->Internal;
-  I.Blocks.clear();
-  I.Start.clear();
+  // A new binding for this input (the previous one may still serve another block).
+  I.Bound = std::make_shared<WireBinding>();
+  WireBinding& B = *I.Bound;
 
   std::vector<std::vector<Eigen::Index>> polylines;
   std::vector<double> radii;
@@ -217,10 +238,10 @@ std::string vtkWireDeformation::Bind(vtkPointSet* input, vtkDataObject* rest)
 
   // Query every point, in blocks that each keep their own list.
   const vtkIdType n = input->GetNumberOfPoints();
-  const vtkIdType block = Internals::BlockSize;
+  const vtkIdType block = WireBinding::BlockSize;
   const vtkIdType blocks = (n + block - 1) / block;
-  I.Blocks.assign(blocks, {});
-  I.Start.assign(n, 0);
+  B.Blocks.assign(blocks, {});
+  B.Start.assign(n, 0);
   std::atomic<vtkIdType> influenced(0);
   const vtkIdType stride = std::max<vtkIdType>(1, blocks / 20);
   for (vtkIdType begin = 0; begin < blocks; begin += stride)
@@ -230,14 +251,14 @@ std::string vtkWireDeformation::Bind(vtkPointSet* input, vtkDataObject* rest)
       vtkIdType reached = 0;
       for (vtkIdType b = b0; b < b1; ++b)
       {
-        auto& found = I.Blocks[b];
+        auto& found = B.Blocks[b];
         for (vtkIdType i = b * block, last = std::min(n, (b + 1) * block); i < last; ++i)
         {
           double x[3];
           input->GetPoint(i, x);
-          I.Start[i] = static_cast<std::uint32_t>(found.size());
+          B.Start[i] = static_cast<std::uint32_t>(found.size());
           I.Reference.Query(x, found);
-          reached += found.size() > I.Start[i] ? 1 : 0;
+          reached += found.size() > B.Start[i] ? 1 : 0;
         }
         found.shrink_to_fit();
       }
@@ -250,7 +271,7 @@ std::string vtkWireDeformation::Bind(vtkPointSet* input, vtkDataObject* rest)
     }
   }
   std::size_t total = 0;
-  for (const auto& found : I.Blocks)
+  for (const auto& found : B.Blocks)
   {
     total += found.size();
   }
@@ -259,6 +280,19 @@ std::string vtkWireDeformation::Bind(vtkPointSet* input, vtkDataObject* rest)
     ? (static_cast<double>(total) * sizeof(deform::WireInfluence) + n * sizeof(std::uint32_t)) / n
     : 0.0;
   return std::string();
+}
+
+std::shared_ptr<vtkDeformationFilter::Binding> vtkWireDeformation::GetCurrentBinding() const
+{
+  return this->Internal->Bound;
+}
+
+void vtkWireDeformation::SetCurrentBinding(const std::shared_ptr<Binding>& binding)
+{
+  if (auto bound = std::dynamic_pointer_cast<WireBinding>(binding))
+  {
+    this->Internal->Bound = bound;
+  }
 }
 
 bool vtkWireDeformation::IsIdentity(vtkDataObject*, vtkDataObject* deformed)
@@ -315,9 +349,10 @@ void vtkWireDeformation::EvaluateBoundPoints(
   vtkIdType first, vtkIdType n, const double* in, double* out, double*) const
 {
   const Internals& I = *this->Internal;
+  const WireBinding& B = *I.Bound;
   for (vtkIdType k = 0; k < n; ++k)
   {
-    const auto influences = I.Of(first + k);
+    const auto influences = B.Of(first + k);
     if (influences.second == 0)
     {
       std::copy(in + 3 * k, in + 3 * k + 3, out + 3 * k);
@@ -336,7 +371,7 @@ void vtkWireDeformation::AddOutputPointArrays(vtkPointSet* output)
   {
     return;
   }
-  const Internals& I = *this->Internal;
+  const WireBinding& B = *this->Internal->Bound;
   const vtkIdType n = output->GetNumberOfPoints();
   vtkNew<vtkIntArray> count;
   count->SetName("WireInfluenceCount");
@@ -346,7 +381,7 @@ void vtkWireDeformation::AddOutputPointArrays(vtkPointSet* output)
   falloff->SetNumberOfTuples(n);
   for (vtkIdType i = 0; i < n; ++i)
   {
-    const auto influences = I.Of(i);
+    const auto influences = B.Of(i);
     double largest = 0.0;
     for (std::size_t k = 0; k < influences.second; ++k)
     {

@@ -1,6 +1,7 @@
 # Deform::Core: the VTK-free math of every method (Eigen in, Eigen out).
 set(sources
   CageGeometry.cxx
+  CanonicalMesh.cxx
   GlobalDeformation.cxx
   GreenCoordinates.cxx
   LatticeDeformation.cxx
@@ -13,6 +14,7 @@ set(sources
   WireDeformation.cxx)
 set(headers
   CageGeometry.h
+  CanonicalMesh.h
   GlobalDeformation.h
   GreenCoordinates.h
   LatticeDeformation.h

@@ -1,4 +1,5 @@
 add_executable(TestDeformCore
+  TestCanonicalMesh.cxx
   TestGlobalDeformation.cxx
   TestGreenCoordinates.cxx
   TestLatticeDeformation.cxx

@@ -4,6 +4,7 @@ add_executable(TestDeformFilters
   TestCageBuilderFilter.cxx
   TestCageCoordinatesFilter.cxx
   TestCageDeformationFilter.cxx
+  TestCompositeBinding.cxx
   TestGlobalDeformationFilter.cxx
   TestHarmonicCageFilter.cxx
   TestLatticeBuilder.cxx

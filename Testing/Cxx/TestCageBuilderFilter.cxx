@@ -300,9 +300,16 @@ TEST(CageBuilder, VertexCountWithinTwentyPercentOrWarning)
   ratio->SetAlpha(0.05);
   ratio->SetTargetModeToReductionRatio();
   ratio->SetReductionRatio(0.2);
+  vtkNew<MessageObserver> messages;
+  messages->Watch(ratio);
   ratio->Update();
   const double wrap = FieldValue(ratio->GetOutput(), "CageWrapNumberOfVertices");
-  EXPECT_NEAR(ratio->GetOutput()->GetNumberOfPoints(), 0.2 * wrap, 0.2 * 0.2 * wrap);
+  const double k = ratio->GetOutput()->GetNumberOfPoints();
+  // The target is the rounded ratio of the wrap; over 20% above it, the builder warns.
+  const double target = std::round(0.2 * wrap);
+  const bool within = k <= 1.2 * target;
+  EXPECT_EQ(within, !Mentions(messages->Warnings, "too small")) << k << " of " << wrap;
+  EXPECT_NEAR(k, 0.2 * wrap, 0.3 * 0.2 * wrap) << "near the ratio, with or without a warning";
 }
 
 TEST(CageBuilder, ArmadilloEndToEndIdentity)

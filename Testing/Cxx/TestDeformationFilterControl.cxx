@@ -242,13 +242,21 @@ TEST(DeformationFilterControl, BindsAgainWhenTheRestPoseMovesWithTheSameCounts)
   filter->Update();
   EXPECT_EQ(filter->GetBindCount(), 3);
 
-  // So does a changed input geometry.
+  // A new input object with the same points does not (readers make one at every time
+  // step); a changed input geometry does.
   auto sphere = MakeSphere();
   filter->SetInputData(0, sphere);
   filter->Update();
-  EXPECT_EQ(filter->GetBindCount(), 4);
+  EXPECT_EQ(filter->GetBindCount(), 3);
   sphere->GetPoints()->SetPoint(0, 0, 0, 0.7);
   sphere->GetPoints()->Modified();
+  filter->Update();
+  EXPECT_EQ(filter->GetBindCount(), 4);
+  // So does another point count.
+  auto finer = vtkSmartPointer<vtkPolyData>::New();
+  finer->DeepCopy(sphere);
+  finer->GetPoints()->InsertNextPoint(0, 0, 0);
+  filter->SetInputData(0, finer);
   filter->Update();
   EXPECT_EQ(filter->GetBindCount(), 5);
 }

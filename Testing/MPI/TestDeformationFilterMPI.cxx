@@ -79,7 +79,8 @@ int main(int argc, char* argv[])
   filter->SetInputData(0, piece);
   filter->SetInputData(1, rest);
   filter->SetInputData(2, deformed);
-  filter->Update();
+  // One piece of several: the filter communicates (the control is broadcast).
+  filter->UpdatePiece(rank, ranks, 0);
   vtkNew<vtkPolyData> local;
   local->ShallowCopy(filter->GetOutputDataObject(0));
 
@@ -109,7 +110,7 @@ int main(int argc, char* argv[])
     composite->SetInputData(0, blocks);
     composite->SetInputData(1, rest);
     composite->SetInputData(2, deformed);
-    composite->Update();
+    composite->UpdatePiece(rank, ranks, 0);
     auto* out = vtkMultiBlockDataSet::SafeDownCast(composite->GetOutputDataObject(0));
     auto* first = out ? vtkPointSet::SafeDownCast(out->GetBlock(0)) : nullptr;
     double worst = first ? 0.0 : 1.0;
@@ -133,8 +134,9 @@ int main(int argc, char* argv[])
 
   if (rank == 0)
   {
-    // The serial run: the whole mesh and the control in one process.
-    vtkMultiProcessController::SetGlobalController(nullptr);
+    // The serial run: the whole mesh and the control on rank 0 alone, with the global
+    // controller still set and rank 1 waiting in the AllReduce below. One piece: the
+    // filter must not communicate (it would hang here).
     vtkNew<vtkSphereSource> whole;
     whole->SetThetaResolution(32);
     whole->SetPhiResolution(16);
@@ -144,7 +146,6 @@ int main(int argc, char* argv[])
     serial->SetInputData(1, MakeControl(0));
     serial->SetInputData(2, MakeControl(0.75));
     serial->Update();
-    vtkMultiProcessController::SetGlobalController(controller);
     auto* serialOut = vtkPointSet::SafeDownCast(serial->GetOutputDataObject(0));
     std::map<Key, vtkIdType> serialIndex;
     for (vtkIdType i = 0; i < whole->GetOutput()->GetNumberOfPoints(); ++i)
