@@ -30,6 +30,11 @@
         <Documentation>
           Further 3-component arrays to transform by the Jacobian, like the active vectors.
         </Documentation>
+        <Hints>
+          <!-- None unless chosen: without this, ParaView picks the first array of the domain
+               and every new filter would transform it. -->
+          <NoDefault />
+        </Hints>
       </StringVectorProperty>
       <StringVectorProperty name="GeometricNormalArrays" command="AddGeometricNormalArray"
                             clean_command="ClearGeometricNormalArrays" repeat_command="1"
@@ -43,6 +48,11 @@
           Further 3-component arrays to transform like normals (inverse transpose of the
           Jacobian, renormalised).
         </Documentation>
+        <Hints>
+          <!-- None unless chosen: without this, ParaView picks the first array of the domain
+               and every new filter would transform it. -->
+          <NoDefault />
+        </Hints>
       </StringVectorProperty>
       <IntVectorProperty name="ComputeDisplacement" command="SetComputeDisplacement"
                          number_of_elements="1" default_values="0">

@@ -24,3 +24,11 @@ add_test(NAME MPI.PvbatchD3Serial
 set_tests_properties(MPI.PvbatchD3Serial PROPERTIES
   ENVIRONMENT "${deform_mpi_env};PYTHONPATH=${DEFORM_PYTHONPATH}"
   TIMEOUT 180 PROCESSORS 2)
+
+# Every filter under mpiexec -n 2 pvbatch, against its serial run in the same process.
+add_test(NAME MPI.PvbatchEveryFilter
+  COMMAND "${DEFORM_MPIEXEC}" -n 2 --oversubscribe "${DEFORM_PVBATCH}" --force-offscreen-rendering
+    "${CMAKE_CURRENT_SOURCE_DIR}/pvbatch_every_filter.py" "$<TARGET_FILE:Deform>")
+set_tests_properties(MPI.PvbatchEveryFilter PROPERTIES
+  ENVIRONMENT "${deform_mpi_env};PYTHONPATH=${DEFORM_PYTHONPATH}:${CMAKE_CURRENT_SOURCE_DIR}"
+  TIMEOUT 300 PROCESSORS 2)

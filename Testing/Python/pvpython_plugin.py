@@ -53,6 +53,21 @@ check(isinstance(vtk_object, deform.vtkGlobalDeformation), "the proxy's object i
 check(vtk_object.GetMode() == 1 and abs(vtk_object.GetRate() - 40.0) < 1e-12,
       "Mode and Rate reach the VTK object")
 
+# Geometric arrays are transformed only when chosen: a new filter on an input with other
+# 3-component arrays transforms none of them (ParaView would otherwise default the lists
+# to the first array of their domain).
+from paraview.simple import Calculator  # noqa: E402
+
+tagged = Calculator(Input=sphere, ResultArrayName="X0", Function="coords")
+tagged.UpdatePipeline()
+plain = TwistBendTaper(Input=tagged)  # noqa: F821
+UpdatePipeline(proxy=plain)
+plain_object = plain.GetClientSideObject()
+check(len(plain.GeometricNormalArrays) == 0 and len(plain.GeometricVectorArrays) == 0 and
+      plain_object.GetNumberOfGeometricNormalArrays() == 0 and
+      plain_object.GetNumberOfGeometricVectorArrays() == 0,
+      "no geometric normal or vector arrays unless chosen")
+
 # Result against Barr's bend written out here.
 inp = servermanager.Fetch(sphere)
 out = servermanager.Fetch(f)

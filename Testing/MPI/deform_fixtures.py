@@ -1,0 +1,171 @@
+"""Inputs and control objects shared by the MPI tests and their serial references.
+
+Plain VTK (no ParaView), so that pvbatch's Programmable Sources on each rank and the
+serial reference in the driving script build exactly the same objects.
+"""
+import math
+
+from vtkmodules.vtkCommonCore import vtkDoubleArray, vtkIntArray, vtkPoints
+from vtkmodules.vtkCommonDataModel import vtkCellArray, vtkPolyData
+from vtkmodules.vtkFiltersCore import vtkTriangleFilter
+from vtkmodules.vtkFiltersSources import vtkSphereSource
+
+
+def sphere(radius=0.5, theta=48, phi=32, centre=(0.0, 0.0, 0.0)):
+    source = vtkSphereSource()
+    source.SetRadius(radius)
+    source.SetCenter(*centre)
+    source.SetThetaResolution(theta)
+    source.SetPhiResolution(phi)
+    source.SetOutputPointsPrecision(1)  # double
+    source.Update()
+    out = vtkPolyData()
+    out.DeepCopy(source.GetOutput())
+    return out
+
+
+def mesh(theta=48, phi=32):
+    """The input: a closed sphere of radius 0.5 with the arrays the filters read.
+
+    X0: the rest position (pairs distributed points with the serial ones);
+    Marks: 2 (handle) above z = 0.3, 1 (pinned) below z = -0.3, else 0;
+    W: Shepard weights of the three point handles (3 components)."""
+    out = sphere(0.5, theta, phi)
+    n = out.GetNumberOfPoints()
+    x0 = vtkDoubleArray()
+    x0.SetName("X0")
+    x0.SetNumberOfComponents(3)
+    x0.SetNumberOfTuples(n)
+    marks = vtkIntArray()
+    marks.SetName("Marks")
+    marks.SetNumberOfTuples(n)
+    weights = vtkDoubleArray()
+    weights.SetName("W")
+    weights.SetNumberOfComponents(3)
+    weights.SetNumberOfTuples(n)
+    for k, name in enumerate(handle_names()):
+        weights.SetComponentName(k, name)
+    centres = handle_points()
+    for i in range(n):
+        p = out.GetPoint(i)
+        x0.SetTuple3(i, *p)
+        marks.SetValue(i, 2 if p[2] > 0.3 else (1 if p[2] < -0.3 else 0))
+        w = [1.0 / (1e-3 + sum((a - b) ** 2 for a, b in zip(p, c))) for c in centres]
+        s = sum(w)
+        weights.SetTuple3(i, *[v / s for v in w])
+    out.GetPointData().AddArray(x0)
+    out.GetPointData().AddArray(marks)
+    out.GetPointData().AddArray(weights)
+    return out
+
+
+def moved(poly, t, kind="smooth"):
+    """A copy of `poly` whose points moved smoothly and non-affinely (t = 0: the same)."""
+    out = poly.NewInstance()
+    out.DeepCopy(poly)
+    points = out.GetPoints()
+    for i in range(points.GetNumberOfPoints()):
+        x, y, z = points.GetPoint(i)
+        points.SetPoint(i, x + 0.15 * t * y * y, y + 0.1 * t * math.sin(2 * x), z * (1 + 0.2 * t) + 0.05 * t)
+    return out
+
+
+def cage(t=0.0):
+    """A closed triangle cage around the input (a coarse sphere of radius 0.9)."""
+    triangles = vtkTriangleFilter()
+    triangles.SetInputData(sphere(0.9, 10, 8))
+    triangles.Update()
+    out = vtkPolyData()
+    out.DeepCopy(triangles.GetOutput())
+    out.GetPointData().Initialize()
+    return moved(out, t)
+
+
+def polyline(points):
+    out = vtkPolyData()
+    pts = vtkPoints()
+    pts.SetDataTypeToDouble()
+    lines = vtkCellArray()
+    lines.InsertNextCell(len(points))
+    for p in points:
+        lines.InsertCellPoint(pts.InsertNextPoint(*p))
+    out.SetPoints(pts)
+    out.SetLines(lines)
+    return out
+
+
+def wire(t=0.0):
+    """A straight wire along x through the input; moved, it bends."""
+    rest = polyline([(-1.0 + 0.125 * i, 0.05, 0.1) for i in range(17)])
+    if t == 0.0:
+        return rest
+    out = vtkPolyData()
+    out.DeepCopy(rest)
+    for i in range(out.GetNumberOfPoints()):
+        x, y, z = out.GetPoint(i)
+        out.GetPoints().SetPoint(i, x, y + 0.2 * t * (1 - x * x), z + 0.05 * t)
+    return out
+
+
+def handle_names():
+    return ["point 0", "point 1", "point 2"]  # the names Deform gives point handles
+
+
+def handle_points():
+    return [(-0.3, 0.0, 0.0), (0.3, 0.0, 0.0), (0.0, 0.35, 0.1)]
+
+
+def handles(t=0.0):
+    """Three point handles (vertex cells) inside the input; moved, they translate."""
+    out = vtkPolyData()
+    pts = vtkPoints()
+    pts.SetDataTypeToDouble()
+    verts = vtkCellArray()
+    shifts = [(0.0, -0.1, 0.0), (0.1, 0.05, 0.0), (0.0, 0.1, 0.15)]
+    for p, d in zip(handle_points(), shifts):
+        verts.InsertNextCell(1)
+        verts.InsertCellPoint(pts.InsertNextPoint(*[a + t * b for a, b in zip(p, d)]))
+    out.SetPoints(pts)
+    out.SetVerts(verts)
+    return out
+
+
+def centres(t=0.0):
+    """RBF centres around and inside the input; moved, they pull space along."""
+    out = vtkPolyData()
+    pts = vtkPoints()
+    pts.SetDataTypeToDouble()
+    for x in (-0.7, 0.7):
+        for y in (-0.7, 0.7):
+            for z in (-0.7, 0.7):
+                pts.InsertNextPoint(x, y, z)
+    pts.InsertNextPoint(0.0, 0.0, 0.45)
+    out.SetPoints(pts)
+    if t:
+        x, y, z = pts.GetPoint(8)
+        pts.SetPoint(8, x + 0.1 * t, y, z + 0.15 * t)
+        x, y, z = pts.GetPoint(0)
+        pts.SetPoint(0, x - 0.05 * t, y, z)
+    return out
+
+
+def lattice(t=0.0):
+    """A 4 x 4 x 4 lattice on the box [-0.6, 0.6]^3 (made by Deform's Lattice Builder);
+    moved, its control points bend."""
+    import deform
+
+    seed = vtkPolyData()
+    pts = vtkPoints()
+    pts.InsertNextPoint(0.0, 0.0, 0.0)
+    seed.SetPoints(pts)
+    builder = deform.vtkLatticeBuilder()
+    builder.SetInputData(seed)
+    builder.SetResolution(4, 4, 4)
+    builder.UseBoxOn()
+    builder.BoxRelativeToInputOff()
+    builder.SetBoxPosition(-0.6, -0.6, -0.6)
+    builder.SetBoxScale(1.2, 1.2, 1.2)
+    builder.Update()
+    out = builder.GetOutput().NewInstance()
+    out.DeepCopy(builder.GetOutput())
+    return moved(out, t) if t else out
