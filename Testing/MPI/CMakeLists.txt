@@ -32,3 +32,14 @@ add_test(NAME MPI.PvbatchEveryFilter
 set_tests_properties(MPI.PvbatchEveryFilter PROPERTIES
   ENVIRONMENT "${deform_mpi_env};PYTHONPATH=${DEFORM_PYTHONPATH}:${CMAKE_CURRENT_SOURCE_DIR}"
   TIMEOUT 300 PROCESSORS 2)
+
+# Client-server: mpiexec -n 2 pvserver on a free local port, pvpython loads the plugin on it
+# and compares a cage and a lattice deformation of a distributed mesh with serial.
+find_program(DEFORM_PVSERVER NAMES pvserver REQUIRED)
+find_program(DEFORM_PVPYTHON NAMES pvpython REQUIRED)
+add_test(NAME MPI.ClientServer
+  COMMAND /usr/bin/python3 "${CMAKE_CURRENT_SOURCE_DIR}/client_server.py" "${DEFORM_MPIEXEC}"
+    "${DEFORM_PVSERVER}" "${DEFORM_PVPYTHON}" "$<TARGET_FILE:Deform>")
+set_tests_properties(MPI.ClientServer PROPERTIES
+  ENVIRONMENT "${deform_mpi_env};PYTHONPATH=${DEFORM_PYTHONPATH}:${CMAKE_CURRENT_SOURCE_DIR}"
+  TIMEOUT 300 PROCESSORS 2)
