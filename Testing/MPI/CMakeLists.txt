@@ -43,3 +43,19 @@ add_test(NAME MPI.ClientServer
 set_tests_properties(MPI.ClientServer PROPERTIES
   ENVIRONMENT "${deform_mpi_env};PYTHONPATH=${DEFORM_PYTHONPATH}:${CMAKE_CURRENT_SOURCE_DIR}"
   TIMEOUT 300 PROCESSORS 2)
+
+# Simulation output: an Exodus file (3 element blocks, 4 time steps) read by the IOSS reader
+# and deformed by a time series of cages, serially in pvpython and on 2 ranks in pvbatch.
+add_test(NAME MPI.ExodusTimeSeriesSerial
+  COMMAND "${DEFORM_PVPYTHON}" "${CMAKE_CURRENT_SOURCE_DIR}/exodus_time_series.py"
+    "$<TARGET_FILE:Deform>" "${CMAKE_CURRENT_BINARY_DIR}")
+set_tests_properties(MPI.ExodusTimeSeriesSerial PROPERTIES
+  ENVIRONMENT "PYTHONPATH=${DEFORM_PYTHONPATH}:${CMAKE_CURRENT_SOURCE_DIR}" TIMEOUT 120)
+file(MAKE_DIRECTORY "${CMAKE_CURRENT_BINARY_DIR}/two_ranks")
+add_test(NAME MPI.ExodusTimeSeriesTwoRanks
+  COMMAND "${DEFORM_MPIEXEC}" -n 2 --oversubscribe "${DEFORM_PVBATCH}" --force-offscreen-rendering
+    "${CMAKE_CURRENT_SOURCE_DIR}/exodus_time_series.py" "$<TARGET_FILE:Deform>"
+    "${CMAKE_CURRENT_BINARY_DIR}/two_ranks")
+set_tests_properties(MPI.ExodusTimeSeriesTwoRanks PROPERTIES
+  ENVIRONMENT "${deform_mpi_env};PYTHONPATH=${DEFORM_PYTHONPATH}:${CMAKE_CURRENT_SOURCE_DIR}"
+  TIMEOUT 180 PROCESSORS 2)

@@ -169,3 +169,101 @@ def lattice(t=0.0):
     out = builder.GetOutput().NewInstance()
     out.DeepCopy(builder.GetOutput())
     return moved(out, t) if t else out
+
+
+FE_TIMES = [0.0, 0.5, 1.0, 1.5]
+FE_BLOCK_NAMES = ["steel", "copper", "aluminium"]
+
+
+def fe_block(b, t, n=3):
+    """Element block b at time t: n^3 hexahedra in a cube of side 0.24 at x = -0.4 + 0.3 b,
+    a nodal temperature and an element pressure that change with time, Exodus ids."""
+    from vtkmodules.vtkCommonCore import vtkIdTypeArray
+    from vtkmodules.vtkCommonDataModel import VTK_HEXAHEDRON, vtkUnstructuredGrid
+
+    grid = vtkUnstructuredGrid()
+    pts = vtkPoints()
+    pts.SetDataTypeToDouble()
+    h = 0.24 / n
+    for k in range(n + 1):
+        for j in range(n + 1):
+            for i in range(n + 1):
+                pts.InsertNextPoint(-0.52 + 0.3 * b + i * h, -0.12 + j * h, -0.12 + k * h)
+    grid.SetPoints(pts)
+    m = n + 1
+
+    def at(i, j, k):
+        return i + m * (j + m * k)
+
+    for k in range(n):
+        for j in range(n):
+            for i in range(n):
+                grid.InsertNextCell(VTK_HEXAHEDRON, 8, [
+                    at(i, j, k), at(i + 1, j, k), at(i + 1, j + 1, k), at(i, j + 1, k),
+                    at(i, j, k + 1), at(i + 1, j, k + 1), at(i + 1, j + 1, k + 1), at(i, j + 1, k + 1)])
+    temperature = vtkDoubleArray()
+    temperature.SetName("temperature")
+    for p in range(grid.GetNumberOfPoints()):
+        temperature.InsertNextValue(300 + 10 * b + 20 * t + grid.GetPoint(p)[0])
+    grid.GetPointData().AddArray(temperature)
+    pressure = vtkDoubleArray()
+    pressure.SetName("pressure")
+    block_ids = vtkIntArray()
+    block_ids.SetName("ElementBlockIds")
+    for c in range(grid.GetNumberOfCells()):
+        pressure.InsertNextValue(1e5 * (1 + b) + 1e3 * t + c)
+        block_ids.InsertNextValue(10 * (b + 1))
+    grid.GetCellData().AddArray(pressure)
+    grid.GetCellData().AddArray(block_ids)
+    nodes = vtkIdTypeArray()
+    nodes.SetName("GlobalNodeId")
+    for p in range(grid.GetNumberOfPoints()):
+        nodes.InsertNextValue(1 + p + b * grid.GetNumberOfPoints())
+    grid.GetPointData().SetGlobalIds(nodes)
+    elements = vtkIdTypeArray()
+    elements.SetName("GlobalElementId")
+    for c in range(grid.GetNumberOfCells()):
+        elements.InsertNextValue(1 + c + b * grid.GetNumberOfCells())
+    grid.GetCellData().SetGlobalIds(elements)
+    info = vtkDoubleArray()
+    info.SetName("loadfactor")
+    info.InsertNextValue(1.0 + t)
+    grid.GetFieldData().AddArray(info)
+    return grid
+
+
+def write_fe_file(path):
+    """The three element blocks over FE_TIMES, written with ParaView's Exodus writer."""
+    from vtkmodules.util.vtkAlgorithm import VTKPythonAlgorithmBase
+    from vtkmodules.vtkCommonDataModel import vtkDataObject, vtkMultiBlockDataSet
+    from vtkmodules.vtkCommonExecutionModel import vtkStreamingDemandDrivenPipeline as SDDP
+    from vtkmodules.vtkIOExodus import vtkExodusIIWriter
+
+    class TimeSeries(VTKPythonAlgorithmBase):
+        def __init__(self):
+            super().__init__(nInputPorts=0, nOutputPorts=1, outputType="vtkMultiBlockDataSet")
+
+        def RequestInformation(self, request, inInfo, outInfo):
+            info = outInfo.GetInformationObject(0)
+            info.Remove(SDDP.TIME_STEPS())
+            for t in FE_TIMES:
+                info.Append(SDDP.TIME_STEPS(), t)
+            info.Set(SDDP.TIME_RANGE(), [FE_TIMES[0], FE_TIMES[-1]], 2)
+            return 1
+
+        def RequestData(self, request, inInfo, outInfo):
+            info = outInfo.GetInformationObject(0)
+            t = info.Get(SDDP.UPDATE_TIME_STEP()) if info.Has(SDDP.UPDATE_TIME_STEP()) else 0.0
+            out = vtkMultiBlockDataSet.GetData(outInfo)
+            for b, name in enumerate(FE_BLOCK_NAMES):
+                out.SetBlock(b, fe_block(b, t))
+                out.GetMetaData(b).Set(vtkMultiBlockDataSet.NAME(), name)
+            out.GetInformation().Set(vtkDataObject.DATA_TIME_STEP(), t)
+            return 1
+
+    source = TimeSeries()
+    writer = vtkExodusIIWriter()
+    writer.SetInputConnection(source.GetOutputPort())
+    writer.SetFileName(path)
+    writer.WriteAllTimeStepsOn()
+    writer.Write()
