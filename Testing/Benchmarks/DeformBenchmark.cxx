@@ -28,6 +28,9 @@
 //         point, LBS and DQS, vs vtkWeightedTransformFilter on the same float weights and
 //         transforms (its transform-index form for 4 influences, dense for 20)
 //         (default 1M points)
+//   multiblock: a cage (mean value, 322 vertices) animated over 20 frames on the input as
+//         one block and split into 10 blocks: bind, time per frame, binds in all, the
+//         ratio per frame and the agreement (default 1M points in a ball)
 //   bbw:  bounded biharmonic skinning weights (vtkSkinningWeights) on the tetrahedralised
 //         --mesh surface (needs TetGen) with 10 point handles and with a 20-bone skeleton:
 //         TetGen time, weights time, peak memory (VmHWM growth), CPU/wall; VTK has no
@@ -69,6 +72,7 @@
 #include "vtkMath.h"
 #include "vtkSphereSource.h"
 #include "vtkMinimalStandardRandomSequence.h"
+#include "vtkMultiBlockDataSet.h"
 #include "vtkNew.h"
 #include "vtkPointData.h"
 #include "vtkPoints.h"
@@ -574,6 +578,107 @@ void BenchmarkCage(vtkPointSet* input, const std::string& label, int cores, bool
               "points) per second of re-deform; x copy: the re-deform's share of the bandwidth\n"
               "of a threaded copy of as many bytes (1.00 = as fast as a copy); x VTK: VTK's\n"
               "time over ours; vs VTK: largest distance from vtkDeformPointSet's points.\n");
+}
+// A composite input over an animated cage: the 1M-point ball as one block and split into
+// `blocks` blocks (contiguous index ranges), deformed by a 322-vertex cage over `frames`
+// frames; the time per frame of each, their ratio, the binds done, and the agreement.
+void BenchmarkMultiblock(vtkIdType n, int blocks, int frames, int cores)
+{
+  auto ball = MakeBall(n);
+  double bounds[6];
+  ball->GetBounds(bounds);
+  vtkNew<vtkPolyData> rest, moved;
+  MakeCage(bounds, rest, moved);
+  // Frame f's cage: rest + (f / frames) (moved - rest).
+  std::vector<vtkSmartPointer<vtkPolyData>> cages;
+  for (int f = 1; f <= frames; ++f)
+  {
+    auto cage = vtkSmartPointer<vtkPolyData>::New();
+    cage->DeepCopy(rest);
+    const double t = static_cast<double>(f) / frames;
+    for (vtkIdType i = 0; i < cage->GetNumberOfPoints(); ++i)
+    {
+      double a[3], b[3];
+      rest->GetPoint(i, a);
+      moved->GetPoint(i, b);
+      cage->GetPoints()->SetPoint(
+        i, a[0] + t * (b[0] - a[0]), a[1] + t * (b[1] - a[1]), a[2] + t * (b[2] - a[2]));
+    }
+    cages.push_back(cage);
+  }
+  vtkNew<vtkMultiBlockDataSet> split;
+  split->SetNumberOfBlocks(blocks);
+  for (int b = 0; b < blocks; ++b)
+  {
+    const vtkIdType first = n * b / blocks, last = n * (b + 1) / blocks;
+    vtkNew<vtkPoints> points;
+    points->SetDataTypeToFloat();
+    points->SetNumberOfPoints(last - first);
+    for (vtkIdType i = first; i < last; ++i)
+    {
+      points->SetPoint(i - first, ball->GetPoint(i));
+    }
+    vtkNew<vtkPolyData> block;
+    block->SetPoints(points);
+    split->SetBlock(b, block);
+  }
+  std::printf("\nMultiblock: %lld points (float) as 1 block and as %d blocks, a %lld-vertex "
+              "cage (mean value coordinates) animated over %d frames, %d cores, backend %s\n",
+    static_cast<long long>(n), blocks, static_cast<long long>(rest->GetNumberOfPoints()), frames,
+    cores, vtkSMPTools::GetBackend());
+  std::printf("%-12s %10s %12s %14s %8s\n", "input", "bind", "per frame", "binds in all", "x 1 block");
+  double oneBlockFrame = 0;
+  vtkSmartPointer<vtkPointSet> oneBlockResult;
+  vtkSmartPointer<vtkMultiBlockDataSet> splitResult;
+  for (int pass = 0; pass < 2; ++pass)
+  {
+    vtkNew<vtkCageDeformation> filter;
+    filter->SetMemoryBudget(1e6);
+    filter->SetInputData(0, pass == 0 ? static_cast<vtkDataObject*>(ball) : split.GetPointer());
+    filter->SetInputData(1, rest);
+    filter->SetInputData(2, cages.front());
+    const double bind = Seconds([&] { filter->Update(); });
+    const double all = Seconds([&] {
+      for (int f = 1; f < frames; ++f)
+      {
+        filter->SetInputData(2, cages[f]);
+        filter->Update();
+      }
+    });
+    const double frame = all / (frames - 1);
+    if (pass == 0)
+    {
+      oneBlockFrame = frame;
+      oneBlockResult = vtkSmartPointer<vtkPolyData>::New();
+      oneBlockResult->DeepCopy(filter->GetOutputDataObject(0));
+    }
+    else
+    {
+      splitResult = vtkSmartPointer<vtkMultiBlockDataSet>::New();
+      splitResult->DeepCopy(filter->GetOutputDataObject(0));
+    }
+    std::printf("%-12s %9.3fs %11.4fs %14lld %7.2fx\n", pass == 0 ? "1 block" : "blocks", bind,
+      frame, static_cast<long long>(filter->GetBindCount()), frame / oneBlockFrame);
+  }
+  // The same points, block by block.
+  double worst = 0;
+  vtkIdType compared = 0;
+  for (int b = 0; b < blocks; ++b)
+  {
+    auto* leaf = vtkPointSet::SafeDownCast(splitResult->GetBlock(b));
+    const vtkIdType first = n * b / blocks;
+    for (vtkIdType i = 0; leaf && i < leaf->GetNumberOfPoints(); ++i, ++compared)
+    {
+      double x[3], y[3];
+      leaf->GetPoint(i, x);
+      oneBlockResult->GetPoint(first + i, y);
+      worst = std::max(worst, std::sqrt(vtkMath::Distance2BetweenPoints(x, y)));
+    }
+  }
+  std::printf("bind: the first update (coordinates of every point); per frame: the mean of the\n"
+              "next %d updates (only the cage moves); x 1 block: per frame over the one-block\n"
+              "input's; agreement: %lld of %lld points compared, largest distance %.1e.\n",
+    frames - 1, static_cast<long long>(compared), static_cast<long long>(n), worst);
 }
 // An axis-aligned lattice of r^3 control points around `bounds` (2% padding), and the same
 // lattice with every control point displaced smoothly (a sine wave).
@@ -1358,7 +1463,7 @@ int main(int argc, char* argv[])
   {
     const std::string arg = argv[i];
     if (arg == "barr" || arg == "rbf" || arg == "cage" || arg == "ffd" || arg == "wire" ||
-      arg == "cagebuilder" || arg == "skin" || arg == "bbw" || arg == "all")
+      arg == "cagebuilder" || arg == "skin" || arg == "bbw" || arg == "multiblock" || arg == "all")
     {
       which = arg;
     }
@@ -1411,6 +1516,10 @@ int main(int argc, char* argv[])
     }
     auto ball = MakeBall(sizes.empty() ? 1000000 : sizes.front());
     BenchmarkCage(ball, "a random point cloud in a ball (float)", cores, true);
+  }
+  if (which == "multiblock" || which == "all")
+  {
+    BenchmarkMultiblock(sizes.empty() ? 1000000 : sizes.front(), 10, 20, cores);
   }
   if (which == "wire" || which == "all")
   {
