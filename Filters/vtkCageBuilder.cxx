@@ -9,6 +9,8 @@
 #include "vtkCell.h"
 #include "vtkCellArray.h"
 #include "vtkCellArrayIterator.h"
+#include "vtkCompositeDataIterator.h"
+#include "vtkCompositeDataSet.h"
 #include "vtkDoubleArray.h"
 #include "vtkFieldData.h"
 #include "vtkIdList.h"
@@ -54,6 +56,8 @@ bool vtkCageBuilder::HasCGAL()
 int vtkCageBuilder::FillInputPortInformation(int, vtkInformation* info)
 {
   info->Set(vtkAlgorithm::INPUT_REQUIRED_DATA_TYPE(), "vtkPointSet");
+  // A composite dataset gets one cage around all its blocks.
+  info->Append(vtkAlgorithm::INPUT_REQUIRED_DATA_TYPE(), "vtkCompositeDataSet");
   return 1;
 }
 
@@ -125,7 +129,7 @@ void AddValue(vtkFieldData* fd, const char* name, T value)
 int vtkCageBuilder::RequestData(
   vtkInformation*, vtkInformationVector** inputVector, vtkInformationVector* outputVector)
 {
-  vtkPointSet* input = vtkPointSet::GetData(inputVector[0], 0);
+  vtkDataObject* input = vtkDataObject::GetData(inputVector[0], 0);
   vtkPolyData* output = vtkPolyData::GetData(outputVector, 0);
   if (!output)
   {
@@ -146,12 +150,39 @@ int vtkCageBuilder::RequestData(
 #else
   // The whole input (every rank's piece), in canonical form: the cage does not depend on
   // the order or the partition of the points.
+  // Every block of a composite input, one after the other.
+  std::vector<vtkPointSet*> leaves;
+  if (auto* composite = vtkCompositeDataSet::SafeDownCast(input))
+  {
+    vtkSmartPointer<vtkCompositeDataIterator> it =
+      vtkSmartPointer<vtkCompositeDataIterator>::Take(composite->NewIterator());
+    for (it->InitTraversal(); !it->IsDoneWithTraversal(); it->GoToNextItem())
+    {
+      if (auto* leaf = vtkPointSet::SafeDownCast(it->GetCurrentDataObject()))
+      {
+        leaves.push_back(leaf);
+      }
+    }
+  }
+  else if (auto* single = vtkPointSet::SafeDownCast(input))
+  {
+    leaves.push_back(single);
+  }
   Eigen::MatrixX3d localPoints(0, 3);
   Eigen::MatrixXi localTriangles(0, 3);
-  if (input && input->GetNumberOfPoints() > 0)
+  for (vtkPointSet* leaf : leaves)
   {
-    localPoints = deform::PointsToEigen(input);
-    localTriangles = InputTriangles(input);
+    if (leaf->GetNumberOfPoints() == 0)
+    {
+      continue;
+    }
+    const Eigen::MatrixX3d points = deform::PointsToEigen(leaf);
+    const Eigen::MatrixX3i triangles = InputTriangles(leaf);
+    const Eigen::Index p0 = localPoints.rows(), t0 = localTriangles.rows();
+    localPoints.conservativeResize(p0 + points.rows(), 3);
+    localPoints.bottomRows(points.rows()) = points;
+    localTriangles.conservativeResize(t0 + triangles.rows(), 3);
+    localTriangles.bottomRows(triangles.rows()) = triangles.array() + static_cast<int>(p0);
   }
   const deform::CanonicalMesh whole =
     deform::GatherCanonicalMesh(parallel, localPoints, localTriangles);

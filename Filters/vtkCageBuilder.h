@@ -26,7 +26,8 @@
  * from an input point to the cage, absolute units), CageRequiredClearance and CageIsValid
  * (1 or 0).
  *
- * Input: any vtkPointSet. The triangles of its 2D cells (polygons and strips of a
+ * Input: any vtkPointSet, or a composite dataset of them (one cage around all the
+ * blocks). The triangles of its 2D cells (polygons and strips of a
  * vtkPolyData, 2D cells of other point sets; polygons are fan-triangulated) are wrapped
  * when it has some, with its other points; otherwise its points (point clouds, vertex and
  * line cells). Soups, duplicated and non-manifold faces are fine.

@@ -16,6 +16,8 @@
 
 #include "vtkCell.h"
 #include "vtkCellArray.h"
+#include "vtkCompositeDataIterator.h"
+#include "vtkCompositeDataSet.h"
 #include "vtkMultiProcessController.h"
 #include "vtkStreamingDemandDrivenPipeline.h"
 #include "vtkCellData.h"
@@ -267,35 +269,106 @@ Eigen::MatrixX3i TrianglesOf(vtkPointSet* input, std::vector<vtkIdType>& sources
   return result;
 }
 
-// The whole input, every rank's piece, in canonical form (deform::Canonicalize): its 3D
-// cells as tetrahedra (a vtkUnstructuredGrid), else its 2D cells as triangles (a
-// vtkPolyData), else its points; with the region array, if named. `rows` receives the row
-// of each of this rank's points. Collective when `parallel` is not null.
-vtkSmartPointer<vtkPointSet> WholeInput(vtkMultiProcessController* parallel, vtkPointSet* input,
-  const std::string& regionName, bool cellRegions, std::vector<Eigen::Index>& rows)
+// The whole input, every block of every rank's piece, in canonical form
+// (deform::Canonicalize): its 3D cells as tetrahedra (a vtkUnstructuredGrid), else its 2D
+// cells as triangles (a vtkPolyData), else its points; with the region array, if named.
+// `rows` receives the row of each point of `leaves`, one leaf after the other. Collective
+// when `parallel` is not null.
+vtkSmartPointer<vtkPointSet> WholeInput(vtkMultiProcessController* parallel,
+  const std::vector<vtkPointSet*>& leaves, const std::string& regionName, bool cellRegions,
+  std::vector<Eigen::Index>& rows)
 {
-  const Eigen::MatrixX3d points =
-    input->GetNumberOfPoints() > 0 ? deform::PointsToEigen(input) : Eigen::MatrixX3d(0, 3);
-  std::vector<vtkIdType> tetSources;
-  std::vector<vtkIdType> triangleSources;
-  const Eigen::MatrixX4i tets = VolumeTetrahedra(input, &tetSources);
-  const Eigen::MatrixX3i triangles = TrianglesOf(input, triangleSources);
+  // This rank's blocks, one after the other: points, tetrahedra, triangles, and the region
+  // id of every point, tetrahedron and triangle (from the cell each came from).
+  std::vector<Eigen::Vector3d> points;
+  std::vector<std::array<int, 4>> tets;
+  std::vector<std::array<int, 3>> triangles;
+  std::vector<double> pointRegions, tetRegions, triangleRegions;
+  long long missing = 0; // a non-empty block without the region array
+  for (vtkPointSet* leaf : leaves)
+  {
+    const int offset = static_cast<int>(points.size());
+    const vtkIdType n = leaf->GetNumberOfPoints();
+    for (vtkIdType i = 0; i < n; ++i)
+    {
+      double x[3];
+      leaf->GetPoint(i, x);
+      points.emplace_back(x[0], x[1], x[2]);
+    }
+    std::vector<vtkIdType> tetSources;
+    std::vector<vtkIdType> triangleSources;
+    const Eigen::MatrixX4i leafTets = VolumeTetrahedra(leaf, &tetSources);
+    const Eigen::MatrixX3i leafTriangles = TrianglesOf(leaf, triangleSources);
+    for (Eigen::Index t = 0; t < leafTets.rows(); ++t)
+    {
+      tets.push_back({ offset + leafTets(t, 0), offset + leafTets(t, 1), offset + leafTets(t, 2),
+        offset + leafTets(t, 3) });
+    }
+    for (Eigen::Index t = 0; t < leafTriangles.rows(); ++t)
+    {
+      triangles.push_back(
+        { offset + leafTriangles(t, 0), offset + leafTriangles(t, 1), offset + leafTriangles(t, 2) });
+    }
+    if (regionName.empty())
+    {
+      continue;
+    }
+    vtkDataArray* region = cellRegions ? leaf->GetCellData()->GetArray(regionName.c_str())
+                                       : leaf->GetPointData()->GetArray(regionName.c_str());
+    if (!region)
+    {
+      missing = n > 0 ? 1 : missing;
+      continue;
+    }
+    if (cellRegions)
+    {
+      for (vtkIdType c : tetSources)
+      {
+        tetRegions.push_back(region->GetComponent(c, 0));
+      }
+      for (vtkIdType c : triangleSources)
+      {
+        triangleRegions.push_back(region->GetComponent(c, 0));
+      }
+    }
+    else
+    {
+      for (vtkIdType i = 0; i < n; ++i)
+      {
+        pointRegions.push_back(region->GetComponent(i, 0));
+      }
+    }
+  }
+
   // One kind of cell for all ranks: tetrahedra if any rank has some.
   const long long k = deform::MaximumOverRanks(
-    parallel, tets.rows() > 0 ? 4 : (triangles.rows() > 0 ? 3 : 0));
-  Eigen::MatrixXi cells(0, k);
-  const std::vector<vtkIdType>* sources = nullptr;
-  if (k == 4 && tets.rows() > 0)
+    parallel, !tets.empty() ? 4 : (!triangles.empty() ? 3 : 0));
+  Eigen::MatrixX3d localPoints(static_cast<Eigen::Index>(points.size()), 3);
+  for (std::size_t i = 0; i < points.size(); ++i)
   {
-    cells = tets;
-    sources = &tetSources;
+    localPoints.row(static_cast<Eigen::Index>(i)) = points[i].transpose();
+  }
+  Eigen::MatrixXi cells(0, k);
+  const std::vector<double>* cellRegionValues = nullptr;
+  if (k == 4)
+  {
+    cells.resize(static_cast<Eigen::Index>(tets.size()), 4);
+    for (std::size_t t = 0; t < tets.size(); ++t)
+    {
+      cells.row(static_cast<Eigen::Index>(t)) << tets[t][0], tets[t][1], tets[t][2], tets[t][3];
+    }
+    cellRegionValues = &tetRegions;
   }
   else if (k == 3)
   {
-    cells = triangles;
-    sources = &triangleSources;
+    cells.resize(static_cast<Eigen::Index>(triangles.size()), 3);
+    for (std::size_t t = 0; t < triangles.size(); ++t)
+    {
+      cells.row(static_cast<Eigen::Index>(t)) << triangles[t][0], triangles[t][1], triangles[t][2];
+    }
+    cellRegionValues = &triangleRegions;
   }
-  const deform::CanonicalMesh mesh = deform::GatherCanonicalMesh(parallel, points, cells, &rows);
+  const deform::CanonicalMesh mesh = deform::GatherCanonicalMesh(parallel, localPoints, cells, &rows);
 
   vtkSmartPointer<vtkPointSet> whole;
   vtkNew<vtkPoints> wholePoints;
@@ -334,19 +407,13 @@ vtkSmartPointer<vtkPointSet> WholeInput(vtkMultiProcessController* parallel, vtk
     whole = surface;
   }
 
-  // The region ids: gathered in the order of the points (or cells), then put in place.
+  // The region ids, gathered in the order of the points (or cells), then put in place.
   if (!regionName.empty())
   {
-    vtkDataArray* region = cellRegions ? input->GetCellData()->GetArray(regionName.c_str())
-                                       : input->GetPointData()->GetArray(regionName.c_str());
-    const vtkIdType count = cellRegions ? cells.rows() : input->GetNumberOfPoints();
-    const long long missing =
-      deform::MaximumOverRanks(parallel, !region && input->GetNumberOfPoints() > 0 ? 1 : 0);
-    std::vector<double> local;
-    for (vtkIdType i = 0; region && i < count; ++i)
-    {
-      local.push_back(region->GetComponent(cellRegions ? (*sources)[i] : i, 0));
-    }
+    missing = deform::MaximumOverRanks(parallel, missing);
+    static const std::vector<double> none;
+    const std::vector<double>& local =
+      cellRegions ? (cellRegionValues ? *cellRegionValues : none) : pointRegions;
     const std::vector<double> all = deform::GatherOnAllRanks(parallel, local);
     const std::vector<Eigen::Index>& map = cellRegions ? mesh.CellMap : mesh.PointMap;
     if (!missing && all.size() == map.size())
@@ -416,6 +483,8 @@ int vtkSkinningWeights::FillInputPortInformation(int port, vtkInformation* info)
   if (port == 0)
   {
     info->Set(vtkAlgorithm::INPUT_REQUIRED_DATA_TYPE(), "vtkPointSet");
+    // A composite dataset: one domain for all its blocks.
+    info->Append(vtkAlgorithm::INPUT_REQUIRED_DATA_TYPE(), "vtkCompositeDataSet");
   }
   else
   {
@@ -442,29 +511,83 @@ int vtkSkinningWeights::ComputeInputUpdateExtent(
 }
 
 //------------------------------------------------------------------------------
+int vtkSkinningWeights::FillOutputPortInformation(int, vtkInformation* info)
+{
+  // A point set, or a composite dataset of them: RequestDataObject makes the concrete type.
+  info->Set(vtkDataObject::DATA_TYPE_NAME(), "vtkDataObject");
+  return 1;
+}
+
+//------------------------------------------------------------------------------
+int vtkSkinningWeights::RequestDataObject(
+  vtkInformation*, vtkInformationVector** inputVector, vtkInformationVector* outputVector)
+{
+  // The output is of the input's type: a point set, or a composite dataset of them.
+  vtkDataObject* input = vtkDataObject::GetData(inputVector[0], 0);
+  if (!input)
+  {
+    return 0;
+  }
+  vtkInformation* outInfo = outputVector->GetInformationObject(0);
+  vtkDataObject* output = vtkDataObject::GetData(outInfo);
+  if (!output || !output->IsA(input->GetClassName()))
+  {
+    outInfo->Set(vtkDataObject::DATA_OBJECT(), vtk::TakeSmartPointer(input->NewInstance()));
+  }
+  return 1;
+}
+
+//------------------------------------------------------------------------------
 int vtkSkinningWeights::RequestData(
   vtkInformation*, vtkInformationVector** inputVector, vtkInformationVector* outputVector)
 {
-  vtkPointSet* input = vtkPointSet::GetData(inputVector[0], 0);
-  vtkPointSet* output = vtkPointSet::GetData(outputVector, 0);
+  vtkDataObject* input = vtkDataObject::GetData(inputVector[0], 0);
+  vtkDataObject* output = vtkDataObject::GetData(outputVector, 0);
   if (!input || !output)
   {
     return 0;
+  }
+  // The point sets of the input: itself, or every block of a composite one (one domain for
+  // all of them, so that the weights are continuous across blocks), and their outputs.
+  std::vector<vtkPointSet*> leaves;
+  std::vector<vtkSmartPointer<vtkPointSet>> outputs;
+  auto* composite = vtkCompositeDataSet::SafeDownCast(input);
+  if (composite)
+  {
+    auto* compositeOutput = vtkCompositeDataSet::SafeDownCast(output);
+    compositeOutput->CopyStructure(composite);
+    vtkSmartPointer<vtkCompositeDataIterator> it =
+      vtkSmartPointer<vtkCompositeDataIterator>::Take(composite->NewIterator());
+    for (it->InitTraversal(); !it->IsDoneWithTraversal(); it->GoToNextItem())
+    {
+      if (auto* leaf = vtkPointSet::SafeDownCast(it->GetCurrentDataObject()))
+      {
+        leaves.push_back(leaf);
+        outputs.push_back(vtk::TakeSmartPointer(leaf->NewInstance()));
+        compositeOutput->SetDataSet(it, outputs.back());
+      }
+    }
+  }
+  else if (auto* single = vtkPointSet::SafeDownCast(input))
+  {
+    leaves.push_back(single);
+    outputs.push_back(vtkPointSet::SafeDownCast(output));
   }
   // Communicate only when the pipeline asks for one piece of several. Every rank takes
   // part in the collective steps below, whatever its piece holds.
   vtkMultiProcessController* parallel =
     deform::ParallelControllerFor(this->Controller, outputVector->GetInformationObject(0));
-  vtkSmartPointer<vtkDataObject> handleObject = deform::ShareControl(
-    parallel, inputVector[1]->GetNumberOfInformationObjects() > 0 ? vtkDataObject::GetData(inputVector[1], 0) : nullptr);
+  vtkSmartPointer<vtkDataObject> handleObject = deform::ShareControl(parallel,
+    inputVector[1]->GetNumberOfInformationObjects() > 0 ? vtkDataObject::GetData(inputVector[1], 0)
+                                                         : nullptr);
   auto* handles = vtkPolyData::SafeDownCast(handleObject);
   this->UpdateProgress(0.0);
 
-  // The whole input (every rank's piece) in canonical form, so that the weights do not
-  // depend on the partition or the numbering; and where each local point is in it.
+  // The whole input (every block of every rank's piece) in canonical form, so that the
+  // weights do not depend on the partition or the numbering; and where each point is in it.
   std::vector<Eigen::Index> rows;
-  vtkSmartPointer<vtkPointSet> whole = WholeInput(
-    parallel, input, this->RegionArrayName, this->RegionAssociation == CELLS, rows);
+  vtkSmartPointer<vtkPointSet> whole =
+    WholeInput(parallel, leaves, this->RegionArrayName, this->RegionAssociation == CELLS, rows);
 
   // Rank 0 solves (alone in a serial run); every rank gets the weights of the whole.
   vtkNew<vtkPolyData> solved;
@@ -484,6 +607,11 @@ int vtkSkinningWeights::RequestData(
       parallel->Broadcast(solved, 0);
     }
   }
+  vtkDataArray* all = solved->GetFieldData()->GetArray("SkinningWeights");
+  if (error.empty() && (!all || all->GetNumberOfTuples() != whole->GetNumberOfPoints()))
+  {
+    error = "The solved weights were lost on their way to this rank.";
+  }
   if (!error.empty())
   {
     if (error != "aborted" && solves)
@@ -494,40 +622,39 @@ int vtkSkinningWeights::RequestData(
     return 1;
   }
 
-  // The weights of this rank's points.
-  vtkDataArray* all = solved->GetFieldData()->GetArray("SkinningWeights");
-  const vtkIdType numPoints = input->GetNumberOfPoints();
-  if (!all || all->GetNumberOfTuples() != whole->GetNumberOfPoints())
+  // The weights of each block's points, and the diagnostics in its field data.
+  std::size_t row = 0;
+  for (std::size_t b = 0; b < leaves.size(); ++b)
   {
-    vtkErrorMacro(<< "The solved weights were lost on their way to this rank.");
-    output->Initialize();
-    return 1;
-  }
-  vtkNew<vtkDoubleArray> array;
-  array->SetName("SkinningWeights");
-  array->SetNumberOfComponents(all->GetNumberOfComponents());
-  for (int j = 0; j < all->GetNumberOfComponents(); ++j)
-  {
-    array->SetComponentName(j, all->GetComponentName(j));
-  }
-  array->SetNumberOfTuples(numPoints);
-  for (vtkIdType i = 0; i < numPoints; ++i)
-  {
-    array->SetTuple(i, all->GetTuple(rows[static_cast<std::size_t>(i)]));
-  }
-  output->ShallowCopy(input);
-  output->GetPointData()->AddArray(array);
-  vtkNew<vtkFieldData> field;
-  field->ShallowCopy(input->GetFieldData());
-  for (int a = 0; a < solved->GetFieldData()->GetNumberOfArrays(); ++a)
-  {
-    vtkAbstractArray* diagnostic = solved->GetFieldData()->GetAbstractArray(a);
-    if (diagnostic != all)
+    vtkPointSet* leaf = leaves[b];
+    vtkPointSet* out = outputs[b];
+    const vtkIdType numPoints = leaf->GetNumberOfPoints();
+    vtkNew<vtkDoubleArray> array;
+    array->SetName("SkinningWeights");
+    array->SetNumberOfComponents(all->GetNumberOfComponents());
+    for (int j = 0; j < all->GetNumberOfComponents(); ++j)
     {
-      field->AddArray(diagnostic);
+      array->SetComponentName(j, all->GetComponentName(j));
     }
+    array->SetNumberOfTuples(numPoints);
+    for (vtkIdType i = 0; i < numPoints; ++i)
+    {
+      array->SetTuple(i, all->GetTuple(rows[row++]));
+    }
+    out->ShallowCopy(leaf);
+    out->GetPointData()->AddArray(array);
+    vtkNew<vtkFieldData> field;
+    field->ShallowCopy(leaf->GetFieldData());
+    for (int a = 0; a < solved->GetFieldData()->GetNumberOfArrays(); ++a)
+    {
+      vtkAbstractArray* diagnostic = solved->GetFieldData()->GetAbstractArray(a);
+      if (diagnostic != all)
+      {
+        field->AddArray(diagnostic);
+      }
+    }
+    out->SetFieldData(field);
   }
-  output->SetFieldData(field);
   this->UpdateProgress(1.0);
   return 1;
 }

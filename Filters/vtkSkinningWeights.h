@@ -42,6 +42,14 @@
  * The weights at the input's points are those of their mesh nodes (every input point is a
  * node in all three cases).
  *
+ * The input is first put in a canonical form (points sorted, each position once, cells
+ * once; 2D cells of any point set count as a surface), so the weights do not depend on the
+ * numbering. A composite input (multiblock, partitioned) is one domain made of all its
+ * blocks, and every block gets the weights of its points. In a distributed run (the
+ * pipeline asks for one piece of several) every rank's piece is gathered in that form, rank
+ * 0 solves on the whole domain and every rank gets the weights of its own points: the
+ * serial weights, whatever the number of ranks.
+ *
  * Output: the input (shallow copy, all arrays kept) with the point array SkinningWeights,
  * one component per handle named after the handle; MaximumInfluences k > 0 keeps the k
  * largest weights per point and renormalises. Field data (diagnostics):
@@ -164,6 +172,8 @@ protected:
   ~vtkSkinningWeights() override;
 
   int FillInputPortInformation(int port, vtkInformation* info) override;
+  int FillOutputPortInformation(int port, vtkInformation* info) override;
+  int RequestDataObject(vtkInformation*, vtkInformationVector**, vtkInformationVector*) override;
   int ComputeInputUpdateExtent(
     vtkInformation*, vtkInformationVector**, vtkInformationVector*) override;
   int RequestData(vtkInformation*, vtkInformationVector**, vtkInformationVector*) override;

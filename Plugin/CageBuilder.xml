@@ -27,7 +27,8 @@
         <Documentation>
           The data to enclose: its 2D cells' triangles (polygons are triangulated) and all
           its points; a point cloud or vertex or line cells: its points. Soups,
-          non-manifold and duplicated faces are fine.
+          non-manifold and duplicated faces are fine. The blocks of a multiblock or
+          partitioned input, and the pieces of all ranks, are enclosed by one cage.
         </Documentation>
       </InputProperty>
       <DoubleVectorProperty name="Alpha" command="SetAlpha" number_of_elements="1"

@@ -27,7 +27,9 @@
         <InputArrayDomain name="input_array" optional="1" />
         <Documentation>
           The shape to compute the weights on: a closed surface, a volume mesh, an open
-          surface or a point cloud.
+          surface or a point cloud. The blocks of a multiblock or partitioned input, and
+          the pieces of all ranks, are one domain: the weights are solved once, on all of
+          them together, and are continuous across the blocks.
         </Documentation>
       </InputProperty>
       <InputProperty name="Handles" command="SetInputConnection" port_index="1">

@@ -7,6 +7,8 @@
 #include "SkinningTestUtilities.h"
 #include "vtkTestControlTranslation.h"
 
+#include "vtkAppendPolyData.h"
+#include "vtkCageBuilder.h"
 #include "vtkCageDeformation.h"
 #include "vtkCellArray.h"
 #include "vtkCompositeDataIterator.h"
@@ -15,6 +17,7 @@
 #include "vtkDoubleArray.h"
 #include "vtkFieldData.h"
 #include "vtkInformation.h"
+#include "vtkIdList.h"
 #include "vtkIntArray.h"
 #include "vtkLatticeBuilder.h"
 #include "vtkLatticeDeformation.h"
@@ -23,7 +26,9 @@
 #include "vtkPartitionedDataSetCollection.h"
 #include "vtkPointData.h"
 #include "vtkRBFDeformation.h"
+#include "vtkSelectEnclosedPoints.h"
 #include "vtkSkinningDeformation.h"
+#include "vtkSkinningWeights.h"
 #include "vtkSphereSource.h"
 #include "vtkStructuredGrid.h"
 #include "vtkWireDeformation.h"
@@ -612,4 +617,126 @@ TEST(CompositeBinding, ConstraintArrayCentresComeFromEveryBlock)
   wholeOut->GetPoint(handle, top);
   whole->GetPoint(handle, topIn);
   EXPECT_NEAR(top[2] - topIn[2], 0.3, 1e-9);
+}
+
+TEST(CompositeBinding, CageBuilderBuildsOneCageAroundEveryBlock)
+{
+  if (!vtkCageBuilder::HasCGAL())
+  {
+    GTEST_SKIP() << "built without CGAL";
+  }
+  const double a[3] = { -0.4, 0, 0 };
+  const double b[3] = { 0.4, 0.1, 0 };
+  vtkNew<vtkMultiBlockDataSet> blocks;
+  blocks->SetNumberOfBlocks(2);
+  blocks->SetBlock(0, Ball(a, 0.3, 16));
+  blocks->SetBlock(1, Ball(b, 0.25, 16));
+  vtkNew<vtkAppendPolyData> append;
+  append->AddInputData(vtkPolyData::SafeDownCast(blocks->GetBlock(0)));
+  append->AddInputData(vtkPolyData::SafeDownCast(blocks->GetBlock(1)));
+  append->Update();
+  auto build = [](vtkDataObject* input) {
+    vtkNew<vtkCageBuilder> builder;
+    builder->SetInputData(input);
+    builder->SetTargetNumberOfVertices(80);
+    builder->Update();
+    auto cage = vtkSmartPointer<vtkPolyData>::New();
+    cage->DeepCopy(builder->GetOutput());
+    return cage;
+  };
+  auto fromBlocks = build(blocks);
+  auto fromOne = build(append->GetOutput());
+  ASSERT_GT(fromBlocks->GetNumberOfPoints(), 3);
+  EXPECT_EQ(fromBlocks->GetNumberOfPolys(), fromOne->GetNumberOfPolys());
+  EXPECT_EQ(MaxPointDistance(fromBlocks, fromOne), 0.0) << "the cage of the blocks appended";
+  // Every point of both blocks is inside it.
+  for (int k = 0; k < 2; ++k)
+  {
+    vtkNew<vtkSelectEnclosedPoints> inside;
+    inside->SetInputData(blocks->GetBlock(k));
+    inside->SetSurfaceData(fromBlocks);
+    inside->Update();
+    vtkIdType outside = 0;
+    for (vtkIdType i = 0; i < LeafOf(blocks, k)->GetNumberOfPoints(); ++i)
+    {
+      outside += inside->IsInside(i) ? 0 : 1;
+    }
+    EXPECT_EQ(outside, 0) << "block " << k;
+  }
+}
+
+TEST(CompositeBinding, SkinningWeightsSolveOnceOnTheWholeOfTheBlocks)
+{
+  if (!vtkSkinningWeights::HasTetGen())
+  {
+    GTEST_SKIP() << "built without TetGen";
+  }
+  // A closed cylinder and the same cylinder cut into two blocks by z (the cells of each
+  // half, with all points): one domain, so the same weights at the same points.
+  auto cylinder = deformtest::ClosedCylinder(0.5, 4, 17, 12);
+  auto handles = deformtest::TwoBoneSkeleton();
+  auto half = [&](bool top) {
+    auto part = vtkSmartPointer<vtkPolyData>::New();
+    part->SetPoints(cylinder->GetPoints());
+    vtkNew<vtkCellArray> polys;
+    vtkNew<vtkIdList> ids;
+    for (vtkIdType c = 0; c < cylinder->GetNumberOfCells(); ++c)
+    {
+      cylinder->GetCellPoints(c, ids);
+      double centre = 0;
+      for (vtkIdType k = 0; k < ids->GetNumberOfIds(); ++k)
+      {
+        centre += cylinder->GetPoint(ids->GetId(k))[2] / ids->GetNumberOfIds();
+      }
+      if ((centre > 2.0) == top)
+      {
+        polys->InsertNextCell(ids);
+      }
+    }
+    part->SetPolys(polys);
+    return part;
+  };
+  vtkNew<vtkMultiBlockDataSet> blocks;
+  blocks->SetNumberOfBlocks(2);
+  blocks->SetBlock(0, half(false));
+  blocks->SetBlock(1, half(true));
+  auto solve = [&](vtkDataObject* input) {
+    vtkNew<vtkSkinningWeights> weights;
+    weights->SetInputData(0, input);
+    weights->SetInputData(1, handles);
+    weights->SetEdgeLength(0.1);
+    vtkNew<MessageObserver> messages;
+    messages->Watch(weights);
+    weights->Update();
+    EXPECT_TRUE(messages->Errors.empty()) << (messages->Errors.empty() ? "" : messages->Errors[0]);
+    auto out = vtk::TakeSmartPointer(weights->GetOutputDataObject(0)->NewInstance());
+    out->DeepCopy(weights->GetOutputDataObject(0));
+    return out;
+  };
+  vtkSmartPointer<vtkDataObject> wholeOutput = solve(cylinder);
+  vtkSmartPointer<vtkDataObject> splitOutput = solve(blocks);
+  auto* whole = vtkPointSet::SafeDownCast(wholeOutput);
+  auto* split = vtkMultiBlockDataSet::SafeDownCast(splitOutput);
+  ASSERT_NE(whole, nullptr);
+  ASSERT_NE(split, nullptr);
+  vtkDataArray* reference = whole->GetPointData()->GetArray("SkinningWeights");
+  ASSERT_NE(reference, nullptr);
+  for (int k = 0; k < 2; ++k)
+  {
+    auto* leaf = LeafOf(split, k);
+    ASSERT_NE(leaf, nullptr);
+    vtkDataArray* w = leaf->GetPointData()->GetArray("SkinningWeights");
+    ASSERT_NE(w, nullptr) << "block " << k;
+    ASSERT_EQ(w->GetNumberOfTuples(), cylinder->GetNumberOfPoints());
+    double worst = 0;
+    for (vtkIdType i = 0; i < w->GetNumberOfTuples(); ++i)
+    {
+      for (int j = 0; j < 2; ++j)
+      {
+        worst = std::max(worst, std::abs(w->GetComponent(i, j) - reference->GetComponent(i, j)));
+      }
+    }
+    EXPECT_LT(worst, 1e-10) << "block " << k;
+    EXPECT_NE(leaf->GetFieldData()->GetArray("SkinningWeightsTetrahedra"), nullptr);
+  }
 }
