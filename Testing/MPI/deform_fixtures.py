@@ -29,7 +29,8 @@ def mesh(theta=48, phi=32):
 
     X0: the rest position (pairs distributed points with the serial ones);
     Marks: 2 (handle) above z = 0.3, 1 (pinned) below z = -0.3, else 0;
-    W: Shepard weights of the three point handles (3 components)."""
+    W: Shepard weights of the three point handles (3 components);
+    WB: the same weights, named for the three bones of skeleton()."""
     out = sphere(0.5, theta, phi)
     n = out.GetNumberOfPoints()
     x0 = vtkDoubleArray()
@@ -56,6 +57,12 @@ def mesh(theta=48, phi=32):
     out.GetPointData().AddArray(x0)
     out.GetPointData().AddArray(marks)
     out.GetPointData().AddArray(weights)
+    bone_weights = vtkDoubleArray()
+    bone_weights.DeepCopy(weights)
+    bone_weights.SetName("WB")
+    for k in range(3):
+        bone_weights.SetComponentName(k, "bone %d" % k)  # the names Deform gives bones
+    out.GetPointData().AddArray(bone_weights)
     return out
 
 
@@ -127,6 +134,40 @@ def handles(t=0.0):
         verts.InsertCellPoint(pts.InsertNextPoint(*[a + t * b for a, b in zip(p, d)]))
     out.SetPoints(pts)
     out.SetVerts(verts)
+    return out
+
+
+def skeleton():
+    """A chain of three bones (two-point lines) from the first point handle, rooted at
+    joint 0."""
+    out = vtkPolyData()
+    pts = vtkPoints()
+    pts.SetDataTypeToDouble()
+    for p in handle_points() + [(0.0, 0.35, 0.4)]:
+        pts.InsertNextPoint(*p)
+    lines = vtkCellArray()
+    for a in range(3):
+        lines.InsertNextCell(2)
+        lines.InsertCellPoint(a)
+        lines.InsertCellPoint(a + 1)
+    out.SetPoints(pts)
+    out.SetLines(lines)
+    return out
+
+
+BONE_ROTATIONS = [(0, 0.0, 0.0, 1.0, 20.0), (2, 1.0, 0.0, 0.0, 30.0)]
+
+
+def constraints(t=0.0):
+    """Four points of the input to drag with Lattice Direct Manipulation; moved, they reach
+    their targets."""
+    out = vtkPolyData()
+    pts = vtkPoints()
+    pts.SetDataTypeToDouble()
+    shifts = [(0.0, 0.0, 0.1), (0.05, 0.0, 0.0), (0.0, -0.08, 0.0), (0.0, 0.0, 0.0)]
+    for p, d in zip([(0.0, 0.0, 0.5), (0.5, 0.0, 0.0), (0.0, -0.5, 0.0), (0.0, 0.0, -0.5)], shifts):
+        pts.InsertNextPoint(*[a + t * b for a, b in zip(p, d)])
+    out.SetPoints(pts)
     return out
 
 

@@ -87,6 +87,40 @@ def main():
                          method="dual_quaternion", TransformVectors=0)
     pairing.compare(checks, "Skinning Deformation (weights array)", pieces(proxy, ranks), serial)
 
+    # --- Control objects made by Deform's own filters from controls on rank 0. ---------
+    lattice0 = structured_on_rank_zero("lattice(0.0)")
+    moved_lattice = LatticeDirectManipulation(Lattice=lattice0,  # noqa: F821
+                                              Constraints=on_rank_zero("constraints(0.0)"),
+                                              Targets=on_rank_zero("constraints(1.0)"))
+    proxy = LatticeDeformation(Input=distributed, Lattice=lattice0,  # noqa: F821
+                               DeformedLattice=moved_lattice, TransformVectors=0)
+    manipulation = deform.vtkLatticeDirectManipulation()
+    manipulation.SetInputData(0, F.lattice(0.0))
+    manipulation.SetInputData(1, F.constraints(0.0))
+    manipulation.SetInputData(2, F.constraints(1.0))
+    f = deform.vtkLatticeDeformation()
+    f.SetInputData(0, serial_mesh)
+    f.SetInputData(1, F.lattice(0.0))
+    f.SetInputData(2, run(manipulation))
+    f.TransformVectorsOff()
+    pairing.compare(checks, "Lattice Deformation (lattice from Lattice Direct Manipulation)",
+                    pieces(proxy, ranks), run(f))
+
+    skeleton0 = on_rank_zero("skeleton()")
+    rotations = [v for row in F.BONE_ROTATIONS for v in row]
+    posed = SkeletonPose(Input=skeleton0, BoneRotations=rotations)  # noqa: F821
+    proxy = SkinningDeformation(Input=distributed, Handles=skeleton0, PosedHandles=posed,  # noqa: F821
+                                WeightsArrayName="WB", Method="Dual Quaternion",
+                                TransformVectors=0)
+    pose = deform.vtkSkeletonPose()
+    pose.SetInputData(F.skeleton())
+    for row in F.BONE_ROTATIONS:
+        pose.AddBoneRotation(*row)
+    serial = deform.skin(serial_mesh, F.skeleton(), run(pose), weights="WB",
+                         method="dual_quaternion", TransformVectors=0)
+    pairing.compare(checks, "Skinning Deformation (bones posed by Skeleton Pose)",
+                    pieces(proxy, ranks), serial)
+
     # --- Filters that derive their control from the whole distributed input. ----------
     proxy = RBFHandleDeformation(Input=distributed, ConstraintArray="Marks",  # noqa: F821
                                  HandleTranslation=[0.05, 0.1, 0.2], TransformVectors=0)
