@@ -4,6 +4,8 @@
 #define DeformEigenAdapters_h
 
 #include "vtkPointSet.h"
+#include "vtkPoints.h"
+#include "vtkSmartPointer.h"
 
 #include <Eigen/Core>
 
@@ -21,6 +23,25 @@ inline Eigen::MatrixX3d PointsToEigen(vtkPointSet* ps)
     x.row(i) << p[0], p[1], p[2];
   }
   return x;
+}
+
+/**
+ * A shallow copy of `ps` (same cells and arrays) whose points are `x` (n x 3, one row per
+ * point of ps), in double precision. `ps` is not changed.
+ */
+inline vtkSmartPointer<vtkPointSet> WithPoints(vtkPointSet* ps, const Eigen::MatrixX3d& x)
+{
+  auto copy = vtkSmartPointer<vtkPointSet>::Take(ps->NewInstance());
+  copy->ShallowCopy(ps);
+  auto points = vtkSmartPointer<vtkPoints>::New();
+  points->SetDataTypeToDouble();
+  points->SetNumberOfPoints(x.rows());
+  for (Eigen::Index i = 0; i < x.rows(); ++i)
+  {
+    points->SetPoint(i, x(i, 0), x(i, 1), x(i, 2));
+  }
+  copy->SetPoints(points);
+  return copy;
 }
 } // namespace deform
 

@@ -184,6 +184,13 @@ int vtkCageBuilder::RequestData(
     localTriangles.conservativeResize(t0 + triangles.rows(), 3);
     localTriangles.bottomRows(triangles.rows()) = triangles.array() + static_cast<int>(p0);
   }
+  // Non-finite points would be merged or dropped by the canonical form: refuse them first
+  // (on every rank, when one has some).
+  if (deform::MaximumOverRanks(parallel, localPoints.allFinite() ? 0 : 1))
+  {
+    vtkErrorMacro(<< "The input has NaN or infinite point coordinates; fix its points.");
+    return 1;
+  }
   const deform::CanonicalMesh whole =
     deform::GatherCanonicalMesh(parallel, localPoints, localTriangles);
   if (whole.Points.rows() == 0)

@@ -19,6 +19,8 @@
 #include "vtkSMPTools.h"
 #include "vtkUnsignedCharArray.h"
 
+#include <Eigen/Geometry>
+
 #include <algorithm>
 #include <cmath>
 #include <atomic>
@@ -82,7 +84,15 @@ struct vtkCageDeformation::Internals
 {
   // The rest cage, prepared (the same for every block of a composite input).
   int Type = MEAN_VALUE;      // the coordinates bound
-  Eigen::MatrixX3d Rest;      // k x 3 rest cage vertices
+  // The coordinates are computed in a scale-free frame (the rest cage's bounding box
+  // centred and divided by its diagonal), so that they do not depend on the units: world
+  // x is (x - Centre) / Scale there. Mean value, harmonic and Green phi coefficients are
+  // invariant under that map; Green psi are in frame units, so the displacements of the
+  // scaled normals they multiply are scaled by Scale.
+  Eigen::RowVector3d Centre = Eigen::RowVector3d::Zero();
+  double Scale = 1.0;
+  Eigen::MatrixX3d RestWorld; // k x 3 rest cage vertices, world units
+  Eigen::MatrixX3d Rest;      // k x 3 rest cage vertices in the scale-free frame
   Eigen::MatrixX3i Triangles; // the cage triangulated, oriented outward
   Eigen::MatrixX3d RestNormals; // m x 3 unit face normals (Green)
   deform::MeanValueCage MeanValue; // the cage prepared for mean value coordinates
@@ -103,10 +113,17 @@ struct vtkCageDeformation::Internals
   std::vector<double> DX, DY, DZ;
   Eigen::MatrixX3d NodeDisplacement;
 
-  // The coefficients of x: MVC (k), or Green phi then psi (k + m). Returns whether x is
-  // inside the cage (only computed for Green, or when `needInside`).
-  bool Coefficients(const Eigen::Vector3d& x, Eigen::VectorXd& w, bool needInside) const
+  // A world position in the scale-free frame.
+  Eigen::Vector3d Local(const Eigen::Vector3d& world) const
   {
+    return (world - this->Centre.transpose()) / this->Scale;
+  }
+
+  // The coefficients of world position p: MVC (k), or Green phi then psi (k + m). Returns
+  // whether p is inside the cage (only computed for Green, or when `needInside`).
+  bool Coefficients(const Eigen::Vector3d& p, Eigen::VectorXd& w, bool needInside) const
+  {
+    const Eigen::Vector3d x = this->Local(p);
     if (this->Type == GREEN)
     {
       Eigen::VectorXd phi, psi;
@@ -127,20 +144,20 @@ struct vtkCageDeformation::Internals
       static_cast<std::size_t>(w.size()), this->DX.data(), this->DY.data(), this->DZ.data(), out);
   }
 
-  // The displacement of an arbitrary position.
+  // The displacement of an arbitrary world position.
   void DisplacementAt(const Eigen::Vector3d& x, Eigen::VectorXd& w, double* out) const
   {
 #ifdef DEFORM_HAS_TETGEN
     if (this->Type == HARMONIC)
     {
       Eigen::Vector4d b;
-      const int t = this->Harmonic->Locate(x, b);
+      const int t = this->Harmonic->Locate(this->Local(x), b);
       if (t >= 0)
       {
         this->Interpolate(t, b.data(), out);
         return;
       }
-      this->MeanValue.Coordinates(x, w);
+      this->MeanValue.Coordinates(this->Local(x), w);
       this->Displacement(w, out);
       return;
     }
@@ -273,6 +290,11 @@ void vtkCageDeformation::SetComputeDiagnostics(bool enable)
 
 std::string vtkCageDeformation::ValidateParameters()
 {
+  if (!std::isfinite(this->HarmonicEdgeLength))
+  {
+    return std::string(this->GetClassName()) +
+      ": Harmonic Edge Length must be a number (a fraction of the cage's size, 0.001 to 1).";
+  }
   if (this->Coordinates == HARMONIC && !HasHarmonicCoordinates())
   {
     return std::string(this->GetClassName()) +
@@ -327,21 +349,38 @@ std::string vtkCageDeformation::ValidateControl(vtkDataObject* rest, vtkDataObje
         << "Normals, Consistency on).";
     return msg.str();
   }
-  const Eigen::MatrixX3d V = deform::PointsToEigen(cage);
+  // In the scale-free frame, so that the tolerances do not depend on the units.
+  Eigen::RowVector3d centre;
+  double scale = 1.0;
+  const Eigen::MatrixX3d V = deform::NormalizedVertices(deform::PointsToEigen(cage), centre, scale);
+  Eigen::Index i = -1, j = -1;
+  if (deform::FirstCoincidentVertices(V, F, 1e-9, i, j))
+  {
+    const Eigen::RowVector3d x = V.row(i) * scale + centre;
+    msg << this->GetClassName() << ": cage vertices " << i << " and " << j
+        << " are at the same position (" << x[0] << ", " << x[1] << ", " << x[2]
+        << "), which pinches the cage and makes its coordinates undefined there; merge "
+        << "them (Clean), or make a cage with Cage Builder.";
+    return msg.str();
+  }
   vtkIdType degenerate = 0;
-  const double scale = (V.colwise().maxCoeff() - V.colwise().minCoeff()).norm();
   for (Eigen::Index t = 0; t < F.rows(); ++t)
   {
     const Eigen::Vector3d a = V.row(F(t, 1)) - V.row(F(t, 0));
     const Eigen::Vector3d b = V.row(F(t, 2)) - V.row(F(t, 0));
-    const Eigen::Vector3d n(a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2],
-      a[0] * b[1] - a[1] * b[0]);
-    degenerate += n.norm() <= 1e-12 * scale * scale ? 1 : 0;
+    degenerate += a.cross(b).norm() <= 1e-12 ? 1 : 0;
   }
   if (degenerate > 0)
   {
     msg << this->GetClassName() << ": the cage (port 1) has " << degenerate
         << " degenerate (zero-area) faces; remove them (for example with Clean).";
+    return msg.str();
+  }
+  if (deform::FirstSelfIntersection(V, F, 1e-9, i, j))
+  {
+    msg << this->GetClassName() << ": the cage (port 1) intersects itself (its triangles "
+        << i << " and " << j << " cross), so it has no inside: points would be carried far "
+        << "beyond the cage. Untangle it, or make a cage with Cage Builder.";
     return msg.str();
   }
   if (auto* moved = vtkPolyData::SafeDownCast(deformed))
@@ -361,7 +400,8 @@ std::string vtkCageDeformation::Bind(vtkPointSet* input, vtkDataObject* rest)
   auto* cage = vtkPolyData::SafeDownCast(rest);
   Internals& I = *this->Internal;
   I.Type = this->Coordinates;
-  I.Rest = deform::PointsToEigen(cage);
+  I.RestWorld = deform::PointsToEigen(cage);
+  I.Rest = deform::NormalizedVertices(I.RestWorld, I.Centre, I.Scale);
   I.Triangles = Triangulate(cage);
   if (deform::SignedVolume(I.Rest, I.Triangles) < 0)
   {
@@ -426,7 +466,7 @@ std::string vtkCageDeformation::Bind(vtkPointSet* input, vtkDataObject* rest)
       {
         double x[3];
         input->GetPoint(i, x);
-        const int t = I.Harmonic->Locate(Eigen::Vector3d(x[0], x[1], x[2]), bary);
+        const int t = I.Harmonic->Locate(I.Local(Eigen::Vector3d(x[0], x[1], x[2])), bary);
         B.Tet[i] = t;
         for (int c = 0; c < 4; ++c)
         {
@@ -463,7 +503,7 @@ std::string vtkCageDeformation::Bind(vtkPointSet* input, vtkDataObject* rest)
         {
           double x[3];
           input->GetPoint(outsidePoints[r], x);
-          I.MeanValue.Coordinates(Eigen::Vector3d(x[0], x[1], x[2]), w);
+          I.MeanValue.Coordinates(I.Local(Eigen::Vector3d(x[0], x[1], x[2])), w);
           const std::size_t offset = static_cast<std::size_t>(r) * k;
           if (B.Double)
             std::copy(w.data(), w.data() + k, B.WeightsD.data() + offset);
@@ -486,7 +526,7 @@ std::string vtkCageDeformation::Bind(vtkPointSet* input, vtkDataObject* rest)
         {
           double x[3];
           input->GetPoint(i, x);
-          const Eigen::Vector3d p(x[0], x[1], x[2]);
+          const Eigen::Vector3d p = I.Local(Eigen::Vector3d(x[0], x[1], x[2]));
           if (B.Tet[i] < 0 || !I.Harmonic->Evaluate(p, w))
           {
             I.MeanValue.Coordinates(p, w);
@@ -607,25 +647,28 @@ std::string vtkCageDeformation::PrepareEvaluation(vtkDataObject*, vtkDataObject*
 {
   Internals& I = *this->Internal;
   auto* moved = vtkPolyData::SafeDownCast(deformed);
-  const Eigen::MatrixX3d V = moved ? deform::PointsToEigen(moved) : I.Rest;
+  const Eigen::MatrixX3d V = moved ? deform::PointsToEigen(moved) : I.RestWorld;
   const Eigen::Index k = I.Rest.rows();
   I.DX.assign(I.Stride, 0.0);
   I.DY.assign(I.Stride, 0.0);
   I.DZ.assign(I.Stride, 0.0);
   for (Eigen::Index j = 0; j < k; ++j)
   {
-    I.DX[j] = V(j, 0) - I.Rest(j, 0);
-    I.DY[j] = V(j, 1) - I.Rest(j, 1);
-    I.DZ[j] = V(j, 2) - I.Rest(j, 2);
+    I.DX[j] = V(j, 0) - I.RestWorld(j, 0);
+    I.DY[j] = V(j, 1) - I.RestWorld(j, 1);
+    I.DZ[j] = V(j, 2) - I.RestWorld(j, 2);
   }
   if (I.Type == GREEN)
   {
-    const Eigen::MatrixX3d scaled = deform::GreenScaledNormals(I.Rest, V, I.Triangles);
+    // The scaled normals of the deformed cage in the rest cage's frame; psi are in frame
+    // units, so their vectors are scaled back to world units.
+    const Eigen::MatrixX3d local = (V.rowwise() - I.Centre) / I.Scale;
+    const Eigen::MatrixX3d scaled = deform::GreenScaledNormals(I.Rest, local, I.Triangles);
     for (Eigen::Index j = 0; j < I.Triangles.rows(); ++j)
     {
-      I.DX[k + j] = scaled(j, 0) - I.RestNormals(j, 0);
-      I.DY[k + j] = scaled(j, 1) - I.RestNormals(j, 1);
-      I.DZ[k + j] = scaled(j, 2) - I.RestNormals(j, 2);
+      I.DX[k + j] = I.Scale * (scaled(j, 0) - I.RestNormals(j, 0));
+      I.DY[k + j] = I.Scale * (scaled(j, 1) - I.RestNormals(j, 1));
+      I.DZ[k + j] = I.Scale * (scaled(j, 2) - I.RestNormals(j, 2));
     }
   }
 #ifdef DEFORM_HAS_TETGEN

@@ -61,6 +61,16 @@ bool AllFinite(vtkDataSet* ds)
   return true;
 }
 
+// Whether every coordinate difference of the points is a finite double: spans beyond
+// about 1.8e308 (points at -1e308 and 1e308, say) overflow in any distance.
+bool SpanIsFinite(vtkDataSet* ds)
+{
+  double b[6];
+  ds->GetBounds(b);
+  return ds->GetNumberOfPoints() == 0 ||
+    (std::isfinite(b[1] - b[0]) && std::isfinite(b[3] - b[2]) && std::isfinite(b[5] - b[4]));
+}
+
 // Image data and rectilinear grids become structured grids with explicit points.
 vtkSmartPointer<vtkPointSet> AsPointSet(vtkDataSet* input)
 {
@@ -658,6 +668,11 @@ std::string vtkDeformationFilter::CheckControl(vtkDataObject* rest, vtkDataObjec
     return "The rest control object (port 1) has non-finite (NaN or infinite) coordinates; "
            "fix its points.";
   }
+  if (!SpanIsFinite(restSet))
+  {
+    return "The rest control object (port 1) spans more than the largest double (its "
+           "coordinates differ by more than 1.8e308); rescale it and the input.";
+  }
   if (deformed)
   {
     auto* deformedSet = vtkDataSet::SafeDownCast(deformed);
@@ -676,6 +691,11 @@ std::string vtkDeformationFilter::CheckControl(vtkDataObject* rest, vtkDataObjec
     {
       return "The deformed control object (port 2) has non-finite (NaN or infinite) "
              "coordinates; fix its points.";
+    }
+    if (!SpanIsFinite(deformedSet))
+    {
+      return "The deformed control object (port 2) spans more than the largest double "
+             "(its coordinates differ by more than 1.8e308); rescale it and the input.";
     }
   }
   return this->ValidateControl(rest, deformed);
@@ -1075,12 +1095,21 @@ int vtkDeformationFilter::RequestData(
   }
   double bounds[6];
   deform::GlobalBounds(this->ParallelController, inputObject, bounds);
+  // (std::hypot: no overflow of the squares at 1e200.)
   const double diagonal = bounds[0] <= bounds[1]
-    ? std::sqrt((bounds[1] - bounds[0]) * (bounds[1] - bounds[0]) +
-        (bounds[3] - bounds[2]) * (bounds[3] - bounds[2]) +
-        (bounds[5] - bounds[4]) * (bounds[5] - bounds[4]))
+    ? std::hypot(bounds[1] - bounds[0], bounds[3] - bounds[2], bounds[5] - bounds[4])
     : 0.0;
   this->FiniteDifferenceLength = diagonal > 0 && std::isfinite(diagonal) ? diagonal : 1.0;
+  // (Non-finite points are reported as such, when binding or mapping.)
+  const bool finiteBounds = std::isfinite(bounds[0]) && std::isfinite(bounds[1]) &&
+    std::isfinite(bounds[2]) && std::isfinite(bounds[3]) && std::isfinite(bounds[4]) &&
+    std::isfinite(bounds[5]);
+  if (problem.empty() && bounds[0] <= bounds[1] && finiteBounds && !std::isfinite(diagonal))
+  {
+    problem = "The input spans more than the largest double (its coordinates differ by "
+              "more than 1.8e308, so no distance between its points can be computed); "
+              "rescale it.";
+  }
 
   // 2. Check the parameters and the control objects, once.
   if (problem.empty())
@@ -1277,6 +1306,15 @@ bool vtkDeformationFilter::BindBlock(const Block& block, vtkPointSet* input, vtk
   }
 
   // Bind.
+  // Nothing is bound to non-finite points (the methods' searches and solves would fail
+  // in ways that say nothing about the cause, or crash).
+  if (!AllFinite(input))
+  {
+    I.Slots.clear();
+    this->Fail(block.Output, "The input has non-finite (NaN or infinite) point coordinates; "
+                             "remove or fix those points before deforming.");
+    return false;
+  }
   I.Binding = index;
   I.Slots.erase(index);
   this->SetProgressText("Binding");

@@ -37,6 +37,8 @@ namespace
 constexpr double FlatTolerance = 1e-6;
 // Margin on each side of a flat axis, as a fraction of the diagonal.
 constexpr double FlatPadding = 0.05;
+// The most control points a lattice may have.
+constexpr double MaximumControlPoints = 1e6;
 
 // Calls f on every dataset of a dataset or composite dataset.
 void ForEachDataSet(vtkDataObject* object, const std::function<void(vtkDataSet*)>& f)
@@ -79,12 +81,8 @@ void Reduce(vtkMultiProcessController* controller, double* values, int n, int op
 // flat axis, FlatPadding times the diagonal. Returns the diagonal.
 double PadExtents(double lo[3], double hi[3], double padding)
 {
-  double diagonal2 = 0;
-  for (int a = 0; a < 3; ++a)
-  {
-    diagonal2 += (hi[a] - lo[a]) * (hi[a] - lo[a]);
-  }
-  const double diagonal = std::sqrt(diagonal2);
+  // (std::hypot: no overflow or underflow of the squares at 1e200 or 1e-200.)
+  const double diagonal = std::hypot(hi[0] - lo[0], hi[1] - lo[1], hi[2] - lo[2]);
   for (int a = 0; a < 3; ++a)
   {
     const double extent = hi[a] - lo[a];
@@ -183,6 +181,30 @@ int vtkLatticeBuilder::RequestData(
       vtkErrorMacro(<< "Resolution is (" << this->Resolution[0] << ", " << this->Resolution[1]
                     << ", " << this->Resolution[2] << "); a lattice needs at least 2 control "
                     << "points along each axis.");
+      return 1;
+    }
+  }
+  // A lattice is a control object, edited point by point: 10^6 control points is already
+  // more than a user can place, and beyond it the vtkStructuredGrid alone takes gigabytes.
+  const double count = double(this->Resolution[0]) * this->Resolution[1] * this->Resolution[2];
+  if (count > MaximumControlPoints)
+  {
+    vtkErrorMacro(<< "Resolution (" << this->Resolution[0] << ", " << this->Resolution[1]
+                  << ", " << this->Resolution[2] << ") makes " << count
+                  << " control points (about " << count * 3 * 8 / (1024.0 * 1024.0 * 1024.0)
+                  << " GiB of points), more than the " << MaximumControlPoints
+                  << " a lattice may have; lower Resolution.");
+    return 1;
+  }
+  const double numbers[] = { this->Padding, this->BoxPosition[0], this->BoxPosition[1],
+    this->BoxPosition[2], this->BoxRotation[0], this->BoxRotation[1], this->BoxRotation[2],
+    this->BoxScale[0], this->BoxScale[1], this->BoxScale[2] };
+  for (double v : numbers)
+  {
+    if (!std::isfinite(v))
+    {
+      vtkErrorMacro(<< "Padding, BoxPosition, BoxRotation and BoxScale must be finite numbers "
+                    << "(one is " << v << ").");
       return 1;
     }
   }
@@ -303,8 +325,14 @@ int vtkLatticeBuilder::RequestData(
       deform::GatherCanonicalMesh(parallel, localPoints, Eigen::MatrixXi(0, 0)).Points;
     const Eigen::Vector3d mean = unique.colwise().mean().transpose();
     const Eigen::MatrixX3d centred = unique.rowwise() - mean.transpose();
+    // Of the points divided by their largest offset, so that the squares neither overflow
+    // (1e200) nor underflow (1e-200); the axes do not depend on that factor.
+    const double unit = centred.size() > 0 && centred.cwiseAbs().maxCoeff() > 0
+      ? centred.cwiseAbs().maxCoeff()
+      : 1.0;
+    const Eigen::MatrixX3d unitCentred = centred / unit;
     const Eigen::Matrix3d covariance =
-      (centred.transpose() * centred) / static_cast<double>(unique.rows());
+      (unitCentred.transpose() * unitCentred) / static_cast<double>(unique.rows());
     const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eigen(covariance);
     // Eigenvalues ascending: S along the largest variance, T the middle, U = S x T.
     Eigen::Matrix3d frame;

@@ -140,7 +140,11 @@ void vtkRBFDeformation::AddTargetOverride(int index, double x, double y, double 
 
 void vtkRBFDeformation::AddTargetOverrideRow(double index, double x, double y, double z)
 {
-  this->AddTargetOverride(static_cast<int>(std::lround(index)), x, y, z);
+  // ParaView's rows hold doubles: a whole number up to rounding names that centre; other
+  // values (NaN, 2.5, -0.6) are kept as given, so that ValidateControl refuses them.
+  const double whole = std::round(index);
+  this->TargetOverrides.push_back({ std::abs(index - whole) <= 1e-6 ? whole : index, x, y, z });
+  this->Modified();
 }
 
 void vtkRBFDeformation::ClearTargetOverrides()
@@ -170,6 +174,14 @@ std::string vtkRBFDeformation::ValidateControl(vtkDataObject* rest, vtkDataObjec
 {
   if (!this->ConstraintArray.empty())
   {
+    const double* t = this->HandleTranslation;
+    if (!std::isfinite(t[0]) || !std::isfinite(t[1]) || !std::isfinite(t[2]))
+    {
+      std::ostringstream msg;
+      msg << this->GetClassName() << ": HandleTranslation is (" << t[0] << ", " << t[1] << ", "
+          << t[2] << "); give a finite translation.";
+      return msg.str();
+    }
     return std::string(); // centres from the input; checked when binding
   }
   if (!rest)
@@ -194,12 +206,26 @@ std::string vtkRBFDeformation::ValidateControl(vtkDataObject* rest, vtkDataObjec
   }
   for (const auto& o : this->TargetOverrides)
   {
-    if (o[0] < 0 || o[0] >= k)
+    if (!(o[0] >= 0 && o[0] < k) || o[0] != std::floor(o[0]))
     {
       msg << this->GetClassName() << ": a target override names centre " << o[0]
-          << ", but there are " << k << " centres (0 to " << k - 1 << ").";
+          << ", but there are " << k << " centres (whole numbers 0 to " << k - 1 << ").";
       return msg.str();
     }
+    if (!std::isfinite(o[1]) || !std::isfinite(o[2]) || !std::isfinite(o[3]))
+    {
+      msg << this->GetClassName() << ": the target override of centre " << o[0] << " is ("
+          << o[1] << ", " << o[2] << ", " << o[3] << "); give a finite position.";
+      return msg.str();
+    }
+  }
+  if (this->HandleIndex >= 0 &&
+    (!std::isfinite(this->HandleTarget[0]) || !std::isfinite(this->HandleTarget[1]) ||
+      !std::isfinite(this->HandleTarget[2])))
+  {
+    msg << this->GetClassName() << ": HandleTarget is (" << this->HandleTarget[0] << ", "
+        << this->HandleTarget[1] << ", " << this->HandleTarget[2] << "); give a finite position.";
+    return msg.str();
   }
   if (this->HandleIndex >= k)
   {

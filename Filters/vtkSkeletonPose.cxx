@@ -46,6 +46,29 @@ Eigen::Matrix3d Rotation(int mode, double a, double b, double c, double d)
   }
   return deform::AxisAngleRotation(axis, d * Degree);
 }
+// Why a rotation (a, b, c, d) cannot be used, or "": numbers that are not finite, or (axis
+// and angle) a zero axis with a non-zero angle, which names no rotation.
+std::string RotationProblem(int mode, double a, double b, double c, double d)
+{
+  std::ostringstream msg;
+  const int count = mode == vtkSkeletonPose::EULER_XYZ ? 3 : 4;
+  const double v[4] = { a, b, c, d };
+  for (int i = 0; i < count; ++i)
+  {
+    if (!std::isfinite(v[i]))
+    {
+      msg << "has a non-finite number (" << v[i] << ")";
+      return msg.str();
+    }
+  }
+  if (mode == vtkSkeletonPose::AXIS_ANGLE && d != 0 && !(Eigen::Vector3d(a, b, c).norm() > 0))
+  {
+    msg << "turns by " << d << " degrees about a zero axis, which names no rotation; give a "
+        << "non-zero axis (or angle 0)";
+    return msg.str();
+  }
+  return std::string();
+}
 } // namespace
 
 vtkSkeletonPose::vtkSkeletonPose()
@@ -132,6 +155,18 @@ int vtkSkeletonPose::RequestData(
   }
   const vtkIdType nPoints = input->GetNumberOfPoints();
   const vtkIdType nVerts = input->GetNumberOfVerts();
+  for (vtkIdType i = 0; i < nPoints; ++i)
+  {
+    double x[3];
+    input->GetPoint(i, x);
+    if (!std::isfinite(x[0]) || !std::isfinite(x[1]) || !std::isfinite(x[2]))
+    {
+      std::ostringstream msg;
+      msg << "vtkSkeletonPose: joint " << i << " of the skeleton has non-finite coordinates; "
+          << "fix its points.";
+      return fail(msg.str());
+    }
+  }
 
   // 1. The bones: 2-point line cells.
   std::vector<std::array<vtkIdType, 2>> bones;
@@ -180,16 +215,31 @@ int vtkSkeletonPose::RequestData(
     {
       double v[4] = { 0, 0, 0, 0 };
       a->GetTuple(nVerts + k, v);
+      const std::string problem = RotationProblem(this->RotationMode, v[0], v[1], v[2], v[3]);
+      if (!problem.empty())
+      {
+        std::ostringstream msg;
+        msg << "vtkSkeletonPose: the rotation of bone " << k << " in the cell array '"
+            << this->RotationArrayName << "' " << problem << ".";
+        return fail(msg.str());
+      }
       local[k] = Rotation(this->RotationMode, v[0], v[1], v[2], v[3]);
     }
   }
   auto setRow = [&](double bone, double a, double b, double c, double d, const char* where) {
-    const long k = std::lround(bone);
-    if (k < 0 || k >= nb)
+    if (!(bone >= 0 && bone < static_cast<double>(nb)) || bone != std::floor(bone))
     {
       std::ostringstream msg;
       msg << "vtkSkeletonPose: " << where << " names bone " << bone << " but the skeleton has "
-          << nb << " bones (0 to " << nb - 1 << ").";
+          << nb << " bones (whole numbers 0 to " << nb - 1 << ").";
+      return msg.str();
+    }
+    const long k = std::lround(bone);
+    const std::string problem = RotationProblem(this->RotationMode, a, b, c, d);
+    if (!problem.empty())
+    {
+      std::ostringstream msg;
+      msg << "vtkSkeletonPose: " << where << " for bone " << k << " " << problem << ".";
       return msg.str();
     }
     local[k] = Rotation(this->RotationMode, a, b, c, d);

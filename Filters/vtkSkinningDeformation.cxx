@@ -127,12 +127,24 @@ void vtkSkinningDeformation::SetBlendArrayName(const char* name)
 
 void vtkSkinningDeformation::SetWeightThreshold(double threshold)
 {
-  threshold = threshold < 0 ? 0 : threshold;
+  threshold = threshold < 0 ? 0 : threshold; // (NaN stays NaN: refused when binding)
   if (threshold != this->WeightThreshold)
   {
     this->WeightThreshold = threshold;
     this->BindingParametersModified();
   }
+}
+
+std::string vtkSkinningDeformation::ValidateParameters()
+{
+  if (!std::isfinite(this->WeightThreshold) || !std::isfinite(this->BlendFactor))
+  {
+    std::ostringstream msg;
+    msg << this->GetClassName() << ": Weight Threshold (" << this->WeightThreshold
+        << ") and Blend Factor (" << this->BlendFactor << ") must be finite numbers.";
+    return msg.str();
+  }
+  return std::string();
 }
 
 const char* vtkSkinningDeformation::GetMethodAsString() const
@@ -285,10 +297,21 @@ std::string vtkSkinningDeformation::Bind(vtkPointSet* input, vtkDataObject*)
   B.Weights.Clear(m);
   B.Weights.Start.reserve(n + 1);
   std::vector<double> row(m);
+  vtkIdType weightless = 0;
   for (vtkIdType i = 0; i < n; ++i)
   {
     weights->GetTuple(i, row.data());
+    for (int j = 0; j < m; ++j)
+    {
+      if (!std::isfinite(row[j]))
+      {
+        msg << "the weights array '" << this->WeightsArrayName << "' has a non-finite value ("
+            << row[j] << ") at point " << i << ", handle " << j << "; recompute the weights.";
+        return msg.str();
+      }
+    }
     B.Weights.AppendDenseRow(row.data(), this->WeightThreshold);
+    weightless += B.Weights.Start[i + 1] == B.Weights.Start[i] ? 1 : 0;
     if ((i & 0xffff) == 0)
     {
       this->UpdateBindProgress(static_cast<double>(i) / n);
@@ -300,7 +323,20 @@ std::string vtkSkinningDeformation::Bind(vtkPointSet* input, vtkDataObject*)
     for (vtkIdType i = 0; i < n; ++i)
     {
       B.Alpha[i] = alpha->GetComponent(i, 0);
+      if (!std::isfinite(B.Alpha[i]))
+      {
+        msg << "the blend array '" << this->BlendArrayName << "' has a non-finite value ("
+            << B.Alpha[i] << ") at point " << i << "; give values from 0 (linear) to 1 (dual "
+            << "quaternion).";
+        return msg.str();
+      }
     }
+  }
+  if (weightless > 0)
+  {
+    vtkWarningMacro(<< weightless << " of " << n << " points have no weight above Weight "
+                    << "Threshold (" << this->WeightThreshold << ") in '"
+                    << this->WeightsArrayName << "'; they stay at their rest positions.");
   }
   B.Handles = m;
 
@@ -346,6 +382,21 @@ std::string vtkSkinningDeformation::PrepareEvaluation(vtkDataObject* rest, vtkDa
         << " tuples; it needs " << components << " components and " << tuples
         << " tuples (rename it, or clear the array name to ignore it).";
       problem = m.str();
+    }
+    for (vtkIdType i = 0; a && problem.empty() && i < a->GetNumberOfTuples(); ++i)
+    {
+      for (int c = 0; c < components; ++c)
+      {
+        if (!std::isfinite(a->GetComponent(i, c)))
+        {
+          std::ostringstream m;
+          m << this->GetClassName() << ": the posed handles' " << what << " array '" << name
+            << "' has a non-finite value at tuple " << i << "; fix it, or clear the array "
+            << "name to ignore it.";
+          problem = m.str();
+          break;
+        }
+      }
     }
     return problem.empty() ? a : nullptr;
   };

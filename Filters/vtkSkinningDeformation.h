@@ -168,6 +168,7 @@ protected:
   vtkSkinningDeformation();
   ~vtkSkinningDeformation() override;
 
+  std::string ValidateParameters() override;
   std::string ValidateControl(vtkDataObject* rest, vtkDataObject* deformed) override;
   std::string Bind(vtkPointSet* input, vtkDataObject* rest) override;
   std::vector<std::string> BindingInputArrays() const override;

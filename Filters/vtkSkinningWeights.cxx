@@ -1,6 +1,7 @@
 // Skinning weights as point data (see the header).
 #include "vtkSkinningWeights.h"
 
+#include "CageGeometry.h"
 #include "DeformEigenAdapters.h"
 #include "DeformParallel.h"
 #include "DeformSkinningHandles.h"
@@ -47,6 +48,14 @@
 #include <vector>
 
 vtkStandardNewMacro(vtkSkinningWeights);
+
+namespace
+{
+// The cost model of the weight solve: handles x nodes^1.5 units, about a microsecond each
+// on the project's 2-core machine, and the most it may take.
+constexpr double SecondsPerWork = 1e-6;
+constexpr double MaximumSolveWork = 1.2e9;
+}
 
 namespace
 {
@@ -585,6 +594,25 @@ int vtkSkinningWeights::RequestData(
 
   // The whole input (every block of every rank's piece) in canonical form, so that the
   // weights do not depend on the partition or the numbering; and where each point is in it.
+  // Non-finite points would be merged or dropped by the canonical form: refuse them first
+  // (on every rank, when one has some).
+  long long nonFinite = 0;
+  for (vtkPointSet* leaf : leaves)
+  {
+    for (vtkIdType i = 0; i < leaf->GetNumberOfPoints() && !nonFinite; ++i)
+    {
+      double x[3];
+      leaf->GetPoint(i, x);
+      nonFinite = std::isfinite(x[0]) && std::isfinite(x[1]) && std::isfinite(x[2]) ? 0 : 1;
+    }
+  }
+  if (deform::MaximumOverRanks(parallel, nonFinite))
+  {
+    vtkErrorMacro(<< "The input has non-finite (NaN or infinite) point coordinates; fix its "
+                  << "points.");
+    output->Initialize();
+    return 1;
+  }
   std::vector<Eigen::Index> rows;
   vtkSmartPointer<vtkPointSet> whole =
     WholeInput(parallel, leaves, this->RegionArrayName, this->RegionAssociation == CELLS, rows);
@@ -674,6 +702,50 @@ std::string vtkSkinningWeights::ComputeWeights(
   }
   this->UpdateProgress(0.0);
 
+  if (!std::isfinite(this->EdgeLength) || !std::isfinite(this->RadiusEdgeRatio) ||
+    !std::isfinite(this->Tolerance))
+  {
+    std::ostringstream msg;
+    msg << "Edge Length (" << this->EdgeLength << "), Radius Edge Ratio ("
+        << this->RadiusEdgeRatio << ") and Tolerance (" << this->Tolerance
+        << ") must be finite numbers.";
+    return fail(msg.str());
+  }
+
+  // 0. Finite, and in a scale-free frame (the input's bounding box centred, diagonal 1):
+  //    the weights are invariant under that similarity, and TetGen's and the solver's
+  //    tolerances then hold whatever the units (TetGen asserts near 1e100).
+  const Eigen::MatrixX3d world = deform::PointsToEigen(input);
+  const Eigen::MatrixX3d handleWorld = deform::PointsToEigen(handles);
+  if (!world.allFinite())
+  {
+    return fail("The input has non-finite (NaN or infinite) point coordinates; fix its points.");
+  }
+  if (!handleWorld.allFinite())
+  {
+    return fail("The handles (port 1) have non-finite (NaN or infinite) point coordinates; "
+                "fix their points.");
+  }
+  const Eigen::RowVector3d extent = world.colwise().maxCoeff() - world.colwise().minCoeff();
+  if (!std::isfinite(std::hypot(extent[0], extent[1], extent[2])))
+  {
+    return fail("The input spans more than the largest double (its coordinates differ by "
+                "more than 1.8e308); rescale it.");
+  }
+  Eigen::RowVector3d centre;
+  double scale = 1.0;
+  const Eigen::MatrixX3d local = deform::NormalizedVertices(world, centre, scale);
+  const Eigen::MatrixX3d handleLocal = (handleWorld.rowwise() - centre) / scale;
+  if (handleLocal.rows() > 0 && (!handleLocal.allFinite() || handleLocal.cwiseAbs().maxCoeff() > 1e6))
+  {
+    return fail("The handles (port 1) are more than a million times the input's size away "
+                "from it; place them in (or near) the shape.");
+  }
+  const vtkSmartPointer<vtkPointSet> frameInput = deform::WithPoints(input, local);
+  const vtkSmartPointer<vtkPointSet> frameHandleSet = deform::WithPoints(handles, handleLocal);
+  input = frameInput;
+  handles = vtkPolyData::SafeDownCast(frameHandleSet);
+
   // 1. Regions from the input's id array, then all handles in the shared order.
   std::vector<int> regionIds;
   vtkDataArray* regionArray = nullptr;
@@ -691,7 +763,16 @@ std::string vtkSkinningWeights::ComputeWeights(
     std::set<int> ids;
     for (vtkIdType i = 0; i < regionArray->GetNumberOfTuples(); ++i)
     {
-      const int r = static_cast<int>(std::lround(regionArray->GetComponent(i, 0)));
+      const double value = regionArray->GetComponent(i, 0);
+      if (!std::isfinite(value) || std::abs(value) > 1e9)
+      {
+        std::ostringstream msg;
+        msg << "The region array \"" << this->RegionArrayName << "\" has the value " << value
+            << " at " << (this->RegionAssociation == CELLS ? "cell " : "point ") << i
+            << "; region ids are whole numbers (negative: no region).";
+        return fail(msg.str());
+      }
+      const int r = static_cast<int>(std::lround(value));
       if (r >= 0)
       {
         ids.insert(r);
@@ -706,6 +787,36 @@ std::string vtkSkinningWeights::ComputeWeights(
     return fail("Bad handles: " + handleError);
   }
   const int m = static_cast<int>(parsed.Handles.size());
+  {
+    // Point handles at one position would share the weight 1 that each must have there.
+    std::vector<std::pair<Eigen::Vector3d, int>> at;
+    for (int j = 0; j < m; ++j)
+    {
+      if (parsed.Handles[j].Kind == deform::SkinningHandleKind::Point)
+      {
+        double x[3];
+        handles->GetPoint(parsed.Handles[j].A, x);
+        at.emplace_back(Eigen::Vector3d(x[0], x[1], x[2]), j);
+      }
+    }
+    std::sort(at.begin(), at.end(),
+      [](const auto& p, const auto& q) { return p.first[0] < q.first[0]; });
+    for (std::size_t p = 0; p < at.size(); ++p)
+    {
+      for (std::size_t q = p + 1; q < at.size() && at[q].first[0] - at[p].first[0] <= 1e-9; ++q)
+      {
+        if ((at[q].first - at[p].first).norm() <= 1e-9)
+        {
+          const int a = std::min(at[p].second, at[q].second);
+          const int b = std::max(at[p].second, at[q].second);
+          return fail("Handles " + std::to_string(a) + " ('" + parsed.Handles[a].Name +
+            "') and " + std::to_string(b) + " ('" + parsed.Handles[b].Name +
+            "') are at the same position; each must have weight 1 there, which they cannot "
+            "both have. Remove one, or move it.");
+        }
+      }
+    }
+  }
   std::map<int, int> regionHandle; // region id -> handle index
   for (int j = 0; j < m; ++j)
   {
@@ -713,6 +824,15 @@ std::string vtkSkinningWeights::ComputeWeights(
     {
       regionHandle[parsed.Handles[j].Region] = j;
     }
+  }
+
+  if (m > numPoints)
+  {
+    std::ostringstream msg;
+    msg << "There are " << m << " handles for " << numPoints << " input points: the weights "
+        << "(one value per point and handle) cannot tell so many handles apart. Use at most "
+        << "as many handles as points, or a finer input.";
+    return fail(msg.str());
   }
 
   // 2. The handles' samples.
@@ -892,8 +1012,9 @@ std::string vtkSkinningWeights::ComputeWeights(
       const int j = samples[s].Values.front().first;
       msg << "Handle " << j << " (" << parsed.Handles[j].Name << ") is outside the domain ("
           << domainName << "): its " << (samples[s].Values.size() > 1 ? "sample" : "point")
-          << " at (" << samples[s].Position.transpose() << ") is " << outside[numPoints + s]
-          << " away from it (" << outside[numPoints + s] / diagonal
+          << " at (" << (samples[s].Position.transpose() * scale + centre) << ") is "
+          << outside[numPoints + s] * scale << " away from it ("
+          << outside[numPoints + s] / diagonal
           << " of the input's diagonal). Move it inside.";
       return fail(msg.str());
     }
@@ -985,7 +1106,22 @@ std::string vtkSkinningWeights::ComputeWeights(
     }
   }
 
-  // 6. The solve.
+  // 6. The solve: one sparse solve per handle and active-set iteration, each about
+  //    nodes^1.5 (measured on 2 cores: 200 handles x 2,500 nodes, 21 s; 10 handles x
+  //    29,000 nodes, 51 s). Refused when it would take more than about 20 minutes.
+  {
+    const double work = double(m) * std::pow(double(nodes.rows()), 1.5);
+    if (work > MaximumSolveWork)
+    {
+      std::ostringstream msg;
+      msg.precision(2);
+      msg << "The solve for " << m << " handles on a domain of " << nodes.rows()
+          << " nodes would take about " << work * SecondsPerWork / 60.0
+          << " minutes; use fewer handles, or a larger Edge Length (now " << this->EdgeLength
+          << ") for a coarser domain.";
+      return fail(msg.str());
+    }
+  }
   deform::SkinningWeightOptions solveOptions;
   solveOptions.Method = static_cast<deform::SkinningWeightMethod>(this->Method);
   solveOptions.Tolerance = this->Tolerance;

@@ -143,9 +143,10 @@ std::string vtkWireDeformation::ValidateParameters()
            "when the input had not been updated before the filter was made.)";
     return msg.str();
   }
-  if (!std::isfinite(this->Scale) || !std::isfinite(this->RotationAmount))
+  if (!std::isfinite(this->Scale) || !std::isfinite(this->RotationAmount) ||
+    !std::isfinite(this->Localization))
   {
-    return "Scale and RotationAmount must be finite.";
+    return "Scale, RotationAmount and Localization must be finite numbers.";
   }
   return std::string();
 }
@@ -172,6 +173,14 @@ std::string vtkWireDeformation::ValidateControl(vtkDataObject* rest, vtkDataObje
       return "the deformed wires have no one-component point array '" + this->TwistArrayName +
         "' (TwistArrayName); add it or clear TwistArrayName.";
     }
+    for (vtkIdType i = 0; i < twist->GetNumberOfTuples(); ++i)
+    {
+      if (!std::isfinite(twist->GetComponent(i, 0)))
+      {
+        return "the twist array '" + this->TwistArrayName + "' of the deformed wires has a " +
+          "non-finite value at point " + std::to_string(i) + "; give angles in degrees.";
+      }
+    }
   }
   return std::string();
 }
@@ -185,6 +194,27 @@ std::string vtkWireDeformation::Bind(vtkPointSet* input, vtkDataObject* rest)
 {
   auto* curves = vtkPolyData::SafeDownCast(rest);
   Internals& I = *this->Internal;
+  // Wires work with squared distances, which overflow beyond about 1e154.
+  {
+    double a[6], b[6];
+    input->GetBounds(a);
+    curves->GetBounds(b);
+    double largest = 0.0;
+    for (int k = 0; k < 6; ++k)
+    {
+      largest = std::max({ largest, std::abs(a[k]), std::abs(b[k]) });
+    }
+    const double span = std::hypot(b[1] - b[0], b[3] - b[2], b[5] - b[4]);
+    if (largest > 1e150 || (span > 0 && span < 1e-150))
+    {
+      std::ostringstream msg;
+      msg << "the input or the wires reach coordinates of " << largest << " and the wires "
+          << "span " << span << "; beyond 1e150, or for wires below 1e-150 across, the "
+          << "wires' squared distances overflow or underflow. Rescale the input and the "
+          << "wires (and DropoffRadius).";
+      return msg.str();
+    }
+  }
   // A new binding for this input (the previous one may still serve another block).
   I.Bound = std::make_shared<WireBinding>();
   WireBinding& B = *I.Bound;

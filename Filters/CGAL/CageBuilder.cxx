@@ -709,15 +709,14 @@ void Verify(Mesh& mesh, const Eigen::MatrixX3d& points, double required, deform:
     ++row;
   }
   r.Closed = triangles && mesh.number_of_faces() > 0 && CGAL::is_closed(mesh);
-  r.Manifold = r.Closed;
-  for (VertexIndex v : mesh.vertices())
+  // One pass over the mesh (is_non_manifold_vertex per vertex scans the whole mesh each
+  // time: quadratic, minutes for a wrap of 30k vertices).
+  std::vector<Mesh::Halfedge_index> pinched;
+  if (r.Closed)
   {
-    if (PMP::is_non_manifold_vertex(v, mesh))
-    {
-      r.Manifold = false;
-      break;
-    }
+    PMP::non_manifold_vertices(mesh, std::back_inserter(pinched));
   }
+  r.Manifold = r.Closed && pinched.empty();
   r.Outward = r.Closed && deform::CountInconsistentEdges(r.Triangles) == 0 &&
     deform::SignedVolume(r.Vertices, r.Triangles) > 0;
   r.SelfIntersecting = !r.Closed || PMP::does_self_intersect(mesh);
@@ -773,7 +772,8 @@ void Wrap(const std::vector<Point>& points, const std::vector<std::array<std::si
   }
 }
 
-std::string Describe(const deform::CageBuilderResult& r)
+// `unit`: the world length of one frame unit (BuildCage works in a scale-free frame).
+std::string Describe(const deform::CageBuilderResult& r, double unit = 1.0)
 {
   std::ostringstream s;
   if (!r.Closed)
@@ -785,13 +785,51 @@ std::string Describe(const deform::CageBuilderResult& r)
   if (r.SelfIntersecting)
     s << " self-intersecting;";
   if (!r.EnclosesInput)
-    s << " minimum clearance " << r.MinimumClearance << " below the required "
-      << r.RequiredClearance << ";";
+    s << " minimum clearance " << r.MinimumClearance * unit << " below the required "
+      << r.RequiredClearance * unit << ";";
   std::string text = s.str();
   if (!text.empty())
     text.pop_back();
   return text;
 }
+// The most triangles an alpha wrap may be expected to have: beyond, CGAL takes several
+// minutes (measured on 2 cores: 15k triangles 3.5 s, 62k 21 s, 173k 136 s) and, towards
+// millions, gigabytes, then std::bad_alloc.
+constexpr double MaximumWrapTriangles = 2.5e5;
+
+// About how many triangles the alpha wrap of the input (in the scale-free frame: diagonal
+// 1) has with ball size `alpha` and offset `offset`: twice its area over the area of a
+// triangle of side alpha (twice: calibrated on wraps of a point cloud, 1.8 times). Its
+// area is at most that of the bounding box grown by the offset; and at most the area of
+// the triangles plus the offset spheres of the points no triangle uses, grown by the
+// offset as a convex body of diameter 1 grows (Steiner: 2 pi offset + 4 pi offset^2).
+double EstimatedWrapTriangles(const Eigen::MatrixX3d& points, const Eigen::MatrixX3i& triangles,
+  double alpha, double offset)
+{
+  const Eigen::RowVector3d e =
+    (points.colwise().maxCoeff() - points.colwise().minCoeff()).array() + 2.0 * offset;
+  const double box = 2.0 * (e[0] * e[1] + e[1] * e[2] + e[2] * e[0]);
+  double surface = 0.0;
+  std::vector<char> used(static_cast<std::size_t>(points.rows()), 0);
+  for (Eigen::Index t = 0; t < triangles.rows(); ++t)
+  {
+    const Eigen::Vector3d a = points.row(triangles(t, 0)), b = points.row(triangles(t, 1)),
+                          c = points.row(triangles(t, 2));
+    surface += 0.5 * (b - a).cross(c - a).norm();
+    for (int k = 0; k < 3; ++k)
+    {
+      used[static_cast<std::size_t>(triangles(t, k))] = 1;
+    }
+  }
+  const double loose = double(std::count(used.begin(), used.end(), 0));
+  const double spheres = loose * 4.0 * M_PI * offset * offset;
+  const double grown = surface + spheres + 2.0 * M_PI * offset + 4.0 * M_PI * offset * offset;
+  return 2.0 * std::min(box, grown) / (0.433 * alpha * alpha);
+}
+
+deform::CageBuilderResult BuildCageInFrame(const Eigen::MatrixX3d& points,
+  const Eigen::MatrixX3i& triangles, const deform::CageBuilderOptions& options,
+  const std::function<bool(double)>& progress, double unit);
 } // namespace
 
 namespace deform
@@ -800,7 +838,6 @@ CageBuilderResult BuildCage(const Eigen::MatrixX3d& points, const Eigen::MatrixX
   const CageBuilderOptions& options, const std::function<bool(double)>& progress)
 {
   CageBuilderResult r;
-  auto report = [&](double f) { return progress && progress(f); };
   if (points.rows() == 0)
   {
     r.Error = "The input has no points: there is nothing to build a cage around.";
@@ -811,6 +848,38 @@ CageBuilderResult BuildCage(const Eigen::MatrixX3d& points, const Eigen::MatrixX
     r.Error = "The input has NaN or infinite point coordinates; fix its points.";
     return r;
   }
+  const Eigen::RowVector3d extent = points.colwise().maxCoeff() - points.colwise().minCoeff();
+  if (!extent.allFinite() || !std::isfinite(std::hypot(extent[0], extent[1], extent[2])))
+  {
+    r.Error = "The input spans more than the largest double (its coordinates differ by more "
+              "than 1.8e308); rescale it.";
+    return r;
+  }
+  // In a scale-free frame (bounding-box centre at 0, diagonal 1), so that CGAL's filtered
+  // predicates and every tolerance below work whatever the units; then back to world units.
+  Eigen::RowVector3d centre;
+  double scale = 1.0;
+  const Eigen::MatrixX3d frame = NormalizedVertices(points, centre, scale);
+  r = BuildCageInFrame(frame, triangles, options, progress, scale);
+  if (r.Vertices.rows() > 0)
+  {
+    r.Vertices = (r.Vertices * scale).rowwise() + centre;
+  }
+  r.Diagonal *= scale;
+  r.RequiredClearance *= scale;
+  r.MinimumClearance *= scale;
+  return r;
+}
+} // namespace deform
+
+namespace
+{
+deform::CageBuilderResult BuildCageInFrame(const Eigen::MatrixX3d& points,
+  const Eigen::MatrixX3i& triangles, const deform::CageBuilderOptions& options,
+  const std::function<bool(double)>& progress, double unit)
+{
+  deform::CageBuilderResult r;
+  auto report = [&](double f) { return progress && progress(f); };
   if (!(options.Alpha > 0) || !(options.Offset > 0) || !(options.ClearanceFraction > 0) ||
     !(options.ClearanceFraction < 1) || options.TargetNumberOfVertices < 4 ||
     options.ReductionRatio < 0 || options.ReductionRatio > 1 || options.SmoothingIterations < 0)
@@ -850,6 +919,23 @@ CageBuilderResult BuildCage(const Eigen::MatrixX3d& points, const Eigen::MatrixX
       << "empty, and one point is no shape to deform. Give an input with some extent.";
     r.Error = s.str();
     return r;
+  }
+  {
+    const double estimate = EstimatedWrapTriangles(points, triangles, options.Alpha, options.Offset);
+    if (estimate > MaximumWrapTriangles)
+    {
+      // The Alpha at which the estimate meets the limit.
+      const double least = options.Alpha * std::sqrt(estimate / MaximumWrapTriangles);
+      std::ostringstream s;
+      s.precision(2);
+      s << "Alpha " << options.Alpha << " would make an alpha wrap of about "
+        << std::llround(estimate / 1000.0) << " thousand triangles (estimated from the "
+        << "input's area and Offset), more than the " << std::llround(MaximumWrapTriangles / 1000.0)
+        << " thousand this filter builds (beyond, many minutes and gigabytes); raise Alpha "
+        << "to at least " << least << ".";
+      r.Error = s.str();
+      return r;
+    }
   }
   {
     const Eigen::RowVector3d mean = points.colwise().mean();
@@ -924,6 +1010,11 @@ CageBuilderResult BuildCage(const Eigen::MatrixX3d& points, const Eigen::MatrixX
   for (int wrapping = 0; wrapping < 3; ++wrapping)
   {
     const double alpha = options.Alpha * r.Diagonal * std::pow(0.5, wrapping);
+    if (wrapping > 0 &&
+      EstimatedWrapTriangles(points, triangles, alpha / r.Diagonal, options.Offset) > MaximumWrapTriangles)
+    {
+      break; // a finer wrap would be too large: keep the last, with its warning
+    }
     Mesh wrap;
     Wrap(cgalPoints, faces, loose, alpha, offset, wrap);
     r.WrapVertices = static_cast<Eigen::Index>(wrap.number_of_vertices());
@@ -976,7 +1067,7 @@ CageBuilderResult BuildCage(const Eigen::MatrixX3d& points, const Eigen::MatrixX
       // Not valid (self-intersecting, in practice): simplify less. The wrap is valid, so
       // this ends with a valid cage.
       std::ostringstream s;
-      s << r.Vertices.rows() << " vertices:" << Describe(r);
+      s << r.Vertices.rows() << " vertices:" << Describe(r, unit);
       backoff.push_back(s.str());
       attempt = std::min<std::size_t>(wrap.number_of_vertices(),
         2 * std::max<std::size_t>(attempt, static_cast<std::size_t>(r.Vertices.rows())));
@@ -987,7 +1078,7 @@ CageBuilderResult BuildCage(const Eigen::MatrixX3d& points, const Eigen::MatrixX
       break;
     }
     std::ostringstream s;
-    s << "the wrap with Alpha " << alpha / r.Diagonal << ":" << Describe(r);
+    s << "the wrap with Alpha " << alpha / r.Diagonal << ":" << Describe(r, unit);
     backoff.push_back(s.str());
   }
 
@@ -1008,19 +1099,22 @@ CageBuilderResult BuildCage(const Eigen::MatrixX3d& points, const Eigen::MatrixX
   {
     std::ostringstream s;
     s << "The target of " << target << " cage vertices is too small to enclose the input "
-      << "within the clearance (" << r.RequiredClearance << "); the coarsest valid cage "
+      << "within the clearance (" << r.RequiredClearance * unit << "); the coarsest valid cage "
       << "found has " << k << " vertices. Increase Offset or Alpha for a coarser cage.";
     r.Warnings.push_back(s.str());
   }
   if (!r.Valid)
   {
-    r.Warnings.push_back("Even the alpha wrap fails the checks (" + Describe(r) +
+    r.Warnings.push_back("Even the alpha wrap fails the checks (" + Describe(r, unit) +
       "); try a larger Offset or a smaller Alpha.");
   }
   report(1.0);
   return r;
 }
+} // namespace
 
+namespace deform
+{
 std::string BuildEnclosingDomain(const Eigen::MatrixX3d& points,
   const Eigen::MatrixX3i& triangles, const CageBuilderOptions& options,
   Eigen::MatrixX3d& domainVertices, Eigen::MatrixX3i& domainTriangles)

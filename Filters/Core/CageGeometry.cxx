@@ -13,6 +13,174 @@
 
 namespace deform
 {
+Eigen::MatrixX3d NormalizedVertices(
+  const Eigen::MatrixX3d& vertices, Eigen::RowVector3d& centre, double& scale)
+{
+  centre.setZero();
+  scale = 1.0;
+  if (vertices.rows() == 0)
+  {
+    return vertices;
+  }
+  const Eigen::RowVector3d lo = vertices.colwise().minCoeff();
+  const Eigen::RowVector3d hi = vertices.colwise().maxCoeff();
+  centre = 0.5 * lo + 0.5 * hi; // (no overflow of lo + hi near the largest double)
+  const double diagonal = std::hypot(hi[0] - lo[0], hi[1] - lo[1], hi[2] - lo[2]);
+  scale = diagonal > 0 && std::isfinite(diagonal) ? diagonal : 1.0;
+  // Rounded to multiples of 2^-40 (about 1e-12), so that the same shape in other units
+  // (or moved) has, but for values on a rounding boundary, the same frame coordinates to
+  // the bit: methods that mesh it (TetGen) then make the same mesh.
+  const double grid = std::ldexp(1.0, 40);
+  return ((vertices.rowwise() - centre) / scale * grid).array().round() / grid;
+}
+
+bool FirstCoincidentVertices(const Eigen::MatrixX3d& vertices, const Eigen::MatrixX3i& triangles,
+  double tolerance, Eigen::Index& i, Eigen::Index& j)
+{
+  std::vector<Eigen::Index> used;
+  std::vector<char> seen(static_cast<std::size_t>(vertices.rows()), 0);
+  for (Eigen::Index t = 0; t < triangles.rows(); ++t)
+  {
+    for (int c = 0; c < 3; ++c)
+    {
+      const Eigen::Index v = triangles(t, c);
+      if (v >= 0 && v < vertices.rows() && !seen[static_cast<std::size_t>(v)])
+      {
+        seen[static_cast<std::size_t>(v)] = 1;
+        used.push_back(v);
+      }
+    }
+  }
+  // Sorted by x: only neighbours within the tolerance in x can coincide.
+  std::sort(used.begin(), used.end(),
+    [&](Eigen::Index p, Eigen::Index q) { return vertices(p, 0) < vertices(q, 0); });
+  bool found = false;
+  for (std::size_t p = 0; p < used.size(); ++p)
+  {
+    for (std::size_t q = p + 1;
+         q < used.size() && vertices(used[q], 0) - vertices(used[p], 0) <= tolerance; ++q)
+    {
+      if ((vertices.row(used[p]) - vertices.row(used[q])).norm() <= tolerance)
+      {
+        const Eigen::Index lo = std::min(used[p], used[q]), hi = std::max(used[p], used[q]);
+        if (!found || lo < i || (lo == i && hi < j))
+        {
+          i = lo;
+          j = hi;
+          found = true;
+        }
+      }
+    }
+  }
+  return found;
+}
+
+namespace
+{
+// Whether the segment pq passes through the inside of the triangle abc, by more than
+// `tolerance` on each side of its plane and inside its edges.
+bool SegmentCrossesTriangle(const Eigen::Vector3d& p, const Eigen::Vector3d& q,
+  const Eigen::Vector3d& a, const Eigen::Vector3d& b, const Eigen::Vector3d& c, double tolerance)
+{
+  Eigen::Vector3d n = (b - a).cross(c - a);
+  const double area2 = n.norm();
+  if (!(area2 > 0))
+  {
+    return false;
+  }
+  n /= area2;
+  const double dp = n.dot(p - a);
+  const double dq = n.dot(q - a);
+  if (!((dp > tolerance && dq < -tolerance) || (dp < -tolerance && dq > tolerance)))
+  {
+    return false;
+  }
+  const Eigen::Vector3d x = p + (dp / (dp - dq)) * (q - p);
+  const Eigen::Vector3d corners[3] = { a, b, c };
+  for (int e = 0; e < 3; ++e)
+  {
+    const Eigen::Vector3d& u = corners[e];
+    const Eigen::Vector3d& v = corners[(e + 1) % 3];
+    const double length = (v - u).norm();
+    // The distance of x from the edge's line, positive on the triangle's side.
+    if (!(n.dot((v - u).cross(x - u)) > tolerance * length))
+    {
+      return false;
+    }
+  }
+  return true;
+}
+} // namespace
+
+bool FirstSelfIntersection(const Eigen::MatrixX3d& vertices, const Eigen::MatrixX3i& triangles,
+  double tolerance, Eigen::Index& a, Eigen::Index& b)
+{
+  const Eigen::Index m = triangles.rows();
+  Eigen::MatrixX3d lo(m, 3), hi(m, 3);
+  for (Eigen::Index t = 0; t < m; ++t)
+  {
+    for (int d = 0; d < 3; ++d)
+    {
+      const double x = vertices(triangles(t, 0), d), y = vertices(triangles(t, 1), d),
+                   z = vertices(triangles(t, 2), d);
+      lo(t, d) = std::min({ x, y, z });
+      hi(t, d) = std::max({ x, y, z });
+    }
+  }
+  std::vector<Eigen::Index> order(static_cast<std::size_t>(m));
+  for (Eigen::Index t = 0; t < m; ++t)
+  {
+    order[static_cast<std::size_t>(t)] = t;
+  }
+  std::sort(order.begin(), order.end(), [&](Eigen::Index p, Eigen::Index q) { return lo(p, 0) < lo(q, 0); });
+  auto cross = [&](Eigen::Index s, Eigen::Index t) {
+    for (int e = 0; e < 3; ++e)
+    {
+      const Eigen::Vector3d p = vertices.row(triangles(s, e));
+      const Eigen::Vector3d q = vertices.row(triangles(s, (e + 1) % 3));
+      if (SegmentCrossesTriangle(p, q, vertices.row(triangles(t, 0)), vertices.row(triangles(t, 1)),
+            vertices.row(triangles(t, 2)), tolerance))
+      {
+        return true;
+      }
+    }
+    return false;
+  };
+  bool found = false;
+  for (std::size_t p = 0; p < order.size(); ++p)
+  {
+    const Eigen::Index s = order[p];
+    for (std::size_t r = p + 1; r < order.size() && lo(order[r], 0) <= hi(s, 0); ++r)
+    {
+      const Eigen::Index t = order[r];
+      if (lo(t, 1) > hi(s, 1) || lo(s, 1) > hi(t, 1) || lo(t, 2) > hi(s, 2) || lo(s, 2) > hi(t, 2))
+      {
+        continue;
+      }
+      bool shared = false;
+      for (int c = 0; c < 3 && !shared; ++c)
+      {
+        for (int d = 0; d < 3 && !shared; ++d)
+        {
+          shared = triangles(s, c) == triangles(t, d);
+        }
+      }
+      if (shared || !(cross(s, t) || cross(t, s)))
+      {
+        continue;
+      }
+      const Eigen::Index first = std::min(s, t), second = std::max(s, t);
+      if (!found || first < a || (first == a && second < b))
+      {
+        a = first;
+        b = second;
+        found = true;
+      }
+    }
+  }
+  return found;
+}
+
 double SignedVolume(const Eigen::MatrixX3d& vertices, const Eigen::MatrixX3i& triangles)
 {
   double volume = 0.0;

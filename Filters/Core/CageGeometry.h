@@ -62,6 +62,33 @@ Eigen::Index NearestTriangle(const Eigen::MatrixX3d& vertices,
 Eigen::MatrixX3d TriangleNormals(const Eigen::MatrixX3d& vertices, const Eigen::MatrixX3i& triangles);
 
 /**
+ * The vertices in a scale-free frame: translated by the centre of their bounding box and
+ * divided by its diagonal, so that they span 1 whatever their units (1e-12 or 1e100), and
+ * rounded to multiples of 2^-40, so that the same shape in other units gives (but for
+ * values on a rounding boundary) the same coordinates to the bit.
+ * vertices: n x 3. Sets `centre` and `scale` (the diagonal; 1 when it is 0 or not finite),
+ * so that vertices = normalized * scale + centre.
+ */
+Eigen::MatrixX3d NormalizedVertices(
+  const Eigen::MatrixX3d& vertices, Eigen::RowVector3d& centre, double& scale);
+
+/**
+ * The first two distinct vertices used by `triangles` (m x 3) that lie within `tolerance`
+ * of each other (i < j); false when there are none. O(n log n).
+ */
+bool FirstCoincidentVertices(const Eigen::MatrixX3d& vertices, const Eigen::MatrixX3i& triangles,
+  double tolerance, Eigen::Index& i, Eigen::Index& j);
+
+/**
+ * The first two triangles (a < b) that share no vertex and cross: an edge of one passes
+ * through the inside of the other, by more than `tolerance` on both sides of its plane and
+ * from its edges. Touching and coplanar overlaps are not reported. false when there are
+ * none. A sweep over the triangles' bounding boxes: O(m log m + pairs whose boxes meet).
+ */
+bool FirstSelfIntersection(const Eigen::MatrixX3d& vertices, const Eigen::MatrixX3i& triangles,
+  double tolerance, Eigen::Index& a, Eigen::Index& b);
+
+/**
  * Dense weighted sums of a table of 3-vectors, the inner loop of every bound cage:
  *
  *     out[i] = sum_j weights[i * stride + j] * (x[j], y[j], z[j]),   i < n, j < k.

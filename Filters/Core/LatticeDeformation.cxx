@@ -203,9 +203,17 @@ std::string LatticeDeformation::Validate(const LatticeParameters& p)
       return os.str();
     }
   }
-  const double volume = p.Axes.determinant();
-  const double scale = p.Axes.col(0).norm() * p.Axes.col(1).norm() * p.Axes.col(2).norm();
-  if (!(std::abs(volume) > VolumeTolerance * scale))
+  // The volume of the unit edge vectors (stableNorm: no overflow or underflow of the
+  // squares, so a lattice 1e-200 or 1e200 across is judged like one of size 1).
+  Eigen::Matrix3d unit = p.Axes;
+  bool zero = false;
+  for (int a = 0; a < 3; ++a)
+  {
+    const double length = p.Axes.col(a).stableNorm();
+    zero = zero || !(length > 0);
+    unit.col(a) /= zero ? 1.0 : length;
+  }
+  if (zero || !(std::abs(unit.determinant()) > VolumeTolerance))
   {
     return "Degenerate frame (zero volume): the edge vectors S, T, U (columns of Axes) are "
            "coplanar or one is zero; give three independent edge vectors.";
@@ -218,7 +226,10 @@ LatticeDeformation::LatticeDeformation(const LatticeParameters& p)
   : Parameters(p)
 {
   assert(Validate(p).empty());
-  this->InverseAxes = p.Axes.inverse();
+  // Inverted at unit size (the determinant of a 1e200 frame overflows, of a 1e-200 one
+  // underflows): inv(A) = inv(A / L) / L.
+  const double size = p.Axes.cwiseAbs().maxCoeff();
+  this->InverseAxes = size > 0 ? Eigen::Matrix3d((p.Axes / size).inverse() / size) : p.Axes.inverse();
   this->InverseAxesTranspose = this->InverseAxes.transpose();
 }
 
@@ -609,16 +620,24 @@ std::string ValidateLatticeFrame(const Eigen::MatrixX3d& points,
   {
     *axes = A;
   }
-  const double volume = A.determinant();
-  const double scale = A.col(0).norm() * A.col(1).norm() * A.col(2).norm();
-  if (!(std::abs(volume) > VolumeTolerance * scale))
+  // The volume of the unit edge vectors (stableNorm: the squares neither overflow at 1e200
+  // nor underflow at 1e-200).
+  Eigen::Matrix3d unit = A;
+  bool zero = false;
+  for (int a = 0; a < 3; ++a)
+  {
+    const double length = A.col(a).stableNorm();
+    zero = zero || !(length > 0);
+    unit.col(a) /= zero ? 1.0 : length;
+  }
+  if (zero || !(std::abs(unit.determinant()) > VolumeTolerance))
   {
     os << "Degenerate frame (zero volume): the edges from control point 0 to control points "
        << flat(l, 0, 0) << " (S), " << flat(0, m, 0) << " (T) and " << flat(0, 0, n)
        << " (U) are coplanar or one is zero; the lattice must span a volume.";
     return os.str();
   }
-  const double size = std::sqrt(A.colwise().squaredNorm().sum());
+  const double size = std::hypot(A.col(0).stableNorm(), A.col(1).stableNorm(), A.col(2).stableNorm());
   const double tolerance = RegularityTolerance * size;
   double worst = 0.0;
   Eigen::Index worstIndex = -1;

@@ -16,6 +16,12 @@
 #include <unordered_map>
 #include <vector>
 
+namespace
+{
+// The most centres a fit takes: 10^4 is 0.8 GiB of matrix and about a minute of LU.
+constexpr long long MaximumCentres = 10000;
+}
+
 namespace deform
 {
 namespace
@@ -283,11 +289,30 @@ std::string RBFInterpolant::Fit(const Eigen::MatrixX3d& centres, const RBFParame
   {
     return "The centres have non-finite (NaN or infinite) coordinates.";
   }
+  // The fit is dense: (k + 4)^2 doubles and about k^3 operations.
+  if (k > MaximumCentres)
+  {
+    std::ostringstream msg;
+    const double bytes = 8.0 * double(k + 4) * double(k + 4);
+    msg << "There are " << k << " centres; the dense fit would take "
+        << bytes / (1024.0 * 1024.0 * 1024.0) << " GiB and about " << double(k) * k * k
+        << " operations, beyond the " << MaximumCentres << " centres this filter fits. Use "
+        << "fewer centres (with a Constraint Array: a smaller Maximum Number Of Centres).";
+    return msg.str();
+  }
 
   // Duplicates: sweep along x over the centres sorted by x.
   const Eigen::RowVector3d lo = centres.colwise().minCoeff();
   const Eigen::RowVector3d hi = centres.colwise().maxCoeff();
-  const double diagonal = (hi - lo).norm();
+  const double diagonal = (hi - lo).stableNorm(); // (no overflow of the squares)
+  if (diagonal > 1e100 || (diagonal > 0 && diagonal < 1e-100))
+  {
+    std::ostringstream msg;
+    msg << "The centres span " << diagonal << "; the kernels and their fit (r^3 and its "
+        << "products) overflow or underflow beyond 1e100 or below 1e-100. Rescale the data "
+        << "and the centres.";
+    return msg.str();
+  }
   const double tolerance = p.DuplicateTolerance * (diagonal > 0 ? diagonal : 1.0);
   {
     std::vector<Eigen::Index> order(k);

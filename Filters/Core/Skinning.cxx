@@ -164,7 +164,8 @@ namespace
 inline void LinearBlend(const double* __restrict T, int count, const std::int32_t* __restrict index,
   const double* __restrict weight, const double* x, double* out, double* J)
 {
-  double M[12] = { 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0 };
+  // No influence: the identity (the point stays where it is).
+  double M[12] = { count ? 0.0 : 1.0, 0, 0, 0, 0, count ? 0.0 : 1.0, 0, 0, 0, 0, count ? 0.0 : 1.0, 0 };
   for (int k = 0; k < count; ++k)
   {
     const double w = weight[k];

@@ -202,7 +202,7 @@ std::string WireReference::Build(const Eigen::MatrixX3d& points,
       {
         return "internal: a wire point index is out of range.";
       }
-      if ((points.row(a) - points.row(b)).squaredNorm() == 0.0)
+      if ((points.row(a) - points.row(b)).cwiseAbs().maxCoeff() == 0.0)
       {
         ++this->Dropped;
         continue;

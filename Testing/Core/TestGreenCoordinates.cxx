@@ -251,3 +251,74 @@ TEST_P(GreenCages, SimilarityOfTheCageIsReproduced)
 }
 
 INSTANTIATE_TEST_SUITE_P(CubeAndL, GreenCages, ::testing::Values(0, 1));
+
+TEST(CageGeometry, NormalizedVerticesSpanOneAndReconstruct)
+{
+  Eigen::MatrixX3d V;
+  Eigen::MatrixX3i F;
+  LPrism(V, F);
+  for (double s : { 1e-200, 1e-12, 1.0, 1e100, 1e200 })
+  {
+    const Eigen::MatrixX3d W = (s * V).rowwise() + Eigen::RowVector3d(3 * s, -s, 0.5 * s);
+    Eigen::RowVector3d centre;
+    double scale = 0;
+    const Eigen::MatrixX3d N = deform::NormalizedVertices(W, centre, scale);
+    const Eigen::RowVector3d extent = N.colwise().maxCoeff() - N.colwise().minCoeff();
+    EXPECT_NEAR(extent.norm(), 1.0, 1e-11) << s;
+    EXPECT_NEAR(N.colwise().maxCoeff().maxCoeff() + N.colwise().minCoeff().maxCoeff(), 0.0, 1e-11);
+    EXPECT_NEAR(scale / (s * std::sqrt(3.0)), 1.0, 1e-14) << s;
+    const Eigen::MatrixX3d back = (N * scale).rowwise() + centre;
+    EXPECT_LE(((back - W) / s).cwiseAbs().maxCoeff(), 1e-11) << s;
+    // The normalized cage is the same, to the bit here, whatever the scale.
+    Eigen::RowVector3d c1;
+    double s1;
+    EXPECT_EQ((N - deform::NormalizedVertices(V, c1, s1)).cwiseAbs().maxCoeff(), 0.0) << s;
+  }
+}
+
+TEST(CageGeometry, CoincidentVerticesAreFound)
+{
+  Eigen::MatrixX3d V;
+  Eigen::MatrixX3i F;
+  Cube(V, F);
+  Eigen::Index i = -1, j = -1;
+  EXPECT_FALSE(deform::FirstCoincidentVertices(V, F, 1e-9, i, j));
+  V.row(5) = V.row(2) + Eigen::RowVector3d(1e-12, 0, 0);
+  ASSERT_TRUE(deform::FirstCoincidentVertices(V, F, 1e-9, i, j));
+  EXPECT_EQ(i, 2);
+  EXPECT_EQ(j, 5);
+  // An unused point at the same position is not a vertex of the cage.
+  Cube(V, F);
+  Eigen::MatrixX3d extra(9, 3);
+  extra << V, V.row(3);
+  EXPECT_FALSE(deform::FirstCoincidentVertices(extra, F, 1e-9, i, j));
+}
+
+TEST(CageGeometry, SelfIntersectionsAreFoundAndTouchingIsNot)
+{
+  Eigen::MatrixX3d V;
+  Eigen::MatrixX3i F;
+  Eigen::Index a = -1, b = -1;
+  Cube(V, F);
+  EXPECT_FALSE(deform::FirstSelfIntersection(V, F, 1e-9, a, b));
+  LPrism(V, F);
+  EXPECT_FALSE(deform::FirstSelfIntersection(V, F, 1e-9, a, b)); // non-convex, valid
+  // Two tetrahedra in one mesh: apart, then interpenetrating.
+  auto twoTets = [](double shift, Eigen::MatrixX3d& W, Eigen::MatrixX3i& G) {
+    W.resize(8, 3);
+    W << 0, 0, 0, 1, 0, 0, 0, 1, 0, 0, 0, 1, //
+      shift, 0.1, 0.1, shift + 1, 0.1, 0.1, shift, 1.1, 0.1, shift, 0.1, 1.1;
+    G.resize(8, 3);
+    G << 0, 2, 1, 0, 1, 3, 0, 3, 2, 1, 2, 3, 4, 6, 5, 4, 5, 7, 4, 7, 6, 5, 6, 7;
+  };
+  twoTets(3.0, V, F);
+  EXPECT_FALSE(deform::FirstSelfIntersection(V, F, 1e-9, a, b));
+  twoTets(0.2, V, F);
+  ASSERT_TRUE(deform::FirstSelfIntersection(V, F, 1e-9, a, b));
+  EXPECT_LT(a, 4); // one face of each tetrahedron
+  EXPECT_GE(b, 4);
+  // A cube whose corner is pushed through the opposite faces folds over itself.
+  Cube(V, F);
+  V.row(0) << 1.6, 1.6, 1.6;
+  EXPECT_TRUE(deform::FirstSelfIntersection(V, F, 1e-9, a, b));
+}

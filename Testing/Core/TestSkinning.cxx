@@ -444,3 +444,34 @@ TEST(Skinning, PolarDecomposition)
   EXPECT_LT((S - S0).norm(), 1e-12);
 }
 } // namespace
+
+TEST(Skinning, APointWithoutInfluenceStaysWhereItIs)
+{
+  // Every method, moved handles: a row without weights maps its point (and J) to itself.
+  const int m = 3;
+  std::vector<AffineMap> maps(m);
+  for (auto& map : maps)
+  {
+    map.A = deform::AxisAngleRotation(Eigen::Vector3d(1, 2, 3), 0.7);
+    map.t = Eigen::Vector3d(0.5, -1, 2);
+  }
+  deform::SparseSkinningWeights W;
+  W.Clear(m);
+  const double some[m] = { 0.2, 0.0, 0.8 }, none[m] = { 0.0, 0.0, 0.0 };
+  W.AppendDenseRow(some);
+  W.AppendDenseRow(none);
+  const std::vector<double> x = { 0.1, 0.2, 0.3, -0.4, 0.5, 0.6 };
+  for (SkinningMethod method : { SkinningMethod::Linear, SkinningMethod::DualQuaternion, SkinningMethod::Blended })
+  {
+    const Skinned s = Skin(maps, W, method, x);
+    for (int c = 0; c < 3; ++c)
+    {
+      EXPECT_EQ(s.X[3 + c], x[3 + c]);
+      EXPECT_NE(s.X[c], x[c]); // the weighted point moved
+    }
+    for (int c = 0; c < 9; ++c)
+    {
+      EXPECT_EQ(s.J[9 + c], c % 4 == 0 ? 1.0 : 0.0);
+    }
+  }
+}

@@ -502,9 +502,9 @@ TEST(HarmonicCageFilter, BindsOnlyWhenTheHarmonicSetupChanges)
   EXPECT_TRUE(d.Messages->Errors.empty());
 }
 
-// 9. A self-intersecting cage that passes the filter's own checks (closed, manifold,
-// consistently oriented, no degenerate face: the cube with vertex (1, 1, 1) pushed through
-// the bottom face) cannot be meshed: one error that says so, an empty output.
+// 9. A self-intersecting cage that is closed, manifold, consistently oriented and has no
+// degenerate face (the cube with vertex (1, 1, 1) pushed through the bottom face) has no
+// inside: one error that says so, an empty output, for every coordinate type.
 TEST(HarmonicCageFilter, SelfIntersectingCageIsAnError)
 {
   if (!vtkCageDeformation::HasHarmonicCoordinates()) GTEST_SKIP() << "built without TetGen";
@@ -524,10 +524,12 @@ TEST(HarmonicCageFilter, SelfIntersectingCageIsAnError)
   auto deformed = RandomlyMoved(rest, 0.05, 14);
   auto input = PointCloud(InCube(50, 0.5, 15));
 
-  // The filter's checks accept it: mean value coordinates deform with it.
+  // Mean value coordinates refuse it too (points would move far beyond the cage).
   Deformer mvc(input, rest, deformed, 1.0 / 24.0, false, vtkCageDeformation::MEAN_VALUE);
-  EXPECT_EQ(mvc.Update()->GetNumberOfPoints(), input->GetNumberOfPoints());
-  EXPECT_TRUE(mvc.Messages->Errors.empty()) << mvc.Messages->Errors.front();
+  EXPECT_EQ(mvc.Update()->GetNumberOfPoints(), 0);
+  ASSERT_EQ(mvc.Messages->Errors.size(), 1u);
+  EXPECT_NE(mvc.Messages->Errors[0].find("intersects itself"), std::string::npos)
+    << mvc.Messages->Errors[0];
 
   Deformer d(input, rest, deformed);
   vtkPointSet* out = d.Update();

@@ -666,18 +666,18 @@ TEST(RBFDeformationFilter, ErrorsGiveOneMessageAndAnEmptyOutput)
       [&](vtkRBFDeformation* f) { f->AddTargetOverride(12, 0, 0, 0); } },
     { "OverrideIndexNegative", "a target override names centre -1",
       [&](vtkRBFDeformation* f) { f->AddTargetOverride(-1, 0, 0, 0); } },
-    { "OverrideRowRoundsToMinusOne", "a target override names centre -1",
+    { "OverrideRowOfNoCentre", "a target override names centre -0.6",
       [&](vtkRBFDeformation* f) { f->AddTargetOverrideRow(-0.6, 0, 0, 0); } },
     { "HandleIndexTooLarge", "HandleIndex is 12",
       [&](vtkRBFDeformation* f) { f->SetHandleIndex(12); } },
     { "NaNTargetOnPort2", "deformed control object (port 2) has non-finite",
       [&](vtkRBFDeformation* f) { f->SetInputData(2, CloudWithNaN(twelve, 4)); } },
-    { "NaNHandleTarget", "targets: The prescribed displacements have non-finite",
+    { "NaNHandleTarget", "HandleTarget is (0, nan, 0); give a finite position",
       [&](vtkRBFDeformation* f) {
         f->SetHandleIndex(3);
         f->SetHandleTarget(0, NaN, 0);
       } },
-    { "NaNOverride", "targets: The prescribed displacements have non-finite",
+    { "NaNOverride", "the target override of centre 2 is (nan, 0, 0); give a finite position",
       [&](vtkRBFDeformation* f) { f->AddTargetOverride(2, NaN, 0, 0); } },
     { "NaNRestCentre", "rest control object (port 1) has non-finite",
       [&](vtkRBFDeformation* f) { f->SetInputData(1, CloudWithNaN(twelve, 4)); } },
