@@ -157,7 +157,12 @@ inline std::string ExtractSkinningHandles(
     }
   }
 
-  const double diagonal = handles->GetNumberOfPoints() > 0 ? handles->GetLength() : 0.0;
+  double box[6] = { 0, 0, 0, 0, 0, 0 };
+  if (handles->GetNumberOfPoints() > 0)
+  {
+    handles->GetBounds(box);
+  }
+  const double diagonal = std::hypot(box[1] - box[0], box[3] - box[2], box[5] - box[4]);
   vtkCellArray* lines = handles->GetLines();
   int bone = 0;
   for (lines->InitTraversal(); lines->GetNextCell(ids);)
@@ -167,14 +172,14 @@ inline std::string ExtractSkinningHandles(
       double a[3], b[3];
       handles->GetPoint(ids->GetId(k), a);
       handles->GetPoint(ids->GetId(k + 1), b);
-      const double length =
-        std::sqrt((a[0] - b[0]) * (a[0] - b[0]) + (a[1] - b[1]) * (a[1] - b[1]) +
-          (a[2] - b[2]) * (a[2] - b[2]));
+      // (hypot: no overflow or underflow of the squares at extreme scales.)
+      const double length = std::hypot(a[0] - b[0], a[1] - b[1], a[2] - b[2]);
       if (!(length > 1e-9 * diagonal) || length == 0.0)
       {
         std::ostringstream msg;
         msg << "bone " << bone << " (points " << ids->GetId(k) << " to " << ids->GetId(k + 1)
-            << ") has zero length (" << length << "); remove the repeated joint.";
+            << ") has zero length (" << (diagonal > 0 ? length / diagonal : 0.0)
+            << " of the handles' extent); remove the repeated joint.";
         return msg.str();
       }
       SkinningHandle h;

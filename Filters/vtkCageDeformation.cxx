@@ -245,7 +245,8 @@ void vtkCageDeformation::SetCoordinates(int type)
 
 void vtkCageDeformation::SetHarmonicEdgeLength(double fraction)
 {
-  fraction = std::min(std::max(fraction, 1e-3), 1.0);
+  // Kept as given: ValidateParameters refuses values outside [0.001, 1] with the value the
+  // user set, rather than clamping it silently into a later "too small".
   if (fraction != this->HarmonicEdgeLength)
   {
     this->HarmonicEdgeLength = fraction;
@@ -290,10 +291,14 @@ void vtkCageDeformation::SetComputeDiagnostics(bool enable)
 
 std::string vtkCageDeformation::ValidateParameters()
 {
-  if (!std::isfinite(this->HarmonicEdgeLength))
+  if (this->Coordinates == HARMONIC &&
+    !(this->HarmonicEdgeLength >= 1e-3 && this->HarmonicEdgeLength <= 1.0))
   {
-    return std::string(this->GetClassName()) +
-      ": Harmonic Edge Length must be a number (a fraction of the cage's size, 0.001 to 1).";
+    std::ostringstream msg;
+    msg << this->GetClassName() << ": Harmonic Edge Length is " << this->HarmonicEdgeLength
+        << "; give a fraction of the cage's size from 0.001 to 1 (smaller is finer and "
+        << "slower).";
+    return msg.str();
   }
   if (this->Coordinates == HARMONIC && !HasHarmonicCoordinates())
   {
@@ -310,6 +315,12 @@ std::string vtkCageDeformation::ValidateControl(vtkDataObject* rest, vtkDataObje
   auto* cage = vtkPolyData::SafeDownCast(rest);
   std::ostringstream msg;
   const Eigen::MatrixX3i F = Triangulate(cage);
+  if (F.rows() > 0 && (F.minCoeff() < 0 || F.maxCoeff() >= cage->GetNumberOfPoints()))
+  {
+    msg << this->GetClassName() << ": a polygon of the cage (port 1) refers to a point that "
+        << "does not exist (the cage has " << cage->GetNumberOfPoints() << " points).";
+    return msg.str();
+  }
   if (F.rows() < 4)
   {
     msg << this->GetClassName() << ": the cage (port 1) has " << F.rows()
@@ -401,7 +412,9 @@ std::string vtkCageDeformation::Bind(vtkPointSet* input, vtkDataObject* rest)
   Internals& I = *this->Internal;
   I.Type = this->Coordinates;
   I.RestWorld = deform::PointsToEigen(cage);
-  I.Rest = deform::NormalizedVertices(I.RestWorld, I.Centre, I.Scale);
+  // Rounded (to 2^-40) only for the harmonic mesh, which must not change with the units;
+  // mean value and Green coordinates keep every bit.
+  I.Rest = deform::NormalizedVertices(I.RestWorld, I.Centre, I.Scale, this->Coordinates == HARMONIC);
   I.Triangles = Triangulate(cage);
   if (deform::SignedVolume(I.Rest, I.Triangles) < 0)
   {
@@ -410,6 +423,23 @@ std::string vtkCageDeformation::Bind(vtkPointSet* input, vtkDataObject* rest)
   I.RestNormals = deform::TriangleNormals(I.Rest, I.Triangles);
   I.MeanValue = deform::MeanValueCage(I.Rest, I.Triangles);
   I.Tolerance = 1e-6 * (I.Rest.colwise().maxCoeff() - I.Rest.colwise().minCoeff()).norm();
+  {
+    // The input in the cage's frame: beyond 1e100 cage sizes away the coordinates'
+    // squares overflow.
+    double b[6];
+    input->GetBounds(b);
+    const double far = std::max({ std::abs(b[0] - I.Centre[0]), std::abs(b[1] - I.Centre[0]),
+      std::abs(b[2] - I.Centre[1]), std::abs(b[3] - I.Centre[1]), std::abs(b[4] - I.Centre[2]),
+      std::abs(b[5] - I.Centre[2]) }) / I.Scale;
+    if (input->GetNumberOfPoints() > 0 && !(far <= 1e100))
+    {
+      std::ostringstream msg;
+      msg << this->GetClassName() << ": the input reaches " << far << " cage sizes from the "
+          << "cage; beyond 1e100 its coordinates cannot be computed. Use a cage around the "
+          << "input (Cage Builder).";
+      return msg.str();
+    }
+  }
   // A new binding for this input (the previous one may still serve another block).
   I.Bound = std::make_shared<CageBinding>();
   CageBinding& B = *I.Bound;
@@ -448,7 +478,9 @@ std::string vtkCageDeformation::Bind(vtkPointSet* input, vtkDataObject* rest)
       const std::string problem = harmonic->Build(I.Rest, I.Triangles, options);
       if (!problem.empty())
       {
-        return std::string(this->GetClassName()) + ": harmonic coordinates: " + problem;
+        return std::string(this->GetClassName()) + ": harmonic coordinates: " + problem +
+          (problem.find("too small") != std::string::npos ? "; raise Harmonic Edge Length."
+                                                          : "");
       }
       I.Harmonic = std::move(harmonic);
       I.HarmonicCage = I.Rest;
@@ -662,7 +694,9 @@ std::string vtkCageDeformation::PrepareEvaluation(vtkDataObject*, vtkDataObject*
   {
     // The scaled normals of the deformed cage in the rest cage's frame; psi are in frame
     // units, so their vectors are scaled back to world units.
-    const Eigen::MatrixX3d local = (V.rowwise() - I.Centre) / I.Scale;
+    // (As moves of the frame's rest cage, so that an unmoved cage has no psi displacement
+    // whatever the rounding of the frame.)
+    const Eigen::MatrixX3d local = I.Rest + (V - I.RestWorld) / I.Scale;
     const Eigen::MatrixX3d scaled = deform::GreenScaledNormals(I.Rest, local, I.Triangles);
     for (Eigen::Index j = 0; j < I.Triangles.rows(); ++j)
     {

@@ -80,8 +80,8 @@ public:
   ///@{
   /**
    * Harmonic only: the target edge length of the tetrahedral mesh of the cage's inside, as
-   * a fraction of the cage's bounding-box diagonal. Smaller is more accurate and slower to
-   * bind. Default 1/24.
+   * a fraction of the cage's bounding-box diagonal, from 0.001 to 1 (other values are
+   * refused with an error). Smaller is more accurate and slower to bind. Default 1/24.
    */
   void SetHarmonicEdgeLength(double fraction);
   vtkGetMacro(HarmonicEdgeLength, double);

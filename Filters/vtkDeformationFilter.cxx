@@ -68,7 +68,7 @@ bool SpanIsFinite(vtkDataSet* ds)
   double b[6];
   ds->GetBounds(b);
   return ds->GetNumberOfPoints() == 0 ||
-    (std::isfinite(b[1] - b[0]) && std::isfinite(b[3] - b[2]) && std::isfinite(b[5] - b[4]));
+    std::isfinite(std::hypot(b[1] - b[0], b[3] - b[2], b[5] - b[4]));
 }
 
 // Image data and rectilinear grids become structured grids with explicit points.
@@ -268,7 +268,8 @@ struct MapPointsWorker
   Process& Run;
   vtkIdType Begin;
   vtkIdType End;
-  std::atomic<bool> NonFinite{ false };
+  std::atomic<bool> NonFinite{ false };       // an input point is not finite
+  std::atomic<bool> NonFiniteOutput{ false }; // a mapped point is not finite
 
   MapPointsWorker(Process& run, vtkIdType begin, vtkIdType end)
     : Run(run)
@@ -286,6 +287,7 @@ struct MapPointsWorker
       double bufIn[3 * BlockSize];
       double bufOut[3 * BlockSize];
       bool finite = true;
+      bool finiteOut = true;
       for (vtkIdType s = b; s < e; s += BlockSize)
       {
         const vtkIdType n = std::min(BlockSize, e - s);
@@ -306,11 +308,17 @@ struct MapPointsWorker
           q[0] = static_cast<OutValue>(bufOut[3 * i]);
           q[1] = static_cast<OutValue>(bufOut[3 * i + 1]);
           q[2] = static_cast<OutValue>(bufOut[3 * i + 2]);
+          finiteOut &= std::isfinite(static_cast<double>(q[0])) &&
+            std::isfinite(static_cast<double>(q[1])) && std::isfinite(static_cast<double>(q[2]));
         }
       }
       if (!finite)
       {
         this->NonFinite = true;
+      }
+      if (!finiteOut)
+      {
+        this->NonFiniteOutput = true;
       }
     });
   }
@@ -933,7 +941,8 @@ bool vtkDeformationFilter::MapPoints(vtkPointSet* input, vtkPointSet* output, bo
   const vtkIdType chunk =
     std::max<vtkIdType>(64 * BlockSize, (n + ProgressChunks - 1) / ProgressChunks);
   bool nonFinite = false;
-  for (vtkIdType begin = 0; begin < n && !nonFinite; begin += chunk)
+  bool nonFiniteOutput = false;
+  for (vtkIdType begin = 0; begin < n && !nonFinite && !nonFiniteOutput; begin += chunk)
   {
     const vtkIdType end = std::min(n, begin + chunk);
     MapPointsWorker<decltype(process)> worker(process, begin, end);
@@ -944,6 +953,7 @@ bool vtkDeformationFilter::MapPoints(vtkPointSet* input, vtkPointSet* output, bo
       worker(inPoints->GetData(), outPoints->GetData());
     }
     nonFinite = worker.NonFinite;
+    nonFiniteOutput = worker.NonFiniteOutput;
     this->UpdateProgress(this->ProgressBase +
       this->ProgressSpan *
         (this->ProgressOffset + (1.0 - this->ProgressOffset) * static_cast<double>(end) / n));
@@ -957,6 +967,15 @@ bool vtkDeformationFilter::MapPoints(vtkPointSet* input, vtkPointSet* output, bo
   {
     this->Fail(output, "The input has non-finite (NaN or infinite) point coordinates; remove "
                        "or fix those points before deforming.");
+    return false;
+  }
+  if (nonFiniteOutput)
+  {
+    // A safety net: no method should get here, but a non-finite result is never passed on.
+    this->Fail(output, "The deformation came out non-finite (NaN or infinite) at some "
+                       "points: the input's coordinates or the control's values are too "
+                       "large for this method (or for the output's float points, beyond "
+                       "3.4e38); rescale the data and the control.");
     return false;
   }
 

@@ -327,8 +327,9 @@ int vtkLatticeBuilder::RequestData(
     const Eigen::MatrixX3d centred = unique.rowwise() - mean.transpose();
     // Of the points divided by their largest offset, so that the squares neither overflow
     // (1e200) nor underflow (1e-200); the axes do not depend on that factor.
+    // (A power of two: the division is exact, so ordinary inputs get the same axes.)
     const double unit = centred.size() > 0 && centred.cwiseAbs().maxCoeff() > 0
-      ? centred.cwiseAbs().maxCoeff()
+      ? std::ldexp(1.0, std::ilogb(centred.cwiseAbs().maxCoeff()))
       : 1.0;
     const Eigen::MatrixX3d unitCentred = centred / unit;
     const Eigen::Matrix3d covariance =

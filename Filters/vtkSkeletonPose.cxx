@@ -40,11 +40,11 @@ Eigen::Matrix3d Rotation(int mode, double a, double b, double c, double d)
       .toRotationMatrix();
   }
   const Eigen::Vector3d axis(a, b, c);
-  if (!(axis.norm() > 0) || d == 0)
+  if (!(axis.stableNorm() > 0) || d == 0)
   {
     return Eigen::Matrix3d::Identity();
   }
-  return deform::AxisAngleRotation(axis, d * Degree);
+  return deform::AxisAngleRotation(axis.stableNormalized(), d * Degree);
 }
 // Why a rotation (a, b, c, d) cannot be used, or "": numbers that are not finite, or (axis
 // and angle) a zero axis with a non-zero angle, which names no rotation.
@@ -61,7 +61,7 @@ std::string RotationProblem(int mode, double a, double b, double c, double d)
       return msg.str();
     }
   }
-  if (mode == vtkSkeletonPose::AXIS_ANGLE && d != 0 && !(Eigen::Vector3d(a, b, c).norm() > 0))
+  if (mode == vtkSkeletonPose::AXIS_ANGLE && d != 0 && !(Eigen::Vector3d(a, b, c).stableNorm() > 0))
   {
     msg << "turns by " << d << " degrees about a zero axis, which names no rotation; give a "
         << "non-zero axis (or angle 0)";

@@ -727,6 +727,10 @@ std::string vtkSkinningWeights::ComputeWeights(
                 "fix their points.");
   }
   const Eigen::RowVector3d extent = world.colwise().maxCoeff() - world.colwise().minCoeff();
+  if (!(std::hypot(extent[0], extent[1], extent[2]) > 0))
+  {
+    return fail("The input's points all coincide.");
+  }
   if (!std::isfinite(std::hypot(extent[0], extent[1], extent[2])))
   {
     return fail("The input spans more than the largest double (its coordinates differ by "
@@ -829,9 +833,9 @@ std::string vtkSkinningWeights::ComputeWeights(
   if (m > numPoints)
   {
     std::ostringstream msg;
-    msg << "There are " << m << " handles for " << numPoints << " input points: the weights "
-        << "(one value per point and handle) cannot tell so many handles apart. Use at most "
-        << "as many handles as points, or a finer input.";
+    msg << "There are " << m << " handles but only " << numPoints << " input points; give "
+        << "at most as many handles as points (each point gets one weight per handle, so "
+        << "more handles cannot shape the result more), or a finer input.";
     return fail(msg.str());
   }
 

@@ -196,8 +196,11 @@ std::string vtkWireDeformation::Bind(vtkPointSet* input, vtkDataObject* rest)
   Internals& I = *this->Internal;
   // Wires work with squared distances, which overflow beyond about 1e154.
   {
-    double a[6], b[6];
-    input->GetBounds(a);
+    double a[6] = { 0, 0, 0, 0, 0, 0 }, b[6];
+    if (input->GetNumberOfPoints() > 0) // (empty: VTK's bounds are +-VTK_DOUBLE_MAX)
+    {
+      input->GetBounds(a);
+    }
     curves->GetBounds(b);
     double largest = 0.0;
     for (int k = 0; k < 6; ++k)

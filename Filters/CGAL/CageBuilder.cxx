@@ -1013,7 +1013,14 @@ deform::CageBuilderResult BuildCageInFrame(const Eigen::MatrixX3d& points,
     if (wrapping > 0 &&
       EstimatedWrapTriangles(points, triangles, alpha / r.Diagonal, options.Offset) > MaximumWrapTriangles)
     {
-      break; // a finer wrap would be too large: keep the last, with its warning
+      std::ostringstream s;
+      s << "A wrap with Alpha " << alpha / r.Diagonal << " (half the last) would have about "
+        << std::llround(EstimatedWrapTriangles(points, triangles, alpha / r.Diagonal, options.Offset) / 1000.0)
+        << " thousand triangles, more than the " << std::llround(MaximumWrapTriangles / 1000.0)
+        << " thousand this filter builds, so it was not tried; a larger Offset gives the "
+        << "cage more room.";
+      r.Warnings.push_back(s.str());
+      break; // keep the last wrap, with its warning
     }
     Mesh wrap;
     Wrap(cgalPoints, faces, loose, alpha, offset, wrap);

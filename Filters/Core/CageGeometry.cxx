@@ -13,8 +13,8 @@
 
 namespace deform
 {
-Eigen::MatrixX3d NormalizedVertices(
-  const Eigen::MatrixX3d& vertices, Eigen::RowVector3d& centre, double& scale)
+Eigen::MatrixX3d NormalizedVertices(const Eigen::MatrixX3d& vertices, Eigen::RowVector3d& centre,
+  double& scale, bool round)
 {
   centre.setZero();
   scale = 1.0;
@@ -26,7 +26,13 @@ Eigen::MatrixX3d NormalizedVertices(
   const Eigen::RowVector3d hi = vertices.colwise().maxCoeff();
   centre = 0.5 * lo + 0.5 * hi; // (no overflow of lo + hi near the largest double)
   const double diagonal = std::hypot(hi[0] - lo[0], hi[1] - lo[1], hi[2] - lo[2]);
-  scale = diagonal > 0 && std::isfinite(diagonal) ? diagonal : 1.0;
+  const double largest = (hi - lo).maxCoeff();
+  scale = std::isfinite(diagonal) ? diagonal : largest;
+  scale = scale > 0 && std::isfinite(scale) ? scale : 1.0;
+  if (!round)
+  {
+    return (vertices.rowwise() - centre) / scale;
+  }
   // Rounded to multiples of 2^-40 (about 1e-12), so that the same shape in other units
   // (or moved) has, but for values on a rounding boundary, the same frame coordinates to
   // the bit: methods that mesh it (TetGen) then make the same mesh.

@@ -64,13 +64,15 @@ Eigen::MatrixX3d TriangleNormals(const Eigen::MatrixX3d& vertices, const Eigen::
 /**
  * The vertices in a scale-free frame: translated by the centre of their bounding box and
  * divided by its diagonal, so that they span 1 whatever their units (1e-12 or 1e100), and
- * rounded to multiples of 2^-40, so that the same shape in other units gives (but for
- * values on a rounding boundary) the same coordinates to the bit.
+ * (with `round`) rounded to multiples of 2^-40, so that the same shape in other units
+ * gives (but for values on a rounding boundary) the same coordinates to the bit: for
+ * meshers (TetGen, CGAL), whose output changes with the last bit of their input. The
+ * diagonal falls back to the largest extent when it overflows, and to 1 when it is 0.
  * vertices: n x 3. Sets `centre` and `scale` (the diagonal; 1 when it is 0 or not finite),
  * so that vertices = normalized * scale + centre.
  */
-Eigen::MatrixX3d NormalizedVertices(
-  const Eigen::MatrixX3d& vertices, Eigen::RowVector3d& centre, double& scale);
+Eigen::MatrixX3d NormalizedVertices(const Eigen::MatrixX3d& vertices, Eigen::RowVector3d& centre,
+  double& scale, bool round = true);
 
 /**
  * The first two distinct vertices used by `triangles` (m x 3) that lie within `tolerance`

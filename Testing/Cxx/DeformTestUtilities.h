@@ -14,6 +14,7 @@
 #include "vtkSmartPointer.h"
 
 #include <cmath>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -43,9 +44,16 @@ public:
   std::vector<std::string> Warnings;
 };
 
-/** Largest distance between corresponding points. */
+/**
+ * Largest distance between corresponding points; infinity when either set is missing or
+ * empty or their sizes differ, so that a failed (empty) output never passes a comparison.
+ */
 inline double MaxPointDistance(vtkPointSet* a, vtkPointSet* b)
 {
+  if (!a || !b || a->GetNumberOfPoints() == 0 || a->GetNumberOfPoints() != b->GetNumberOfPoints())
+  {
+    return std::numeric_limits<double>::infinity();
+  }
   double worst = 0;
   for (vtkIdType i = 0; i < a->GetNumberOfPoints(); ++i)
   {

@@ -1017,6 +1017,9 @@ TEST(Fuzz, CageShapes)
     cases.push_back({ name + "a cage of 1e-12 across", [=]() {
       return keep(run(Cage(1e-12), Cage(1e-12, 1), Expect::ErrorOrValid));
     } });
+    cases.push_back({ name + "a cage of 1e-160 across, the input 1e160 cage sizes away", [=]() {
+      return keep(run(Cage(1e-160), Cage(1e-160, 1), Expect::ErrorOrValid));
+    } });
   }
   Check(cases);
 }

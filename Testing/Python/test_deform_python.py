@@ -161,3 +161,53 @@ def test_explicit_structured_grid_keeps_its_type_and_cells():
     assert out.GetNumberOfCells() == grid.GetNumberOfCells() > 0
     np.testing.assert_allclose(points_of(out), twist_reference(points_of(grid), 20.0), atol=1e-5)
     assert out.GetPointData().GetArray("RTData") is not None
+
+
+def test_a_lattice_read_back_from_a_file_deforms_image_data_silently(tmp_path):
+    """A lattice saved as .vts and read back (the reader answers extent requests) deforms
+    image data of another extent with no pipeline messages, like the in-memory lattice."""
+    from vtkmodules.vtkCommonCore import vtkOutputWindow, vtkStringOutputWindow
+    from vtkmodules.vtkImagingCore import vtkRTAnalyticSource
+    from vtkmodules.vtkIOXML import vtkXMLStructuredGridReader, vtkXMLStructuredGridWriter
+
+    from deform import vtkLatticeBuilder, vtkLatticeDeformation
+
+    log = vtkStringOutputWindow()
+    previous = vtkOutputWindow.GetInstance()
+    vtkOutputWindow.SetInstance(log)
+    try:
+        image = vtkRTAnalyticSource()
+        image.SetWholeExtent(-5, 5, -5, 5, -5, 5)
+        rest = vtkLatticeBuilder()
+        rest.SetInputConnection(image.GetOutputPort())
+        rest.SetResolution(4, 3, 5)
+        moved = vtkLatticeBuilder()
+        moved.SetInputConnection(image.GetOutputPort())
+        moved.SetResolution(4, 3, 5)
+        moved.SetPadding(0.3)
+        writer = vtkXMLStructuredGridWriter()
+        writer.SetInputConnection(rest.GetOutputPort())
+        writer.SetFileName(str(tmp_path / "lattice.vts"))
+        writer.Write()
+        reader = vtkXMLStructuredGridReader()
+        reader.SetFileName(str(tmp_path / "lattice.vts"))
+
+        def deformed(lattice_port):
+            f = vtkLatticeDeformation()
+            f.SetInputConnection(0, image.GetOutputPort())
+            f.SetInputConnection(1, lattice_port)
+            f.SetInputConnection(2, moved.GetOutputPort())
+            f.Update()
+            return points_of(f.GetOutput())
+
+        from_file = deformed(reader.GetOutputPort())
+        in_memory = deformed(rest.GetOutputPort())
+    finally:
+        vtkOutputWindow.SetInstance(previous)
+    assert log.GetOutput() == ""
+    assert from_file.shape == (11 ** 3, 3)
+    assert np.abs(from_file - in_memory).max() == 0.0
+    image.Update()
+    grid = image.GetOutput()
+    original = np.array([grid.GetPoint(i) for i in range(grid.GetNumberOfPoints())])
+    assert np.abs(from_file - original).max() > 0.01  # it did deform
