@@ -122,7 +122,13 @@ struct CentreGrid
   {
     return (i & 0x1FFFFF) | ((j & 0x1FFFFF) << 21) | ((k & 0x1FFFFF) << 42);
   }
-  std::int64_t Index(double x) const { return static_cast<std::int64_t>(std::floor(x / this->Cell)); }
+  // Clamped to +-2^52: a tiny radius (or far centres) must not overflow the index (keys
+  // wrap anyway; a shared cell only adds neighbours, whose distances are still checked).
+  std::int64_t Index(double x) const
+  {
+    const double q = std::floor(x / this->Cell);
+    return static_cast<std::int64_t>(std::max(-4.5e15, std::min(4.5e15, q)));
+  }
 
   void Build(const Eigen::MatrixX3d& c, double cell)
   {

@@ -66,9 +66,9 @@ unsigned Seed()
 double Limit()
 {
 #if defined(__SANITIZE_ADDRESS__)
-  return 120.0;
+  return 300.0; // the slowest Cage Builder case takes about 110 s under ASan
 #else
-  return 40.0;
+  return 60.0; // the slowest takes about 11 s alone, twice that beside other tests
 #endif
 }
 
