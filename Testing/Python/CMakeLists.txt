@@ -64,12 +64,14 @@ endif ()
 
 # The GUI itself loads the plugin and runs every filter (menus are rebuilt per XML file).
 find_program(DEFORM_PARAVIEW_GUI NAMES paraview REQUIRED)
+# It must exit 0, print its pass line, and print no warning, error or traceback (the GUI
+# exits 0 after a script's exception).
 add_test(NAME Python.GuiLoadsThePlugin
-  COMMAND "${DEFORM_XVFB_RUN_PY}" -a -s "-screen 0 1280x1024x24" "${DEFORM_PARAVIEW_GUI}"
+  COMMAND sh "${CMAKE_CURRENT_SOURCE_DIR}/run_requiring.sh" "GUI plugin load: 1 passed, 0 failed"
+    "${DEFORM_XVFB_RUN_PY}" -a -s "-screen 0 1280x1024x24" "${DEFORM_PARAVIEW_GUI}"
     "--script=${CMAKE_CURRENT_SOURCE_DIR}/gui_load_plugin.py" --exit)
 set_tests_properties(Python.GuiLoadsThePlugin PROPERTIES
   ENVIRONMENT "DEFORM_PLUGIN=$<TARGET_FILE:Deform>;PYTHONPATH=${DEFORM_PYTHONPATH}"
-  PASS_REGULAR_EXPRESSION "1 passed, 0 failed"
   TIMEOUT 120 RUN_SERIAL ON)
 
 # The skinning example states: the twisted cylinder (LBS candy wrapper vs DQS volume) and
