@@ -1131,6 +1131,11 @@ int vtkDeformationFilter::RequestData(
   }
 
   // 2. Check the parameters and the control objects, once.
+  if (problem.empty() && !std::isfinite(this->FiniteDifferenceStep))
+  {
+    problem = "Finite Difference Step must be a number: a fraction of the input's size, "
+              "from 1e-12 to 0.1.";
+  }
   if (problem.empty())
   {
     problem = this->ValidateParameters();

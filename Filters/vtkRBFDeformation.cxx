@@ -1,5 +1,7 @@
 #include "vtkRBFDeformation.h"
 
+#include "CageGeometry.h"
+
 #include "RadialBasisFunctions.h"
 
 #include "DeformEigenAdapters.h"
@@ -26,8 +28,15 @@ vtkStandardNewMacro(vtkRBFDeformation);
 
 struct vtkRBFDeformation::Internals
 {
+  // The fit is made in a scale-free frame of the centres (their bounding box centred,
+  // diagonal 1), so that it does not depend on the units: world x is (x - Centre) / Scale
+  // there, displacements are divided by Scale, and the kernels' lengths are rescaled
+  // (FrameParameters). The interpolant is the same function; only its conditioning and
+  // its range (no r^3 overflow at 1e200) change.
   deform::RBFInterpolant Interpolant;
-  Eigen::MatrixX3d Rest;
+  Eigen::MatrixX3d Rest; // world units
+  Eigen::RowVector3d Centre = Eigen::RowVector3d::Zero();
+  double Scale = 1.0;
   std::vector<bool> IsHandle; // with ConstraintArray: which centres are handle points
 };
 
@@ -43,6 +52,24 @@ deform::RBFParameters MakeParameters(int kernel, double shape, double radius, do
   return p;
 }
 
+// The parameters in a frame where lengths are divided by `scale`: the shape parameter (an
+// inverse length) is multiplied by it, the support radius divided, and the smoothing
+// divided by scale^h for the kernels homogeneous of degree h (r^3, r, r^2 log r: the
+// kernel matrix is divided by scale^h, so the same regularised solution needs that).
+deform::RBFParameters FrameParameters(deform::RBFParameters p, double scale)
+{
+  p.ShapeParameter *= scale;
+  p.SupportRadius /= scale;
+  const int degree = p.Kernel == deform::RBFKernel::Triharmonic ? 3
+    : p.Kernel == deform::RBFKernel::Biharmonic                 ? 1
+    : p.Kernel == deform::RBFKernel::ThinPlate                  ? 2
+                                                                : 0;
+  for (int k = 0; k < degree && p.Smoothing > 0; ++k)
+  {
+    p.Smoothing /= scale; // (one factor at a time: scale^3 underflows at 1e-200, 0/0)
+  }
+  return p;
+}
 } // namespace
 
 vtkRBFDeformation::vtkRBFDeformation()
@@ -383,19 +410,26 @@ std::string vtkRBFDeformation::Bind(vtkPointSet*, vtkDataObject* rest)
       this->Internal->Rest.row(static_cast<Eigen::Index>(j)) = marked.row(sample[j]);
       this->Internal->IsHandle.push_back(marks->GetTuple1(static_cast<vtkIdType>(sample[j])) == 2);
     }
-    const std::string problem = this->Internal->Interpolant.Fit(this->Internal->Rest,
-      MakeParameters(this->Kernel, this->ShapeParameter, this->SupportRadius, this->Smoothing),
-      [this](double f) { this->UpdateBindProgress(f); });
+    const std::string problem = this->FitInFrame();
     return problem.empty() ? problem
                            : std::string(this->GetClassName()) + ": the points marked in '" +
         this->ConstraintArray + "': " + problem;
   }
   this->Internal->Rest = deform::PointsToEigen(vtkPointSet::SafeDownCast(rest));
-  const std::string problem = this->Internal->Interpolant.Fit(this->Internal->Rest,
-    MakeParameters(this->Kernel, this->ShapeParameter, this->SupportRadius, this->Smoothing),
-    [this](double f) { this->UpdateBindProgress(f); });
+  const std::string problem = this->FitInFrame();
   return problem.empty() ? problem
                          : std::string(this->GetClassName()) + ": centres (port 1): " + problem;
+}
+
+std::string vtkRBFDeformation::FitInFrame()
+{
+  Internals& I = *this->Internal;
+  const Eigen::MatrixX3d frame = deform::NormalizedVertices(I.Rest, I.Centre, I.Scale, false);
+  return I.Interpolant.Fit(frame,
+    FrameParameters(
+      MakeParameters(this->Kernel, this->ShapeParameter, this->SupportRadius, this->Smoothing),
+      I.Scale),
+    [this](double f) { this->UpdateBindProgress(f); });
 }
 
 std::string vtkRBFDeformation::PrepareEvaluation(vtkDataObject* rest, vtkDataObject* deformed)
@@ -413,7 +447,8 @@ std::string vtkRBFDeformation::PrepareEvaluation(vtkDataObject* rest, vtkDataObj
         targets.row(j) += t;
       }
     }
-    const std::string problem = this->Internal->Interpolant.Solve(targets - c);
+    const std::string problem =
+      this->Internal->Interpolant.Solve((targets - c) / this->Internal->Scale);
     return problem.empty() ? problem : std::string(this->GetClassName()) + ": " + problem;
   }
   if (auto* moved = vtkPointSet::SafeDownCast(deformed))
@@ -440,7 +475,8 @@ std::string vtkRBFDeformation::PrepareEvaluation(vtkDataObject* rest, vtkDataObj
     targets.row(this->HandleIndex) << this->HandleTarget[0], this->HandleTarget[1],
       this->HandleTarget[2];
   }
-  const std::string problem = this->Internal->Interpolant.Solve(targets - c);
+  const std::string problem =
+    this->Internal->Interpolant.Solve((targets - c) / this->Internal->Scale);
   return problem.empty() ? problem
                          : std::string(this->GetClassName()) + ": targets: " + problem;
 }
@@ -448,7 +484,24 @@ std::string vtkRBFDeformation::PrepareEvaluation(vtkDataObject* rest, vtkDataObj
 void vtkRBFDeformation::EvaluatePositions(
   vtkIdType n, const double* in, double* out, double* jacobians) const
 {
-  this->Internal->Interpolant.MapPoints(static_cast<std::size_t>(n), in, out, jacobians);
+  // In the frame, and back: x + Scale d'(x'); the Jacobian is the frame's (no units).
+  const Internals& I = *this->Internal;
+  std::vector<double> local(3 * static_cast<std::size_t>(n));
+  for (vtkIdType i = 0; i < n; ++i)
+  {
+    for (int c = 0; c < 3; ++c)
+    {
+      local[3 * i + c] = (in[3 * i + c] - I.Centre[c]) / I.Scale;
+    }
+  }
+  this->Internal->Interpolant.MapPoints(static_cast<std::size_t>(n), local.data(), out, jacobians);
+  for (vtkIdType i = 0; i < n; ++i)
+  {
+    for (int c = 0; c < 3; ++c)
+    {
+      out[3 * i + c] = in[3 * i + c] + I.Scale * (out[3 * i + c] - local[3 * i + c]);
+    }
+  }
 }
 
 void vtkRBFDeformation::PrintSelf(ostream& os, vtkIndent indent)

@@ -174,6 +174,8 @@ protected:
   ~vtkRBFDeformation() override;
 
   std::string ValidateParameters() override;
+  // Fits Internal->Interpolant to Internal->Rest in the centres' scale-free frame.
+  std::string FitInFrame();
   std::string ValidateControl(vtkDataObject* rest, vtkDataObject* deformed) override;
   bool BindDependsOnInput() const override { return false; } // on the centres alone
   std::string ControlFromInput(vtkDataObject* input, vtkMultiProcessController* controller,

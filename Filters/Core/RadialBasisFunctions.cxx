@@ -333,8 +333,9 @@ std::string RBFInterpolant::Fit(const Eigen::MatrixX3d& centres, const RBFParame
         {
           std::ostringstream msg;
           const Eigen::Index i = std::min(order[a], order[b]), j = std::max(order[a], order[b]);
-          msg << "Centres " << i << " and " << j << " coincide (within " << tolerance
-              << "); remove one of them, or give each position one target.";
+          msg << "Centres " << i << " and " << j << " coincide (within "
+              << p.DuplicateTolerance << " of the centres' extent); remove one of them, or "
+              << "give each position one target.";
           return msg.str();
         }
       }

@@ -7,6 +7,7 @@
 // and, for the large threaded run and the caching checks, deform::RBFInterpolant or a fresh
 // filter on the same data.
 #include "DeformTestUtilities.h"
+#include "CageGeometry.h"
 #include "RadialBasisFunctions.h"
 #include "vtkRBFDeformation.h"
 
@@ -862,16 +863,31 @@ TEST(RBFDeformationFilter, LargeThreadedRunMatchesTheCoreInterpolant)
   const Mat got = Output(filter);
   ASSERT_EQ(got.rows(), n);
 
+  // The core, called as the filter calls it: in the centres' frame (bounding box centred,
+  // diagonal 1), displacements divided by the diagonal, mapped back.
   deform::RBFInterpolant core;
   deform::RBFParameters p;
   p.Kernel = deform::RBFKernel::Triharmonic;
-  ASSERT_EQ(core.Fit(rest, p), "");
-  ASSERT_EQ(core.Solve(target - rest), "");
+  Eigen::RowVector3d centre;
+  double scale = 1.0;
+  const Mat frame = deform::NormalizedVertices(rest, centre, scale, false);
+  ASSERT_EQ(core.Fit(frame, p), "");
+  ASSERT_EQ(core.Solve((target - rest) / scale), "");
   using RowMajor = Eigen::Matrix<double, Eigen::Dynamic, 3, Eigen::RowMajor>;
-  const RowMajor in = query;
-  RowMajor want(n, 3);
-  core.MapPoints(static_cast<std::size_t>(n), in.data(), want.data(), nullptr);
-  EXPECT_LT((got - Mat(want)).cwiseAbs().maxCoeff(), 1e-12);
+  const RowMajor in = (query.rowwise() - centre) / scale;
+  RowMajor mapped(n, 3);
+  core.MapPoints(static_cast<std::size_t>(n), in.data(), mapped.data(), nullptr);
+  const Mat want = query + scale * (Mat(mapped) - Mat(in));
+  EXPECT_LT((got - want).cwiseAbs().maxCoeff(), 1e-12);
+  // The frame changes nothing but rounding: the core called in world units agrees to the
+  // fit's conditioning (500 centres of r^3).
+  deform::RBFInterpolant world;
+  ASSERT_EQ(world.Fit(rest, p), "");
+  ASSERT_EQ(world.Solve(target - rest), "");
+  const RowMajor q = query;
+  RowMajor direct(n, 3);
+  world.MapPoints(static_cast<std::size_t>(n), q.data(), direct.data(), nullptr);
+  EXPECT_LT((got - Mat(direct)).cwiseAbs().maxCoeff(), 1e-9);
   EXPECT_GT((got - query).rowwise().norm().maxCoeff(), 1e-2);
 }
 

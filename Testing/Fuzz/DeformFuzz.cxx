@@ -110,6 +110,48 @@ bool OnlyGenericErrors(const std::string& log)
   return any && !specific;
 }
 
+// The first array of `output` (point or cell data, all leaves) that is not finite while
+// the input's array of that name is (a transformed normal or vector gone NaN), or "".
+std::string NonFiniteArray(vtkDataObject* input, vtkDataObject* output)
+{
+  auto* in = vtkDataSet::SafeDownCast(input);
+  auto* out = vtkDataSet::SafeDownCast(output);
+  if (!in || !out)
+  {
+    return std::string();
+  }
+  auto finite = [](vtkDataArray* a) {
+    for (vtkIdType i = 0; i < a->GetNumberOfValues(); ++i)
+    {
+      if (!std::isfinite(a->GetComponent(i / a->GetNumberOfComponents(),
+            static_cast<int>(i % a->GetNumberOfComponents()))))
+      {
+        return false;
+      }
+    }
+    return true;
+  };
+  for (int cells = 0; cells < 2; ++cells)
+  {
+    vtkFieldData* o = cells ? static_cast<vtkFieldData*>(out->GetCellData()) : out->GetPointData();
+    vtkFieldData* i = cells ? static_cast<vtkFieldData*>(in->GetCellData()) : in->GetPointData();
+    for (int a = 0; a < o->GetNumberOfArrays(); ++a)
+    {
+      vtkDataArray* array = o->GetArray(a);
+      if (!array || !array->GetName())
+      {
+        continue;
+      }
+      vtkDataArray* source = i->GetArray(array->GetName());
+      if ((!source || finite(source)) && !finite(array))
+      {
+        return std::string(cells ? "cell" : "point") + " array '" + array->GetName() + "'";
+      }
+    }
+  }
+  return std::string();
+}
+
 // The child: make and run the case, judge it. "" = pass. `outcome`: what the filter did.
 std::string Judge(const Case& c, std::string& outcome)
 {
@@ -184,6 +226,11 @@ std::string Judge(const Case& c, std::string& outcome)
   if (!PointsFinite(output))
   {
     return "a success with non-finite output points" + (text.empty() ? "" : ": " + firstLines());
+  }
+  const std::string badArray = run.Inputs.empty() ? std::string() : NonFiniteArray(run.Inputs[0], output);
+  if (!badArray.empty())
+  {
+    return "a success with non-finite values in its " + badArray;
   }
   if (run.KeepsPoints && outPoints != inPoints)
   {

@@ -9,6 +9,7 @@
 
 #include "vtkCageBuilder.h"
 #include "vtkCageDeformation.h"
+#include "vtkDeformationFilter.h"
 #include "vtkCellArray.h"
 #include "vtkDoubleArray.h"
 #include "vtkGlobalDeformation.h"
@@ -557,8 +558,11 @@ std::vector<Case> DeformerCases(const Deformer& d)
       });
     }
   }
-  // Numeric properties.
-  for (const auto& property : d.Numbers)
+  // Numeric properties (the base class's finite-difference step for every method).
+  std::vector<std::pair<std::string, std::function<void(vtkAlgorithm*, double)>>> numbers = d.Numbers;
+  numbers.push_back({ "FiniteDifferenceStep",
+    [](vtkAlgorithm* f, double v) { vtkDeformationFilter::SafeDownCast(f)->SetFiniteDifferenceStep(v); } });
+  for (const auto& property : numbers)
   {
     for (double v : { NaN, Inf, -Inf, 0.0, -1.0, 1e300, 1e-300 })
     {
