@@ -1085,6 +1085,23 @@ TEST(Fuzz, RBFDeformation)
     Object moved = WithPoint(Centres(1, 1), 1, { -0.5, -0.7, -0.7 });
     return Deform(RBF(), 1, Sphere(), rest, moved, Expect::Error);
   } });
+  for (double v : { NaN, Inf })
+  {
+    cases.push_back({ "RBF Handle Deformation: a displacement array with " + std::to_string(v), [v]() {
+      auto rest = Centres();
+      vtkNew<vtkDoubleArray> d;
+      d->SetName("D");
+      d->SetNumberOfComponents(3);
+      for (vtkIdType i = 0; i < rest->GetNumberOfPoints(); ++i)
+      {
+        d->InsertNextTuple3(i == 3 ? v : 0.0, 0.05, 0.0);
+      }
+      rest->GetPointData()->AddArray(d);
+      FuzzRun r = Deform(RBF(), 1, Sphere(), rest, nullptr, Expect::ErrorOrValid);
+      As<vtkRBFDeformation>(r.Filter)->SetDisplacementArray("D");
+      return r;
+    } });
+  }
   cases.push_back({ "RBF Handle Deformation: 1000 centres", []() {
     vtkNew<vtkSphereSource> s;
     s->SetThetaResolution(40);
