@@ -18,6 +18,24 @@ namespace
 constexpr double InsideTolerance = 1e-12;
 // |det A| <= this * |S| |T| |U| is a degenerate frame.
 constexpr double VolumeTolerance = 1e-9;
+
+// Whether the edge vectors (columns) span a volume: the determinant of the unit edge
+// vectors above VolumeTolerance (stableNorm: the squares neither overflow at 1e200 nor
+// underflow at 1e-200, so a frame of any size is judged like one of size 1).
+bool SpansVolume(const Eigen::Matrix3d& axes)
+{
+  Eigen::Matrix3d unit = axes;
+  for (int a = 0; a < 3; ++a)
+  {
+    const double length = axes.col(a).stableNorm();
+    if (!(length > 0))
+    {
+      return false;
+    }
+    unit.col(a) /= length;
+  }
+  return std::abs(unit.determinant()) > VolumeTolerance;
+}
 // Control points farther than this * L from their regular position fail validation.
 constexpr double RegularityTolerance = 1e-6;
 // Pivots below this fraction of the largest count as zero in the direct-manipulation solve.
@@ -203,17 +221,7 @@ std::string LatticeDeformation::Validate(const LatticeParameters& p)
       return os.str();
     }
   }
-  // The volume of the unit edge vectors (stableNorm: no overflow or underflow of the
-  // squares, so a lattice 1e-200 or 1e200 across is judged like one of size 1).
-  Eigen::Matrix3d unit = p.Axes;
-  bool zero = false;
-  for (int a = 0; a < 3; ++a)
-  {
-    const double length = p.Axes.col(a).stableNorm();
-    zero = zero || !(length > 0);
-    unit.col(a) /= zero ? 1.0 : length;
-  }
-  if (zero || !(std::abs(unit.determinant()) > VolumeTolerance))
+  if (!SpansVolume(p.Axes))
   {
     return "Degenerate frame (zero volume): the edge vectors S, T, U (columns of Axes) are "
            "coplanar or one is zero; give three independent edge vectors.";
@@ -620,17 +628,7 @@ std::string ValidateLatticeFrame(const Eigen::MatrixX3d& points,
   {
     *axes = A;
   }
-  // The volume of the unit edge vectors (stableNorm: the squares neither overflow at 1e200
-  // nor underflow at 1e-200).
-  Eigen::Matrix3d unit = A;
-  bool zero = false;
-  for (int a = 0; a < 3; ++a)
-  {
-    const double length = A.col(a).stableNorm();
-    zero = zero || !(length > 0);
-    unit.col(a) /= zero ? 1.0 : length;
-  }
-  if (zero || !(std::abs(unit.determinant()) > VolumeTolerance))
+  if (!SpansVolume(A))
   {
     os << "Degenerate frame (zero volume): the edges from control point 0 to control points "
        << flat(l, 0, 0) << " (S), " << flat(0, m, 0) << " (T) and " << flat(0, 0, n)
