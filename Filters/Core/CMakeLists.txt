@@ -35,8 +35,10 @@ target_compile_features(DeformCore PUBLIC cxx_std_17)
 target_include_directories(DeformCore PUBLIC
   "$<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}>"
   "$<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/Deform/Core>")
-# libmvec: glibc's vector math (VectorMath.cxx).
-target_link_libraries(DeformCore PUBLIC Eigen3::Eigen PRIVATE mvec m)
+# libmvec: glibc's vector math (VectorMath.cxx). LAPACK: the dense RBF fit's Cholesky
+# (Debian: OpenBLAS, libopenblas-dev).
+find_package(LAPACK REQUIRED)
+target_link_libraries(DeformCore PUBLIC Eigen3::Eigen PRIVATE mvec m LAPACK::LAPACK)
 target_compile_options(DeformCore PRIVATE -Wall -Wextra)
 # The RBF sums vectorise across query points (omp simd, no OpenMP runtime); sqrt needs no
 # errno for that.

@@ -16,9 +16,38 @@
 #include <unordered_map>
 #include <vector>
 
+// LAPACK (the system's, OpenBLAS on Debian): blocked, threaded Cholesky. The trailing
+// arguments are the hidden lengths of the character arguments (gfortran's convention).
+extern "C"
+{
+  void dpotrf_(const char* uplo, const int* n, double* a, const int* lda, int* info, std::size_t);
+  void dpotrs_(const char* uplo, const int* n, const int* nrhs, const double* a, const int* lda,
+    double* b, const int* ldb, int* info, std::size_t);
+}
+
 namespace
 {
-// The most centres a fit takes: 10^4 is 0.8 GiB of matrix and about a minute of LU.
+// Factors the n x n symmetric positive definite block at `a` (column-major, leading
+// dimension lda; lower triangle read) into L L^T in place. False if not positive definite.
+bool CholeskyInPlace(double* a, long long n, long long lda)
+{
+  const int nn = static_cast<int>(n), ld = static_cast<int>(lda);
+  int info = 0;
+  dpotrf_("L", &nn, a, &ld, &info, 1);
+  return info == 0;
+}
+
+// Solves L L^T X = B in place for the factor of CholeskyInPlace; B is n x nrhs at `b`.
+void CholeskySolveInPlace(
+  const double* a, long long n, long long lda, double* b, long long ldb, long long nrhs)
+{
+  const int nn = static_cast<int>(n), ld = static_cast<int>(lda), lb = static_cast<int>(ldb),
+            r = static_cast<int>(nrhs);
+  int info = 0;
+  dpotrs_("L", &nn, &r, a, &ld, b, &lb, &info, 1);
+}
+
+// The most centres a dense fit takes: 10^4 is 0.8 GiB of matrix and about 6 s of Cholesky.
 constexpr long long MaximumCentres = 10000;
 }
 
@@ -176,8 +205,10 @@ struct RBFInterpolant::Internals
 
   // Dense kernels.
   Eigen::HouseholderQR<Eigen::MatrixXd> QR; // of the polynomial block (k x 4)
-  Eigen::MatrixXd A;                        // Phi + s lambda I (k x k)
-  Eigen::LDLT<Eigen::MatrixXd> Projected;   // of Q2^T A Q2
+  // Q^T (Phi + s lambda I) Q (k x k), its trailing block overwritten by the Cholesky
+  // factor L (lower) of s Q2^T (Phi + s lambda I) Q2.
+  Eigen::MatrixXd A;
+  Eigen::Matrix<double, 4, Eigen::Dynamic> Top; // Q1^T (Phi + s lambda I) (4 x k)
   // Wendland: A is sparse and positive definite; the polynomial goes through the 4 x 4
   // Schur complement S = P^T A^-1 P.
   Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> Sparse;
@@ -411,31 +442,47 @@ std::string RBFInterpolant::Fit(const Eigen::MatrixX3d& centres, const RBFParame
       return "The centres lie on one plane (or line); a linear polynomial needs 4 centres that "
              "span 3D. Add a centre off that plane.";
     }
+    // The kernel matrix, then Q^T (Phi + s lambda I) Q in place (4 Householder
+    // reflections from each side: O(k^2)); its trailing (k - 4)^2 block times s is
+    // positive definite, factored in place by LAPACK's blocked, threaded Cholesky.
     I.A.resize(k, k);
     WithKernel(p, [&](auto kernel) {
       for (Eigen::Index j = 0; j < k; ++j)
       {
+        const double xj = centres(j, 0), yj = centres(j, 1), zj = centres(j, 2);
+        double* column = I.A.col(j).data();
         for (Eigen::Index i = j; i < k; ++i)
         {
-          const double v = kernel.Phi((centres.row(i) - centres.row(j)).norm());
-          I.A(i, j) = v;
-          I.A(j, i) = v;
+          const double dx = centres(i, 0) - xj, dy = centres(i, 1) - yj, dz = centres(i, 2) - zj;
+          column[i] = kernel.Phi(std::sqrt(dx * dx + dy * dy + dz * dz));
         }
       }
       return 0;
     });
+    I.A.triangularView<Eigen::StrictlyUpper>() = I.A.transpose();
     I.A.diagonal().array() += sign * p.Smoothing;
     report(0.2);
+    I.QR.householderQ().adjoint().applyThisOnTheLeft(I.A);
+    I.Top = I.A.topRows(4); // Q1^T A: the polynomial part of the residual
+    I.QR.householderQ().applyThisOnTheRight(I.A);
+    report(0.3);
     if (k > 4)
     {
-      Eigen::MatrixXd M = I.QR.householderQ().adjoint() * I.A;
-      M = M * I.QR.householderQ();
-      const Eigen::MatrixXd N = M.bottomRightCorner(k - 4, k - 4);
-      report(0.5);
-      I.Projected.compute(N);
+      const Eigen::Index m = k - 4;
+      if (sign < 0)
+      {
+        I.A.bottomRightCorner(m, m) *= -1.0;
+      }
+      const double largest = I.A.bottomRightCorner(m, m).diagonal().maxCoeff();
+      if (!CholeskyInPlace(I.A.data() + 4 * k + 4, m, k))
+      {
+        this->Internal.reset(new Internals);
+        return "The interpolation system is singular or too ill-conditioned; for Gaussian or "
+               "inverse multiquadric kernels increase the shape parameter (narrower kernels).";
+      }
       report(0.9);
-      const auto d = I.Projected.vectorD().cwiseAbs();
-      if (I.Projected.info() != Eigen::Success || !(d.minCoeff() > 1e-13 * d.maxCoeff()))
+      const double smallest = I.A.bottomRightCorner(m, m).diagonal().minCoeff();
+      if (!(smallest * smallest > 1e-13 * largest))
       {
         this->Internal.reset(new Internals);
         return "The interpolation system is singular or too ill-conditioned; for Gaussian or "
@@ -476,18 +523,21 @@ std::string RBFInterpolant::Solve(const Eigen::MatrixX3d& D)
   }
   else
   {
+    // W = Q [0; g] with s L L^T g = (Q^T D)_bottom; then R c = (Q^T D)_top - Q1^T A W.
+    Eigen::MatrixXd rhs = D;
+    I.QR.householderQ().adjoint().applyThisOnTheLeft(rhs);
     Eigen::MatrixXd g = Eigen::MatrixXd::Zero(k, 3);
     if (k > 4)
     {
-      const Eigen::MatrixXd rhs = I.QR.householderQ().adjoint() * D;
-      g.bottomRows(k - 4) = I.Projected.solve(rhs.bottomRows(k - 4));
+      g.bottomRows(k - 4) = KernelSign(I.P.Kernel) * rhs.bottomRows(k - 4);
+      CholeskySolveInPlace(I.A.data() + 4 * k + 4, k - 4, k, g.data() + 4, k, 3);
     }
-    I.W = I.QR.householderQ() * g;
-    const Eigen::MatrixXd residual = I.QR.householderQ().adjoint() * (D - I.A * I.W);
+    I.QR.householderQ().applyThisOnTheLeft(g);
+    I.W = g;
     scaled = I.QR.matrixQR()
                .topLeftCorner(4, 4)
                .triangularView<Eigen::Upper>()
-               .solve(residual.topRows(4));
+               .solve(rhs.topRows(4) - I.Top * I.W);
   }
   // Back to d(x) = a + G x:  G^T = B / Scale,  a = a_s - Mean G^T.
   I.Poly.bottomRows(3) = scaled.bottomRows(3) / I.Scale;
