@@ -3,6 +3,7 @@ set(sources
   CageGeometry.cxx
   CanonicalMesh.cxx
   GlobalDeformation.cxx
+  GreedyRBFInterpolant.cxx
   GreenCoordinates.cxx
   LatticeDeformation.cxx
   MeanValueCoordinates.cxx
@@ -16,6 +17,7 @@ set(headers
   CageGeometry.h
   CanonicalMesh.h
   GlobalDeformation.h
+  GreedyRBFInterpolant.h
   GreenCoordinates.h
   LatticeDeformation.h
   MeanValueCoordinates.h
@@ -42,7 +44,7 @@ target_link_libraries(DeformCore PUBLIC Eigen3::Eigen PRIVATE mvec m LAPACK::LAP
 target_compile_options(DeformCore PRIVATE -Wall -Wextra)
 # The RBF sums vectorise across query points (omp simd, no OpenMP runtime); sqrt needs no
 # errno for that.
-set_source_files_properties(RadialBasisFunctions.cxx CageGeometry.cxx Skinning.cxx PROPERTIES COMPILE_OPTIONS "-O3;-fno-math-errno;-fopenmp-simd")
+set_source_files_properties(RadialBasisFunctions.cxx GreedyRBFInterpolant.cxx CageGeometry.cxx Skinning.cxx PROPERTIES COMPILE_OPTIONS "-O3;-fno-math-errno;-fopenmp-simd")
 
 install(TARGETS DeformCore EXPORT DeformCore
   ARCHIVE DESTINATION "${CMAKE_INSTALL_LIBDIR}")

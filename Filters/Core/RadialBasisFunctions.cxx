@@ -298,6 +298,69 @@ std::string RBFInterpolant::Validate(const RBFParameters& p)
   return std::string();
 }
 
+std::string RBFInterpolant::CheckCentres(const Eigen::MatrixX3d& centres, double duplicateTolerance)
+{
+  const Eigen::Index k = centres.rows();
+  if (k < 4)
+  {
+    std::ostringstream msg;
+    msg << "There are " << k << " centres; a linear polynomial needs at least 4 that do not "
+        << "lie on one plane. Add centres (pinned points count).";
+    return msg.str();
+  }
+  if (!centres.allFinite())
+  {
+    return "The centres have non-finite (NaN or infinite) coordinates.";
+  }
+
+  // Duplicates: sweep along x over the centres sorted by x.
+  const Eigen::RowVector3d lo = centres.colwise().minCoeff();
+  const Eigen::RowVector3d hi = centres.colwise().maxCoeff();
+  const double diagonal = (hi - lo).stableNorm(); // (no overflow of the squares)
+  if (diagonal > 1e100 || (diagonal > 0 && diagonal < 1e-100))
+  {
+    std::ostringstream msg;
+    msg << "The centres span " << diagonal << "; the kernels and their fit (r^3 and its "
+        << "products) overflow or underflow beyond 1e100 or below 1e-100. Rescale the data "
+        << "and the centres.";
+    return msg.str();
+  }
+  const double tolerance = duplicateTolerance * (diagonal > 0 ? diagonal : 1.0);
+  {
+    std::vector<Eigen::Index> order(k);
+    std::iota(order.begin(), order.end(), 0);
+    std::sort(order.begin(), order.end(),
+      [&](Eigen::Index a, Eigen::Index b) { return centres(a, 0) < centres(b, 0); });
+    for (Eigen::Index a = 0; a < k; ++a)
+    {
+      for (Eigen::Index b = a + 1; b < k && centres(order[b], 0) - centres(order[a], 0) <= tolerance; ++b)
+      {
+        if ((centres.row(order[a]) - centres.row(order[b])).norm() <= tolerance)
+        {
+          std::ostringstream msg;
+          const Eigen::Index i = std::min(order[a], order[b]), j = std::max(order[a], order[b]);
+          msg << "Centres " << i << " and " << j << " coincide (within "
+              << duplicateTolerance << " of the centres' extent); remove one of them, or "
+              << "give each position one target.";
+          return msg.str();
+        }
+      }
+    }
+  }
+
+  // Whether they span 3D: the rank of the polynomial block [1, (c - mean) / extent].
+  Eigen::MatrixXd P(k, 4);
+  P.col(0).setOnes();
+  P.rightCols(3) = (centres.rowwise() - centres.colwise().mean()) / (diagonal > 0 ? diagonal : 1.0);
+  Eigen::HouseholderQR<Eigen::MatrixXd> qr(P);
+  if (qr.matrixQR().diagonal().head(4).cwiseAbs().minCoeff() < 1e-10 * std::sqrt(double(k)))
+  {
+    return "The centres lie on one plane (or line); a linear polynomial needs 4 centres that "
+           "span 3D. Add a centre off that plane.";
+  }
+  return std::string();
+}
+
 std::string RBFInterpolant::Fit(const Eigen::MatrixX3d& centres, const RBFParameters& p,
   const std::function<void(double)>& progress)
 {
@@ -314,65 +377,26 @@ std::string RBFInterpolant::Fit(const Eigen::MatrixX3d& centres, const RBFParame
   {
     return problem;
   }
+  problem = CheckCentres(centres, p.DuplicateTolerance);
+  if (!problem.empty())
+  {
+    return problem;
+  }
   const Eigen::Index k = centres.rows();
-  if (k < 4)
-  {
-    std::ostringstream msg;
-    msg << "There are " << k << " centres; a linear polynomial needs at least 4 that do not "
-        << "lie on one plane. Add centres (pinned points count).";
-    return msg.str();
-  }
-  if (!centres.allFinite())
-  {
-    return "The centres have non-finite (NaN or infinite) coordinates.";
-  }
   // The fit is dense: (k + 4)^2 doubles and about k^3 operations.
   if (k > MaximumCentres)
   {
     std::ostringstream msg;
     const double bytes = 8.0 * double(k + 4) * double(k + 4);
     msg << "There are " << k << " centres; the dense fit would take "
-        << bytes / (1024.0 * 1024.0 * 1024.0) << " GiB and about " << double(k) * k * k
-        << " operations, beyond the " << MaximumCentres << " centres this filter fits. Use "
-        << "fewer centres (with a Constraint Array: a smaller Maximum Number Of Centres).";
+        << bytes / (1024.0 * 1024.0 * 1024.0) << " GiB and about " << double(k) * k * k / 3
+        << " operations, beyond the " << MaximumCentres << " centres it fits. Use the greedy "
+        << "method (it selects the centres it needs), or fewer centres.";
     return msg.str();
   }
-
-  // Duplicates: sweep along x over the centres sorted by x.
   const Eigen::RowVector3d lo = centres.colwise().minCoeff();
   const Eigen::RowVector3d hi = centres.colwise().maxCoeff();
-  const double diagonal = (hi - lo).stableNorm(); // (no overflow of the squares)
-  if (diagonal > 1e100 || (diagonal > 0 && diagonal < 1e-100))
-  {
-    std::ostringstream msg;
-    msg << "The centres span " << diagonal << "; the kernels and their fit (r^3 and its "
-        << "products) overflow or underflow beyond 1e100 or below 1e-100. Rescale the data "
-        << "and the centres.";
-    return msg.str();
-  }
-  const double tolerance = p.DuplicateTolerance * (diagonal > 0 ? diagonal : 1.0);
-  {
-    std::vector<Eigen::Index> order(k);
-    std::iota(order.begin(), order.end(), 0);
-    std::sort(order.begin(), order.end(),
-      [&](Eigen::Index a, Eigen::Index b) { return centres(a, 0) < centres(b, 0); });
-    for (Eigen::Index a = 0; a < k; ++a)
-    {
-      for (Eigen::Index b = a + 1; b < k && centres(order[b], 0) - centres(order[a], 0) <= tolerance; ++b)
-      {
-        if ((centres.row(order[a]) - centres.row(order[b])).norm() <= tolerance)
-        {
-          std::ostringstream msg;
-          const Eigen::Index i = std::min(order[a], order[b]), j = std::max(order[a], order[b]);
-          msg << "Centres " << i << " and " << j << " coincide (within "
-              << p.DuplicateTolerance << " of the centres' extent); remove one of them, or "
-              << "give each position one target.";
-          return msg.str();
-        }
-      }
-    }
-  }
-
+  const double diagonal = (hi - lo).stableNorm();
   I.P = p;
   I.Centres = centres;
   I.Mean = centres.colwise().mean();

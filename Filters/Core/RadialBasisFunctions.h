@@ -78,6 +78,13 @@ public:
   static std::string Validate(const RBFParameters& p);
 
   /**
+   * "" if `centres` (k x 3) can be fitted: at least 4, finite, spanning 3D, no two within
+   * `duplicateTolerance` times their bounding-box diagonal, an extent within 1e-100 to
+   * 1e100; else a message. O(k log k); Fit checks the same.
+   */
+  static std::string CheckCentres(const Eigen::MatrixX3d& centres, double duplicateTolerance);
+
+  /**
    * Factor the interpolation system for `centres` (k x 3, one centre per row).
    * Returns "" or a message: fewer than 4 centres, coplanar centres, duplicate centres,
    * non-finite values, or a singular system. On failure the interpolant is empty.

@@ -2,6 +2,7 @@ add_executable(TestDeformCore
   TestCanonicalMesh.cxx
   TestGlobalDeformation.cxx
   TestGreenCoordinates.cxx
+  TestGreedyRBFInterpolant.cxx
   TestLatticeDeformation.cxx
   TestRadialBasisFunctions.cxx
   TestSkinning.cxx

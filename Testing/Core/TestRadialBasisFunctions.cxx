@@ -7,7 +7,7 @@
 //     [Phi + s lambda I, P; P^T, 0] [w; c] = [d; 0],   P = [1, x, y, z] (unscaled),
 // by Eigen::FullPivLU, with its own closed-form kernels and its own evaluation of
 // d(x) = sum_j w_j phi(|x - c_j|) + c0 + C x. The interpolant itself eliminates the
-// polynomial by a QR of a centred, scaled P and factors the projected kernel matrix by LDLT
+// polynomial by a QR of a centred, scaled P and factors the projected kernel matrix by Cholesky
 // (dense kernels) or the whole system by SparseLU (Wendland), so the two share no code.
 #include "RadialBasisFunctions.h"
 

@@ -1,0 +1,95 @@
+// RBF interpolation of many constraints by greedy centre selection.
+//
+// T. C. S. Rendall and C. B. Allen, "Efficient mesh motion using radial basis functions
+// with data reduction algorithms", J. Comput. Phys. 228 (2009) 6231-6249: instead of one
+// centre per constraint (a dense k x k fit), start from a few centres and add the
+// constraints the current interpolant fits worst, refitting, until every constraint is met
+// within a tolerance. The interpolant is an RBFInterpolant (phi plus a linear polynomial)
+// on the m selected centres; the memory is O(k) for the constraints plus the m x m fit,
+// never k x k. The selection depends on the displacements, so it is made by Solve; a new
+// Solve starts from the last selection (a dragged handle refits only if the new
+// displacements need more centres).
+//
+// Where the rounds add centres: each adds up to Growth x m of the constraints with the
+// largest error (at least InitialCentres), so the fits' cost sums to a small multiple of
+// the last one's, m^3 / 3, and each round's error evaluation costs k x m kernel terms.
+//
+// With Exact, every constraint is a centre (the dense fit, m = k) and Solve reports its
+// error the same way.
+#ifndef deform_GreedyRBFInterpolant_h
+#define deform_GreedyRBFInterpolant_h
+
+#include "RadialBasisFunctions.h"
+
+#include <Eigen/Core>
+
+#include <cstddef>
+#include <functional>
+#include <string>
+#include <vector>
+
+namespace deform
+{
+struct GreedyRBFOptions
+{
+  bool Exact = false;            // every constraint a centre (no selection)
+  double Tolerance = 1e-4;       // the largest allowed error |d(x_i) - D_i|, in the nodes' units
+  std::size_t InitialCentres = 64; // a farthest-point sample to start from
+  std::size_t MaximumCentres = 5000;
+  double Growth = 0.5;           // a round adds up to Growth x m centres
+  // Runs body(begin, end) over [0, n) in chunks, possibly in parallel; empty: serial.
+  std::function<void(std::size_t n, const std::function<void(std::size_t, std::size_t)>& body)>
+    ParallelFor;
+};
+
+class GreedyRBFInterpolant
+{
+public:
+  /**
+   * The constraint nodes (k x 3), the kernel and the options. Checks the nodes
+   * (RBFInterpolant::CheckCentres) and, with Exact, fits them all. Returns "" or a message.
+   */
+  std::string SetNodes(const Eigen::MatrixX3d& nodes, const RBFParameters& p,
+    const GreedyRBFOptions& options, const std::function<void(double)>& progress = {});
+
+  /**
+   * Interpolate `displacements` (k x 3, row i for node i): select centres until the error
+   * at every node is at most the tolerance, or MaximumCentres are used. Returns "" or a
+   * message (a failed fit).
+   */
+  std::string Solve(
+    const Eigen::MatrixX3d& displacements, const std::function<void(double)>& progress = {});
+
+  /** The interpolant on the selected centres (valid after Solve). */
+  const RBFInterpolant& GetInterpolant() const { return this->Interpolant; }
+  /** Row indices of the nodes used as centres. */
+  const std::vector<Eigen::Index>& GetSelected() const { return this->Selected; }
+  /** The largest error |d(x_i) - D_i| over the nodes after the last Solve. */
+  double GetMaximumError() const { return this->MaximumError; }
+  /** Whether the last Solve met the tolerance. */
+  bool ReachedTolerance() const { return this->MaximumError <= this->Options.Tolerance; }
+  std::size_t GetNumberOfNodes() const { return static_cast<std::size_t>(this->Nodes.rows()); }
+
+  /** As RBFInterpolant::MapPoints. */
+  void MapPoints(std::size_t n, const double* in, double* out, double* jacobians) const
+  {
+    this->Interpolant.MapPoints(n, in, out, jacobians);
+  }
+
+  /** Errors |d(x_i) - D_i| at every node for the current interpolant (k). */
+  Eigen::VectorXd NodeErrors(const Eigen::MatrixX3d& displacements) const;
+
+private:
+  std::string FitSelection(const std::function<void(double)>& progress);
+
+  Eigen::MatrixX3d Nodes;
+  RBFParameters Parameters;
+  GreedyRBFOptions Options;
+  RBFInterpolant Interpolant;
+  std::vector<Eigen::Index> Selected;
+  std::size_t FittedCount = 0; // how many of Selected the interpolant is fitted on
+  double MaximumError = 0.0;
+};
+} // namespace deform
+
+#endif
