@@ -2,7 +2,10 @@
 
 #include "CageGeometry.h"
 
+#include "GreedyRBFInterpolant.h"
 #include "RadialBasisFunctions.h"
+
+#include <Eigen/Geometry>
 
 #include "DeformEigenAdapters.h"
 #include "DeformParallel.h"
@@ -10,10 +13,15 @@
 #include "vtkCompositeDataIterator.h"
 #include "vtkCompositeDataSet.h"
 #include "vtkDataArray.h"
+#include "vtkDoubleArray.h"
+#include "vtkFieldData.h"
+#include "vtkIdTypeArray.h"
+#include "vtkSMPTools.h"
 #include "vtkNew.h"
 #include "vtkPoints.h"
 #include "vtkPolyData.h"
 #include "vtkUnsignedCharArray.h"
+#include "vtkMath.h"
 #include "vtkObjectFactory.h"
 #include "vtkPointData.h"
 #include "vtkPointSet.h"
@@ -21,6 +29,8 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <functional>
+#include <limits>
 #include <sstream>
 #include <vector>
 
@@ -33,11 +43,11 @@ struct vtkRBFDeformation::Internals
   // there, displacements are divided by Scale, and the kernels' lengths are rescaled
   // (FrameParameters). The interpolant is the same function; only its conditioning and
   // its range (no r^3 overflow at 1e200) change.
-  deform::RBFInterpolant Interpolant;
-  Eigen::MatrixX3d Rest; // world units
+  deform::GreedyRBFInterpolant Morph;
+  Eigen::MatrixX3d Rest; // the constraints, world units
   Eigen::RowVector3d Centre = Eigen::RowVector3d::Zero();
   double Scale = 1.0;
-  std::vector<bool> IsHandle; // with ConstraintArray: which centres are handle points
+  std::vector<bool> IsHandle; // with ConstraintArray: which constraints are handle points
 };
 
 namespace
@@ -135,6 +145,36 @@ void vtkRBFDeformation::SetDisplacementArray(const char* name)
   }
 }
 
+void vtkRBFDeformation::SetMethod(int method)
+{
+  method = method < AUTOMATIC ? AUTOMATIC : (method > GREEDY ? GREEDY : method);
+  if (method != this->Method)
+  {
+    this->Method = method;
+    this->BindingParametersModified();
+  }
+}
+
+const char* vtkRBFDeformation::GetMethodAsString() const
+{
+  static const char* names[] = { "Automatic", "Dense", "Greedy" };
+  return names[this->Method];
+}
+
+void vtkRBFDeformation::SetConstraintDisplacementArray(const char* name)
+{
+  std::string value = name ? name : "";
+  if (value == "None")
+  {
+    value.clear();
+  }
+  if (value != this->ConstraintDisplacementArray)
+  {
+    this->ConstraintDisplacementArray = value;
+    this->Modified();
+  }
+}
+
 void vtkRBFDeformation::SetConstraintArray(const char* name)
 {
   std::string value = name ? name : "";
@@ -192,8 +232,13 @@ const char* vtkRBFDeformation::GetKernelAsString() const
 
 std::string vtkRBFDeformation::ValidateParameters()
 {
-  const std::string problem = deform::RBFInterpolant::Validate(
+  std::string problem = deform::RBFInterpolant::Validate(
     MakeParameters(this->Kernel, this->ShapeParameter, this->SupportRadius, this->Smoothing));
+  if (problem.empty() && !(this->BoundaryTolerance >= 0 && std::isfinite(this->BoundaryTolerance)))
+  {
+    problem = "Boundary Tolerance must be zero or positive (a fraction of the moving "
+              "constraints' size; default 1e-4).";
+  }
   return problem.empty() ? problem : std::string(this->GetClassName()) + ": " + problem;
 }
 
@@ -201,12 +246,30 @@ std::string vtkRBFDeformation::ValidateControl(vtkDataObject* rest, vtkDataObjec
 {
   if (!this->ConstraintArray.empty())
   {
+    auto finite = [](const double* v, int n) {
+      return std::all_of(v, v + n, [](double x) { return std::isfinite(x); });
+    };
+    std::ostringstream msg;
     const double* t = this->HandleTranslation;
-    if (!std::isfinite(t[0]) || !std::isfinite(t[1]) || !std::isfinite(t[2]))
+    if (!finite(t, 3))
     {
-      std::ostringstream msg;
       msg << this->GetClassName() << ": HandleTranslation is (" << t[0] << ", " << t[1] << ", "
           << t[2] << "); give a finite translation.";
+      return msg.str();
+    }
+    if (!finite(this->HandleTransform, 16))
+    {
+      return std::string(this->GetClassName()) +
+        ": HandleTransform has non-finite entries; give a finite 4x4 matrix (row-major).";
+    }
+    const double* a = this->HandleRotationAxis;
+    if (!std::isfinite(this->HandleRotationAngle) || !finite(a, 3) ||
+      !finite(this->HandleRotationCentre, 3) ||
+      (this->HandleRotationAngle != 0 && !(std::hypot(a[0], a[1], a[2]) > 0)))
+    {
+      msg << this->GetClassName() << ": the handle rotation (angle " << this->HandleRotationAngle
+          << " degrees about the axis (" << a[0] << ", " << a[1] << ", " << a[2]
+          << ")) needs a finite angle, a finite non-zero axis and a finite centre.";
       return msg.str();
     }
     return std::string(); // centres from the input; checked when binding
@@ -267,8 +330,11 @@ bool vtkRBFDeformation::IsIdentity(vtkDataObject*, vtkDataObject* deformed)
 {
   if (!this->ConstraintArray.empty())
   {
-    return this->HandleTranslation[0] == 0 && this->HandleTranslation[1] == 0 &&
-      this->HandleTranslation[2] == 0;
+    static const double identity[16] = { 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1 };
+    return this->ConstraintDisplacementArray.empty() && this->HandleTranslation[0] == 0 &&
+      this->HandleTranslation[1] == 0 && this->HandleTranslation[2] == 0 &&
+      this->HandleRotationAngle == 0 &&
+      std::equal(identity, identity + 16, this->HandleTransform);
   }
   return !deformed && this->DisplacementArray.empty() && this->TargetOverrides.empty() &&
     this->HandleIndex < 0;
@@ -276,8 +342,10 @@ bool vtkRBFDeformation::IsIdentity(vtkDataObject*, vtkDataObject* deformed)
 
 namespace
 {
-// The point array of the centres made from a Constraint Array: 1 pinned, 2 handle.
+// The point arrays of the centres made from a Constraint Array: 1 pinned, 2 handle; and
+// the handle points' displacements (Constraint Displacement Array).
 constexpr const char* ConstraintMarks = "ConstraintMark";
+constexpr const char* ConstraintDisplacements = "ConstraintDisplacement";
 } // namespace
 
 std::vector<std::string> vtkRBFDeformation::BindingControlArrays() const
@@ -292,22 +360,34 @@ std::string vtkRBFDeformation::ControlFromInput(
   {
     return std::string(); // the centres are port 1's
   }
-  // The marked points (x, y, z, mark) of every block of this rank's piece.
+  // The marked points (x, y, z, mark[, dx, dy, dz]) of every block of this rank's piece.
+  const bool displaced = !this->ConstraintDisplacementArray.empty();
+  const std::size_t width = displaced ? 7 : 4;
   std::vector<double> local;
-  long long missing = 0;  // a non-empty dataset without the array
-  long long infinite = 0; // marked points with NaN or infinite coordinates
+  long long missing = 0;     // a non-empty dataset without the array
+  long long noDisplacement = 0; // ... without a fitting displacement array
+  long long infinite = 0;    // marked points with NaN or infinite coordinates
+  long long badDisplacement = 0; // handle points with NaN or infinite displacements
   auto collect = [&](vtkDataSet* ds) {
     if (!ds || ds->GetNumberOfPoints() == 0)
     {
       return;
     }
+    const vtkIdType n = ds->GetNumberOfPoints();
     vtkDataArray* marks = ds->GetPointData()->GetArray(this->ConstraintArray.c_str());
-    if (!marks || marks->GetNumberOfComponents() != 1)
+    if (!marks || marks->GetNumberOfComponents() != 1 || marks->GetNumberOfTuples() < n)
     {
       missing = 1;
       return;
     }
-    for (vtkIdType i = 0; i < marks->GetNumberOfTuples(); ++i)
+    vtkDataArray* moves =
+      displaced ? ds->GetPointData()->GetArray(this->ConstraintDisplacementArray.c_str()) : nullptr;
+    if (displaced && (!moves || moves->GetNumberOfComponents() != 3 || moves->GetNumberOfTuples() < n))
+    {
+      noDisplacement = 1;
+      return;
+    }
+    for (vtkIdType i = 0; i < n; ++i)
     {
       const double v = marks->GetTuple1(i);
       if (v == 1 || v == 2)
@@ -320,6 +400,19 @@ std::string vtkRBFDeformation::ControlFromInput(
           continue;
         }
         local.insert(local.end(), { x[0], x[1], x[2], v });
+        if (displaced)
+        {
+          double d[3] = { 0, 0, 0 };
+          if (v == 2)
+          {
+            moves->GetTuple(i, d);
+            if (!std::isfinite(d[0]) || !std::isfinite(d[1]) || !std::isfinite(d[2]))
+            {
+              badDisplacement = 1;
+            }
+          }
+          local.insert(local.end(), { d[0], d[1], d[2] });
+        }
       }
     }
   };
@@ -338,34 +431,53 @@ std::string vtkRBFDeformation::ControlFromInput(
   }
   // Every rank learns the same, so that every rank reports the same.
   missing = deform::MaximumOverRanks(controller, missing);
+  noDisplacement = deform::MaximumOverRanks(controller, noDisplacement);
   infinite = deform::MaximumOverRanks(controller, infinite);
+  badDisplacement = deform::MaximumOverRanks(controller, badDisplacement);
   const std::vector<double> all = deform::GatherOnAllRanks(controller, local);
   if (missing)
   {
     return std::string(this->GetClassName()) + ": the input has no 1-component point array '" +
-      this->ConstraintArray + "' (Constraint Array) in every non-empty block; name an array "
-      "whose value is 1 on pinned points and 2 on handle points.";
+      this->ConstraintArray + "' (Constraint Array) with a value for every point in every "
+      "non-empty block; name an array whose value is 1 on pinned points and 2 on handle points.";
+  }
+  if (noDisplacement)
+  {
+    return std::string(this->GetClassName()) + ": the input has no 3-component point array '" +
+      this->ConstraintDisplacementArray + "' (Constraint Displacement Array) with a value for "
+      "every point in every non-empty block; name the array of the boundary displacements, "
+      "or None to move the handle points by the handle transform.";
   }
   if (infinite)
   {
     return std::string(this->GetClassName()) + ": points marked in '" + this->ConstraintArray +
       "' have non-finite (NaN or infinite) coordinates; fix them or unmark them.";
   }
+  if (badDisplacement)
+  {
+    return std::string(this->GetClassName()) + ": handle points (marked 2 in '" +
+      this->ConstraintArray + "') have non-finite (NaN or infinite) displacements in '" +
+      this->ConstraintDisplacementArray + "'; fix them, or mark those points 0 or 1.";
+  }
   // Sorted, and each position once (a handle mark wins): independent of the order and
   // partition of blocks and ranks, and without the duplicates that pieces share.
-  std::vector<std::array<double, 4>> marked(all.size() / 4);
+  std::vector<std::array<double, 7>> marked(all.size() / width);
   for (std::size_t j = 0; j < marked.size(); ++j)
   {
-    marked[j] = { all[4 * j], all[4 * j + 1], all[4 * j + 2], all[4 * j + 3] };
+    marked[j].fill(0.0);
+    std::copy(all.begin() + j * width, all.begin() + (j + 1) * width, marked[j].begin());
   }
   std::sort(marked.begin(), marked.end());
-  std::vector<std::array<double, 4>> unique;
+  std::vector<std::array<double, 7>> unique;
   for (const auto& m : marked)
   {
     if (!unique.empty() && unique.back()[0] == m[0] && unique.back()[1] == m[1] &&
       unique.back()[2] == m[2])
     {
-      unique.back()[3] = std::max(unique.back()[3], m[3]);
+      if (m[3] > unique.back()[3])
+      {
+        unique.back() = m; // (sorted: the last of a position has the largest mark)
+      }
       continue;
     }
     unique.push_back(m);
@@ -381,77 +493,130 @@ std::string vtkRBFDeformation::ControlFromInput(
   vtkNew<vtkUnsignedCharArray> marks;
   marks->SetName(ConstraintMarks);
   marks->SetNumberOfValues(static_cast<vtkIdType>(unique.size()));
+  vtkNew<vtkDoubleArray> moves;
+  moves->SetName(ConstraintDisplacements);
+  moves->SetNumberOfComponents(3);
+  moves->SetNumberOfTuples(static_cast<vtkIdType>(unique.size()));
   for (std::size_t j = 0; j < unique.size(); ++j)
   {
     points->SetPoint(static_cast<vtkIdType>(j), unique[j].data());
     marks->SetValue(static_cast<vtkIdType>(j), static_cast<unsigned char>(unique[j][3]));
+    moves->SetTuple(static_cast<vtkIdType>(j), unique[j].data() + 4);
   }
   auto centres = vtkSmartPointer<vtkPolyData>::New();
   centres->SetPoints(points);
   centres->GetPointData()->AddArray(marks);
+  if (displaced)
+  {
+    centres->GetPointData()->AddArray(moves);
+  }
   rest = centres;
   return std::string();
 }
 
 std::string vtkRBFDeformation::Bind(vtkPointSet*, vtkDataObject* rest)
 {
-  this->Internal->IsHandle.clear();
+  Internals& I = *this->Internal;
+  I.IsHandle.clear();
+  auto* centres = vtkPointSet::SafeDownCast(rest);
+  I.Rest = deform::PointsToEigen(centres);
   if (!this->ConstraintArray.empty())
   {
     // The marked points of the whole input (ControlFromInput).
-    auto* centres = vtkPointSet::SafeDownCast(rest);
     vtkDataArray* marks = centres->GetPointData()->GetArray(ConstraintMarks);
-    const Eigen::MatrixX3d marked = deform::PointsToEigen(centres);
-    const auto sample =
-      deform::FarthestPointSample(marked, static_cast<std::size_t>(this->MaximumNumberOfCentres));
-    this->Internal->Rest.resize(static_cast<Eigen::Index>(sample.size()), 3);
-    for (std::size_t j = 0; j < sample.size(); ++j)
+    for (vtkIdType j = 0; j < centres->GetNumberOfPoints(); ++j)
     {
-      this->Internal->Rest.row(static_cast<Eigen::Index>(j)) = marked.row(sample[j]);
-      this->Internal->IsHandle.push_back(marks->GetTuple1(static_cast<vtkIdType>(sample[j])) == 2);
+      I.IsHandle.push_back(marks->GetTuple1(j) == 2);
     }
     const std::string problem = this->FitInFrame();
     return problem.empty() ? problem
                            : std::string(this->GetClassName()) + ": the points marked in '" +
         this->ConstraintArray + "': " + problem;
   }
-  this->Internal->Rest = deform::PointsToEigen(vtkPointSet::SafeDownCast(rest));
   const std::string problem = this->FitInFrame();
   return problem.empty() ? problem
                          : std::string(this->GetClassName()) + ": centres (port 1): " + problem;
 }
 
+namespace
+{
+// AUTOMATIC fits densely up to this many constraints and selects greedily above.
+constexpr Eigen::Index AutomaticDenseLimit = 5000;
+} // namespace
+
 std::string vtkRBFDeformation::FitInFrame()
 {
   Internals& I = *this->Internal;
   const Eigen::MatrixX3d frame = deform::NormalizedVertices(I.Rest, I.Centre, I.Scale, false);
-  return I.Interpolant.Fit(frame,
+  deform::GreedyRBFOptions options;
+  options.Greedy = this->Method == GREEDY ||
+    (this->Method == AUTOMATIC && frame.rows() > AutomaticDenseLimit);
+  options.MaximumCentres = static_cast<std::size_t>(this->MaximumNumberOfCentres);
+  options.ParallelFor = [](std::size_t n,
+                          const std::function<void(std::size_t, std::size_t)>& body) {
+    vtkSMPTools::For(0, static_cast<vtkIdType>(n), 1024, [&](vtkIdType b, vtkIdType e) {
+      body(static_cast<std::size_t>(b), static_cast<std::size_t>(e));
+    });
+  };
+  return I.Morph.SetNodes(frame,
     FrameParameters(
       MakeParameters(this->Kernel, this->ShapeParameter, this->SupportRadius, this->Smoothing),
       I.Scale),
-    [this](double f) { this->UpdateBindProgress(f); });
+    options, [this](double f) { this->UpdateBindProgress(f); });
 }
 
 std::string vtkRBFDeformation::PrepareEvaluation(vtkDataObject* rest, vtkDataObject* deformed)
 {
-  const Eigen::MatrixX3d& c = this->Internal->Rest;
+  Internals& I = *this->Internal;
+  const Eigen::MatrixX3d& c = I.Rest;
   Eigen::MatrixX3d targets = c;
+  std::string context = ": targets: ";
   if (!this->ConstraintArray.empty())
   {
-    const Eigen::RowVector3d t(
-      this->HandleTranslation[0], this->HandleTranslation[1], this->HandleTranslation[2]);
-    for (Eigen::Index j = 0; j < c.rows(); ++j)
+    context = ": ";
+    vtkDataArray* moves = vtkPointSet::SafeDownCast(rest)->GetPointData()->GetArray(ConstraintDisplacements);
+    // The handle motion: the matrix, the rotation about its centre, the translation.
+    Eigen::Matrix4d M;
+    for (int r = 0; r < 4; ++r)
     {
-      if (this->Internal->IsHandle[j])
+      for (int q = 0; q < 4; ++q)
       {
-        targets.row(j) += t;
+        M(r, q) = this->HandleTransform[4 * r + q];
       }
     }
-    const std::string problem =
-      this->Internal->Interpolant.Solve((targets - c) / this->Internal->Scale);
-    return problem.empty() ? problem : std::string(this->GetClassName()) + ": " + problem;
+    Eigen::Affine3d R = Eigen::Affine3d::Identity();
+    const Eigen::Vector3d axis(this->HandleRotationAxis);
+    const Eigen::Vector3d pivot(this->HandleRotationCentre);
+    if (this->HandleRotationAngle != 0)
+    {
+      R = Eigen::Translation3d(pivot) *
+        Eigen::AngleAxisd(vtkMath::RadiansFromDegrees(this->HandleRotationAngle), axis.normalized()) *
+        Eigen::Translation3d(-pivot);
+    }
+    const Eigen::Vector3d t(this->HandleTranslation);
+    for (Eigen::Index j = 0; j < c.rows(); ++j)
+    {
+      if (!I.IsHandle[j])
+      {
+        continue;
+      }
+      if (moves)
+      {
+        double d[3];
+        moves->GetTuple(j, d);
+        targets.row(j) += Eigen::RowVector3d(d[0], d[1], d[2]);
+        continue;
+      }
+      const Eigen::Vector4d h = M * Eigen::Vector4d(c(j, 0), c(j, 1), c(j, 2), 1.0);
+      if (!(std::abs(h[3]) > 0))
+      {
+        return std::string(this->GetClassName()) + ": HandleTransform maps a handle point to "
+          "infinity (its last row gives w = 0); give an affine matrix (last row 0 0 0 1).";
+      }
+      targets.row(j) = (R * (h.head<3>() / h[3]) + t).transpose();
+    }
   }
-  if (auto* moved = vtkPointSet::SafeDownCast(deformed))
+  else if (auto* moved = vtkPointSet::SafeDownCast(deformed))
   {
     targets = deform::PointsToEigen(moved);
   }
@@ -466,19 +631,78 @@ std::string vtkRBFDeformation::PrepareEvaluation(vtkDataObject* rest, vtkDataObj
       targets.row(j) += Eigen::RowVector3d(v[0], v[1], v[2]);
     }
   }
-  for (const auto& o : this->TargetOverrides)
+  if (this->ConstraintArray.empty())
   {
-    targets.row(static_cast<Eigen::Index>(o[0])) << o[1], o[2], o[3];
+    for (const auto& o : this->TargetOverrides)
+    {
+      targets.row(static_cast<Eigen::Index>(o[0])) << o[1], o[2], o[3];
+    }
+    if (this->HandleIndex >= 0)
+    {
+      targets.row(this->HandleIndex) << this->HandleTarget[0], this->HandleTarget[1],
+        this->HandleTarget[2];
+    }
   }
-  if (this->HandleIndex >= 0)
+  const Eigen::MatrixX3d displacements = targets - c;
+  if (!displacements.allFinite())
   {
-    targets.row(this->HandleIndex) << this->HandleTarget[0], this->HandleTarget[1],
-      this->HandleTarget[2];
+    return std::string(this->GetClassName()) + context +
+      "the constraints' displacements are not finite (NaN, infinite or overflowing); give "
+      "finite targets.";
   }
-  const std::string problem =
-    this->Internal->Interpolant.Solve((targets - c) / this->Internal->Scale);
-  return problem.empty() ? problem
-                         : std::string(this->GetClassName()) + ": targets: " + problem;
+
+  // The tolerance: a fraction of the size of the constraints that move (of all if none).
+  Eigen::RowVector3d lo = Eigen::RowVector3d::Constant(std::numeric_limits<double>::infinity());
+  Eigen::RowVector3d hi = -lo;
+  for (Eigen::Index j = 0; j < c.rows(); ++j)
+  {
+    if (displacements.row(j).cwiseAbs().maxCoeff() > 0)
+    {
+      lo = lo.cwiseMin(c.row(j));
+      hi = hi.cwiseMax(c.row(j));
+    }
+  }
+  double size = (lo.array() <= hi.array()).all() ? (hi - lo).stableNorm() : 0.0;
+  if (!(size > 0))
+  {
+    size = I.Scale;
+  }
+  this->BoundaryToleranceUsed = this->BoundaryTolerance * size;
+  I.Morph.SetTolerance(this->BoundaryToleranceUsed / I.Scale);
+  this->SetProgressText("Fitting the constraints");
+  const std::string problem = I.Morph.Solve(displacements / I.Scale,
+    [this](double f) { this->UpdateProgress(this->ProgressBase + this->ProgressSpan * f); });
+  if (!problem.empty())
+  {
+    return std::string(this->GetClassName()) + context + problem;
+  }
+  this->BoundaryError = I.Morph.GetMaximumError() * I.Scale;
+  this->NumberOfCentresUsed = static_cast<vtkIdType>(I.Morph.GetSelected().size());
+  if (I.Morph.IsGreedy() && !I.Morph.ReachedTolerance())
+  {
+    vtkWarningMacro(<< "The greedy fit stopped at " << this->NumberOfCentresUsed
+                    << " centres (Maximum Number Of Centres) with a boundary error of "
+                    << this->BoundaryError << ", above the tolerance "
+                    << this->BoundaryToleranceUsed
+                    << "; raise Maximum Number Of Centres or Boundary Tolerance.");
+  }
+  return std::string();
+}
+
+void vtkRBFDeformation::AddOutputPointArrays(vtkPointSet* output)
+{
+  auto add = [output](const char* name, double value) {
+    vtkNew<vtkDoubleArray> a;
+    a->SetName(name);
+    a->InsertNextValue(value);
+    output->GetFieldData()->AddArray(a);
+  };
+  add("RBFBoundaryError", this->BoundaryError);
+  add("RBFBoundaryTolerance", this->BoundaryToleranceUsed);
+  vtkNew<vtkIdTypeArray> count;
+  count->SetName("RBFNumberOfCentres");
+  count->InsertNextValue(this->NumberOfCentresUsed);
+  output->GetFieldData()->AddArray(count);
 }
 
 void vtkRBFDeformation::EvaluatePositions(
@@ -494,7 +718,7 @@ void vtkRBFDeformation::EvaluatePositions(
       local[3 * i + c] = (in[3 * i + c] - I.Centre[c]) / I.Scale;
     }
   }
-  this->Internal->Interpolant.MapPoints(static_cast<std::size_t>(n), local.data(), out, jacobians);
+  this->Internal->Morph.MapPoints(static_cast<std::size_t>(n), local.data(), out, jacobians);
   for (vtkIdType i = 0; i < n; ++i)
   {
     for (int c = 0; c < 3; ++c)
@@ -518,6 +742,15 @@ void vtkRBFDeformation::PrintSelf(ostream& os, vtkIndent indent)
   os << indent << "HandleTranslation: (" << this->HandleTranslation[0] << ", "
      << this->HandleTranslation[1] << ", " << this->HandleTranslation[2] << ")\n";
   os << indent << "MaximumNumberOfCentres: " << this->MaximumNumberOfCentres << "\n";
+  os << indent << "Method: " << this->GetMethodAsString() << "\n";
+  os << indent << "BoundaryTolerance: " << this->BoundaryTolerance << "\n";
+  os << indent << "HandleRotationAngle: " << this->HandleRotationAngle << "\n";
+  os << indent << "HandleRotationAxis: (" << this->HandleRotationAxis[0] << ", "
+     << this->HandleRotationAxis[1] << ", " << this->HandleRotationAxis[2] << ")\n";
+  os << indent << "HandleRotationCentre: (" << this->HandleRotationCentre[0] << ", "
+     << this->HandleRotationCentre[1] << ", " << this->HandleRotationCentre[2] << ")\n";
+  os << indent << "ConstraintDisplacementArray: " << this->ConstraintDisplacementArray << "\n";
+  os << indent << "BoundaryError: " << this->BoundaryError << "\n";
   os << indent << "HandleTarget: (" << this->HandleTarget[0] << ", " << this->HandleTarget[1]
      << ", " << this->HandleTarget[2] << ")\n";
 }

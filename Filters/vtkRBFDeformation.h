@@ -16,15 +16,30 @@
  * for many thousands of centres) are offered too. Smoothing > 0 fits in the regularised
  * least-squares sense instead of interpolating.
  *
- * Centres come from port 1, or, with ConstraintArray, from the input itself: the points
- * of an integer point array of the input with value 1 are pinned and those with value 2
- * are a handle moved by HandleTranslation (0: free). They are taken from every block of a
+ * Centres come from port 1, or, with ConstraintArray, from the input itself (mesh
+ * morphing): the points of an integer point array of the input with value 1 are pinned
+ * (fixed) and those with value 2 are a handle region (0: free, interpolated). The handle
+ * points move by HandleTransform (a 4x4 matrix), then a rotation of HandleRotationAngle
+ * degrees about HandleRotationAxis through HandleRotationCentre, then HandleTranslation;
+ * or, with ConstraintDisplacementArray, by that 3-component point array of the input (a
+ * solver's boundary displacements). The marked points are taken from every block of a
  * composite input and, in a distributed run, gathered from every rank's piece; points at
  * the same position count once (pieces share their boundary points) and they are sorted,
- * so the result depends neither on the blocks' nor on the ranks' partition. If there are
- * more such points than MaximumNumberOfCentres, a farthest-point sample of them is used.
- * In that mode ports 1 and 2, TargetOverrides and HandleIndex are not used, and the bind
- * is redone only when the marked points change.
+ * so the result depends neither on the blocks' nor on the ranks' partition. In that mode
+ * ports 1 and 2, TargetOverrides and HandleIndex are not used, and the bind is redone only
+ * when the marked points change.
+ *
+ * Many constraints (Method): the DENSE fit makes every constraint a centre (exact at
+ * them; k^2 memory and k^3 / 3 operations, by LAPACK's threaded Cholesky; at most
+ * MaximumNumberOfCentres, beyond which a farthest-point sample of them is fitted). GREEDY
+ * selection (Rendall & Allen 2009, deform::GreedyRBFInterpolant) starts from 64 centres
+ * and adds the constraints fitted worst until every constraint is met within
+ * BoundaryTolerance (times the size of the moving constraints), using at most
+ * MaximumNumberOfCentres: memory O(k) plus the selected centres' fit. AUTOMATIC (default)
+ * is DENSE up to 5000 constraints and GREEDY above. Whatever the method, the largest
+ * distance between a constraint's target and where it lands is reported in the output's
+ * field data (RBFBoundaryError, world units, beside RBFBoundaryTolerance and
+ * RBFNumberOfCentres), and a warning says when the tolerance was not met.
  *
  * Targets (centres from port 1), in order of precedence:
  * 1. the points of port 2, if connected; else the rest centres moved by the point array
@@ -65,6 +80,48 @@ public:
     INVERSE_MULTIQUADRIC = 4,
     WENDLAND = 5
   };
+
+  enum Methods
+  {
+    AUTOMATIC = 0,
+    DENSE = 1,
+    GREEDY = 2
+  };
+
+  ///@{
+  /**
+   * How the constraints are fitted: AUTOMATIC (default: DENSE up to 5000 constraints,
+   * GREEDY above), DENSE (every constraint a centre, exact) or GREEDY (Rendall & Allen's
+   * centre selection, to BoundaryTolerance). A binding parameter.
+   */
+  void SetMethod(int method);
+  vtkGetMacro(Method, int);
+  void SetMethodToAutomatic() { this->SetMethod(AUTOMATIC); }
+  void SetMethodToDense() { this->SetMethod(DENSE); }
+  void SetMethodToGreedy() { this->SetMethod(GREEDY); }
+  const char* GetMethodAsString() const;
+  ///@}
+
+  ///@{
+  /**
+   * The largest distance allowed between a constraint's target and where the morph puts
+   * it, for GREEDY, as a fraction of the bounding-box diagonal of the constraints that move
+   * (of all of them if none moves). Default 1e-4.
+   */
+  vtkSetMacro(BoundaryTolerance, double);
+  vtkGetMacro(BoundaryTolerance, double);
+  ///@}
+
+  ///@{
+  /**
+   * After the last execution: the largest distance between a constraint's target and its
+   * deformed position (world units), the tolerance it was held to, and how many centres
+   * the fit used. Also in the output's field data.
+   */
+  vtkGetMacro(BoundaryError, double);
+  vtkGetMacro(BoundaryToleranceUsed, double);
+  vtkGetMacro(NumberOfCentresUsed, vtkIdType);
+  ///@}
 
   ///@{
   /**
@@ -154,16 +211,42 @@ public:
 
   ///@{
   /**
-   * With ConstraintArray: the translation of the handle points (value 2). Default 0.
+   * With ConstraintArray: the rigid (or any affine) motion of the handle points (value 2):
+   * HandleTransform (a row-major 4x4 matrix, default the identity) first, then a rotation
+   * of HandleRotationAngle degrees (default 0) about HandleRotationAxis (default z)
+   * through HandleRotationCentre (default the origin), then HandleTranslation (default 0).
    */
+  vtkSetVectorMacro(HandleTransform, double, 16);
+  vtkGetVectorMacro(HandleTransform, double, 16);
+  vtkSetMacro(HandleRotationAngle, double);
+  vtkGetMacro(HandleRotationAngle, double);
+  vtkSetVector3Macro(HandleRotationAxis, double);
+  vtkGetVector3Macro(HandleRotationAxis, double);
+  vtkSetVector3Macro(HandleRotationCentre, double);
+  vtkGetVector3Macro(HandleRotationCentre, double);
   vtkSetVector3Macro(HandleTranslation, double);
   vtkGetVector3Macro(HandleTranslation, double);
   ///@}
 
   ///@{
   /**
-   * With ConstraintArray: at most this many centres (a farthest-point sample of the
-   * marked points; the dense solve costs O(k^3)). Default 1000. A binding parameter.
+   * With ConstraintArray: the name of a 3-component point array of the input holding the
+   * displacements of the handle points (value 2), as a solver writes them; the handle
+   * motion above is then not used. Pinned points (value 1) stay whatever it holds. Empty
+   * or "None" (default): not used.
+   */
+  void SetConstraintDisplacementArray(const char* name);
+  const char* GetConstraintDisplacementArray() const
+  {
+    return this->ConstraintDisplacementArray.c_str();
+  }
+  ///@}
+
+  ///@{
+  /**
+   * The most centres a fit uses: DENSE fits a farthest-point sample of this many
+   * constraints when there are more; GREEDY stops adding centres here. Default 5000 (the
+   * dense fit of 5000 centres takes 0.2 GiB and about a second). A binding parameter.
    */
   void SetMaximumNumberOfCentres(int k);
   vtkGetMacro(MaximumNumberOfCentres, int);
@@ -177,6 +260,7 @@ protected:
   // Fits Internal->Interpolant to Internal->Rest in the centres' scale-free frame.
   std::string FitInFrame();
   std::string ValidateControl(vtkDataObject* rest, vtkDataObject* deformed) override;
+  void AddOutputPointArrays(vtkPointSet* output) override;
   bool BindDependsOnInput() const override { return false; } // on the centres alone
   std::string ControlFromInput(vtkDataObject* input, vtkMultiProcessController* controller,
     vtkSmartPointer<vtkDataObject>& rest) override;
@@ -198,7 +282,17 @@ protected:
   double HandleTarget[3] = { 0, 0, 0 };
   std::string ConstraintArray;
   double HandleTranslation[3] = { 0, 0, 0 };
-  int MaximumNumberOfCentres = 1000;
+  int MaximumNumberOfCentres = 5000;
+  int Method = AUTOMATIC;
+  double BoundaryTolerance = 1e-4;
+  double HandleTransform[16] = { 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1 };
+  double HandleRotationAngle = 0.0;
+  double HandleRotationAxis[3] = { 0, 0, 1 };
+  double HandleRotationCentre[3] = { 0, 0, 0 };
+  std::string ConstraintDisplacementArray;
+  double BoundaryError = 0.0;
+  double BoundaryToleranceUsed = 0.0;
+  vtkIdType NumberOfCentresUsed = 0;
 
 private:
   vtkRBFDeformation(const vtkRBFDeformation&) = delete;

@@ -24,9 +24,9 @@ std::string GreedyRBFInterpolant::SetNodes(const Eigen::MatrixX3d& nodes, const 
   {
     problem = "The boundary tolerance must be zero or positive.";
   }
-  if (problem.empty() && !options.Exact && options.MaximumCentres < 4)
+  if (problem.empty() && options.MaximumCentres < 4)
   {
-    problem = "The greedy selection needs at least 4 centres (Maximum Number Of Centres).";
+    problem = "A fit needs at least 4 centres (Maximum Number Of Centres).";
   }
   if (!problem.empty())
   {
@@ -35,14 +35,13 @@ std::string GreedyRBFInterpolant::SetNodes(const Eigen::MatrixX3d& nodes, const 
   this->Nodes = nodes;
   this->Parameters = p;
   this->Options = options;
-  if (!options.Exact)
+  if (options.Greedy)
   {
     this->Options.Growth = std::max(0.05, std::isfinite(options.Growth) ? options.Growth : 0.5);
     this->Options.InitialCentres = std::max<std::size_t>(4, options.InitialCentres);
     return std::string(); // the selection depends on the displacements: Solve
   }
-  this->Selected.resize(static_cast<std::size_t>(nodes.rows()));
-  std::iota(this->Selected.begin(), this->Selected.end(), 0);
+  this->Selected = FarthestPointSample(nodes, options.MaximumCentres);
   return this->FitSelection(progress);
 }
 
@@ -149,7 +148,7 @@ std::string GreedyRBFInterpolant::Solve(
     }
     const Eigen::VectorXd errors = this->NodeErrors(D);
     this->MaximumError = errors.maxCoeff();
-    if (o.Exact || this->MaximumError <= o.Tolerance || this->Selected.size() >= o.MaximumCentres)
+    if (!o.Greedy || this->MaximumError <= o.Tolerance || this->Selected.size() >= o.MaximumCentres)
     {
       break;
     }

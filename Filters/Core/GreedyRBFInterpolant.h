@@ -14,8 +14,9 @@
 // largest error (at least InitialCentres), so the fits' cost sums to a small multiple of
 // the last one's, m^3 / 3, and each round's error evaluation costs k x m kernel terms.
 //
-// With Exact, every constraint is a centre (the dense fit, m = k) and Solve reports its
-// error the same way.
+// Without Greedy, one fit is made on a farthest-point sample of MaximumCentres nodes: every
+// node when there are no more (the exact dense fit, m = k). Solve reports its error the
+// same way.
 #ifndef deform_GreedyRBFInterpolant_h
 #define deform_GreedyRBFInterpolant_h
 
@@ -32,7 +33,7 @@ namespace deform
 {
 struct GreedyRBFOptions
 {
-  bool Exact = false;            // every constraint a centre (no selection)
+  bool Greedy = true;            // false: one fit on MaximumCentres nodes (all if k is less)
   double Tolerance = 1e-4;       // the largest allowed error |d(x_i) - D_i|, in the nodes' units
   std::size_t InitialCentres = 64; // a farthest-point sample to start from
   std::size_t MaximumCentres = 5000;
@@ -47,7 +48,8 @@ class GreedyRBFInterpolant
 public:
   /**
    * The constraint nodes (k x 3), the kernel and the options. Checks the nodes
-   * (RBFInterpolant::CheckCentres) and, with Exact, fits them all. Returns "" or a message.
+   * (RBFInterpolant::CheckCentres) and, without Greedy, makes the one fit. Returns "" or a
+   * message.
    */
   std::string SetNodes(const Eigen::MatrixX3d& nodes, const RBFParameters& p,
     const GreedyRBFOptions& options, const std::function<void(double)>& progress = {});
@@ -59,6 +61,11 @@ public:
    */
   std::string Solve(
     const Eigen::MatrixX3d& displacements, const std::function<void(double)>& progress = {});
+
+  /** The tolerance of the next Solve (the nodes' units); no refit. */
+  void SetTolerance(double tolerance) { this->Options.Tolerance = tolerance; }
+  double GetTolerance() const { return this->Options.Tolerance; }
+  bool IsGreedy() const { return this->Options.Greedy; }
 
   /** The interpolant on the selected centres (valid after Solve). */
   const RBFInterpolant& GetInterpolant() const { return this->Interpolant; }

@@ -122,12 +122,12 @@ TEST(GreedyRBF, AnAffineMapNeedsOnlyTheFirstCentresAndIsReproducedEverywhere)
   }
 }
 
-TEST(GreedyRBF, ExactModeEqualsTheDenseFitOfEveryNode)
+TEST(GreedyRBF, WithoutGreedyItIsTheDenseFitOfEveryNode)
 {
   const MatrixX3d x = BodyAndFarField(300, 200);
   const MatrixX3d d = Pitch(x, 300, 20.0);
   GreedyRBFOptions o;
-  o.Exact = true;
+  o.Greedy = false;
   GreedyRBFInterpolant f;
   ASSERT_EQ(f.SetNodes(x, RBFParameters(), o), "");
   ASSERT_EQ(f.Solve(d), "");
@@ -137,6 +137,26 @@ TEST(GreedyRBF, ExactModeEqualsTheDenseFitOfEveryNode)
   ASSERT_EQ(dense.Fit(x, RBFParameters()), "");
   ASSERT_EQ(dense.Solve(d), "");
   EXPECT_LT((dense.GetWeights() - f.GetInterpolant().GetWeights()).cwiseAbs().maxCoeff(), 1e-12);
+}
+
+TEST(GreedyRBF, WithoutGreedyAndFewerCentresItFitsAFarthestPointSample)
+{
+  const MatrixX3d x = BodyAndFarField(300, 200);
+  const MatrixX3d d = Pitch(x, 300, 20.0);
+  GreedyRBFOptions o;
+  o.Greedy = false;
+  o.MaximumCentres = 100;
+  GreedyRBFInterpolant f;
+  ASSERT_EQ(f.SetNodes(x, RBFParameters(), o), "");
+  ASSERT_EQ(f.Solve(d), "");
+  EXPECT_EQ(f.GetSelected(), deform::FarthestPointSample(x, 100));
+  const Eigen::VectorXd e = Errors(f, x, d);
+  EXPECT_NEAR(f.GetMaximumError(), e.maxCoeff(), 1e-12);
+  EXPECT_GT(e.maxCoeff(), 1e-6); // the others are not interpolated, and the error says so
+  for (Eigen::Index i : f.GetSelected())
+  {
+    EXPECT_LT(e[i], 1e-10);
+  }
 }
 
 TEST(GreedyRBF, ANewSolveStartsFromTheLastSelection)
