@@ -1,6 +1,8 @@
 #include "GreedyRBFInterpolant.h"
 
 #include <algorithm>
+#include <cstdint>
+#include <unordered_map>
 #include <cmath>
 #include <numeric>
 #include <sstream>
@@ -33,6 +35,7 @@ std::string GreedyRBFInterpolant::SetNodes(const Eigen::MatrixX3d& nodes, const 
     return problem;
   }
   this->Nodes = nodes;
+  this->Extent = (nodes.colwise().maxCoeff() - nodes.colwise().minCoeff()).stableNorm();
   this->Parameters = p;
   this->Options = options;
   if (options.Greedy)
@@ -174,15 +177,58 @@ std::string GreedyRBFInterpolant::Solve(
     {
       break; // only centres miss the tolerance (smoothing): more centres cannot help
     }
+    // Up to `add` of them, worst first, at least `spacing` apart: the worst nodes of a
+    // round lie side by side, and neighbours as centres only add ill-conditioning (one
+    // centre fixes its neighbours' errors too). Constraints lie on surfaces, so m
+    // centres are about Extent / sqrt(m) apart.
     const std::size_t m = this->Selected.size();
     const std::size_t add = std::min({ candidates.size(), o.MaximumCentres - m,
       std::max(o.InitialCentres, static_cast<std::size_t>(o.Growth * static_cast<double>(m))) });
-    std::nth_element(candidates.begin(), candidates.begin() + static_cast<std::ptrdiff_t>(add) - 1,
-      candidates.end(), [&](Eigen::Index a, Eigen::Index b) { return errors[a] > errors[b]; });
-    for (std::size_t j = 0; j < add; ++j)
+    std::sort(candidates.begin(), candidates.end(),
+      [&](Eigen::Index a, Eigen::Index b) { return errors[a] > errors[b]; });
+    const double spacing = 0.5 * this->Extent / std::sqrt(static_cast<double>(m + add));
+    std::unordered_map<std::int64_t, std::vector<Eigen::Index>> taken;
+    auto cell = [&](double v) { return static_cast<std::int64_t>(std::floor(v / spacing)); };
+    auto key = [](std::int64_t i, std::int64_t j, std::int64_t l) {
+      return (i & 0x1FFFFF) | ((j & 0x1FFFFF) << 21) | ((l & 0x1FFFFF) << 42);
+    };
+    std::size_t added = 0;
+    for (std::size_t c = 0; c < candidates.size() && added < add; ++c)
     {
-      this->Selected.push_back(candidates[j]);
-      chosen[static_cast<std::size_t>(candidates[j])] = 1;
+      const Eigen::Index i = candidates[c];
+      const std::int64_t ci = cell(this->Nodes(i, 0)), cj = cell(this->Nodes(i, 1)),
+                         cl = cell(this->Nodes(i, 2));
+      bool near = false;
+      for (std::int64_t a = ci - 1; a <= ci + 1 && !near; ++a)
+      {
+        for (std::int64_t b = cj - 1; b <= cj + 1 && !near; ++b)
+        {
+          for (std::int64_t e = cl - 1; e <= cl + 1 && !near; ++e)
+          {
+            auto found = taken.find(key(a, b, e));
+            if (found == taken.end())
+            {
+              continue;
+            }
+            for (Eigen::Index q : found->second)
+            {
+              if ((this->Nodes.row(q) - this->Nodes.row(i)).squaredNorm() < spacing * spacing)
+              {
+                near = true;
+                break;
+              }
+            }
+          }
+        }
+      }
+      if (near)
+      {
+        continue;
+      }
+      taken[key(ci, cj, cl)].push_back(i);
+      this->Selected.push_back(i);
+      chosen[static_cast<std::size_t>(i)] = 1;
+      ++added;
     }
   }
   if (progress)
