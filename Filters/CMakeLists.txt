@@ -14,8 +14,9 @@ set(classes
 
 vtk_module_add_module(Deform::Filters
   CLASSES ${classes}
-  # Internal helpers: content fingerprints (bind caching) and distributed-memory steps.
-  PRIVATE_CLASSES DeformFingerprint DeformParallel
+  # Internal helpers: the cell-quality guard, content fingerprints (bind caching) and
+  # distributed-memory steps.
+  PRIVATE_CLASSES DeformCellQuality DeformFingerprint DeformParallel
   PRIVATE_HEADERS DeformEigenAdapters.h DeformCellUtilities.h DeformLatticeSettings.h DeformSkinningHandles.h)
 vtk_module_link(Deform::Filters PRIVATE Deform::Core)
 if (TARGET Deform::Harmonic)

@@ -1,6 +1,7 @@
 #include "vtkDeformationFilter.h"
 
 #include "DeformFingerprint.h"
+#include "DeformCellQuality.h"
 #include "DeformParallel.h"
 
 #include "vtkArrayDispatch.h"
@@ -16,6 +17,7 @@
 #include "vtkFieldData.h"
 #include "vtkFloatArray.h"
 #include "vtkIdList.h"
+#include "vtkIdTypeArray.h"
 #include "vtkImageData.h"
 #include "vtkInformation.h"
 #include "vtkInformationVector.h"
@@ -1239,6 +1241,8 @@ int vtkDeformationFilter::RequestData(
   }
   bool prepared = false;
   bool ok = true;
+  this->NumberOfInvertedCells = 0;
+  this->MinimumCellVolumeRatio = 1.0;
   for (const Block& block : blocks)
   {
     this->CurrentBlockLabel = block.Label;
@@ -1253,6 +1257,34 @@ int vtkDeformationFilter::RequestData(
   this->CurrentBlockLabel.clear();
   this->ProgressBase = 0.0;
   this->ProgressSpan = 1.0;
+  // Inverted cells: reported, or refused (by every rank when any rank has some; every
+  // rank gets here, a failed one with its count of 0).
+  long long inverted = ok ? static_cast<long long>(this->NumberOfInvertedCells) : 0;
+  if (this->RefuseInvertedCells)
+  {
+    std::vector<double> total{ static_cast<double>(inverted) };
+    deform::SumOverRanks(this->ParallelController, total);
+    inverted = static_cast<long long>(total[0]);
+  }
+  if (ok && inverted > 0)
+  {
+    std::ostringstream msg;
+    msg << inverted << " cells are inverted (folded or turned inside out) by this deformation";
+    if (this->RefuseInvertedCells)
+    {
+      msg << "; the output is empty because Refuse Inverted Cells is on. Make the deformation "
+             "smaller or smoother, or move the constraints that squeeze the mesh.";
+      vtkErrorMacro(<< msg.str());
+      outputObject->Initialize();
+      return 1;
+    }
+    if (this->ComputeCellQuality)
+    {
+      msg << " (smallest volume ratio " << this->MinimumCellVolumeRatio
+          << "); see the cell array CellInverted.";
+      vtkWarningMacro(<< msg.str());
+    }
+  }
   if (!ok)
   {
     outputObject->Initialize();
@@ -1432,7 +1464,37 @@ bool vtkDeformationFilter::DeformBlock(const Block& block, vtkDataObject* rest,
     this->MapCellArrays(input, output);
     this->AddOutputPointArrays(output);
   }
+  if (this->ComputeCellQuality || this->RefuseInvertedCells)
+  {
+    this->MeasureCells(input, output);
+  }
   return true;
+}
+
+//------------------------------------------------------------------------------
+void vtkDeformationFilter::MeasureCells(vtkPointSet* input, vtkPointSet* output)
+{
+  const deform::CellQuality q =
+    deform::MeasureCellQuality(input, output, this->ComputeCellQuality);
+  this->NumberOfInvertedCells += q.Inverted;
+  if (q.Measured > 0)
+  {
+    this->MinimumCellVolumeRatio = std::min(this->MinimumCellVolumeRatio, q.MinimumRatio);
+  }
+  if (!this->ComputeCellQuality)
+  {
+    return;
+  }
+  output->GetCellData()->AddArray(q.Ratio);
+  output->GetCellData()->AddArray(q.Folded);
+  vtkNew<vtkIdTypeArray> count;
+  count->SetName("NumberOfInvertedCells");
+  count->InsertNextValue(q.Inverted);
+  output->GetFieldData()->AddArray(count);
+  vtkNew<vtkDoubleArray> minimum;
+  minimum->SetName("MinimumCellVolumeRatio");
+  minimum->InsertNextValue(q.Measured > 0 ? q.MinimumRatio : 1.0);
+  output->GetFieldData()->AddArray(minimum);
 }
 
 //------------------------------------------------------------------------------
@@ -1456,6 +1518,9 @@ void vtkDeformationFilter::PrintSelf(ostream& os, vtkIndent indent)
   }
   os << "\n" << indent << "BindCount: " << this->BindCount << "\n";
   os << indent << "NumberOfInvertedPoints: " << this->NumberOfInvertedPoints << "\n";
+  os << indent << "ComputeCellQuality: " << this->ComputeCellQuality << "\n";
+  os << indent << "RefuseInvertedCells: " << this->RefuseInvertedCells << "\n";
+  os << indent << "NumberOfInvertedCells: " << this->NumberOfInvertedCells << "\n";
   os << indent << "NumberOfControlPorts: " << this->GetNumberOfControlPorts() << "\n";
   os << indent << "NumberOfBindings: " << this->GetNumberOfBindings() << "\n";
   os << indent << "Controller: " << this->Controller << "\n";

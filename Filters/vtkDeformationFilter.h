@@ -26,7 +26,9 @@
  *   analytic Jacobian, J comes from central finite differences of the map with a step of
  *   FiniteDifferenceStep times the input's bounding-box diagonal. Optional output arrays:
  *   `Displacement` and `JacobianDeterminant`; inverted points (det J <= 0) are counted and
- *   reported in a warning.
+ *   reported in a warning. Cell quality for mesh morphing (ComputeCellQuality,
+ *   RefuseInvertedCells): the deformed over rest volume of every cell, and the cells
+ *   that inverted, counted, reported, or refused.
  * - Bind once, deform many times. A bind happens only when the content of the input (its
  *   points, and the arrays the bind reads; identity and modification time are checked
  *   first, so an unchanged object costs nothing), the content of the rest control object
@@ -99,6 +101,41 @@ public:
   vtkGetMacro(ComputeJacobianDeterminant, bool);
   vtkBooleanMacro(ComputeJacobianDeterminant, bool);
   ///@}
+
+  ///@{
+  /**
+   * Cell quality (mesh morphing): add the cell arrays `CellVolumeRatio` (deformed over
+   * rest signed volume for 3D cells, polyhedra included; area for 2D cells, negative
+   * where the cell's normal turned against its rest direction; length for 1D cells; 1 for vertices and for cells of zero rest
+   * measure) and `CellInverted` (1 where the cell folded: its ratio is at most 0, or one
+   * of its pieces, the tetrahedra cell centre / face centre / edge or the triangles
+   * centre / edge, turned over), and the field data `NumberOfInvertedCells` and
+   * `MinimumCellVolumeRatio`; warn when cells invert. Default off.
+   */
+  vtkSetMacro(ComputeCellQuality, bool);
+  vtkGetMacro(ComputeCellQuality, bool);
+  vtkBooleanMacro(ComputeCellQuality, bool);
+  ///@}
+
+  ///@{
+  /**
+   * Refuse a result with inverted cells (see ComputeCellQuality): an error naming how many,
+   * and an empty output, for pipelines that must not hand a broken mesh to a solver. In a
+   * distributed run every rank refuses when any rank's piece has an inverted cell.
+   * Default off.
+   */
+  vtkSetMacro(RefuseInvertedCells, bool);
+  vtkGetMacro(RefuseInvertedCells, bool);
+  vtkBooleanMacro(RefuseInvertedCells, bool);
+  ///@}
+
+  /**
+   * Inverted cells and the smallest CellVolumeRatio of the last execution, over all
+   * blocks of this rank's piece (only measured with ComputeCellQuality or
+   * RefuseInvertedCells).
+   */
+  vtkGetMacro(NumberOfInvertedCells, vtkIdType);
+  vtkGetMacro(MinimumCellVolumeRatio, double);
 
   ///@{
   /**
@@ -348,6 +385,10 @@ protected:
   double FiniteDifferenceStep = 1e-5;
   vtkIdType BindCount = 0;
   vtkIdType NumberOfInvertedPoints = 0;
+  bool ComputeCellQuality = false;
+  bool RefuseInvertedCells = false;
+  vtkIdType NumberOfInvertedCells = 0;
+  double MinimumCellVolumeRatio = 1.0;
   std::vector<std::string> GeometricVectorArrays;
   std::vector<std::string> GeometricNormalArrays;
   std::string ControlDataType;
@@ -377,6 +418,7 @@ private:
   bool BindBlock(const Block& block, vtkPointSet* input, vtkDataObject* rest);
   bool MapPoints(vtkPointSet* input, vtkPointSet* output, bool identity);
   void MapCellArrays(vtkPointSet* input, vtkPointSet* output);
+  void MeasureCells(vtkPointSet* input, vtkPointSet* output);
   std::vector<GeometricArray> CollectGeometricArrays(
     vtkDataSetAttributes* attributes, vtkIdType expectedTuples);
   void InstallGeometricArrays(

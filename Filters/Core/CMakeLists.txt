@@ -2,6 +2,7 @@
 set(sources
   CageGeometry.cxx
   CanonicalMesh.cxx
+  CellMeasures.cxx
   GlobalDeformation.cxx
   GreedyRBFInterpolant.cxx
   GreenCoordinates.cxx
@@ -16,6 +17,7 @@ set(sources
 set(headers
   CageGeometry.h
   CanonicalMesh.h
+  CellMeasures.h
   GlobalDeformation.h
   GreedyRBFInterpolant.h
   GreenCoordinates.h

@@ -1,5 +1,6 @@
 add_executable(TestDeformCore
   TestCanonicalMesh.cxx
+  TestCellMeasures.cxx
   TestGlobalDeformation.cxx
   TestGreenCoordinates.cxx
   TestGreedyRBFInterpolant.cxx

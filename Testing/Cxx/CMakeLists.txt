@@ -4,6 +4,7 @@ add_executable(TestDeformFilters
   TestCageBuilderFilter.cxx
   TestCageCoordinatesFilter.cxx
   TestCageDeformationFilter.cxx
+  TestCellQualityFilter.cxx
   TestCompositeBinding.cxx
   TestGlobalDeformationFilter.cxx
   TestHarmonicCageFilter.cxx
@@ -19,7 +20,7 @@ add_executable(TestDeformFilters
 target_link_libraries(TestDeformFilters PRIVATE
   Deform::Filters Deform::Core GTest::gtest_main
   VTK::CommonCore VTK::CommonDataModel VTK::CommonExecutionModel VTK::FiltersSources VTK::FiltersHybrid
-  VTK::FiltersCore VTK::FiltersGeneral VTK::FiltersModeling VTK::CommonTransforms)
+  VTK::FiltersCore VTK::FiltersGeneral VTK::FiltersModeling VTK::CommonTransforms VTK::FiltersVerdict)
 target_include_directories(TestDeformFilters PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}")
 # The armadillo from Debian's libcgal-demo (see Data/Examples/cgal_meshes.py) for the Cage
 # Builder's end-to-end test; the test is skipped without it.

@@ -1,0 +1,162 @@
+#include "CellMeasures.h"
+
+#include <cmath>
+
+namespace deform
+{
+namespace
+{
+struct V3
+{
+  double x, y, z;
+};
+V3 At(const double* p, long long i)
+{
+  return { p[3 * i], p[3 * i + 1], p[3 * i + 2] };
+}
+V3 Sub(const V3& a, const V3& b)
+{
+  return { a.x - b.x, a.y - b.y, a.z - b.z };
+}
+V3 Cross(const V3& a, const V3& b)
+{
+  return { a.y * b.z - a.z * b.y, a.z * b.x - a.x * b.z, a.x * b.y - a.y * b.x };
+}
+double Dot(const V3& a, const V3& b)
+{
+  return a.x * b.x + a.y * b.y + a.z * b.z;
+}
+V3 Mean(const double* p, std::size_t n, const long long* ids)
+{
+  V3 m{ 0, 0, 0 };
+  for (std::size_t i = 0; i < n; ++i)
+  {
+    const V3 q = At(p, ids ? ids[i] : static_cast<long long>(i));
+    m.x += q.x;
+    m.y += q.y;
+    m.z += q.z;
+  }
+  return { m.x / n, m.y / n, m.z / n };
+}
+// Pieces smaller than this fraction of the largest piece at rest are degenerate there:
+// their orientation says nothing.
+constexpr double Degenerate = 1e-12;
+} // namespace
+
+double CellMeasure::Ratio() const
+{
+  return this->Rest != 0.0 ? this->Deformed / this->Rest : 1.0;
+}
+
+CellMeasure PolyhedronMeasure(const double* rest, const double* deformed, std::size_t nPoints,
+  std::size_t nFaces, const std::size_t* faceSizes, const long long* faceCorners)
+{
+  CellMeasure m;
+  if (nPoints == 0 || nFaces == 0)
+  {
+    return m;
+  }
+  const V3 cr = Mean(rest, nPoints, nullptr), cd = Mean(deformed, nPoints, nullptr);
+  // Two passes: the pieces' rest volumes first (for the degeneracy scale), then the signs.
+  double largest = 0.0;
+  for (int pass = 0; pass < 2; ++pass)
+  {
+    const long long* f = faceCorners;
+    for (std::size_t face = 0; face < nFaces; f += faceSizes[face], ++face)
+    {
+      const std::size_t n = faceSizes[face];
+      if (n < 3)
+      {
+        continue;
+      }
+      const V3 gr = Sub(Mean(rest, n, f), cr), gd = Sub(Mean(deformed, n, f), cd);
+      for (std::size_t i = 0; i < n; ++i)
+      {
+        const long long a = f[i], b = f[(i + 1) % n];
+        const double vr = Dot(gr, Cross(Sub(At(rest, a), cr), Sub(At(rest, b), cr))) / 6.0;
+        if (pass == 0)
+        {
+          largest = std::fmax(largest, std::fabs(vr));
+          continue;
+        }
+        const double vd =
+          Dot(gd, Cross(Sub(At(deformed, a), cd), Sub(At(deformed, b), cd))) / 6.0;
+        m.Rest += vr;
+        m.Deformed += vd;
+        if (std::fabs(vr) > Degenerate * largest && !(vr * vd > 0))
+        {
+          m.Folded = true;
+        }
+      }
+    }
+  }
+  if (m.Rest != 0.0 && !(m.Ratio() > 0))
+  {
+    m.Folded = true;
+  }
+  return m;
+}
+
+CellMeasure PolygonMeasure(
+  const double* rest, const double* deformed, std::size_t n, const long long* corners)
+{
+  CellMeasure m;
+  if (n < 3)
+  {
+    return m;
+  }
+  const V3 gr = Mean(rest, n, corners), gd = Mean(deformed, n, corners);
+  // The rest area vector (twice), the pieces' normal and the deformed one.
+  V3 ar{ 0, 0, 0 }, ad{ 0, 0, 0 };
+  double largest = 0.0;
+  for (std::size_t i = 0; i < n; ++i)
+  {
+    const V3 t = Cross(Sub(At(rest, corners[i]), gr), Sub(At(rest, corners[(i + 1) % n]), gr));
+    const V3 u =
+      Cross(Sub(At(deformed, corners[i]), gd), Sub(At(deformed, corners[(i + 1) % n]), gd));
+    ar = { ar.x + t.x, ar.y + t.y, ar.z + t.z };
+    ad = { ad.x + u.x, ad.y + u.y, ad.z + u.z };
+    largest = std::fmax(largest, std::sqrt(Dot(t, t)));
+  }
+  const double norm = std::sqrt(Dot(ar, ar));
+  const double deformedNorm = std::sqrt(Dot(ad, ad));
+  if (!(norm > 0))
+  {
+    return m; // degenerate at rest: no orientation to keep
+  }
+  // The area, signed by whether the normal kept its side; the pieces against their own
+  // polygon's normal, at rest and deformed (a fold inside the polygon, at any rotation).
+  m.Rest = 0.5 * norm;
+  m.Deformed = 0.5 * (Dot(ad, ar) >= 0 ? deformedNorm : -deformedNorm);
+  for (std::size_t i = 0; i < n; ++i)
+  {
+    const V3 t = Cross(Sub(At(rest, corners[i]), gr), Sub(At(rest, corners[(i + 1) % n]), gr));
+    const V3 u =
+      Cross(Sub(At(deformed, corners[i]), gd), Sub(At(deformed, corners[(i + 1) % n]), gd));
+    const double sr = Dot(t, ar), sd = Dot(u, ad);
+    if (std::sqrt(Dot(t, t)) > Degenerate * largest && !(sr * sd > 0))
+    {
+      m.Folded = true;
+    }
+  }
+  if (!(m.Ratio() > 0))
+  {
+    m.Folded = true;
+  }
+  return m;
+}
+
+CellMeasure PolylineMeasure(
+  const double* rest, const double* deformed, std::size_t n, const long long* corners)
+{
+  CellMeasure m;
+  for (std::size_t i = 0; i + 1 < n; ++i)
+  {
+    const V3 a = Sub(At(rest, corners[i + 1]), At(rest, corners[i]));
+    const V3 b = Sub(At(deformed, corners[i + 1]), At(deformed, corners[i]));
+    m.Rest += std::sqrt(Dot(a, a));
+    m.Deformed += std::sqrt(Dot(b, b));
+  }
+  return m;
+}
+} // namespace deform
