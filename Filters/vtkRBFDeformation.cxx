@@ -161,6 +161,24 @@ const char* vtkRBFDeformation::GetMethodAsString() const
   return names[this->Method];
 }
 
+void vtkRBFDeformation::SetHandleTransform(const double m[16])
+{
+  if (!std::equal(m, m + 16, this->HandleTransform))
+  {
+    std::copy(m, m + 16, this->HandleTransform);
+    this->Modified();
+  }
+}
+
+void vtkRBFDeformation::SetHandleTransform(double m00, double m01, double m02, double m03,
+  double m10, double m11, double m12, double m13, double m20, double m21, double m22,
+  double m23, double m30, double m31, double m32, double m33)
+{
+  const double m[16] = { m00, m01, m02, m03, m10, m11, m12, m13, m20, m21, m22, m23, m30, m31,
+    m32, m33 };
+  this->SetHandleTransform(m);
+}
+
 void vtkRBFDeformation::SetConstraintDisplacementArray(const char* name)
 {
   std::string value = name ? name : "";

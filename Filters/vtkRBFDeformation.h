@@ -216,7 +216,11 @@ public:
    * of HandleRotationAngle degrees (default 0) about HandleRotationAxis (default z)
    * through HandleRotationCentre (default the origin), then HandleTranslation (default 0).
    */
-  vtkSetVectorMacro(HandleTransform, double, 16);
+  void SetHandleTransform(const double m[16]);
+  // (The 16-argument form: ParaView's 16-element property calls this one.)
+  void SetHandleTransform(double m00, double m01, double m02, double m03, double m10,
+    double m11, double m12, double m13, double m20, double m21, double m22, double m23,
+    double m30, double m31, double m32, double m33);
   vtkGetVectorMacro(HandleTransform, double, 16);
   vtkSetMacro(HandleRotationAngle, double);
   vtkGetMacro(HandleRotationAngle, double);

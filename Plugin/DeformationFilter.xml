@@ -72,6 +72,26 @@
           warning.
         </Documentation>
       </IntVectorProperty>
+      <IntVectorProperty name="ComputeCellQuality" command="SetComputeCellQuality"
+                         number_of_elements="1" default_values="0">
+        <BooleanDomain name="bool" />
+        <Documentation>
+          Add the cell arrays "CellVolumeRatio" (deformed over rest volume of 3D cells,
+          polyhedra included; area of 2D cells, negative where a cell flipped; length of
+          lines) and "CellInverted" (1 where a cell folded or turned inside out), and the
+          field data NumberOfInvertedCells and MinimumCellVolumeRatio; inverted cells are
+          reported as a warning. For mesh morphing: colour by CellVolumeRatio to see where
+          the mesh is squeezed.
+        </Documentation>
+      </IntVectorProperty>
+      <IntVectorProperty name="RefuseInvertedCells" command="SetRefuseInvertedCells"
+                         number_of_elements="1" default_values="0" panel_visibility="advanced">
+        <BooleanDomain name="bool" />
+        <Documentation>
+          Give an error and an empty output when any cell inverts, instead of a warning: for
+          pipelines that must not hand a broken mesh to a solver.
+        </Documentation>
+      </IntVectorProperty>
     </Proxy>
   </ProxyGroup>
 </ServerManagerConfiguration>

@@ -76,20 +76,93 @@
         <Documentation>
           Handle regions on the input itself: a point array whose value is 1 on pinned
           points and 2 on handle points (0: free), for example made with a Calculator or by
-          Edit ▸ Find Data and Mark. The handle points move by Handle Translation. With this,
-          Centres and Target Centres are not used. None: centres come from Centres.
+          Edit ▸ Find Data and Mark: mesh morphing, where the body's boundary nodes are
+          handles and the far field is pinned. The handle points move by the handle motion
+          below, or by Constraint Displacement Array. With this, Centres and Target Centres
+          are not used. None: centres come from Centres.
         </Documentation>
       </StringVectorProperty>
+      <StringVectorProperty name="ConstraintDisplacementArray" command="SetConstraintDisplacementArray"
+                            number_of_elements="1" default_values="None">
+        <ArrayListDomain name="array_list" input_domain_name="input_array" none_string="None">
+          <RequiredProperties>
+            <Property name="Input" function="Input" />
+          </RequiredProperties>
+        </ArrayListDomain>
+        <Hints>
+          <NoDefault />
+        </Hints>
+        <Documentation>
+          With Constraint Array: a 3-component point array of the input holding the
+          displacements of the handle points, as a solver writes them (fluid-structure
+          interaction). Pinned points stay whatever it holds. None: the handle points move
+          by Handle Transform, Handle Rotation and Handle Translation.
+        </Documentation>
+      </StringVectorProperty>
+      <DoubleVectorProperty name="HandleTransform" command="SetHandleTransform"
+                            number_of_elements="16"
+                            default_values="1 0 0 0 0 1 0 0 0 0 1 0 0 0 0 1"
+                            panel_visibility="advanced">
+        <Documentation>
+          With Constraint Array: a 4x4 matrix (row by row) applied to the handle points
+          first, for example a rigid motion from a solver or a script.
+        </Documentation>
+      </DoubleVectorProperty>
+      <DoubleVectorProperty name="HandleRotationAngle" command="SetHandleRotationAngle"
+                            number_of_elements="1" default_values="0">
+        <DoubleRangeDomain name="range" min="-180" max="180" />
+        <Documentation>
+          With Constraint Array: the handle points turn by this many degrees about Handle
+          Rotation Axis through Handle Rotation Centre (a body pitching), after Handle
+          Transform and before Handle Translation.
+        </Documentation>
+      </DoubleVectorProperty>
+      <DoubleVectorProperty name="HandleRotationAxis" command="SetHandleRotationAxis"
+                            number_of_elements="3" default_values="0 0 1">
+        <Documentation>With Constraint Array: the axis of the handle rotation.</Documentation>
+      </DoubleVectorProperty>
+      <DoubleVectorProperty name="HandleRotationCentre" command="SetHandleRotationCentre"
+                            number_of_elements="3" default_values="0 0 0">
+        <Documentation>With Constraint Array: a point on the axis of the handle rotation (world units).</Documentation>
+      </DoubleVectorProperty>
       <DoubleVectorProperty name="HandleTranslation" command="SetHandleTranslation"
                             number_of_elements="3" default_values="0 0 0">
-        <Documentation>With Constraint Array: the motion of the handle points (value 2).</Documentation>
+        <Documentation>With Constraint Array: the translation of the handle points (value 2), applied last.</Documentation>
+      </DoubleVectorProperty>
+      <IntVectorProperty name="Method" command="SetMethod" number_of_elements="1" default_values="0">
+        <EnumerationDomain name="enum">
+          <Entry value="0" text="Automatic" />
+          <Entry value="1" text="Dense (exact)" />
+          <Entry value="2" text="Greedy selection" />
+        </EnumerationDomain>
+        <Documentation>
+          How the constraints are fitted. Dense makes every centre an interpolation centre:
+          exact, with memory growing as the square and time as the cube of their number.
+          Greedy selection (Rendall and Allen 2009) starts from 64 centres and adds those
+          fitted worst until every constraint is within Boundary Tolerance: for thousands to
+          hundreds of thousands of boundary nodes. Automatic: Dense up to 5000 centres,
+          Greedy above. The error reached is in the output's field data (RBFBoundaryError).
+        </Documentation>
+      </IntVectorProperty>
+      <DoubleVectorProperty name="BoundaryTolerance" command="SetBoundaryTolerance"
+                            number_of_elements="1" default_values="0.0001">
+        <DoubleRangeDomain name="range" min="0" />
+        <Documentation>
+          Greedy selection: the largest allowed distance between a constraint's target and
+          where it lands, as a fraction of the size (bounding-box diagonal) of the
+          constraints that move. The distance reached (world units) is in the field data
+          array RBFBoundaryError, beside RBFBoundaryTolerance and RBFNumberOfCentres.
+        </Documentation>
       </DoubleVectorProperty>
       <IntVectorProperty name="MaximumNumberOfCentres" command="SetMaximumNumberOfCentres"
-                         number_of_elements="1" default_values="1000" panel_visibility="advanced">
+                         number_of_elements="1" default_values="5000" panel_visibility="advanced">
         <IntRangeDomain name="range" min="4" />
         <Documentation>
-          With Constraint Array: at most this many of the marked points become centres (a
-          farthest-point sample); the fit costs grow with the cube of this number.
+          The most centres a fit uses: Dense fits a farthest-point sample of this many when
+          there are more constraints (the others are then only approximated: see
+          RBFBoundaryError); Greedy selection stops adding centres here, with a warning if
+          the tolerance is not met. The dense fit of 5000 centres takes 0.2 GB and about a
+          second.
         </Documentation>
       </IntVectorProperty>
       <IntVectorProperty name="Kernel" command="SetKernel" number_of_elements="1" default_values="0">

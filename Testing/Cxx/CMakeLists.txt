@@ -13,6 +13,7 @@ add_executable(TestDeformFilters
   TestDeformationFilterControl.cxx
   TestMeanValueCoordinates.cxx
   TestRBFDeformationFilter.cxx
+  TestRBFMorphingFilter.cxx
   TestWireDeformationFilter.cxx
   TestSkinningDeformationFilter.cxx
   TestSkinningWeightsFilter.cxx

@@ -566,6 +566,20 @@ TEST(RBFDeformationFilter, DefaultsMatchTheXML)
   EXPECT_EQ(f->GetHandleIndex(), -1);
   EXPECT_EQ(f->GetNumberOfTargetOverrides(), 0);
   EXPECT_EQ(f->GetNumberOfControlPorts(), 2);
+  EXPECT_EQ(f->GetMethod(), vtkRBFDeformation::AUTOMATIC);
+  EXPECT_STREQ(f->GetMethodAsString(), "Automatic");
+  EXPECT_EQ(f->GetBoundaryTolerance(), 1e-4);
+  EXPECT_EQ(f->GetMaximumNumberOfCentres(), 5000);
+  EXPECT_STREQ(f->GetConstraintDisplacementArray(), "");
+  EXPECT_EQ(f->GetHandleRotationAngle(), 0.0);
+  const double* axis = f->GetHandleRotationAxis();
+  EXPECT_EQ(std::vector<double>(axis, axis + 3), std::vector<double>({ 0, 0, 1 }));
+  const double* m = f->GetHandleTransform();
+  for (int i = 0; i < 16; ++i)
+  {
+    EXPECT_EQ(m[i], i % 5 == 0 ? 1.0 : 0.0);
+  }
+  EXPECT_FALSE(f->GetComputeCellQuality());
   f->SetKernelToWendland();
   EXPECT_STREQ(f->GetKernelAsString(), "Wendland");
   f->SetKernelToThinPlate();

@@ -110,6 +110,13 @@ check(list(r.GetProperty("Kernel").Available) ==
 check(r.ShapeParameter == 1.0 and r.SupportRadius == 1.0 and r.Smoothing == 0.0,
       "RBF: ShapeParameter 1, SupportRadius 1, Smoothing 0 by default")
 check(r.DisplacementArray == "None", "RBF: no displacement array by default")
+check(r.Method == "Automatic" and abs(r.BoundaryTolerance - 1e-4) < 1e-15
+      and r.MaximumNumberOfCentres == 5000, "RBF: automatic method, tolerance 1e-4, 5000 centres")
+check(r.ConstraintDisplacementArray == "None" and r.HandleRotationAngle == 0
+      and list(r.HandleRotationAxis) == [0.0, 0.0, 1.0]
+      and list(r.HandleTransform) == [1.0, 0, 0, 0, 0, 1.0, 0, 0, 0, 0, 1.0, 0, 0, 0, 0, 1.0],
+      "RBF: the handle motion is the identity by default")
+check(r.ComputeCellQuality == 0 and r.RefuseInvertedCells == 0, "cell quality is off by default")
 check(list(r.TargetOverrides) == [] and r.HandleIndex == -1, "RBF: no overrides, no handle")
 check(r.TargetCentres is None, "RBF: TargetCentres is optional and empty")
 bb = ball.GetDataInformation().GetBounds()

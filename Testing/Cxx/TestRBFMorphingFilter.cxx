@@ -1,0 +1,385 @@
+// vtkRBFDeformation as a mesh morpher: many boundary constraints on the input itself
+// (Constraint Array), the dense and greedy methods, rigid handle motions and a solver's
+// displacement array. Expected positions are the rigid motions written out here; the
+// boundary error the filter reports is recomputed from its output.
+#include "DeformTestUtilities.h"
+#include "vtkRBFDeformation.h"
+
+#include "vtkDoubleArray.h"
+#include "vtkFieldData.h"
+#include "vtkIdTypeArray.h"
+#include "vtkIntArray.h"
+#include "vtkPointData.h"
+#include "vtkPolyData.h"
+
+#include <Eigen/Geometry>
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <limits>
+#include <random>
+
+using deformtest::MessageObserver;
+
+namespace
+{
+// A CFD-like point set: `body` points on an ellipsoid (marked 2), `far` points on the
+// faces of the box [-10, 10]^3 (marked 1), `free` points in between (0). Rows in that order.
+struct MorphCase
+{
+  vtkSmartPointer<vtkPolyData> Mesh;
+  int Body, Far, Free;
+};
+
+MorphCase MakeCase(int body, int far, int free, unsigned seed = 5)
+{
+  std::mt19937 rng(seed);
+  std::normal_distribution<double> g;
+  std::uniform_real_distribution<double> u(-10.0, 10.0);
+  vtkNew<vtkPoints> points;
+  points->SetDataTypeToDouble();
+  vtkNew<vtkIntArray> marks;
+  marks->SetName("boundary");
+  for (int i = 0; i < body; ++i)
+  {
+    Eigen::Vector3d v(g(rng), g(rng), g(rng));
+    v = v.normalized().cwiseProduct(Eigen::Vector3d(2.0, 0.6, 0.3));
+    points->InsertNextPoint(v.data());
+    marks->InsertNextValue(2);
+  }
+  for (int i = 0; i < far; ++i)
+  {
+    double v[3] = { u(rng), u(rng), u(rng) };
+    v[i % 3] = (i / 3) % 2 ? 10.0 : -10.0;
+    points->InsertNextPoint(v);
+    marks->InsertNextValue(1);
+  }
+  for (int i = 0; i < free; ++i)
+  {
+    double v[3];
+    do
+    {
+      v[0] = u(rng);
+      v[1] = u(rng);
+      v[2] = u(rng);
+    } while (std::abs(v[0]) < 2.5 && std::abs(v[1]) < 1 && std::abs(v[2]) < 1);
+    points->InsertNextPoint(v);
+    marks->InsertNextValue(0);
+  }
+  MorphCase c{ vtkSmartPointer<vtkPolyData>::New(), body, far, free };
+  c.Mesh->SetPoints(points);
+  c.Mesh->GetPointData()->AddArray(marks);
+  return c;
+}
+
+Eigen::Affine3d Pitch(double degrees)
+{
+  return Eigen::Translation3d(0.5, 0, 0) *
+    Eigen::AngleAxisd(degrees * M_PI / 180.0, Eigen::Vector3d(0, 0, 1)) *
+    Eigen::Translation3d(-0.5, 0, 0);
+}
+
+Eigen::Vector3d Point(vtkPointSet* p, vtkIdType i)
+{
+  double x[3];
+  p->GetPoint(i, x);
+  return Eigen::Vector3d(x[0], x[1], x[2]);
+}
+
+double FieldValue(vtkDataObject* d, const char* name)
+{
+  vtkDataArray* a = d->GetFieldData()->GetArray(name);
+  return a ? a->GetTuple1(0) : std::numeric_limits<double>::quiet_NaN();
+}
+
+// The largest distance between a constraint's target and its output position.
+double MeasuredBoundaryError(const MorphCase& c, vtkPointSet* out, const Eigen::Affine3d& body)
+{
+  if (out->GetNumberOfPoints() != c.Mesh->GetNumberOfPoints())
+  {
+    return std::numeric_limits<double>::infinity();
+  }
+  double worst = 0;
+  for (vtkIdType i = 0; i < c.Body + c.Far; ++i)
+  {
+    const Eigen::Vector3d x = Point(c.Mesh, i);
+    const Eigen::Vector3d target = i < c.Body ? Eigen::Vector3d(body * x) : x;
+    worst = std::max(worst, (Point(out, i) - target).norm());
+  }
+  return worst;
+}
+
+vtkSmartPointer<vtkRBFDeformation> Morph(const MorphCase& c, int method, double degrees)
+{
+  auto f = vtkSmartPointer<vtkRBFDeformation>::New();
+  f->SetInputData(c.Mesh);
+  f->SetConstraintArray("boundary");
+  f->SetMethod(method);
+  f->SetHandleRotationAngle(degrees);
+  f->SetHandleRotationCentre(0.5, 0, 0);
+  return f;
+}
+
+TEST(RBFMorphing, GreedyMeetsTheToleranceAtEveryConstraintWithFewerCentres)
+{
+  const MorphCase c = MakeCase(4000, 2000, 2000);
+  auto f = Morph(c, vtkRBFDeformation::AUTOMATIC, 10.0); // 6000 > 5000: greedy
+  vtkNew<MessageObserver> messages;
+  messages->Watch(f);
+  f->Update();
+  auto* out = vtkPointSet::SafeDownCast(f->GetOutput());
+  EXPECT_TRUE(messages->Errors.empty() && messages->Warnings.empty());
+  const double measured = MeasuredBoundaryError(c, out, Pitch(10.0));
+  // The tolerance: 1e-4 of the moving constraints' size (the ellipsoid's bounding box).
+  double bounds[6];
+  vtkNew<vtkPoints> moving;
+  moving->SetDataTypeToDouble();
+  for (int i = 0; i < c.Body; ++i)
+  {
+    moving->InsertNextPoint(c.Mesh->GetPoint(i));
+  }
+  moving->GetBounds(bounds);
+  const double tolerance =
+    1e-4 * std::hypot(bounds[1] - bounds[0], bounds[3] - bounds[2], bounds[5] - bounds[4]);
+  EXPECT_LE(measured, tolerance);
+  EXPECT_NEAR(FieldValue(out, "RBFBoundaryTolerance"), tolerance, 1e-12);
+  EXPECT_NEAR(FieldValue(out, "RBFBoundaryError"), measured, 1e-9);
+  EXPECT_EQ(f->GetBoundaryError(), FieldValue(out, "RBFBoundaryError"));
+  const double centres = FieldValue(out, "RBFNumberOfCentres");
+  EXPECT_GT(centres, 64);
+  EXPECT_LT(centres, 6000);
+  // Between the constraints, the free points follow the exact (dense) interpolant of all
+  // constraints to a few percent of the motion (both interpolate the boundary; in the
+  // volume they are different smooth fields: 2% here).
+  auto exact = Morph(c, vtkRBFDeformation::DENSE, 10.0);
+  exact->Update();
+  auto* dense = vtkPointSet::SafeDownCast(exact->GetOutput());
+  ASSERT_EQ(dense->GetNumberOfPoints(), out->GetNumberOfPoints());
+  double apart = 0, moved = 0;
+  for (vtkIdType i = c.Body + c.Far; i < out->GetNumberOfPoints(); ++i)
+  {
+    apart = std::max(apart, (Point(out, i) - Point(dense, i)).norm());
+    moved = std::max(moved, (Point(dense, i) - Point(c.Mesh, i)).norm());
+  }
+  EXPECT_GT(moved, 0.1);
+  EXPECT_LT(apart, 0.05 * moved) << apart << " of " << moved;
+}
+
+TEST(RBFMorphing, DenseIsExactAndFixedNodesStay)
+{
+  const MorphCase c = MakeCase(1200, 600, 500);
+  auto f = Morph(c, vtkRBFDeformation::AUTOMATIC, 10.0); // 1800: dense
+  f->Update();
+  auto* out = vtkPointSet::SafeDownCast(f->GetOutput());
+  EXPECT_LT(MeasuredBoundaryError(c, out, Pitch(10.0)), 1e-9);
+  EXPECT_EQ(FieldValue(out, "RBFNumberOfCentres"), 1800);
+  EXPECT_LT(FieldValue(out, "RBFBoundaryError"), 1e-9);
+  double fixed = 0;
+  for (vtkIdType i = c.Body; i < c.Body + c.Far; ++i)
+  {
+    fixed = std::max(fixed, (Point(out, i) - Point(c.Mesh, i)).norm());
+  }
+  EXPECT_LT(fixed, 1e-10);
+}
+
+TEST(RBFMorphing, ARigidMotionOfTheWholeBoundaryMovesEverythingRigidly)
+{
+  for (int method : { vtkRBFDeformation::DENSE, vtkRBFDeformation::GREEDY })
+  {
+    MorphCase c = MakeCase(1500, 800, 700);
+    auto* marks = vtkIntArray::SafeDownCast(c.Mesh->GetPointData()->GetArray("boundary"));
+    for (int i = 0; i < c.Body + c.Far; ++i)
+    {
+      marks->SetValue(i, 2); // every boundary node moves with the body
+    }
+    const Eigen::Affine3d motion = Eigen::Translation3d(1.0, -2.0, 0.5) *
+      Eigen::AngleAxisd(0.7, Eigen::Vector3d(1, 2, 3).normalized());
+    auto f = Morph(c, method, 0.0);
+    Eigen::Matrix<double, 4, 4, Eigen::RowMajor> m = motion.matrix();
+    f->SetHandleTransform(m.data());
+    f->Update();
+    auto* out = vtkPointSet::SafeDownCast(f->GetOutput());
+    ASSERT_EQ(out->GetNumberOfPoints(), c.Mesh->GetNumberOfPoints());
+    double worst = 0;
+    for (vtkIdType i = 0; i < out->GetNumberOfPoints(); ++i)
+    {
+      worst = std::max(worst, (Point(out, i) - motion * Point(c.Mesh, i)).norm());
+    }
+    EXPECT_LT(worst, 1e-9) << f->GetMethodAsString();
+    // An affine map needs no more than the first centres.
+    if (method == vtkRBFDeformation::GREEDY)
+    {
+      EXPECT_EQ(f->GetNumberOfCentresUsed(), 64);
+    }
+  }
+}
+
+TEST(RBFMorphing, TheRotationAboutAPointEqualsItsMatrixAndComposesWithTheTranslation)
+{
+  const MorphCase c = MakeCase(800, 400, 300);
+  auto byAngle = Morph(c, vtkRBFDeformation::DENSE, 12.0);
+  byAngle->SetHandleRotationAxis(0, 0, 2); // (normalised)
+  byAngle->SetHandleTranslation(0.1, 0.2, 0.0);
+  byAngle->Update();
+  auto byMatrix = Morph(c, vtkRBFDeformation::DENSE, 0.0);
+  const Eigen::Affine3d motion = Eigen::Translation3d(0.1, 0.2, 0.0) * Pitch(12.0);
+  Eigen::Matrix<double, 4, 4, Eigen::RowMajor> m = motion.matrix();
+  byMatrix->SetHandleTransform(m.data());
+  byMatrix->Update();
+  EXPECT_LT(deformtest::MaxPointDistance(byAngle->GetOutput(), byMatrix->GetOutput()), 1e-9);
+  EXPECT_LT(MeasuredBoundaryError(c, vtkPointSet::SafeDownCast(byAngle->GetOutput()), motion), 1e-9);
+}
+
+TEST(RBFMorphing, ASolversDisplacementArrayDrivesTheHandlesAndPinnedPointsIgnoreIt)
+{
+  MorphCase c = MakeCase(900, 400, 300);
+  vtkNew<vtkDoubleArray> d;
+  d->SetName("fsi");
+  d->SetNumberOfComponents(3);
+  d->SetNumberOfTuples(c.Mesh->GetNumberOfPoints());
+  const Eigen::Affine3d motion = Pitch(8.0);
+  for (vtkIdType i = 0; i < c.Mesh->GetNumberOfPoints(); ++i)
+  {
+    const Eigen::Vector3d x = Point(c.Mesh, i);
+    const Eigen::Vector3d v = i < c.Body ? Eigen::Vector3d(motion * x - x) : Eigen::Vector3d(5, 5, 5);
+    d->SetTuple(i, v.data()); // (pinned and free points hold garbage: not used)
+  }
+  c.Mesh->GetPointData()->AddArray(d);
+  auto f = Morph(c, vtkRBFDeformation::DENSE, 45.0); // the rotation is not used then
+  f->SetConstraintDisplacementArray("fsi");
+  f->Update();
+  EXPECT_LT(MeasuredBoundaryError(c, vtkPointSet::SafeDownCast(f->GetOutput()), motion), 1e-9);
+  // Changing the displacements re-solves without binding again.
+  const vtkIdType binds = f->GetBindCount();
+  for (vtkIdType i = 0; i < c.Body; ++i)
+  {
+    const Eigen::Vector3d x = Point(c.Mesh, i);
+    const Eigen::Vector3d v = Pitch(4.0) * x - x;
+    d->SetTuple(i, v.data());
+  }
+  d->Modified();
+  c.Mesh->Modified();
+  f->Update();
+  EXPECT_EQ(f->GetBindCount(), binds);
+  EXPECT_LT(MeasuredBoundaryError(c, vtkPointSet::SafeDownCast(f->GetOutput()), Pitch(4.0)), 1e-9);
+}
+
+TEST(RBFMorphing, TooFewCentresForTheToleranceWarnAndReportTheError)
+{
+  const MorphCase c = MakeCase(3000, 1000, 0);
+  auto f = Morph(c, vtkRBFDeformation::GREEDY, 10.0);
+  f->SetMaximumNumberOfCentres(100);
+  vtkNew<MessageObserver> messages;
+  messages->Watch(f);
+  f->Update();
+  auto* out = vtkPointSet::SafeDownCast(f->GetOutput());
+  ASSERT_EQ(messages->Warnings.size(), 1u);
+  EXPECT_NE(messages->Warnings[0].find("stopped at 100 centres"), std::string::npos);
+  EXPECT_TRUE(messages->Errors.empty());
+  EXPECT_EQ(FieldValue(out, "RBFNumberOfCentres"), 100);
+  EXPECT_GT(FieldValue(out, "RBFBoundaryError"), FieldValue(out, "RBFBoundaryTolerance"));
+  EXPECT_NEAR(FieldValue(out, "RBFBoundaryError"), MeasuredBoundaryError(c, out, Pitch(10.0)), 1e-9);
+  // Dense with fewer centres than constraints: a sample, and the error says how far off.
+  auto dense = Morph(c, vtkRBFDeformation::DENSE, 10.0);
+  dense->SetMaximumNumberOfCentres(200);
+  dense->Update();
+  auto* approx = vtkPointSet::SafeDownCast(dense->GetOutput());
+  EXPECT_EQ(FieldValue(approx, "RBFNumberOfCentres"), 200);
+  EXPECT_NEAR(FieldValue(approx, "RBFBoundaryError"), MeasuredBoundaryError(c, approx, Pitch(10.0)), 1e-9);
+  EXPECT_GT(FieldValue(approx, "RBFBoundaryError"), 1e-6);
+}
+
+TEST(RBFMorphing, BadInputGetsOneErrorAndAnEmptyOutput)
+{
+  struct Case
+  {
+    const char* Name;
+    const char* Substring;
+    std::function<void(MorphCase&, vtkRBFDeformation*)> Setup;
+  };
+  const double NaN = std::numeric_limits<double>::quiet_NaN();
+  const std::vector<Case> cases = {
+    { "three constraints", "3 centres",
+      [](MorphCase& c, vtkRBFDeformation*) {
+        auto* marks = vtkIntArray::SafeDownCast(c.Mesh->GetPointData()->GetArray("boundary"));
+        for (vtkIdType i = 3; i < marks->GetNumberOfTuples(); ++i)
+        {
+          marks->SetValue(i, 0);
+        }
+      } },
+    { "near-duplicate constraints", "coincide",
+      [](MorphCase& c, vtkRBFDeformation*) {
+        double x[3];
+        c.Mesh->GetPoint(0, x);
+        x[0] += 1e-12;
+        c.Mesh->GetPoints()->SetPoint(1, x);
+      } },
+    { "missing displacement array", "Constraint Displacement Array",
+      [](MorphCase&, vtkRBFDeformation* f) { f->SetConstraintDisplacementArray("nope"); } },
+    { "short displacement array", "Constraint Displacement Array",
+      [](MorphCase& c, vtkRBFDeformation* f) {
+        vtkNew<vtkDoubleArray> d;
+        d->SetName("short");
+        d->SetNumberOfComponents(3);
+        d->SetNumberOfTuples(10);
+        d->Fill(0.0);
+        c.Mesh->GetPointData()->AddArray(d);
+        f->SetConstraintDisplacementArray("short");
+      } },
+    { "NaN displacement", "non-finite (NaN or infinite) displacements",
+      [NaN](MorphCase& c, vtkRBFDeformation* f) {
+        vtkNew<vtkDoubleArray> d;
+        d->SetName("bad");
+        d->SetNumberOfComponents(3);
+        d->SetNumberOfTuples(c.Mesh->GetNumberOfPoints());
+        d->Fill(0.0);
+        d->SetComponent(3, 1, NaN); // a handle point
+        c.Mesh->GetPointData()->AddArray(d);
+        f->SetConstraintDisplacementArray("bad");
+      } },
+    { "NaN matrix", "HandleTransform",
+      [NaN](MorphCase&, vtkRBFDeformation* f) {
+        const double m[16] = { 1, 0, 0, NaN, 0, 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1 };
+        f->SetHandleTransform(m);
+      } },
+    { "zero rotation axis", "non-zero axis",
+      [](MorphCase&, vtkRBFDeformation* f) { f->SetHandleRotationAxis(0, 0, 0); } },
+    { "projective matrix", "infinity",
+      [](MorphCase&, vtkRBFDeformation* f) {
+        const double m[16] = { 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 0 };
+        f->SetHandleTransform(m);
+      } },
+    { "negative tolerance", "Boundary Tolerance",
+      [](MorphCase&, vtkRBFDeformation* f) { f->SetBoundaryTolerance(-1); } },
+  };
+  for (const Case& k : cases)
+  {
+    MorphCase c = MakeCase(200, 100, 50);
+    auto f = Morph(c, vtkRBFDeformation::AUTOMATIC, 10.0);
+    k.Setup(c, f);
+    vtkNew<MessageObserver> messages;
+    messages->Watch(f);
+    f->Update();
+    ASSERT_EQ(messages->Errors.size(), 1u) << k.Name;
+    EXPECT_NE(messages->Errors[0].find(k.Substring), std::string::npos)
+      << k.Name << ": " << messages->Errors[0];
+    EXPECT_EQ(f->GetOutput()->GetNumberOfPoints(), 0) << k.Name;
+  }
+}
+
+TEST(RBFMorphing, PositionsSharedByPiecesCountOnceAndAHandleMarkWins)
+{
+  // The same position marked 1 and 2 (two pieces' shared boundary point): one constraint,
+  // a handle.
+  MorphCase c = MakeCase(300, 200, 0);
+  auto* marks = vtkIntArray::SafeDownCast(c.Mesh->GetPointData()->GetArray("boundary"));
+  const vtkIdType copy = c.Mesh->GetPoints()->InsertNextPoint(c.Mesh->GetPoint(0));
+  marks->InsertNextValue(1);
+  auto f = Morph(c, vtkRBFDeformation::DENSE, 10.0);
+  f->Update();
+  auto* out = vtkPointSet::SafeDownCast(f->GetOutput());
+  ASSERT_EQ(out->GetNumberOfPoints(), copy + 1);
+  EXPECT_EQ(f->GetNumberOfCentresUsed(), 500);
+  EXPECT_LT((Point(out, copy) - Pitch(10.0) * Point(c.Mesh, 0)).norm(), 1e-9);
+}
+} // namespace
