@@ -1,6 +1,8 @@
 #include "CellMeasures.h"
 
 #include <cmath>
+#include <limits>
+#include <vector>
 
 namespace deform
 {
@@ -41,14 +43,65 @@ V3 Mean(const double* p, std::size_t n, const long long* ids)
 // Pieces smaller than this fraction of the largest piece at rest are degenerate there:
 // their orientation says nothing.
 constexpr double Degenerate = 1e-12;
+
+// The points `ids` (or the first n) of `p`, relative to the first and divided by their
+// largest coordinate difference L: the measures of cells at 1e-200 or 1e200 neither
+// underflow nor overflow. Returns L (1 for coincident points).
+double Normalize(const double* p, std::size_t n, const long long* ids, std::vector<double>& out)
+{
+  out.resize(3 * n);
+  const V3 o = At(p, ids ? ids[0] : 0);
+  double L = 0.0;
+  for (std::size_t i = 0; i < n; ++i)
+  {
+    const V3 q = Sub(At(p, ids ? ids[i] : static_cast<long long>(i)), o);
+    out[3 * i] = q.x;
+    out[3 * i + 1] = q.y;
+    out[3 * i + 2] = q.z;
+    L = std::fmax(L, std::fmax(std::fabs(q.x), std::fmax(std::fabs(q.y), std::fabs(q.z))));
+  }
+  if (!(L > 0) || !std::isfinite(L))
+  {
+    return 1.0;
+  }
+  for (double& v : out)
+  {
+    v /= L;
+  }
+  return L;
+}
+
+// The true measures and the ratio from those of the normalised cells: the ratio is
+// (deformed / rest) (Ld / Lr)^dimension, kept finite (a cell blown up by 1e300 has the
+// ratio 1.8e308, the largest double).
+void Rescale(CellMeasure& m, double Lr, double Ld, int dimension)
+{
+  const bool measured = m.Rest != 0.0;
+  double ratio = measured ? m.Deformed / m.Rest : 1.0;
+  const double s = Ld / Lr;
+  for (int k = 0; k < dimension && measured; ++k)
+  {
+    m.Rest *= Lr;
+    m.Deformed *= Ld;
+    ratio *= s;
+  }
+  if (std::isnan(ratio))
+  {
+    ratio = 0.0; // (0 times an overflowed scale: the cell collapsed)
+  }
+  const double largest = std::numeric_limits<double>::max();
+  m.RatioValue = std::fmax(-largest, std::fmin(largest, ratio));
+}
 } // namespace
 
 double CellMeasure::Ratio() const
 {
-  return this->Rest != 0.0 ? this->Deformed / this->Rest : 1.0;
+  return this->RatioValue;
 }
 
-CellMeasure PolyhedronMeasure(const double* rest, const double* deformed, std::size_t nPoints,
+namespace
+{
+CellMeasure NormalizedPolyhedronMeasure(const double* rest, const double* deformed, std::size_t nPoints,
   std::size_t nFaces, const std::size_t* faceSizes, const long long* faceCorners)
 {
   CellMeasure m;
@@ -90,14 +143,14 @@ CellMeasure PolyhedronMeasure(const double* rest, const double* deformed, std::s
       }
     }
   }
-  if (m.Rest != 0.0 && !(m.Ratio() > 0))
+  if (m.Rest != 0.0 && !(m.Deformed / m.Rest > 0))
   {
     m.Folded = true;
   }
   return m;
 }
 
-CellMeasure PolygonMeasure(
+CellMeasure NormalizedPolygonMeasure(
   const double* rest, const double* deformed, std::size_t n, const long long* corners)
 {
   CellMeasure m;
@@ -139,10 +192,46 @@ CellMeasure PolygonMeasure(
       m.Folded = true;
     }
   }
-  if (!(m.Ratio() > 0))
+  if (!(m.Deformed > 0))
   {
     m.Folded = true;
   }
+  return m;
+}
+} // namespace
+
+CellMeasure PolyhedronMeasure(const double* rest, const double* deformed, std::size_t nPoints,
+  std::size_t nFaces, const std::size_t* faceSizes, const long long* faceCorners)
+{
+  if (nPoints == 0)
+  {
+    return CellMeasure();
+  }
+  std::vector<double> r, d;
+  const double Lr = Normalize(rest, nPoints, nullptr, r);
+  const double Ld = Normalize(deformed, nPoints, nullptr, d);
+  CellMeasure m = NormalizedPolyhedronMeasure(r.data(), d.data(), nPoints, nFaces, faceSizes, faceCorners);
+  Rescale(m, Lr, Ld, 3);
+  return m;
+}
+
+CellMeasure PolygonMeasure(
+  const double* rest, const double* deformed, std::size_t n, const long long* corners)
+{
+  if (n == 0)
+  {
+    return CellMeasure();
+  }
+  std::vector<double> r, d;
+  std::vector<long long> local(n);
+  for (std::size_t i = 0; i < n; ++i)
+  {
+    local[i] = static_cast<long long>(i);
+  }
+  const double Lr = Normalize(rest, n, corners, r);
+  const double Ld = Normalize(deformed, n, corners, d);
+  CellMeasure m = NormalizedPolygonMeasure(r.data(), d.data(), n, local.data());
+  Rescale(m, Lr, Ld, 2);
   return m;
 }
 
@@ -150,13 +239,21 @@ CellMeasure PolylineMeasure(
   const double* rest, const double* deformed, std::size_t n, const long long* corners)
 {
   CellMeasure m;
+  if (n == 0)
+  {
+    return m;
+  }
+  std::vector<double> r, d;
+  const double Lr = Normalize(rest, n, corners, r);
+  const double Ld = Normalize(deformed, n, corners, d);
   for (std::size_t i = 0; i + 1 < n; ++i)
   {
-    const V3 a = Sub(At(rest, corners[i + 1]), At(rest, corners[i]));
-    const V3 b = Sub(At(deformed, corners[i + 1]), At(deformed, corners[i]));
+    const V3 a = Sub(At(r.data(), i + 1), At(r.data(), i));
+    const V3 b = Sub(At(d.data(), i + 1), At(d.data(), i));
     m.Rest += std::sqrt(Dot(a, a));
     m.Deformed += std::sqrt(Dot(b, b));
   }
+  Rescale(m, Lr, Ld, 1);
   return m;
 }
 } // namespace deform

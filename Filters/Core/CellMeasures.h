@@ -26,7 +26,12 @@ struct CellMeasure
   double Rest = 0.0;     // signed volume or area at rest
   double Deformed = 0.0; // the same, deformed
   bool Folded = false;   // a piece changed orientation (see above), or Deformed / Rest <= 0
-  /** Deformed / Rest; 1 for a cell of zero rest measure. */
+  double RatioValue = 1.0;
+  /**
+   * Deformed / Rest, computed on the cell scaled to unit size (so no overflow for cells
+   * at 1e200, and a finite value, at most the largest double); 1 for a cell of zero rest
+   * measure.
+   */
   double Ratio() const;
 };
 

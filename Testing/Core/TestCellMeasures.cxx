@@ -9,6 +9,7 @@
 #include <Eigen/Dense>
 
 #include <cmath>
+#include <limits>
 #include <vector>
 
 namespace
@@ -170,5 +171,43 @@ TEST(CellMeasures, ARotatedQuadKeepsItsAreaAndAFoldedOneIsFound)
   moved[6] = -0.5;
   moved[7] = -0.5;
   EXPECT_TRUE(deform::PolygonMeasure(rest.data(), moved.data(), 4, corners).Folded);
+}
+} // namespace
+
+namespace
+{
+TEST(CellMeasures, TheRatioDoesNotDependOnTheUnitsAndStaysFinite)
+{
+  Eigen::Matrix3d A;
+  A << 1.2, 0.3, 0.0, -0.1, 0.8, 0.2, 0.05, 0.0, 1.5;
+  for (double scale : { 1e-200, 1.0, 1e200 })
+  {
+    auto rest = UnitCube();
+    for (double& v : rest)
+    {
+      v *= scale;
+    }
+    std::vector<double> linear(rest.size());
+    for (std::size_t i = 0; i < rest.size(); i += 3)
+    {
+      const Eigen::Vector3d y = A * Eigen::Vector3d(rest[i], rest[i + 1], rest[i + 2]);
+      linear[i] = y[0];
+      linear[i + 1] = y[1];
+      linear[i + 2] = y[2];
+    }
+    const CellMeasure m =
+      deform::PolyhedronMeasure(rest.data(), linear.data(), 8, 6, HexFaceSizes, HexFaces);
+    EXPECT_NEAR(m.Ratio(), A.determinant(), 1e-12) << scale;
+    EXPECT_FALSE(m.Folded) << scale;
+  }
+  // Blown up by 1e300: the largest double, not infinity.
+  const auto rest = UnitCube();
+  auto huge = rest;
+  for (double& v : huge)
+  {
+    v *= 1e300;
+  }
+  const CellMeasure m = deform::PolyhedronMeasure(rest.data(), huge.data(), 8, 6, HexFaceSizes, HexFaces);
+  EXPECT_EQ(m.Ratio(), std::numeric_limits<double>::max());
 }
 } // namespace

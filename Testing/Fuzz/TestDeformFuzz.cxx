@@ -111,6 +111,9 @@ vtkSmartPointer<vtkPolyData> Sphere(double s = 1.0)
   twist->SetName("Twist");
   vtkNew<vtkDoubleArray> noise;
   noise->SetName("Unread");
+  vtkNew<vtkDoubleArray> disp;
+  disp->SetName("Disp"); // a solver's boundary displacements
+  disp->SetNumberOfComponents(3);
   for (vtkIdType i = 0; i < n; ++i)
   {
     double x[3];
@@ -121,9 +124,10 @@ vtkSmartPointer<vtkPolyData> Sphere(double s = 1.0)
     marks->InsertNextValue(x[2] > 0.3 ? 2 : (x[2] < -0.3 ? 1 : 0));
     twist->InsertNextValue(10.0 * x[0]);
     noise->InsertNextValue(i % 7 == 0 ? NaN : 1.0);
+    disp->InsertNextTuple3(0.1 * s * x[1], -0.1 * s * x[0], 0.05 * s);
     out->GetPoints()->SetPoint(i, s * x[0], s * x[1], s * x[2]);
   }
-  for (vtkDataArray* a : std::vector<vtkDataArray*>{ w, blend, marks, twist, noise })
+  for (vtkDataArray* a : std::vector<vtkDataArray*>{ w, blend, marks, twist, noise, disp })
   {
     out->GetPointData()->AddArray(a);
   }
@@ -717,9 +721,52 @@ Deformer RBFConstraints()
     f->SetHandleTranslation(0.05 * s, 0.1 * s, 0.2 * s);
     return f;
   };
-  d.Numbers = { { "HandleTranslation", [](vtkAlgorithm* f, double v) { As<vtkRBFDeformation>(f)->SetHandleTranslation(v, 0, 0); } } };
+  d.Numbers = { { "HandleTranslation", [](vtkAlgorithm* f, double v) { As<vtkRBFDeformation>(f)->SetHandleTranslation(v, 0, 0); } },
+    { "HandleRotationAngle", [](vtkAlgorithm* f, double v) { As<vtkRBFDeformation>(f)->SetHandleRotationAngle(v); } },
+    { "HandleRotationAxis", [](vtkAlgorithm* f, double v) {
+       As<vtkRBFDeformation>(f)->SetHandleRotationAngle(30);
+       As<vtkRBFDeformation>(f)->SetHandleRotationAxis(v, 0, 0);
+     } },
+    { "HandleRotationCentre", [](vtkAlgorithm* f, double v) {
+       As<vtkRBFDeformation>(f)->SetHandleRotationAngle(30);
+       As<vtkRBFDeformation>(f)->SetHandleRotationCentre(v, 0, 0);
+     } },
+    { "HandleTransform entry", [](vtkAlgorithm* f, double v) {
+       const double m[16] = { 1, 0, 0, v, 0, 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1 };
+       As<vtkRBFDeformation>(f)->SetHandleTransform(m);
+     } },
+    { "HandleTransform w", [](vtkAlgorithm* f, double v) {
+       const double m[16] = { 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, v };
+       As<vtkRBFDeformation>(f)->SetHandleTransform(m);
+     } },
+    { "BoundaryTolerance (greedy)", [](vtkAlgorithm* f, double v) {
+       As<vtkRBFDeformation>(f)->SetMethodToGreedy();
+       As<vtkRBFDeformation>(f)->SetBoundaryTolerance(v);
+     } },
+    { "MaximumNumberOfCentres (greedy)", [](vtkAlgorithm* f, double v) {
+       As<vtkRBFDeformation>(f)->SetMethodToGreedy();
+       As<vtkRBFDeformation>(f)->SetMaximumNumberOfCentres(static_cast<int>(std::max(-1e9, std::min(1e9, std::isfinite(v) ? v : 0.0))));
+     } } };
   d.ReadArrays = { "Marks" };
   d.ReadMissingArray = [](vtkAlgorithm* f) { As<vtkRBFDeformation>(f)->SetConstraintArray("NoSuchArray"); };
+  return d;
+}
+
+// Mesh morphing driven by a solver's displacement array, with the cell-quality guard.
+Deformer RBFDisplacements()
+{
+  Deformer d;
+  d.Name = "RBF Constraint Displacement Array";
+  d.New = [](double) {
+    auto f = vtkSmartPointer<vtkRBFDeformation>::New();
+    f->SetConstraintArray("Marks");
+    f->SetConstraintDisplacementArray("Disp");
+    f->ComputeCellQualityOn();
+    return f;
+  };
+  d.Numbers = { { "BoundaryTolerance", [](vtkAlgorithm* f, double v) { As<vtkRBFDeformation>(f)->SetBoundaryTolerance(v); } } };
+  d.ReadArrays = { "Marks", "Disp" };
+  d.ReadMissingArray = [](vtkAlgorithm* f) { As<vtkRBFDeformation>(f)->SetConstraintDisplacementArray("NoSuchArray"); };
   return d;
 }
 
@@ -1075,6 +1122,7 @@ TEST(Fuzz, RBFDeformation)
 {
   std::vector<Case> cases = DeformerCases(RBF());
   Append(cases, DeformerCases(RBFConstraints()));
+  Append(cases, DeformerCases(RBFDisplacements()));
   cases.push_back({ "RBF Handle Deformation: two centres coincide", []() {
     Object rest = WithPoint(Centres(), 1, { -0.7, -0.7, -0.7 });
     Object moved = WithPoint(Centres(1, 1), 1, { -0.7, -0.7, -0.7 });
