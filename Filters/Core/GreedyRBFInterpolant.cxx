@@ -1,8 +1,6 @@
 #include "GreedyRBFInterpolant.h"
 
 #include <algorithm>
-#include <cstdint>
-#include <unordered_map>
 #include <cmath>
 #include <numeric>
 #include <sstream>
@@ -35,7 +33,6 @@ std::string GreedyRBFInterpolant::SetNodes(const Eigen::MatrixX3d& nodes, const 
     return problem;
   }
   this->Nodes = nodes;
-  this->Extent = (nodes.colwise().maxCoeff() - nodes.colwise().minCoeff()).stableNorm();
   this->Parameters = p;
   this->Options = options;
   if (options.Greedy)
@@ -177,58 +174,45 @@ std::string GreedyRBFInterpolant::Solve(
     {
       break; // only centres miss the tolerance (smoothing): more centres cannot help
     }
-    // Up to `add` of them, worst first, at least `spacing` apart: the worst nodes of a
-    // round lie side by side, and neighbours as centres only add ill-conditioning (one
-    // centre fixes its neighbours' errors too). Constraints lie on surfaces, so m
-    // centres are about Extent / sqrt(m) apart.
+    // Up to `add` of them, worst first, each at least half its distance to the nearest
+    // centre away from those taken this round: the worst nodes of a round lie side by
+    // side, and neighbours as centres only add ill-conditioning (one centre fixes its
+    // neighbours' errors too), while half the local spacing keeps rounds large where the
+    // centres are dense.
     const std::size_t m = this->Selected.size();
     const std::size_t add = std::min({ candidates.size(), o.MaximumCentres - m,
       std::max(o.InitialCentres, static_cast<std::size_t>(o.Growth * static_cast<double>(m))) });
     std::sort(candidates.begin(), candidates.end(),
       [&](Eigen::Index a, Eigen::Index b) { return errors[a] > errors[b]; });
-    const double spacing = 0.5 * this->Extent / std::sqrt(static_cast<double>(m + add));
-    std::unordered_map<std::int64_t, std::vector<Eigen::Index>> taken;
-    auto cell = [&](double v) { return static_cast<std::int64_t>(std::floor(v / spacing)); };
-    auto key = [](std::int64_t i, std::int64_t j, std::int64_t l) {
-      return (i & 0x1FFFFF) | ((j & 0x1FFFFF) << 21) | ((l & 0x1FFFFF) << 42);
-    };
-    std::size_t added = 0;
-    for (std::size_t c = 0; c < candidates.size() && added < add; ++c)
+    Eigen::MatrixX3d current(static_cast<Eigen::Index>(m), 3);
+    for (std::size_t j = 0; j < m; ++j)
+    {
+      current.row(static_cast<Eigen::Index>(j)) = this->Nodes.row(this->Selected[j]);
+    }
+    std::vector<Eigen::Index> taken;
+    for (std::size_t c = 0; c < candidates.size() && taken.size() < add; ++c)
     {
       const Eigen::Index i = candidates[c];
-      const std::int64_t ci = cell(this->Nodes(i, 0)), cj = cell(this->Nodes(i, 1)),
-                         cl = cell(this->Nodes(i, 2));
+      const Eigen::RowVector3d x = this->Nodes.row(i);
+      const double spacing2 = 0.25 * (current.rowwise() - x).rowwise().squaredNorm().minCoeff();
       bool near = false;
-      for (std::int64_t a = ci - 1; a <= ci + 1 && !near; ++a)
+      for (Eigen::Index q : taken)
       {
-        for (std::int64_t b = cj - 1; b <= cj + 1 && !near; ++b)
+        if ((this->Nodes.row(q) - x).squaredNorm() < spacing2)
         {
-          for (std::int64_t e = cl - 1; e <= cl + 1 && !near; ++e)
-          {
-            auto found = taken.find(key(a, b, e));
-            if (found == taken.end())
-            {
-              continue;
-            }
-            for (Eigen::Index q : found->second)
-            {
-              if ((this->Nodes.row(q) - this->Nodes.row(i)).squaredNorm() < spacing * spacing)
-              {
-                near = true;
-                break;
-              }
-            }
-          }
+          near = true;
+          break;
         }
       }
-      if (near)
+      if (!near)
       {
-        continue;
+        taken.push_back(i);
       }
-      taken[key(ci, cj, cl)].push_back(i);
+    }
+    for (Eigen::Index i : taken)
+    {
       this->Selected.push_back(i);
       chosen[static_cast<std::size_t>(i)] = 1;
-      ++added;
     }
   }
   if (progress)

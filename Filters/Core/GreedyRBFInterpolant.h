@@ -96,7 +96,6 @@ private:
   std::vector<Eigen::Index> Selected;
   std::size_t FittedCount = 0; // how many of Selected the interpolant is fitted on
   double MaximumError = 0.0;
-  double Extent = 1.0; // the nodes' bounding-box diagonal
 };
 } // namespace deform
 

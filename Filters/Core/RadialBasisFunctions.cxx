@@ -23,6 +23,10 @@ extern "C"
   void dpotrf_(const char* uplo, const int* n, double* a, const int* lda, int* info, std::size_t);
   void dpotrs_(const char* uplo, const int* n, const int* nrhs, const double* a, const int* lda,
     double* b, const int* ldb, int* info, std::size_t);
+  void dsytrf_(const char* uplo, const int* n, double* a, const int* lda, int* ipiv,
+    double* work, const int* lwork, int* info, std::size_t);
+  void dsytrs_(const char* uplo, const int* n, const int* nrhs, const double* a, const int* lda,
+    const int* ipiv, double* b, const int* ldb, int* info, std::size_t);
 }
 
 namespace
@@ -45,6 +49,44 @@ void CholeskySolveInPlace(
             r = static_cast<int>(nrhs);
   int info = 0;
   dpotrs_("L", &nn, &r, a, &ld, b, &lb, &info, 1);
+}
+
+// Factors the n x n symmetric block at `a` (lower triangle) into L D L^T with Bunch-Kaufman
+// pivoting, in place. False if it is singular.
+bool IndefiniteInPlace(double* a, long long n, long long lda, int* pivots)
+{
+  const int nn = static_cast<int>(n), ld = static_cast<int>(lda);
+  int info = 0, query = -1;
+  double size = 0.0;
+  dsytrf_("L", &nn, a, &ld, pivots, &size, &query, &info, 1);
+  int lwork = std::max(1, static_cast<int>(size));
+  std::vector<double> work(static_cast<std::size_t>(lwork));
+  dsytrf_("L", &nn, a, &ld, pivots, work.data(), &lwork, &info, 1);
+  if (info != 0)
+  {
+    return false;
+  }
+  // The 1 x 1 pivots' spread, as for the Cholesky factor: beyond 1e16 it is noise.
+  double lo = std::numeric_limits<double>::infinity(), hi = 0.0;
+  for (long long i = 0; i < n; ++i)
+  {
+    const double d = std::abs(a[i * lda + i]);
+    if (pivots[i] > 0)
+    {
+      lo = std::min(lo, d);
+      hi = std::max(hi, d);
+    }
+  }
+  return !(hi > 0) || lo > 1e-16 * hi;
+}
+
+void IndefiniteSolveInPlace(const double* a, long long n, long long lda, const int* pivots,
+  double* b, long long ldb, long long nrhs)
+{
+  const int nn = static_cast<int>(n), ld = static_cast<int>(lda), lb = static_cast<int>(ldb),
+            r = static_cast<int>(nrhs);
+  int info = 0;
+  dsytrs_("L", &nn, &r, a, &ld, pivots, b, &lb, &info, 1);
 }
 
 // The most centres a dense fit takes: 10^4 is 0.8 GiB of matrix and about 6 s of Cholesky.
@@ -209,6 +251,7 @@ struct RBFInterpolant::Internals
   // factor L (lower) of s Q2^T (Phi + s lambda I) Q2.
   Eigen::MatrixXd A;
   Eigen::Matrix<double, 4, Eigen::Dynamic> Top; // Q1^T (Phi + s lambda I) (4 x k)
+  std::vector<int> Pivots; // empty: Cholesky; else the Bunch-Kaufman factor's pivots
   // Wendland: A is sparse and positive definite; the polynomial goes through the 4 x 4
   // Schur complement S = P^T A^-1 P.
   Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> Sparse;
@@ -468,45 +511,73 @@ std::string RBFInterpolant::Fit(const Eigen::MatrixX3d& centres, const RBFParame
     }
     // The kernel matrix, then Q^T (Phi + s lambda I) Q in place (4 Householder
     // reflections from each side: O(k^2)); its trailing (k - 4)^2 block times s is
-    // positive definite, factored in place by LAPACK's blocked, threaded Cholesky.
-    I.A.resize(k, k);
-    WithKernel(p, [&](auto kernel) {
-      for (Eigen::Index j = 0; j < k; ++j)
-      {
-        const double xj = centres(j, 0), yj = centres(j, 1), zj = centres(j, 2);
-        double* column = I.A.col(j).data();
-        for (Eigen::Index i = j; i < k; ++i)
+    // positive definite, factored in place by LAPACK's blocked, threaded Cholesky. On
+    // clustered centres rounding can make it indefinite: then (the matrix made again) a
+    // symmetric indefinite factorisation (Bunch-Kaufman, dsytrf), as robust as the LU of
+    // the whole saddle system that other implementations use, at half its cost.
+    auto project = [&]() {
+      I.A.resize(k, k);
+      WithKernel(p, [&](auto kernel) {
+        for (Eigen::Index j = 0; j < k; ++j)
         {
-          const double dx = centres(i, 0) - xj, dy = centres(i, 1) - yj, dz = centres(i, 2) - zj;
-          column[i] = kernel.Phi(std::sqrt(dx * dx + dy * dy + dz * dz));
+          const double xj = centres(j, 0), yj = centres(j, 1), zj = centres(j, 2);
+          double* column = I.A.col(j).data();
+          for (Eigen::Index i = j; i < k; ++i)
+          {
+            const double dx = centres(i, 0) - xj, dy = centres(i, 1) - yj, dz = centres(i, 2) - zj;
+            column[i] = kernel.Phi(std::sqrt(dx * dx + dy * dy + dz * dz));
+          }
         }
+        return 0;
+      });
+      I.A.triangularView<Eigen::StrictlyUpper>() = I.A.transpose();
+      I.A.diagonal().array() += sign * p.Smoothing;
+      I.QR.householderQ().adjoint().applyThisOnTheLeft(I.A);
+      I.Top = I.A.topRows(4); // Q1^T A: the polynomial part of the residual
+      I.QR.householderQ().applyThisOnTheRight(I.A);
+      if (sign < 0 && k > 4)
+      {
+        I.A.bottomRightCorner(k - 4, k - 4) *= -1.0;
       }
-      return 0;
-    });
-    I.A.triangularView<Eigen::StrictlyUpper>() = I.A.transpose();
-    I.A.diagonal().array() += sign * p.Smoothing;
-    report(0.2);
-    I.QR.householderQ().adjoint().applyThisOnTheLeft(I.A);
-    I.Top = I.A.topRows(4); // Q1^T A: the polynomial part of the residual
-    I.QR.householderQ().applyThisOnTheRight(I.A);
+    };
+    project();
     report(0.3);
     if (k > 4)
     {
       const Eigen::Index m = k - 4;
-      if (sign < 0)
+      const double largest = I.A.bottomRightCorner(m, m).diagonal().cwiseAbs().maxCoeff();
+      // A factor that only just exists (condition beyond 1e16) gives weights that are
+      // noise; below that, Cholesky is backward stable: on clustered centres the weights
+      // may be inaccurate, but the interpolant still meets its centres (the callers
+      // measure by how much: GreedyRBFInterpolant's error).
+      auto cholesky = [&]() {
+        if (!CholeskyInPlace(I.A.data() + 4 * k + 4, m, k))
+        {
+          return false;
+        }
+        const double smallest = I.A.bottomRightCorner(m, m).diagonal().minCoeff();
+        return smallest * smallest > 1e-16 * largest;
+      };
+      bool factored = cholesky();
+      if (!factored)
       {
-        I.A.bottomRightCorner(m, m) *= -1.0;
+        // Rounding made the matrix of clustered centres (a mesh's boundary nodes)
+        // indefinite: again with a ridge of the size of that rounding (k eps of its
+        // largest entry), which moves the fit by as little. (Not always: it costs the
+        // exact fits their last digits.)
+        project();
+        I.A.bottomRightCorner(m, m).diagonal().array() +=
+          4.0 * static_cast<double>(k) * std::numeric_limits<double>::epsilon() * largest;
+        factored = cholesky();
       }
-      const double largest = I.A.bottomRightCorner(m, m).diagonal().maxCoeff();
-      if (!CholeskyInPlace(I.A.data() + 4 * k + 4, m, k))
+      if (!factored)
       {
-        this->Internal.reset(new Internals);
-        return "The interpolation system is singular or too ill-conditioned; for Gaussian or "
-               "inverse multiquadric kernels increase the shape parameter (narrower kernels).";
+        project();
+        I.Pivots.resize(static_cast<std::size_t>(m));
+        factored = IndefiniteInPlace(I.A.data() + 4 * k + 4, m, k, I.Pivots.data());
       }
       report(0.9);
-      const double smallest = I.A.bottomRightCorner(m, m).diagonal().minCoeff();
-      if (!(smallest * smallest > 1e-13 * largest))
+      if (!factored)
       {
         this->Internal.reset(new Internals);
         return "The interpolation system is singular or too ill-conditioned; for Gaussian or "
@@ -554,7 +625,14 @@ std::string RBFInterpolant::Solve(const Eigen::MatrixX3d& D)
     if (k > 4)
     {
       g.bottomRows(k - 4) = KernelSign(I.P.Kernel) * rhs.bottomRows(k - 4);
-      CholeskySolveInPlace(I.A.data() + 4 * k + 4, k - 4, k, g.data() + 4, k, 3);
+      if (I.Pivots.empty())
+      {
+        CholeskySolveInPlace(I.A.data() + 4 * k + 4, k - 4, k, g.data() + 4, k, 3);
+      }
+      else
+      {
+        IndefiniteSolveInPlace(I.A.data() + 4 * k + 4, k - 4, k, I.Pivots.data(), g.data() + 4, k, 3);
+      }
     }
     I.QR.householderQ().applyThisOnTheLeft(g);
     I.W = g;

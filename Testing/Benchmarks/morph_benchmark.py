@@ -1,0 +1,161 @@
+"""On-demand benchmark (not a test): RBF mesh morphing at scale, Deform against scipy.
+
+A structured O-grid of hexahedra around an ellipsoidal body (semi-axes 1, 0.3, 0.1),
+out to a sphere of radius 20: the body's nodes (innermost layer) are handles, the far
+field's nodes (outermost layer) are pinned, and the body pitches by 10 degrees about z.
+The constraints are those two layers: 10k, 50k and 100k of them, with about 2M nodes in
+all (the number of layers makes up the rest).
+
+For each size, in the same process:
+- Deform (vtkRBFDeformation, Method Automatic: greedy centre selection above 5000
+  constraints, tolerance 1e-4 of the body's size): the fit (bind and centre selection, on
+  a one-point input) and the evaluation at every node (threaded; the same filter, the
+  whole grid as input), the centres used, the boundary error, the inverted cells
+  (ComputeCellQuality) and the peak memory of the process so far;
+- scipy.interpolate.RBFInterpolator (kernel cubic, degree 1: the same r^3 plus a linear
+  polynomial): dense at 10k (its fit, and its evaluation on 100k nodes, scaled to all),
+  and with neighbors=64 (its local mode) on 100k nodes, scaled likewise;
+- the agreement: the largest distance between Deform's and scipy's positions on those
+  100k nodes, beside every ratio.
+
+Usage: PYTHONPATH=build/lib/python3/dist-packages /usr/bin/python3 \
+           Testing/Benchmarks/morph_benchmark.py [constraints ...] [--nodes N] [--no-scipy]
+(scipy: Debian's python3-scipy.)
+"""
+import argparse
+import resource
+import time
+
+import numpy as np
+from vtkmodules.numpy_interface import dataset_adapter as dsa
+from vtkmodules.util.numpy_support import numpy_to_vtk
+from vtkmodules.vtkCommonCore import vtkIntArray, vtkPoints
+from vtkmodules.vtkCommonDataModel import vtkPolyData, vtkStructuredGrid
+
+from deform import vtkRBFDeformation
+
+
+def o_grid(constraints, nodes):
+    """Points (n x 3, i fastest: phi, theta, then layer) and dimensions of the O-grid."""
+    per_layer = constraints // 2
+    n_theta = max(4, int(round(np.sqrt(per_layer / 2.0))))
+    n_phi = max(8, per_layer // n_theta)
+    layers = max(3, int(round(nodes / (n_theta * n_phi))))
+    theta = np.linspace(np.radians(4), np.radians(176), n_theta)
+    phi = np.linspace(0, 2 * np.pi, n_phi, endpoint=False)
+    s = np.linspace(0, 1, layers) ** 2  # layers crowd at the body
+    radius = 1 + 19 * s
+    axes = np.array([1.0, 0.3, 0.1])
+    P, T, S = np.meshgrid(phi, theta, np.arange(layers), indexing="xy")
+    P = P.transpose(2, 0, 1).ravel()  # layer slowest, then theta, then phi
+    T = T.transpose(2, 0, 1).ravel()
+    S = S.transpose(2, 0, 1).ravel()
+    blend = s[S][:, None]
+    scale = ((1 - blend) * axes + blend) * radius[S][:, None]
+    x = scale * np.column_stack([np.sin(T) * np.cos(P), np.sin(T) * np.sin(P), np.cos(T)])
+    return x, (n_phi, n_theta, layers)
+
+
+def structured_grid(x, dims):
+    points = vtkPoints()
+    points.SetDataTypeToDouble()
+    points.SetData(numpy_to_vtk(np.ascontiguousarray(x), deep=True))
+    grid = vtkStructuredGrid()
+    grid.SetDimensions(*dims)
+    grid.SetPoints(points)
+    return grid
+
+
+def cloud(x):
+    points = vtkPoints()
+    points.SetDataTypeToDouble()
+    points.SetData(numpy_to_vtk(np.ascontiguousarray(x), deep=True))
+    poly = vtkPolyData()
+    poly.SetPoints(points)
+    return poly
+
+
+def pitch(x, degrees):
+    a = np.radians(degrees)
+    R = np.array([[np.cos(a), -np.sin(a), 0], [np.sin(a), np.cos(a), 0], [0, 0, 1]])
+    return x @ R.T
+
+
+def peak_mib():
+    return resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024.0
+
+
+def run(constraints, nodes, with_scipy, rng):
+    x, dims = o_grid(constraints, nodes)
+    per_layer = dims[0] * dims[1]
+    body = np.arange(per_layer)
+    far = np.arange(len(x) - per_layer, len(x))
+    centres = np.vstack([x[body], x[far]])
+    targets = np.vstack([pitch(x[body], 10.0), x[far]])
+    k = len(centres)
+    grid = structured_grid(x, dims)
+    print("\n%d constraints (%d body + %d far field), %d nodes, %d hexahedra" %
+          (k, per_layer, per_layer, len(x), grid.GetNumberOfCells()), flush=True)
+
+    # Deform: the fit on a one-point input, then the evaluation on the whole grid.
+    f = vtkRBFDeformation()
+    f.SetInputData(0, cloud(np.zeros((1, 3))))
+    f.SetInputData(1, cloud(centres))
+    f.SetInputData(2, cloud(targets))
+    t = time.perf_counter()
+    f.Update()
+    fit = time.perf_counter() - t
+    f.SetInputData(0, grid)
+    t = time.perf_counter()
+    f.Update()
+    evaluate = time.perf_counter() - t
+    moved = np.array(dsa.WrapDataObject(f.GetOutput()).Points)
+    print("Deform fit %.2f s, evaluation %.2f s (%s, %d centres, boundary error %.2e, "
+          "tolerance %.2e), peak %.0f MiB" %
+          (fit, evaluate, f.GetMethodAsString(), f.GetNumberOfCentresUsed(),
+           f.GetBoundaryError(), f.GetBoundaryToleranceUsed(), peak_mib()), flush=True)
+    f.ComputeCellQualityOn()
+    t = time.perf_counter()
+    f.Update()
+    quality = time.perf_counter() - t - evaluate
+    print("Deform cell quality: %d inverted cells, smallest volume ratio %.3f (%.2f s more)" %
+          (f.GetNumberOfInvertedCells(), f.GetMinimumCellVolumeRatio(), quality), flush=True)
+    if not with_scipy:
+        return
+    from scipy.interpolate import RBFInterpolator
+    sample = rng.choice(len(x), size=min(100000, len(x)), replace=False)
+    scale_up = len(x) / len(sample)
+    modes = [("neighbors=64", 64)]
+    if k <= 10000:
+        modes.insert(0, ("dense", None))
+    for name, neighbors in modes:
+        t = time.perf_counter()
+        peer = RBFInterpolator(centres, targets - centres, kernel="cubic", degree=1,
+                               neighbors=neighbors)
+        peer_fit = time.perf_counter() - t
+        t = time.perf_counter()
+        y = x[sample] + peer(x[sample])
+        peer_eval = (time.perf_counter() - t) * scale_up
+        agree = np.abs(y - moved[sample]).max()
+        print("scipy %-12s fit %7.2f s (Deform %.1fx faster), evaluation %7.1f s "
+              "(%d nodes timed, scaled; Deform %.1fx faster), Deform - scipy: %.1e "
+              "(%.1e of the largest motion)" %
+              (name, peer_fit, peer_fit / fit, peer_eval, len(sample), peer_eval / evaluate,
+               agree, agree / np.abs(targets - centres).max()), flush=True)
+
+
+def main():
+    parser = argparse.ArgumentParser()
+    parser.add_argument("constraints", nargs="*", type=int, default=[10000, 50000, 100000])
+    parser.add_argument("--nodes", type=int, default=2000000)
+    parser.add_argument("--no-scipy", action="store_true")
+    args = parser.parse_args()
+    rng = np.random.default_rng(0)
+    print("Mesh morphing: r^3 + linear RBF, body pitched by 10 degrees; times are wall "
+          "clock, every core (vtkSMPTools STDThread; LAPACK: OpenBLAS)")
+    for k in args.constraints:
+        run(k, args.nodes, not args.no_scipy, rng)
+
+
+if __name__ == "__main__":
+    main()
