@@ -30,7 +30,7 @@
  * when the marked points change.
  *
  * Many constraints (Method): the DENSE fit makes every constraint a centre (exact at
- * them; k^2 memory and k^3 / 3 operations, by LAPACK's threaded Cholesky; at most
+ * them; k^2 memory and k^3 / 3 operations, by LAPACK's threaded Cholesky or Bunch-Kaufman; at most
  * MaximumNumberOfCentres, beyond which a farthest-point sample of them is fitted). GREEDY
  * selection (Rendall & Allen 2009, deform::GreedyRBFInterpolant) starts from 64 centres
  * and adds the constraints fitted worst until every constraint is met within

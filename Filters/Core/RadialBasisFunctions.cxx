@@ -1,6 +1,5 @@
 #include "RadialBasisFunctions.h"
 
-#include <Eigen/Cholesky>
 #include <Eigen/QR>
 #include <Eigen/Sparse>
 #include <Eigen/LU>
@@ -16,7 +15,8 @@
 #include <unordered_map>
 #include <vector>
 
-// LAPACK (the system's, OpenBLAS on Debian): blocked, threaded Cholesky. The trailing
+// LAPACK (the system's, OpenBLAS on Debian): the blocked, threaded symmetric indefinite
+// (Bunch-Kaufman) factorisation. The trailing
 // arguments are the hidden lengths of the character arguments (gfortran's convention).
 extern "C"
 {
@@ -66,7 +66,7 @@ bool IndefiniteInPlace(double* a, long long n, long long lda, int* pivots)
   {
     return false;
   }
-  // The 1 x 1 pivots' spread, as for the Cholesky factor: beyond 1e16 it is noise.
+  // The 1 x 1 pivots' spread: beyond 1e16 the factor is noise.
   double lo = std::numeric_limits<double>::infinity(), hi = 0.0;
   for (long long i = 0; i < n; ++i)
   {
@@ -89,7 +89,7 @@ void IndefiniteSolveInPlace(const double* a, long long n, long long lda, const i
   dsytrs_("L", &nn, &r, a, &ld, pivots, b, &lb, &info, 1);
 }
 
-// The most centres a dense fit takes: 10^4 is 0.8 GiB of matrix and about 6 s of Cholesky.
+// The most centres a dense fit takes: 10^4 is 0.8 GiB of matrix and about 6 s of factorisation.
 constexpr long long MaximumCentres = 10000;
 }
 
@@ -247,11 +247,11 @@ struct RBFInterpolant::Internals
 
   // Dense kernels.
   Eigen::HouseholderQR<Eigen::MatrixXd> QR; // of the polynomial block (k x 4)
-  // Q^T (Phi + s lambda I) Q (k x k), its trailing block overwritten by the Cholesky
-  // factor L (lower) of s Q2^T (Phi + s lambda I) Q2.
+  // Q^T (Phi + s lambda I) Q (k x k), its trailing block overwritten by the L L^T or
+  // L D L^T factor (lower) of s Q2^T (Phi + s lambda I) Q2.
   Eigen::MatrixXd A;
   Eigen::Matrix<double, 4, Eigen::Dynamic> Top; // Q1^T (Phi + s lambda I) (4 x k)
-  std::vector<int> Pivots; // empty: Cholesky; else the Bunch-Kaufman factor's pivots
+  std::vector<int> Pivots; // empty: a Cholesky factor; else the Bunch-Kaufman factor's
   // Wendland: A is sparse and positive definite; the polynomial goes through the 4 x 4
   // Schur complement S = P^T A^-1 P.
   Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> Sparse;
@@ -511,30 +511,60 @@ std::string RBFInterpolant::Fit(const Eigen::MatrixX3d& centres, const RBFParame
     }
     // The kernel matrix, then Q^T (Phi + s lambda I) Q in place (4 Householder
     // reflections from each side: O(k^2)); its trailing (k - 4)^2 block times s is
-    // positive definite, factored in place by LAPACK's blocked, threaded Cholesky. On
-    // clustered centres rounding can make it indefinite: then (the matrix made again) a
-    // symmetric indefinite factorisation (Bunch-Kaufman, dsytrf), as robust as the LU of
-    // the whole saddle system that other implementations use, at half its cost.
+    // positive definite in exact arithmetic: LAPACK's blocked, threaded Cholesky (dpotrf)
+    // factors it. On clustered centres (a mesh's boundary nodes) rounding can make it
+    // indefinite, and Cholesky fails: then the symmetric indefinite factorisation
+    // (Bunch-Kaufman, dsytrf), as robust as the LU of the whole saddle system that other
+    // implementations use (scipy), at 0.7 of its time (1.4 times Cholesky's).
+    double separation = std::numeric_limits<double>::infinity(); // smallest squared distance
     auto project = [&]() {
       I.A.resize(k, k);
       WithKernel(p, [&](auto kernel) {
+        // Whole columns (each entry twice, contiguous, vectorised) rather than one
+        // triangle and a strided transpose.
         for (Eigen::Index j = 0; j < k; ++j)
         {
           const double xj = centres(j, 0), yj = centres(j, 1), zj = centres(j, 2);
+          const double* cx = centres.col(0).data();
+          const double* cy = centres.col(1).data();
+          const double* cz = centres.col(2).data();
           double* column = I.A.col(j).data();
-          for (Eigen::Index i = j; i < k; ++i)
+          double nearest = std::numeric_limits<double>::infinity();
+#pragma omp simd reduction(min : nearest)
+          for (Eigen::Index i = 0; i < k; ++i)
           {
-            const double dx = centres(i, 0) - xj, dy = centres(i, 1) - yj, dz = centres(i, 2) - zj;
-            column[i] = kernel.Phi(std::sqrt(dx * dx + dy * dy + dz * dz));
+            const double dx = cx[i] - xj, dy = cy[i] - yj, dz = cz[i] - zj;
+            const double r2 = dx * dx + dy * dy + dz * dz;
+            column[i] = kernel.Phi(std::sqrt(r2));
+            nearest = std::min(nearest, i == j ? std::numeric_limits<double>::infinity() : r2);
           }
+          separation = std::min(separation, nearest);
         }
         return 0;
       });
-      I.A.triangularView<Eigen::StrictlyUpper>() = I.A.transpose();
       I.A.diagonal().array() += sign * p.Smoothing;
-      I.QR.householderQ().adjoint().applyThisOnTheLeft(I.A);
-      I.Top = I.A.topRows(4); // Q1^T A: the polynomial part of the residual
-      I.QR.householderQ().applyThisOnTheRight(I.A);
+      // Q = H0 H1 H2 H3 = I - V T V^T (the compact WY form of the 4 reflections), so
+      // Q^T A Q is A minus two rank-4 products: three passes over A at GEMM speed.
+      Eigen::MatrixXd V = Eigen::MatrixXd::Zero(k, 4);
+      Eigen::Matrix4d T = Eigen::Matrix4d::Zero();
+      for (int c = 0; c < 4; ++c)
+      {
+        V(c, c) = 1.0;
+        V.col(c).tail(k - c - 1) = I.QR.matrixQR().col(c).tail(k - c - 1);
+        const double tau = I.QR.hCoeffs()[c];
+        T(c, c) = tau;
+        if (c > 0)
+        {
+          const Eigen::VectorXd w = V.leftCols(c).transpose() * V.col(c);
+          T.col(c).head(c) = -tau * (T.topLeftCorner(c, c) * w);
+        }
+      }
+      const Eigen::MatrixXd Y = V.transpose() * I.A;      // V^T A (4 x k)
+      const Eigen::MatrixXd TY = T.transpose() * Y;       // Q^T A = A - V TY
+      I.Top = I.A.topRows(4) - V.topRows(4) * TY;         // Q1^T A
+      const Eigen::MatrixXd M = Y.transpose() - V * (TY * V); // (Q^T A) V (k x 4)
+      I.A.noalias() -= V * TY;
+      I.A.noalias() -= M * (T * V.transpose());
       if (sign < 0 && k > 4)
       {
         I.A.bottomRightCorner(k - 4, k - 4) *= -1.0;
@@ -545,30 +575,22 @@ std::string RBFInterpolant::Fit(const Eigen::MatrixX3d& centres, const RBFParame
     if (k > 4)
     {
       const Eigen::Index m = k - 4;
+      // Cholesky when it can succeed (1.4 times faster); else, or when it fails (the
+      // matrix made again), Bunch-Kaufman. It fails where the conditioning, about
+      // (extent / separation)^3 for r^3, reaches 1 / (k eps): then r^3 does not try it
+      // (a failure costs most of a factorisation). Measured on mesh boundary nodes
+      // (Testing/Benchmarks/morph_benchmark.py), with a margin of 4 on the separation.
       const double largest = I.A.bottomRightCorner(m, m).diagonal().cwiseAbs().maxCoeff();
-      // A factor that only just exists (condition beyond 1e16) gives weights that are
-      // noise; below that, Cholesky is backward stable: on clustered centres the weights
-      // may be inaccurate, but the interpolant still meets its centres (the callers
-      // measure by how much: GreedyRBFInterpolant's error).
-      auto cholesky = [&]() {
-        if (!CholeskyInPlace(I.A.data() + 4 * k + 4, m, k))
-        {
-          return false;
-        }
-        const double smallest = I.A.bottomRightCorner(m, m).diagonal().minCoeff();
-        return smallest * smallest > 1e-16 * largest;
-      };
-      bool factored = cholesky();
-      if (!factored)
+      const double clustered =
+        0.25 * std::cbrt(static_cast<double>(k) * std::numeric_limits<double>::epsilon());
+      const bool hopeless =
+        p.Kernel == RBFKernel::Triharmonic && std::sqrt(separation) < clustered * diagonal;
+      bool factored = !hopeless && CholeskyInPlace(I.A.data() + 4 * k + 4, m, k);
+      if (factored)
       {
-        // Rounding made the matrix of clustered centres (a mesh's boundary nodes)
-        // indefinite: again with a ridge of the size of that rounding (k eps of its
-        // largest entry), which moves the fit by as little. (Not always: it costs the
-        // exact fits their last digits.)
-        project();
-        I.A.bottomRightCorner(m, m).diagonal().array() +=
-          4.0 * static_cast<double>(k) * std::numeric_limits<double>::epsilon() * largest;
-        factored = cholesky();
+        // A factor that only just exists (condition beyond 1e16) is noise.
+        const double smallest = I.A.bottomRightCorner(m, m).diagonal().minCoeff();
+        factored = smallest * smallest > 1e-16 * largest;
       }
       if (!factored)
       {

@@ -16,9 +16,10 @@
 // QR factorisation of the polynomial block P = [1 c_j^T] (k x 4): w = Q2 g, where Q2
 // spans the null space of P^T, and Q2^T (Phi + s lambda I) Q2 g = Q2^T d. That projected
 // matrix is definite for these conditionally positive definite kernels (negative definite
-// for r, whose sign s = -1): s times it is factored in place by the system LAPACK's
-// blocked Cholesky (dpotrf, threaded by OpenBLAS), so the fit needs k^2 doubles and k^3/3
-// operations at BLAS speed. The compactly supported
+// for r, whose sign s = -1); it is factored in place by the system LAPACK's blocked
+// Cholesky (dpotrf, threaded by OpenBLAS), or, where rounding made the matrix of
+// clustered centres indefinite, its symmetric indefinite factorisation (dsytrf), so the
+// fit needs k^2 doubles and k^3/3 operations at BLAS speed. The compactly supported
 // Wendland kernel gives a sparse, positive definite kernel matrix A, factored by a sparse
 // LDL^T; the polynomial part then solves through the 4 x 4 Schur complement P^T A^-1 P.
 #ifndef deform_RadialBasisFunctions_h

@@ -6,7 +6,7 @@ field's nodes (outermost layer) are pinned, and the body pitches by 10 degrees a
 The constraints are those two layers: 10k, 50k and 100k of them, with about 2M nodes in
 all (the number of layers makes up the rest).
 
-For each size, in the same process:
+For each size, in the same process (Deform first, so that its peak memory is its own):
 - Deform (vtkRBFDeformation, Method Automatic: greedy centre selection above 5000
   constraints, tolerance 1e-4 of the body's size): the fit (bind and centre selection, on
   a one-point input) and the evaluation at every node (threaded; the same filter, the
@@ -85,48 +85,85 @@ def peak_mib():
     return resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024.0
 
 
-def run(constraints, nodes, with_scipy, rng):
+def constraint_set(constraints, nodes):
     x, dims = o_grid(constraints, nodes)
     per_layer = dims[0] * dims[1]
     body = np.arange(per_layer)
     far = np.arange(len(x) - per_layer, len(x))
     centres = np.vstack([x[body], x[far]])
     targets = np.vstack([pitch(x[body], 10.0), x[far]])
-    k = len(centres)
-    grid = structured_grid(x, dims)
-    print("\n%d constraints (%d body + %d far field), %d nodes, %d hexahedra" %
-          (k, per_layer, per_layer, len(x), grid.GetNumberOfCells()), flush=True)
+    return x, dims, centres, targets
 
-    # Deform: the fit on a one-point input, then the evaluation on the whole grid.
+
+def deform_fit_and_evaluate(centres, targets, query, method):
+    """Deform's fit (on a one-point input) and evaluation (on `query`), in seconds."""
     f = vtkRBFDeformation()
+    f.SetMethod(method)
+    f.SetMaximumNumberOfCentres(max(5000, len(centres)) if method == vtkRBFDeformation.DENSE
+                                else 5000)
     f.SetInputData(0, cloud(np.zeros((1, 3))))
     f.SetInputData(1, cloud(centres))
     f.SetInputData(2, cloud(targets))
     t = time.perf_counter()
     f.Update()
     fit = time.perf_counter() - t
-    f.SetInputData(0, grid)
+    f.SetInputData(0, query)
     t = time.perf_counter()
     f.Update()
     evaluate = time.perf_counter() - t
-    moved = np.array(dsa.WrapDataObject(f.GetOutput()).Points)
-    print("Deform fit %.2f s, evaluation %.2f s (%s, %d centres, boundary error %.2e, "
-          "tolerance %.2e), peak %.0f MiB" %
-          (fit, evaluate, f.GetMethodAsString(), f.GetNumberOfCentresUsed(),
-           f.GetBoundaryError(), f.GetBoundaryToleranceUsed(), peak_mib()), flush=True)
+    return f, fit, evaluate, np.array(dsa.WrapDataObject(f.GetOutput()).Points)
+
+
+def dense_table(sizes, rng):
+    """Like for like: Deform's dense fit against scipy's, the same constraints and points."""
+    from scipy.interpolate import RBFInterpolator
+    print("\nDense fit, every constraint a centre (r^3 + linear), evaluated on 20,000 nodes:")
+    for k in sizes:
+        x, dims, centres, targets = constraint_set(k, 40 * k)
+        query = x[rng.choice(len(x), size=20000, replace=False)]
+        f, fit, evaluate, moved = deform_fit_and_evaluate(centres, targets, cloud(query),
+                                                          vtkRBFDeformation.DENSE)
+        t = time.perf_counter()
+        peer = RBFInterpolator(centres, targets - centres, kernel="cubic", degree=1)
+        peer_fit = time.perf_counter() - t
+        t = time.perf_counter()
+        y = query + peer(query)
+        peer_eval = time.perf_counter() - t
+        print("  k %5d: Deform fit %6.2f s + evaluation %5.2f s, scipy %6.2f s + %5.2f s: "
+              "%.2fx faster in all; boundary error %.1e; Deform - scipy %.1e" %
+              (len(centres), fit, evaluate, peer_fit, peer_eval,
+               (peer_fit + peer_eval) / (fit + evaluate), f.GetBoundaryError(),
+               np.abs(y - moved).max()), flush=True)
+
+
+def morph(constraints, nodes):
+    """Deform at scale: the fit, the evaluation on every node, the cell quality."""
+    x, dims, centres, targets = constraint_set(constraints, nodes)
+    grid = structured_grid(x, dims)
+    f, fit, evaluate, moved = deform_fit_and_evaluate(centres, targets, grid,
+                                                      vtkRBFDeformation.AUTOMATIC)
     f.ComputeCellQualityOn()
     t = time.perf_counter()
     f.Update()
     quality = time.perf_counter() - t - evaluate
-    print("Deform cell quality: %d inverted cells, smallest volume ratio %.3f (%.2f s more)" %
-          (f.GetNumberOfInvertedCells(), f.GetMinimumCellVolumeRatio(), quality), flush=True)
-    if not with_scipy:
-        return
+    print("  k %6d, %d nodes, %d hexahedra: fit %.2f s, evaluation %.2f s (%s, %d centres, "
+          "boundary error %.2e, tolerance %.2e); %d inverted cells, smallest volume ratio "
+          "%.3f (quality %.2f s more); peak %.0f MiB so far" %
+          (len(centres), len(x), grid.GetNumberOfCells(), fit, evaluate, f.GetMethodAsString(),
+           f.GetNumberOfCentresUsed(), f.GetBoundaryError(), f.GetBoundaryToleranceUsed(),
+           f.GetNumberOfInvertedCells(), f.GetMinimumCellVolumeRatio(), quality, peak_mib()),
+          flush=True)
+    return x, centres, targets, moved, fit, evaluate
+
+
+def peers_at_scale(constraints, nodes, result, rng):
+    """scipy on the same morph: dense where it fits (10k), and its local mode."""
     from scipy.interpolate import RBFInterpolator
+    x, centres, targets, moved, fit, evaluate = result
     sample = rng.choice(len(x), size=min(100000, len(x)), replace=False)
     scale_up = len(x) / len(sample)
     modes = [("neighbors=64", 64)]
-    if k <= 10000:
+    if len(centres) <= 10000:
         modes.insert(0, ("dense", None))
     for name, neighbors in modes:
         t = time.perf_counter()
@@ -137,24 +174,33 @@ def run(constraints, nodes, with_scipy, rng):
         y = x[sample] + peer(x[sample])
         peer_eval = (time.perf_counter() - t) * scale_up
         agree = np.abs(y - moved[sample]).max()
-        print("scipy %-12s fit %7.2f s (Deform %.1fx faster), evaluation %7.1f s "
-              "(%d nodes timed, scaled; Deform %.1fx faster), Deform - scipy: %.1e "
-              "(%.1e of the largest motion)" %
-              (name, peer_fit, peer_fit / fit, peer_eval, len(sample), peer_eval / evaluate,
-               agree, agree / np.abs(targets - centres).max()), flush=True)
+        print("  k %6d, scipy %-12s: fit %7.2f s (Deform's %.2f s), evaluation %7.1f s "
+              "(%d nodes timed, scaled to all; Deform's %.2f s): %.0fx in all; Deform - "
+              "scipy %.1e (%.1e of the largest motion)" %
+              (len(centres), name, peer_fit, fit, peer_eval, len(sample), evaluate,
+               (peer_fit + peer_eval) / (fit + evaluate), agree,
+               agree / np.abs(targets - centres).max()), flush=True)
 
 
 def main():
     parser = argparse.ArgumentParser()
     parser.add_argument("constraints", nargs="*", type=int, default=[10000, 50000, 100000])
     parser.add_argument("--nodes", type=int, default=2000000)
+    parser.add_argument("--dense", nargs="*", type=int, default=[1000, 2000, 4000, 8000])
     parser.add_argument("--no-scipy", action="store_true")
     args = parser.parse_args()
     rng = np.random.default_rng(0)
-    print("Mesh morphing: r^3 + linear RBF, body pitched by 10 degrees; times are wall "
-          "clock, every core (vtkSMPTools STDThread; LAPACK: OpenBLAS)")
+    print("Mesh morphing: r^3 + linear RBF, body pitched by 10 degrees; wall-clock times, "
+          "every core (vtkSMPTools STDThread; LAPACK: OpenBLAS, threaded), one run each "
+          "(each fit is made once: no warm-up)")
+    print("\nDeform at scale (Method Automatic):")
+    results = {k: morph(k, args.nodes) for k in args.constraints}
+    if args.no_scipy:
+        return
+    dense_table(args.dense, rng)
+    print("\nscipy on the morphs above:")
     for k in args.constraints:
-        run(k, args.nodes, not args.no_scipy, rng)
+        peers_at_scale(k, args.nodes, results[k], rng)
 
 
 if __name__ == "__main__":
