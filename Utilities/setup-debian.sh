@@ -21,8 +21,8 @@ packages=(
   libcgal-dev
   # Harmonic cage coordinates mesh the cage interior with TetGen (optional, AGPL-3.0)
   libtet1.5-dev
-  # Tests: Python, GUI under a virtual screen
-  python3-numpy python3-pytest xvfb xauth
+  # Tests: Python, GUI under a virtual screen; gmsh makes the mesh-morphing example's mesh
+  python3-numpy python3-pytest xvfb xauth gmsh
   # Real meshes for the demo (the armadillo), from CGAL's demo data
   libcgal-demo
 )

@@ -9,15 +9,16 @@ point array Boundary marks the wing's surface nodes 2 (handles) and the box's 1 
 Load it in the GUI with File > Load State (Python state file), or run it with pvpython;
 the Deform plugin must be loaded first. The slice through the mid-span is coloured by
 CellVolumeRatio (deformed over rest volume of each tetrahedron) and the text shows the
-inverted-cell count. Change Handle Rotation Angle and press Apply: past about 40 degrees
-cells near the trailing edge invert, and the count says so.
+inverted-cell count. Change Handle Rotation Angle and press Apply: the smallest volume
+ratio falls (0.92 at 10 degrees, 0.30 at 60); at 90 degrees the first cells invert, at 120
+about a thousand, and the count, the CellInverted array and a warning say so.
 """
 import os
 import subprocess
 import tempfile
 
 from paraview.simple import (ColorBy, GetActiveViewOrCreate, GetColorTransferFunction,
-                             PythonAnnotation, Render, ResetCamera, Show, Slice,
+                             PythonAnnotation, Render, Show, Slice,
                              XMLUnstructuredGridReader)
 import paraview.simple as simple
 
@@ -123,22 +124,32 @@ cut.SliceType.Normal = [0.0, 1.0, 0.0]
 cut.Crinkleslice = 1
 count = PythonAnnotation(registrationName="Inverted cells", Input=morph)
 count.ArrayAssociation = "Field Data"
-count.Expression = ('"Inverted cells: %d   smallest volume ratio: %.3f   boundary error: '
+count.Expression = ('"Inverted cells: %d    smallest volume ratio: %.3f    boundary error: '
                     '%.1e" % (NumberOfInvertedCells[0], MinimumCellVolumeRatio[0], '
                     'RBFBoundaryError[0])')
 
 view = GetActiveViewOrCreate("RenderView")
 display = Show(cut, view)
 display.Representation = "Surface With Edges"
+display.Ambient = 1.0  # flat colours: the crinkled cells' shading would hide the ratio
+display.Diffuse = 0.0
 ColorBy(display, ("CELLS", "CellVolumeRatio"))
 ratio = GetColorTransferFunction("CellVolumeRatio")
 ratio.ApplyPreset("Cool to Warm", True)
-ratio.RescaleTransferFunction(0.8, 1.2)
+ratio.RescaleTransferFunction(0.9, 1.1)
 display.SetScalarBarVisibility(view, True)
-Show(count, view)
+bar = simple.GetScalarBar(ratio, view)
+bar.TitleColor = bar.LabelColor = [0.0, 0.0, 0.0]  # (on the light cells)
+text = Show(count, view)
+text.FontSize = 14
+text.Color = [0.0, 0.0, 0.0]
+text.WindowLocation = "Upper Center"
+# Looking along the span at the wing's section and the cells around it (after a first
+# render, which would reset the camera).
+Render(view)
 view.CameraPosition = [0.4, -6.0, 0.0]
 view.CameraFocalPoint = [0.4, 0.0, 0.0]
 view.CameraViewUp = [0.0, 0.0, 1.0]
-ResetCamera(view)
-view.CameraParallelScale = 1.2
+view.CameraParallelProjection = 1
+view.CameraParallelScale = 1.0
 Render(view)

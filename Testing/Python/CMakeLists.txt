@@ -62,6 +62,17 @@ if (TARGET Deform::Envelope)
     TIMEOUT 300 RUN_SERIAL ON)
 endif ()
 
+# The mesh-morphing example state: a gmsh mesh around a wing (made at load time by
+# Debian's gmsh), morphed as the wing pitches; no cell inverts at 10 degrees.
+find_program(DEFORM_GMSH NAMES gmsh REQUIRED)
+add_test(NAME Python.ExampleStateMorphWing
+  COMMAND sh "${CMAKE_CURRENT_SOURCE_DIR}/run_requiring.sh" "1 passed, 0 failed"
+    "${DEFORM_XVFB_RUN_PY}" -a "${DEFORM_PVPYTHON}" "${CMAKE_CURRENT_SOURCE_DIR}/example_morph_state.py"
+    "${CMAKE_SOURCE_DIR}/Data/Examples/rbf_morph_wing.py")
+set_tests_properties(Python.ExampleStateMorphWing PROPERTIES
+  ENVIRONMENT "PV_PLUGIN_PATH=$<TARGET_FILE_DIR:Deform>;PYTHONPATH=${DEFORM_PYTHONPATH}"
+  TIMEOUT 300 RUN_SERIAL ON)
+
 # The GUI itself loads the plugin and runs every filter (menus are rebuilt per XML file).
 find_program(DEFORM_PARAVIEW_GUI NAMES paraview REQUIRED)
 # It must exit 0, print its pass line, and print no warning, error or traceback (the GUI
