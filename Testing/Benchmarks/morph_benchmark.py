@@ -129,9 +129,9 @@ def dense_table(sizes, rng):
         t = time.perf_counter()
         y = query + peer(query)
         peer_eval = time.perf_counter() - t
-        print("  k %5d: Deform fit %6.2f s + evaluation %5.2f s, scipy %6.2f s + %5.2f s: "
-              "%.2fx faster in all; boundary error %.1e; Deform - scipy %.1e" %
-              (len(centres), fit, evaluate, peer_fit, peer_eval,
+        print("  k %5d: Deform fit %7.3f s + evaluation %6.3f s, scipy %7.3f s + %6.3f s: "
+              "fit %.2fx, in all %.2fx faster; boundary error %.1e; Deform - scipy %.1e" %
+              (len(centres), fit, evaluate, peer_fit, peer_eval, peer_fit / fit,
                (peer_fit + peer_eval) / (fit + evaluate), f.GetBoundaryError(),
                np.abs(y - moved).max()), flush=True)
 

@@ -30,7 +30,8 @@ def mesh(theta=48, phi=32):
     X0: the rest position (pairs distributed points with the serial ones);
     Marks: 2 (handle) above z = 0.3, 1 (pinned) below z = -0.3, else 0;
     W: Shepard weights of the three point handles (3 components);
-    WB: the same weights, named for the three bones of skeleton()."""
+    WB: the same weights, named for the three bones of skeleton();
+    Disp: a solver's boundary displacements (a twist about z, growing with z)."""
     out = sphere(0.5, theta, phi)
     n = out.GetNumberOfPoints()
     x0 = vtkDoubleArray()
@@ -46,10 +47,15 @@ def mesh(theta=48, phi=32):
     weights.SetNumberOfTuples(n)
     for k, name in enumerate(handle_names()):
         weights.SetComponentName(k, name)
+    disp = vtkDoubleArray()
+    disp.SetName("Disp")
+    disp.SetNumberOfComponents(3)
+    disp.SetNumberOfTuples(n)
     centres = handle_points()
     for i in range(n):
         p = out.GetPoint(i)
         x0.SetTuple3(i, *p)
+        disp.SetTuple3(i, -0.2 * p[2] * p[1], 0.2 * p[2] * p[0], 0.05)
         marks.SetValue(i, 2 if p[2] > 0.3 else (1 if p[2] < -0.3 else 0))
         w = [1.0 / (1e-3 + sum((a - b) ** 2 for a, b in zip(p, c))) for c in centres]
         s = sum(w)
@@ -57,6 +63,7 @@ def mesh(theta=48, phi=32):
     out.GetPointData().AddArray(x0)
     out.GetPointData().AddArray(marks)
     out.GetPointData().AddArray(weights)
+    out.GetPointData().AddArray(disp)
     bone_weights = vtkDoubleArray()
     bone_weights.DeepCopy(weights)
     bone_weights.SetName("WB")

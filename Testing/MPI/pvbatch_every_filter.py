@@ -132,6 +132,23 @@ def main():
     pairing.compare(checks, "RBF Handle Deformation (Constraint Array, gathered)",
                     pieces(proxy, ranks), run(f))
 
+    # Mesh morphing: a solver's displacements on the marked points, greedy centres, and the
+    # cell-quality guard.
+    proxy = RBFHandleDeformation(Input=distributed, ConstraintArray="Marks",  # noqa: F821
+                                 ConstraintDisplacementArray="Disp", Method="Greedy selection",
+                                 BoundaryTolerance=1e-6, ComputeCellQuality=1,
+                                 TransformVectors=0)
+    f = deform.vtkRBFDeformation()
+    f.SetInputData(0, serial_mesh)
+    f.SetConstraintArray("Marks")
+    f.SetConstraintDisplacementArray("Disp")
+    f.SetMethodToGreedy()
+    f.SetBoundaryTolerance(1e-6)
+    f.ComputeCellQualityOn()
+    f.TransformVectorsOff()
+    pairing.compare(checks, "RBF Handle Deformation (Constraint Displacement Array, greedy)",
+                    pieces(proxy, ranks), run(f))
+
     proxy = CageBuilder(Input=distributed, TargetNumberOfVertices=60)  # noqa: F821
     serial = deform.build_cage(serial_mesh, TargetNumberOfVertices=60)
     built = pieces(proxy, ranks)
