@@ -141,12 +141,6 @@ Kind KindOf(int type)
   }
 }
 
-void Accumulate(CellMeasure& total, const CellMeasure& piece)
-{
-  total.Rest += piece.Rest;
-  total.Deformed += piece.Deformed;
-  total.Folded = total.Folded || piece.Folded;
-}
 } // namespace
 
 CellQuality MeasureCellQuality(vtkPointSet* rest, vtkPointSet* deformed, bool arrays)
@@ -285,11 +279,14 @@ CellQuality MeasureCellQuality(vtkPointSet* rest, vtkPointSet* deformed, bool ar
           break;
         case Shape::Strip:
           measured = npts >= 3;
-          for (vtkIdType i = 0; i + 2 < npts; ++i)
+          if (measured)
           {
-            // Every other triangle of a strip is wound the other way.
-            const long long tri[3] = { i, i % 2 ? i + 2 : i + 1, i % 2 ? i + 1 : i + 2 };
-            Accumulate(m, PolygonMeasure(r.data(), d.data(), 3, tri));
+            corners.resize(static_cast<std::size_t>(npts));
+            for (vtkIdType i = 0; i < npts; ++i)
+            {
+              corners[i] = i;
+            }
+            m = TriangleStripMeasure(r.data(), d.data(), static_cast<std::size_t>(npts), corners.data());
           }
           break;
         case Shape::Curve:

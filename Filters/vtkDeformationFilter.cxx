@@ -36,6 +36,7 @@
 #include <cmath>
 #include <cstdint>
 #include <cstdlib>
+#include <limits>
 #include <map>
 #include <mutex>
 #include <sstream>
@@ -1242,7 +1243,7 @@ int vtkDeformationFilter::RequestData(
   bool prepared = false;
   bool ok = true;
   this->NumberOfInvertedCells = 0;
-  this->MinimumCellVolumeRatio = 1.0;
+  this->MinimumCellVolumeRatio = std::numeric_limits<double>::infinity();
   for (const Block& block : blocks)
   {
     this->CurrentBlockLabel = block.Label;
@@ -1257,6 +1258,10 @@ int vtkDeformationFilter::RequestData(
   this->CurrentBlockLabel.clear();
   this->ProgressBase = 0.0;
   this->ProgressSpan = 1.0;
+  if (!(this->MinimumCellVolumeRatio < std::numeric_limits<double>::infinity()))
+  {
+    this->MinimumCellVolumeRatio = 1.0; // nothing measured
+  }
   // Inverted cells: reported, or refused (by every rank when any rank has some; every
   // rank gets here, a failed one with its count of 0).
   long long inverted = ok ? static_cast<long long>(this->NumberOfInvertedCells) : 0;
@@ -1521,6 +1526,7 @@ void vtkDeformationFilter::PrintSelf(ostream& os, vtkIndent indent)
   os << indent << "ComputeCellQuality: " << this->ComputeCellQuality << "\n";
   os << indent << "RefuseInvertedCells: " << this->RefuseInvertedCells << "\n";
   os << indent << "NumberOfInvertedCells: " << this->NumberOfInvertedCells << "\n";
+  os << indent << "MinimumCellVolumeRatio: " << this->MinimumCellVolumeRatio << "\n";
   os << indent << "NumberOfControlPorts: " << this->GetNumberOfControlPorts() << "\n";
   os << indent << "NumberOfBindings: " << this->GetNumberOfBindings() << "\n";
   os << indent << "Controller: " << this->Controller << "\n";

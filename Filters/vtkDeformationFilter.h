@@ -132,7 +132,7 @@ public:
   /**
    * Inverted cells and the smallest CellVolumeRatio of the last execution, over all
    * blocks of this rank's piece (only measured with ComputeCellQuality or
-   * RefuseInvertedCells).
+   * RefuseInvertedCells; 1 when no cell was measured).
    */
   vtkGetMacro(NumberOfInvertedCells, vtkIdType);
   vtkGetMacro(MinimumCellVolumeRatio, double);

@@ -209,7 +209,8 @@ void vtkRBFDeformation::SetConstraintArray(const char* name)
 
 void vtkRBFDeformation::SetMaximumNumberOfCentres(int k)
 {
-  k = k < 4 ? 4 : k;
+  const int most = static_cast<int>(deform::RBFInterpolant::MaximumCentres);
+  k = k < 4 ? 4 : (k > most ? most : k);
   if (k != this->MaximumNumberOfCentres)
   {
     this->MaximumNumberOfCentres = k;
@@ -344,7 +345,20 @@ std::string vtkRBFDeformation::ValidateControl(vtkDataObject* rest, vtkDataObjec
   return std::string();
 }
 
-bool vtkRBFDeformation::IsIdentity(vtkDataObject*, vtkDataObject* deformed)
+bool vtkRBFDeformation::IsIdentity(vtkDataObject* rest, vtkDataObject* deformed)
+{
+  const bool identity = this->IsIdentityMotion(rest, deformed);
+  if (identity)
+  {
+    // Nothing is fitted: nothing misses, and the getters do not keep the last fit's values.
+    this->BoundaryError = 0.0;
+    this->BoundaryToleranceUsed = 0.0;
+    this->NumberOfCentresUsed = 0;
+  }
+  return identity;
+}
+
+bool vtkRBFDeformation::IsIdentityMotion(vtkDataObject*, vtkDataObject* deformed) const
 {
   if (!this->ConstraintArray.empty())
   {
@@ -696,13 +710,25 @@ std::string vtkRBFDeformation::PrepareEvaluation(vtkDataObject* rest, vtkDataObj
   }
   this->BoundaryError = I.Morph.GetMaximumError() * I.Scale;
   this->NumberOfCentresUsed = static_cast<vtkIdType>(I.Morph.GetSelected().size());
-  if (I.Morph.IsGreedy() && !I.Morph.ReachedTolerance())
+  if (!I.Morph.ReachedTolerance() && I.Morph.StoppedAtMaximum())
   {
-    vtkWarningMacro(<< "The greedy fit stopped at " << this->NumberOfCentresUsed
-                    << " centres (Maximum Number Of Centres) with a boundary error of "
-                    << this->BoundaryError << ", above the tolerance "
-                    << this->BoundaryToleranceUsed
-                    << "; raise Maximum Number Of Centres or Boundary Tolerance.");
+    if (I.Morph.IsGreedy())
+    {
+      vtkWarningMacro(<< "The greedy fit stopped at " << this->NumberOfCentresUsed
+                      << " centres (Maximum Number Of Centres) with a boundary error of "
+                      << this->BoundaryError << ", above the tolerance "
+                      << this->BoundaryToleranceUsed
+                      << "; raise Maximum Number Of Centres or Boundary Tolerance.");
+    }
+    else
+    {
+      vtkWarningMacro(<< "The dense fit used a sample of " << this->NumberOfCentresUsed << " of the "
+                      << I.Morph.GetNumberOfNodes()
+                      << " constraints (Maximum Number Of Centres) and misses the others by up to "
+                      << this->BoundaryError << ", above the tolerance "
+                      << this->BoundaryToleranceUsed
+                      << "; use the greedy method, or raise Maximum Number Of Centres.");
+    }
   }
   return std::string();
 }
@@ -768,7 +794,15 @@ void vtkRBFDeformation::PrintSelf(ostream& os, vtkIndent indent)
   os << indent << "HandleRotationCentre: (" << this->HandleRotationCentre[0] << ", "
      << this->HandleRotationCentre[1] << ", " << this->HandleRotationCentre[2] << ")\n";
   os << indent << "ConstraintDisplacementArray: " << this->ConstraintDisplacementArray << "\n";
+  os << indent << "HandleTransform:";
+  for (double v : this->HandleTransform)
+  {
+    os << " " << v;
+  }
+  os << "\n";
   os << indent << "BoundaryError: " << this->BoundaryError << "\n";
+  os << indent << "BoundaryToleranceUsed: " << this->BoundaryToleranceUsed << "\n";
+  os << indent << "NumberOfCentresUsed: " << this->NumberOfCentresUsed << "\n";
   os << indent << "HandleTarget: (" << this->HandleTarget[0] << ", " << this->HandleTarget[1]
      << ", " << this->HandleTarget[2] << ")\n";
 }

@@ -39,7 +39,8 @@
  * is DENSE up to 5000 constraints and GREEDY above. Whatever the method, the largest
  * distance between a constraint's target and where it lands is reported in the output's
  * field data (RBFBoundaryError, world units, beside RBFBoundaryTolerance and
- * RBFNumberOfCentres), and a warning says when the tolerance was not met.
+ * RBFNumberOfCentres); a warning says when the tolerance was not met because of
+ * MaximumNumberOfCentres (with Smoothing > 0 the fit misses on purpose, without one).
  *
  * Targets (centres from port 1), in order of precedence:
  * 1. the points of port 2, if connected; else the rest centres moved by the point array
@@ -249,8 +250,9 @@ public:
   ///@{
   /**
    * The most centres a fit uses: DENSE fits a farthest-point sample of this many
-   * constraints when there are more; GREEDY stops adding centres here. Default 5000 (the
-   * dense fit of 5000 centres takes 0.2 GiB and about a second). A binding parameter.
+   * constraints when there are more; GREEDY stops adding centres here. 4 to 10000
+   * (clamped); default 5000 (the dense fit of 5000 centres takes 0.2 GiB and about a
+   * second). A binding parameter.
    */
   void SetMaximumNumberOfCentres(int k);
   vtkGetMacro(MaximumNumberOfCentres, int);
@@ -270,6 +272,7 @@ protected:
     vtkSmartPointer<vtkDataObject>& rest) override;
   std::vector<std::string> BindingControlArrays() const override;
   bool IsIdentity(vtkDataObject* rest, vtkDataObject* deformed) override;
+  bool IsIdentityMotion(vtkDataObject* rest, vtkDataObject* deformed) const;
   std::string Bind(vtkPointSet* input, vtkDataObject* rest) override;
   std::string PrepareEvaluation(vtkDataObject* rest, vtkDataObject* deformed) override;
   bool HasAnalyticJacobian() const override { return true; }

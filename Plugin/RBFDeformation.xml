@@ -28,6 +28,7 @@
         </DataTypeDomain>
         <InputArrayDomain name="input_array" number_of_components="3" optional="1" />
         <InputArrayDomain name="constraint_arrays" attribute_type="point" number_of_components="1" optional="1" />
+        <InputArrayDomain name="constraint_vectors" attribute_type="point" number_of_components="3" optional="1" />
         <Documentation>The dataset to deform.</Documentation>
       </InputProperty>
       <InputProperty name="Centres" command="SetInputConnection" port_index="1"
@@ -84,7 +85,7 @@
       </StringVectorProperty>
       <StringVectorProperty name="ConstraintDisplacementArray" command="SetConstraintDisplacementArray"
                             number_of_elements="1" default_values="None">
-        <ArrayListDomain name="array_list" input_domain_name="input_array" none_string="None">
+        <ArrayListDomain name="array_list" input_domain_name="constraint_vectors" none_string="None">
           <RequiredProperties>
             <Property name="Input" function="Input" />
           </RequiredProperties>
@@ -136,11 +137,12 @@
           <Entry value="2" text="Greedy selection" />
         </EnumerationDomain>
         <Documentation>
-          How the constraints are fitted. Dense makes every centre an interpolation centre:
-          exact, with memory growing as the square and time as the cube of their number.
+          How the constraints are fitted. Dense makes every constraint an interpolation
+          centre: exact, with memory growing as the square and time as the cube of their
+          number.
           Greedy selection (Rendall and Allen 2009) starts from 64 centres and adds those
           fitted worst until every constraint is within Boundary Tolerance: for thousands to
-          hundreds of thousands of boundary nodes. Automatic: Dense up to 5000 centres,
+          hundreds of thousands of boundary nodes. Automatic: Dense up to 5000 constraints,
           Greedy above. The error reached is in the output's field data (RBFBoundaryError).
         </Documentation>
       </IntVectorProperty>
@@ -156,9 +158,9 @@
       </DoubleVectorProperty>
       <IntVectorProperty name="MaximumNumberOfCentres" command="SetMaximumNumberOfCentres"
                          number_of_elements="1" default_values="5000" panel_visibility="advanced">
-        <IntRangeDomain name="range" min="4" />
+        <IntRangeDomain name="range" min="4" max="10000" />
         <Documentation>
-          The most centres a fit uses: Dense fits a farthest-point sample of this many when
+          The most centres a fit uses (4 to 10000): Dense fits a farthest-point sample of this many when
           there are more constraints (the others are then only approximated: see
           RBFBoundaryError); Greedy selection stops adding centres here, with a warning if
           the tolerance is not met. The dense fit of 5000 centres takes 0.2 GB and about a

@@ -235,6 +235,34 @@ CellMeasure PolygonMeasure(
   return m;
 }
 
+CellMeasure TriangleStripMeasure(
+  const double* rest, const double* deformed, std::size_t n, const long long* corners)
+{
+  CellMeasure m;
+  if (n < 3)
+  {
+    return m;
+  }
+  std::vector<double> r, d;
+  const double Lr = Normalize(rest, n, corners, r);
+  const double Ld = Normalize(deformed, n, corners, d);
+  for (std::size_t i = 0; i + 2 < n; ++i)
+  {
+    const long long tri[3] = { static_cast<long long>(i),
+      static_cast<long long>(i % 2 ? i + 2 : i + 1), static_cast<long long>(i % 2 ? i + 1 : i + 2) };
+    const CellMeasure t = NormalizedPolygonMeasure(r.data(), d.data(), 3, tri);
+    m.Rest += t.Rest;
+    m.Deformed += t.Deformed;
+    m.Folded = m.Folded || t.Folded;
+  }
+  if (!(m.Deformed > 0))
+  {
+    m.Folded = true;
+  }
+  Rescale(m, Lr, Ld, 2);
+  return m;
+}
+
 CellMeasure PolylineMeasure(
   const double* rest, const double* deformed, std::size_t n, const long long* corners)
 {

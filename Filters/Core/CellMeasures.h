@@ -50,6 +50,13 @@ CellMeasure PolyhedronMeasure(const double* rest, const double* deformed, std::s
 CellMeasure PolygonMeasure(
   const double* rest, const double* deformed, std::size_t n, const long long* corners);
 
+/**
+ * A triangle strip through `corners` (n >= 3; every other triangle wound the other way):
+ * the sum of its triangles' areas, folded if any triangle is.
+ */
+CellMeasure TriangleStripMeasure(
+  const double* rest, const double* deformed, std::size_t n, const long long* corners);
+
 /** The length of a polyline through `corners`, at rest and deformed (never folded). */
 CellMeasure PolylineMeasure(
   const double* rest, const double* deformed, std::size_t n, const long long* corners);

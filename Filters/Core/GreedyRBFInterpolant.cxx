@@ -28,6 +28,13 @@ std::string GreedyRBFInterpolant::SetNodes(const Eigen::MatrixX3d& nodes, const 
   {
     problem = "A fit needs at least 4 centres (Maximum Number Of Centres).";
   }
+  if (problem.empty() && options.MaximumCentres > RBFInterpolant::MaximumCentres)
+  {
+    std::ostringstream msg;
+    msg << "Maximum Number Of Centres is " << options.MaximumCentres << "; a fit takes at most "
+        << RBFInterpolant::MaximumCentres << " (its dense system needs 0.8 GiB there).";
+    problem = msg.str();
+  }
   if (!problem.empty())
   {
     return problem;
@@ -126,6 +133,7 @@ std::string GreedyRBFInterpolant::Solve(
     chosen[static_cast<std::size_t>(i)] = 1;
   }
   double first = -1.0; // the first round's error, for the progress
+  this->AtMaximum = false;
   for (;;)
   {
     if (this->FittedCount != this->Selected.size())
@@ -148,8 +156,13 @@ std::string GreedyRBFInterpolant::Solve(
     }
     const Eigen::VectorXd errors = this->NodeErrors(D);
     this->MaximumError = errors.maxCoeff();
-    if (!o.Greedy || this->MaximumError <= o.Tolerance || this->Selected.size() >= o.MaximumCentres)
+    if (!o.Greedy || this->MaximumError <= o.Tolerance)
     {
+      break;
+    }
+    if (this->Selected.size() >= o.MaximumCentres)
+    {
+      this->AtMaximum = true;
       break;
     }
     if (progress)
@@ -214,6 +227,10 @@ std::string GreedyRBFInterpolant::Solve(
       this->Selected.push_back(i);
       chosen[static_cast<std::size_t>(i)] = 1;
     }
+  }
+  if (!o.Greedy)
+  {
+    this->AtMaximum = this->Selected.size() < static_cast<std::size_t>(k); // a sample
   }
   if (progress)
   {

@@ -36,7 +36,7 @@ struct GreedyRBFOptions
   bool Greedy = true;            // false: one fit on MaximumCentres nodes (all if k is less)
   double Tolerance = 1e-4;       // the largest allowed error |d(x_i) - D_i|, in the nodes' units
   std::size_t InitialCentres = 64; // a farthest-point sample to start from
-  std::size_t MaximumCentres = 5000;
+  std::size_t MaximumCentres = 5000; // at most RBFInterpolant::MaximumCentres
   double Growth = 0.5;           // a round adds up to Growth x m centres
   // Runs body(begin, end) over [0, n) in chunks, possibly in parallel; empty: serial.
   std::function<void(std::size_t n, const std::function<void(std::size_t, std::size_t)>& body)>
@@ -75,6 +75,12 @@ public:
   double GetMaximumError() const { return this->MaximumError; }
   /** Whether the last Solve met the tolerance. */
   bool ReachedTolerance() const { return this->MaximumError <= this->Options.Tolerance; }
+  /**
+   * Why the last Solve may have stopped short of the tolerance: true when MaximumCentres
+   * were used (greedy), or when they were a sample of more nodes (not greedy); false when
+   * only centres missed it (Smoothing > 0: more centres cannot help).
+   */
+  bool StoppedAtMaximum() const { return this->AtMaximum; }
   std::size_t GetNumberOfNodes() const { return static_cast<std::size_t>(this->Nodes.rows()); }
 
   /** As RBFInterpolant::MapPoints. */
@@ -96,6 +102,7 @@ private:
   std::vector<Eigen::Index> Selected;
   std::size_t FittedCount = 0; // how many of Selected the interpolant is fitted on
   double MaximumError = 0.0;
+  bool AtMaximum = false;
 };
 } // namespace deform
 

@@ -89,8 +89,8 @@ void IndefiniteSolveInPlace(const double* a, long long n, long long lda, const i
   dsytrs_("L", &nn, &r, a, &ld, pivots, b, &lb, &info, 1);
 }
 
-// The most centres a dense fit takes: 10^4 is 0.8 GiB of matrix and about 6 s of factorisation.
-constexpr long long MaximumCentres = 10000;
+// (RBFInterpolant::MaximumCentres: 10^4 is 0.8 GiB of matrix and about 6 s of factorisation.)
+constexpr long long DenseLimit = static_cast<long long>(deform::RBFInterpolant::MaximumCentres);
 }
 
 namespace deform
@@ -427,13 +427,13 @@ std::string RBFInterpolant::Fit(const Eigen::MatrixX3d& centres, const RBFParame
   }
   const Eigen::Index k = centres.rows();
   // The fit is dense: (k + 4)^2 doubles and about k^3 operations.
-  if (k > MaximumCentres)
+  if (k > DenseLimit)
   {
     std::ostringstream msg;
     const double bytes = 8.0 * double(k + 4) * double(k + 4);
     msg << "There are " << k << " centres; the dense fit would take "
         << bytes / (1024.0 * 1024.0 * 1024.0) << " GiB and about " << double(k) * k * k / 3
-        << " operations, beyond the " << MaximumCentres << " centres it fits. Use the greedy "
+        << " operations, beyond the " << DenseLimit << " centres it fits. Use the greedy "
         << "method (it selects the centres it needs), or fewer centres.";
     return msg.str();
   }

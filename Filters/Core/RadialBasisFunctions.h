@@ -85,6 +85,9 @@ public:
    */
   static std::string CheckCentres(const Eigen::MatrixX3d& centres, double duplicateTolerance);
 
+  /** The most centres Fit takes (its dense system: 0.8 GiB at 10^4). */
+  static constexpr std::size_t MaximumCentres = 10000;
+
   /**
    * Factor the interpolation system for `centres` (k x 3, one centre per row).
    * Returns "" or a message: fewer than 4 centres, coplanar centres, duplicate centres,

@@ -117,6 +117,7 @@ vtkSmartPointer<vtkUnstructuredGrid> EveryCellType()
   add(VTK_QUAD, { { 0, 0, 5 }, { 1, 0, 5.2 }, { 1, 1, 5 }, { 0, 1, 5.1 } }, 1.5);
   add(VTK_PIXEL, { { 0, 0, 5 }, { 1, 0, 5 }, { 0, 1, 5 }, { 1, 1, 5 } }, 3);
   add(VTK_POLYGON, { { 0, 0, 5 }, { 2, 0, 5 }, { 2, 1, 5 }, { 1, 1, 5 }, { 1, 2, 5 }, { 0, 2, 5 } }, 4.5);
+  add(VTK_TRIANGLE_STRIP, { { 0, 0, 5 }, { 0, 1, 5 }, { 1, 0, 5 }, { 1, 1, 5 }, { 2, 0, 5 } }, 6);
   add(VTK_LINE, { { 0, 0, 7 }, { 1, 2, 7 } }, 0);
   add(VTK_POLY_LINE, { { 0, 0, 7 }, { 1, 0, 7 }, { 1, 1, 8 } }, 1.5);
   add(VTK_VERTEX, { { 0, 0, 9 } }, 0);
@@ -244,7 +245,8 @@ TEST(CellQuality, EveryCellTypeUnderAnAffineMap)
     {
       EXPECT_NEAR(ratio->GetTuple1(c), A.determinant(), 1e-12) << "cell type " << type;
     }
-    if (type == VTK_TRIANGLE || type == VTK_PIXEL || type == VTK_POLYGON)
+    if (type == VTK_TRIANGLE || type == VTK_PIXEL || type == VTK_POLYGON ||
+      type == VTK_TRIANGLE_STRIP)
     {
       // Planar in z = const: the area scales by |det A A^-T e_z|.
       const double scale = (A.determinant() * A.inverse().transpose() * Eigen::Vector3d::UnitZ()).norm();
@@ -256,7 +258,8 @@ TEST(CellQuality, EveryCellTypeUnderAnAffineMap)
     }
     // (VTK's voxel and pixel sizes assume axis-aligned cells, and its quad area is not that
     // of the quad's faces when they are not planar.)
-    else if (rest[c] > 0 && type != VTK_QUAD && type != VTK_VOXEL && type != VTK_PIXEL)
+    else if (rest[c] > 0 && type != VTK_QUAD && type != VTK_VOXEL && type != VTK_PIXEL &&
+      type != VTK_TRIANGLE_STRIP)
     {
       EXPECT_NEAR(ratio->GetTuple1(c), moved[c] / rest[c], 1e-12) << "cell type " << type;
     }
@@ -276,6 +279,7 @@ TEST(CellQuality, EveryCellTypeUnderAnAffineMap)
     }
   }
   EXPECT_DOUBLE_EQ(minimum->GetTuple1(0), smallest);
+  EXPECT_DOUBLE_EQ(f->GetMinimumCellVolumeRatio(), smallest); // (above 1: A expands every cell)
   // The input is untouched and has no quality arrays.
   for (vtkIdType i = 0; i < grid->GetNumberOfPoints(); ++i)
   {
@@ -305,7 +309,7 @@ TEST(CellQuality, AReflectionInvertsTheCellsWarnsAndRefusingEmptiesTheOutput)
   {
     const int type = grid->GetCellType(c);
     const bool flat = type == VTK_TRIANGLE || type == VTK_QUAD || type == VTK_PIXEL ||
-      type == VTK_POLYGON;
+      type == VTK_POLYGON || type == VTK_TRIANGLE_STRIP;
     const bool curve = type == VTK_LINE || type == VTK_POLY_LINE || type == VTK_VERTEX;
     if (!curve)
     {

@@ -580,6 +580,8 @@ TEST(RBFDeformationFilter, DefaultsMatchTheXML)
     EXPECT_EQ(m[i], i % 5 == 0 ? 1.0 : 0.0);
   }
   EXPECT_FALSE(f->GetComputeCellQuality());
+  f->SetMaximumNumberOfCentres(20000); // beyond what a fit takes: clamped
+  EXPECT_EQ(f->GetMaximumNumberOfCentres(), 10000);
   f->SetKernelToWendland();
   EXPECT_STREQ(f->GetKernelAsString(), "Wendland");
   f->SetKernelToThinPlate();
