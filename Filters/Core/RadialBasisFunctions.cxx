@@ -445,8 +445,8 @@ std::string RBFInterpolant::Fit(const Eigen::MatrixX3d& centres, const RBFParame
   I.Mean = centres.colwise().mean();
   I.Scale = diagonal > 0 ? diagonal : 1.0;
 
-  // Polynomial block in a centred, scaled basis, for conditioning; its rank says whether
-  // the centres span 3D.
+  // Polynomial block in a centred, scaled basis, for conditioning (CheckCentres found it
+  // of full rank: the centres span 3D).
   Eigen::MatrixXd P(k, 4);
   P.col(0).setOnes();
   P.rightCols(3) = (centres.rowwise() - I.Mean) / I.Scale;
@@ -471,15 +471,6 @@ std::string RBFInterpolant::Fit(const Eigen::MatrixX3d& centres, const RBFParame
     }
     Eigen::SparseMatrix<double> system(k, k);
     system.setFromTriplets(entries.begin(), entries.end());
-    // Check the polynomial block's rank first, for a clear message.
-    Eigen::HouseholderQR<Eigen::MatrixXd> qr(P);
-    if (qr.matrixQR().diagonal().head(4).cwiseAbs().minCoeff() <
-      1e-10 * std::sqrt(static_cast<double>(k)))
-    {
-      this->Internal.reset(new Internals);
-      return "The centres lie on one plane (or line); a linear polynomial needs 4 centres that "
-             "span 3D. Add a centre off that plane.";
-    }
     report(0.3);
     I.Sparse.compute(system);
     report(0.9);
@@ -502,13 +493,6 @@ std::string RBFInterpolant::Fit(const Eigen::MatrixX3d& centres, const RBFParame
   else
   {
     I.QR.compute(P);
-    const auto Rdiag = I.QR.matrixQR().diagonal().head(4).cwiseAbs();
-    if (Rdiag.minCoeff() < 1e-10 * std::sqrt(static_cast<double>(k)))
-    {
-      this->Internal.reset(new Internals);
-      return "The centres lie on one plane (or line); a linear polynomial needs 4 centres that "
-             "span 3D. Add a centre off that plane.";
-    }
     // The kernel matrix, then Q^T (Phi + s lambda I) Q in place (4 Householder
     // reflections from each side: O(k^2)); its trailing (k - 4)^2 block times s is
     // positive definite in exact arithmetic: LAPACK's blocked, threaded Cholesky (dpotrf)
