@@ -293,7 +293,7 @@ std::string vtkRBFDeformation::ValidateParameters()
   return problem.empty() ? problem : std::string(this->GetClassName()) + ": " + problem;
 }
 
-std::string vtkRBFDeformation::ValidateControl(vtkDataObject* rest, vtkDataObject*)
+std::string vtkRBFDeformation::ValidateControl(vtkDataObject* rest, vtkDataObject* deformed)
 {
   if (!this->ConstraintArray.empty())
   {
@@ -324,6 +324,11 @@ std::string vtkRBFDeformation::ValidateControl(vtkDataObject* rest, vtkDataObjec
       return msg.str();
     }
     return std::string(); // centres from the input; checked when binding
+  }
+  if (!rest && this->IsIdentityMotion(rest, deformed))
+  {
+    // Not configured yet (as the GUI creates it): the output is the input, with no message.
+    return std::string();
   }
   if (!rest)
   {

@@ -100,6 +100,11 @@
       </IntVectorProperty>
       <Hints>
         <ShowInMenu category="Deformation" />
+        <!-- Builders keep their input visible: the lattice or cage is drawn around it -->
+        <Visibility replace_input="0" />
+        <DeformControls>
+          <Output style="cage" />
+        </DeformControls>
       </Hints>
     </SourceProxy>
   </ProxyGroup>

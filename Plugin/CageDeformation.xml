@@ -113,6 +113,12 @@
       </DoubleVectorProperty>
       <Hints>
         <ShowInMenu category="Deformation" />
+        <!-- ParaView would hide every input: the GUI behaviour (Plugin/Qt) hides the mesh only -->
+        <Visibility replace_input="0" />
+        <DeformControls>
+          <HideInput property="Input" />
+          <Control property="DeformedCage" rest="Cage" style="cage" />
+        </DeformControls>
       </Hints>
     </SourceProxy>
   </ProxyGroup>

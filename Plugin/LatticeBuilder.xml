@@ -109,6 +109,11 @@
       </PropertyGroup>
       <Hints>
         <ShowInMenu category="Deformation" />
+        <!-- Builders keep their input visible: the lattice or cage is drawn around it -->
+        <Visibility replace_input="0" />
+        <DeformControls>
+          <Output style="lattice" />
+        </DeformControls>
       </Hints>
     </SourceProxy>
   </ProxyGroup>

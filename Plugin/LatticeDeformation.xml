@@ -117,6 +117,12 @@
       </IntVectorProperty>
       <Hints>
         <ShowInMenu category="Deformation" />
+        <!-- ParaView would hide every input: the GUI behaviour (Plugin/Qt) hides the mesh only -->
+        <Visibility replace_input="0" />
+        <DeformControls>
+          <HideInput property="Input" />
+          <Control property="DeformedLattice" rest="Lattice" style="lattice" />
+        </DeformControls>
       </Hints>
     </SourceProxy>
   </ProxyGroup>

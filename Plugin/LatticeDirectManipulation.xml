@@ -118,6 +118,13 @@
       </IntVectorProperty>
       <Hints>
         <ShowInMenu category="Deformation" />
+        <!-- ParaView would hide every input: the GUI behaviour (Plugin/Qt) hides the mesh only -->
+        <Visibility replace_input="0" />
+        <DeformControls>
+          <HideInput property="Input" />
+          <Control property="Targets" rest="Constraints" style="points" />
+          <Output style="lattice" />
+        </DeformControls>
       </Hints>
     </SourceProxy>
   </ProxyGroup>

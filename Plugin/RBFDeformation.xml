@@ -272,7 +272,7 @@
           and the field gets smoother.
         </Documentation>
       </DoubleVectorProperty>
-      <StringVectorProperty name="DisplacementArray" command="SetDisplacementArray"
+      <StringVectorProperty name="DisplacementArray" command="SetDisplacementArray" panel_widget="deform_array_selector"
                             number_of_elements="1" default_values="None">
         <ArrayListDomain name="array_list" input_domain_name="centre_arrays" none_string="None">
           <RequiredProperties>
@@ -315,6 +315,12 @@
       </PropertyGroup>
       <Hints>
         <ShowInMenu category="Deformation" />
+        <!-- ParaView would hide every input: the GUI behaviour (Plugin/Qt) hides the mesh only -->
+        <Visibility replace_input="0" />
+        <DeformControls>
+          <HideInput property="Input" />
+          <Control property="TargetCentres" rest="Centres" style="points" />
+        </DeformControls>
       </Hints>
     </SourceProxy>
   </ProxyGroup>

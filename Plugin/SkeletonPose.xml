@@ -81,6 +81,9 @@
       </DoubleVectorProperty>
       <Hints>
         <ShowInMenu category="Deformation" />
+        <DeformControls>
+          <Output style="curve" />
+        </DeformControls>
       </Hints>
     </SourceProxy>
   </ProxyGroup>

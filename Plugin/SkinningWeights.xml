@@ -145,6 +145,12 @@
       </IntVectorProperty>
       <Hints>
         <ShowInMenu category="Deformation" />
+        <!-- ParaView would hide every input: the GUI behaviour (Plugin/Qt) hides the mesh only -->
+        <Visibility replace_input="0" />
+        <DeformControls>
+          <HideInput property="Input" />
+          <Control property="" rest="Handles" style="curve" />
+        </DeformControls>
       </Hints>
     </SourceProxy>
   </ProxyGroup>

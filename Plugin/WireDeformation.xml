@@ -126,7 +126,7 @@
           dominate.
         </Documentation>
       </DoubleVectorProperty>
-      <StringVectorProperty name="TwistArrayName" command="SetTwistArrayName"
+      <StringVectorProperty name="TwistArrayName" command="SetTwistArrayName" panel_widget="deform_array_selector"
                             number_of_elements="1" default_values="None">
         <ArrayListDomain name="array_list" input_domain_name="twist_arrays" none_string="None">
           <RequiredProperties>
@@ -151,6 +151,12 @@
       </IntVectorProperty>
       <Hints>
         <ShowInMenu category="Deformation" />
+        <!-- ParaView would hide every input: the GUI behaviour (Plugin/Qt) hides the mesh only -->
+        <Visibility replace_input="0" />
+        <DeformControls>
+          <HideInput property="Input" />
+          <Control property="DeformedWires" rest="ReferenceCurves" style="curve" />
+        </DeformControls>
       </Hints>
     </SourceProxy>
   </ProxyGroup>

@@ -554,6 +554,29 @@ TEST(RBFDeformationFilter, WithoutAnyTargetTheOutputIsTheInputAndNothingBinds)
   EXPECT_EQ(filter->GetBindCount(), 1);
 }
 
+TEST(RBFDeformationFilter, NotYetConfiguredGivesTheInputWithoutAMessage)
+{
+  // As the GUI creates it from the menu: a mesh, no centres, no Constraint Array.
+  const Mat query = RandomMatrix(50, 84, -1, 1);
+  vtkNew<vtkRBFDeformation> filter;
+  filter->SetInputData(0, Cloud(query));
+  filter->SetDisplacementArray("None");
+  vtkNew<MessageObserver> messages;
+  messages->Watch(filter);
+  filter->Update();
+  EXPECT_TRUE(messages->Errors.empty());
+  EXPECT_TRUE(messages->Warnings.empty());
+  ASSERT_EQ(Output(filter).rows(), query.rows());
+  EXPECT_EQ(Output(filter), query);
+
+  // Asking for a motion without centres is an error that says what to connect.
+  filter->SetHandleIndex(0);
+  filter->Update();
+  ASSERT_EQ(messages->Errors.size(), 1u);
+  EXPECT_NE(messages->Errors[0].find("connect the centres to port 1"), std::string::npos);
+  EXPECT_EQ(filter->GetOutput()->GetNumberOfPoints(), 0);
+}
+
 TEST(RBFDeformationFilter, DefaultsMatchTheXML)
 {
   vtkNew<vtkRBFDeformation> f;
