@@ -49,6 +49,17 @@
 
 vtkStandardNewMacro(vtkSkinningWeights);
 
+void vtkSkinningWeights::SetRegionArrayName(const char* name)
+{
+  // ParaView's array list sends "None" for no array.
+  const std::string value = name && std::string(name) != "None" ? name : "";
+  if (value != this->RegionArrayName)
+  {
+    this->RegionArrayName = value;
+    this->Modified();
+  }
+}
+
 namespace
 {
 // The cost model of the weight solve: handles x nodes^1.5 units, about a microsecond each

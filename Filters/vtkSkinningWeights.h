@@ -117,8 +117,9 @@ public:
   ///@}
 
   ///@{
-  /** Name of the input's region id array (empty: no region handles). */
-  vtkSetStdStringFromCharMacro(RegionArrayName);
+  /** Name of the input's region id array (empty or "None", ParaView's none entry: no
+   * region handles). */
+  void SetRegionArrayName(const char* name);
   vtkGetCharFromStdStringMacro(RegionArrayName);
   /** Whether the region array is point data (POINTS, default) or cell data (CELLS). */
   vtkSetClampMacro(RegionAssociation, int, POINTS, CELLS);

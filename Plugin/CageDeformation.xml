@@ -26,7 +26,7 @@
           <DataType value="vtkImageData" />
           <DataType value="vtkRectilinearGrid" />
         </DataTypeDomain>
-        <InputArrayDomain name="input_array" number_of_components="3" optional="1" />
+        <InputArrayDomain name="input_array" attribute_type="any" number_of_components="3" optional="1" />
         <Documentation>The dataset to deform.</Documentation>
       </InputProperty>
       <InputProperty name="Cage" command="SetInputConnection" port_index="1">
@@ -111,6 +111,10 @@
           recomputed at every update, which is much slower.
         </Documentation>
       </DoubleVectorProperty>
+      <!-- The unit in a group title (a label would rename the Python property). -->
+      <PropertyGroup label="Memory Budget (MiB)" panel_visibility="advanced">
+        <Property name="MemoryBudget" />
+      </PropertyGroup>
       <Hints>
         <ShowInMenu category="Deformation" />
         <!-- ParaView would hide every input: the GUI behaviour (Plugin/Qt) hides the mesh only -->

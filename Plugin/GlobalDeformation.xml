@@ -25,10 +25,10 @@
           <DataType value="vtkImageData" />
           <DataType value="vtkRectilinearGrid" />
         </DataTypeDomain>
-        <InputArrayDomain name="input_array" number_of_components="3" optional="1" />
+        <InputArrayDomain name="input_array" attribute_type="any" number_of_components="3" optional="1" />
         <Documentation>The dataset to deform.</Documentation>
       </InputProperty>
-      <IntVectorProperty name="Mode" command="SetMode" number_of_elements="1" default_values="0">
+      <IntVectorProperty name="Mode" command="SetMode" number_of_elements="1" default_values="1">
         <EnumerationDomain name="enum">
           <Entry value="0" text="Twist" />
           <Entry value="1" text="Bend" />
@@ -36,11 +36,13 @@
         </EnumerationDomain>
         <Documentation>
           Twist: rotate about the axis. Bend: curve the axis into a circular arc toward
-          Bend Direction. Taper: scale the distance from the axis linearly along it.
+          Bend Direction. Taper: scale the distance from the axis linearly along it. The
+          default, Bend at 90 degrees per unit length about y, visibly bends ParaView's default
+          sources (a twist of a sphere about an axis through its centre changes nothing).
         </Documentation>
       </IntVectorProperty>
       <DoubleVectorProperty name="Rate" command="SetRate" number_of_elements="1"
-                            default_values="45" animateable="1">
+                            default_values="90" animateable="1">
         <DoubleRangeDomain name="range" />
         <Documentation>
           Twist and Bend: degrees per unit length along the axis. Taper: relative change of
@@ -61,8 +63,11 @@
         </Documentation>
       </DoubleVectorProperty>
       <DoubleVectorProperty name="Axis" command="SetAxis" number_of_elements="3"
-                            default_values="0 0 1">
-        <Documentation>The direction of the deformation axis (normalised internally).</Documentation>
+                            default_values="0 1 0">
+        <Documentation>
+          The direction of the deformation axis (normalised internally). The default, y,
+          is up in ParaView's default view, so the default bend is seen side on.
+        </Documentation>
       </DoubleVectorProperty>
       <PropertyGroup label="Axis" panel_widget="InteractivePlane">
         <Property function="Origin" name="Origin" />
@@ -80,6 +85,14 @@
           ignored; it must not be parallel to the axis.
         </Documentation>
       </DoubleVectorProperty>
+      <!-- A titled group (not a label: a label renames the Python property). -->
+      <PropertyGroup label="Bend: the axis curves toward Bend Direction (world x y z)">
+        <Property name="BendDirection" />
+        <Hints>
+          <PropertyWidgetDecorator type="GenericDecorator" mode="visibility"
+                                   property="Mode" value="1" />
+        </Hints>
+      </PropertyGroup>
       <IntVectorProperty name="LimitRange" command="SetLimitRange" number_of_elements="1"
                          default_values="0">
         <BooleanDomain name="bool" />

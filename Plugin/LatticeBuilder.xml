@@ -15,20 +15,6 @@
         placed with the interactive box widget. A flat input gets a lattice of some
         thickness (5% of its diagonal on each side of the flat axis).
       </Documentation>
-      <InputProperty name="Input" command="SetInputConnection" port_index="0">
-        <ProxyGroupDomain name="groups">
-          <Group name="sources" />
-          <Group name="filters" />
-        </ProxyGroupDomain>
-        <DataTypeDomain name="input_type">
-          <DataType value="vtkDataSet" />
-          <DataType value="vtkCompositeDataSet" />
-        </DataTypeDomain>
-        <Documentation>
-          The data to build the lattice around (its points; composite datasets: the points
-          of all blocks).
-        </Documentation>
-      </InputProperty>
       <IntVectorProperty name="Resolution" command="SetResolution" number_of_elements="3"
                          default_values="4 4 4">
         <IntRangeDomain name="range" min="2 2 2" />
@@ -73,6 +59,22 @@
           (edited in the 3D view with the box widget) instead of Frame and Padding.
         </Documentation>
       </IntVectorProperty>
+      <!-- Input comes after Use Box: ParaView places a property group where its first
+           property is, and the box group holds Input (for the bounds). -->
+      <InputProperty name="Input" command="SetInputConnection" port_index="0">
+        <ProxyGroupDomain name="groups">
+          <Group name="sources" />
+          <Group name="filters" />
+        </ProxyGroupDomain>
+        <DataTypeDomain name="input_type">
+          <DataType value="vtkDataSet" />
+          <DataType value="vtkCompositeDataSet" />
+        </DataTypeDomain>
+        <Documentation>
+          The data to build the lattice around (its points; composite datasets: the points
+          of all blocks).
+        </Documentation>
+      </InputProperty>
       <DoubleVectorProperty name="BoxPosition" command="SetBoxPosition" number_of_elements="3"
                             default_values="0 0 0" label="Box Position">
         <DoubleRangeDomain name="range" />

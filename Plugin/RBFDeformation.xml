@@ -26,7 +26,7 @@
           <DataType value="vtkImageData" />
           <DataType value="vtkRectilinearGrid" />
         </DataTypeDomain>
-        <InputArrayDomain name="input_array" number_of_components="3" optional="1" />
+        <InputArrayDomain name="input_array" attribute_type="any" number_of_components="3" optional="1" />
         <InputArrayDomain name="constraint_arrays" attribute_type="point" number_of_components="1" optional="1" />
         <InputArrayDomain name="constraint_vectors" attribute_type="point" number_of_components="3" optional="1" />
         <Documentation>The dataset to deform.</Documentation>
@@ -307,11 +307,25 @@
             <Property name="Input" function="Input" />
           </RequiredProperties>
         </BoundsDomain>
-        <Documentation>Where the Handle Index centre goes.</Documentation>
+        <Documentation>
+          Where the Handle Index centre goes (world units): drag the handle widget in the 3D
+          view, or type the position.
+        </Documentation>
       </DoubleVectorProperty>
-      <PropertyGroup label="Handle" panel_widget="InteractiveHandle">
+      <PropertyGroup label="Target Overrides (centre index, x, y, z)">
+        <Property name="TargetOverrides" />
+      </PropertyGroup>
+      <PropertyGroup label="Handle Target (drag the handle in the view)" panel_widget="InteractiveHandle">
         <Property function="WorldPosition" name="HandleTarget" />
         <Property function="Input" name="Input" />
+        <Documentation>
+          Where the Handle Index centre goes: drag the handle widget in the 3D view, or type
+          the position (world units). Shown only when Handle Index names a centre.
+        </Documentation>
+        <Hints>
+          <PropertyWidgetDecorator type="GenericDecorator" mode="visibility"
+                                   property="HandleIndex" value="-1" inverse="1" />
+        </Hints>
       </PropertyGroup>
       <Hints>
         <ShowInMenu category="Deformation" />

@@ -24,7 +24,7 @@
         <DataTypeDomain name="input_type">
           <DataType value="vtkPointSet" />
         </DataTypeDomain>
-        <InputArrayDomain name="input_array" optional="1" />
+        <InputArrayDomain name="region_arrays" attribute_type="any" number_of_components="1" optional="1" />
         <Documentation>
           The shape to compute the weights on: a closed surface, a volume mesh, an open
           surface or a point cloud. The blocks of a multiblock or partitioned input, and
@@ -64,12 +64,17 @@
         </Documentation>
       </IntVectorProperty>
       <StringVectorProperty name="RegionArrayName" command="SetRegionArrayName"
-                            number_of_elements="1" default_values="">
+                            number_of_elements="1" default_values="None">
+        <ArrayListDomain name="array_list" input_domain_name="region_arrays" none_string="None">
+          <RequiredProperties>
+            <Property name="Input" function="Input" />
+          </RequiredProperties>
+        </ArrayListDomain>
         <Documentation>
-          Name of an integer array on the input that defines region handles: every id
-          r >= 0 is one handle whose weight is 1 on the points with that id (or on the
-          points of the cells with that id); negative ids belong to no region. Empty: no
-          region handles.
+          An integer array of the input that defines region handles: every id r >= 0 is
+          one handle whose weight is 1 on the points with that id (or on the points of the
+          cells with that id: set Region Association to match the array); negative ids
+          belong to no region. None: no region handles.
         </Documentation>
       </StringVectorProperty>
       <IntVectorProperty name="RegionAssociation" command="SetRegionAssociation"

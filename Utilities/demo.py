@@ -17,7 +17,7 @@ os.makedirs(out_dir, exist_ok=True)
 LoadPlugin(plugin, ns=globals())
 
 
-sys.path.insert(0, os.path.join(repo, "Data", "Examples"))
+sys.path.insert(0, os.path.join(repo, "Data"))
 from cgal_meshes import cgal_mesh_vtp  # noqa: E402
 
 

@@ -19,7 +19,8 @@ from paraview.simple import (ColorBy, GetActiveViewOrCreate, Render, ResetCamera
                              SplineSource, XMLPolyDataReader)
 import paraview.simple as simple
 
-sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+# Data/cgal_meshes.py: a helper (not a state) that finds the CGAL demo meshes.
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), ".."))
 from cgal_meshes import cgal_mesh_vtp  # noqa: E402
 
 mesh_file = cgal_mesh_vtp("armadillo")

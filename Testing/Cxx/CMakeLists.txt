@@ -23,7 +23,7 @@ target_link_libraries(TestDeformFilters PRIVATE
   VTK::CommonCore VTK::CommonDataModel VTK::CommonExecutionModel VTK::FiltersSources VTK::FiltersHybrid
   VTK::FiltersCore VTK::FiltersGeneral VTK::FiltersModeling VTK::CommonTransforms VTK::FiltersVerdict)
 target_include_directories(TestDeformFilters PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}")
-# The armadillo from Debian's libcgal-demo (see Data/Examples/cgal_meshes.py) for the Cage
+# The armadillo from Debian's libcgal-demo (see Data/cgal_meshes.py) for the Cage
 # Builder's end-to-end test; the test is skipped without it.
 set(deform_cgal_data "/usr/share/doc/libcgal-dev/data.tar.gz")
 if (EXISTS "${deform_cgal_data}")

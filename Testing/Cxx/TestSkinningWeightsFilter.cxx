@@ -607,3 +607,16 @@ TEST(SkinningWeightsFilter, WithoutTetGenOnlyVolumesAreSupported)
   EXPECT_NE(r.Errors[0].find("DEFORM_USE_TETGEN=OFF"), std::string::npos) << r.Errors[0];
 }
 } // namespace
+
+TEST(SkinningWeightsFilter, TheNoneEntryOfParaViewsArrayListMeansNoRegionArray)
+{
+  vtkNew<vtkSkinningWeights> filter;
+  filter->SetRegionArrayName("Part");
+  EXPECT_STREQ(filter->GetRegionArrayName(), "Part");
+  const vtkMTimeType before = filter->GetMTime();
+  filter->SetRegionArrayName("None");
+  EXPECT_STREQ(filter->GetRegionArrayName(), "");
+  EXPECT_GT(filter->GetMTime(), before);
+  filter->SetRegionArrayName(nullptr);
+  EXPECT_STREQ(filter->GetRegionArrayName(), "");
+}

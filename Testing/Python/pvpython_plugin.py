@@ -28,9 +28,9 @@ sphere.UpdatePipeline()  # so that the bounds domain sees real bounds
 f = TwistBendTaper(Input=sphere)  # noqa: F821 (defined by LoadPlugin)
 
 # Defaults, as documented in the XML.
-check(f.Mode == "Twist", "default mode is Twist")
-check(abs(f.Rate - 45.0) < 1e-12, "default rate is 45 degrees per unit")
-check(list(f.Axis) == [0.0, 0.0, 1.0], "default axis is +z")
+check(f.Mode == "Bend", "default mode is Bend")
+check(abs(f.Rate - 90.0) < 1e-12, "default rate is 90 degrees per unit")
+check(list(f.Axis) == [0.0, 1.0, 0.0], "default axis is +y")
 check(f.LimitRange == 0, "no range limit by default")
 bounds = sphere.GetDataInformation().GetBounds()
 centre = [(bounds[0] + bounds[1]) / 2, (bounds[2] + bounds[3]) / 2, (bounds[4] + bounds[5]) / 2]
@@ -39,6 +39,18 @@ check(all(abs(a - b) < 1e-6 for a, b in zip(f.Origin, centre)),
 for name in ("TransformNormals", "TransformVectors", "ComputeDisplacement",
              "ComputeJacobianDeterminant", "GeometricVectorArrays", "GeometricNormalArrays"):
     check(name in f.ListProperties(), "inherits the base property " + name)
+
+# The defaults visibly deform ParaView's default sphere (a twist about its own axis did
+# not): some point moves by more than a tenth of the radius.
+from paraview import servermanager as _sm  # noqa: E402
+default_sphere = Sphere()
+default_sphere.UpdatePipeline()
+bent = TwistBendTaper(Input=default_sphere)  # noqa: F821
+before, after = _sm.Fetch(default_sphere), _sm.Fetch(bent)
+check(after.GetNumberOfPoints() == before.GetNumberOfPoints() > 0, "the default bend keeps the points")
+moved = max(sum((a - b) ** 2 for a, b in zip(before.GetPoint(i), after.GetPoint(i))) ** 0.5
+            for i in range(before.GetNumberOfPoints()))
+check(moved > 0.05, "the default bend moves the default sphere visibly (%.3f)" % moved)
 
 # Set properties; they reach the VTK object.
 f.Mode = "Bend"

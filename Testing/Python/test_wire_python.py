@@ -19,7 +19,7 @@ from vtkmodules.vtkIOXML import vtkXMLPolyDataReader
 import deform
 from deform import vtkWireDeformation
 
-sys.path.insert(0, os.path.join(os.path.dirname(__file__), "..", "..", "Data", "Examples"))
+sys.path.insert(0, os.path.join(os.path.dirname(__file__), "..", "..", "Data"))
 from cgal_meshes import cgal_mesh_vtp  # noqa: E402
 
 
