@@ -41,7 +41,11 @@ caged = simple.CageDeformation(registrationName="Caged armadillo", Input=armadil
 view = GetActiveViewOrCreate("RenderView")
 display = Show(caged, view)
 ColorBy(display, ("POINTS", "CageMinimumWeight"))
-Show(moved_cage, view).Representation = "Wireframe"
+display.SetScalarBarVisibility(view, True)  # CageMinimumWeight: below 0 a point moves against the cage
+cage_display = Show(moved_cage, view)
+cage_display.ColorArrayName = ["POINTS", ""]  # solid colour
+cage_display.Representation = "Wireframe"
+cage_display.DiffuseColor = cage_display.AmbientColor = [1.0, 0.55, 0.1]
 Show(armadillo, view).Opacity = 0.3
 ResetCamera(view)
 Render(view)

@@ -55,7 +55,17 @@ ColorBy(left, ("POINTS", "SkinningWeights", "bone 1"))
 right = Show(dqs, view)
 right.Position = [3.0, 0.0, 0.0]
 ColorBy(right, ("POINTS", "SkinningWeights", "bone 1"))
+display_lbs, display_dqs = left, right
+for display in (display_lbs, display_dqs):
+    display.Opacity = 0.6  # the skeleton inside stays visible
+left.SetScalarBarVisibility(view, True)
 bones = Show(pose, view)
 bones.LineWidth = 4.0
+bones.RenderLinesAsTubes = 1
+bones.DiffuseColor = bones.AmbientColor = [0.9, 0.15, 0.15]
+# Side on (the cylinders stand along z): the candy wrapper and the kept volume show.
+view.CameraPosition = [1.5, -16.0, 2.0]
+view.CameraFocalPoint = [1.5, 0.0, 2.0]
+view.CameraViewUp = [0.0, 0.0, 1.0]
 ResetCamera(view)
 Render(view)

@@ -60,7 +60,12 @@ bent = simple.WireDeformation(registrationName="Bent armadillo", Input=armadillo
 view = GetActiveViewOrCreate("RenderView")
 display = Show(bent, view)
 ColorBy(display, ("POINTS", "WireFalloff"))
-Show(wire, view).LineWidth = 3.0
+display.SetScalarBarVisibility(view, True)
+display.Opacity = 0.6  # the wires run inside the body
+wire_display = Show(wire, view)
+wire_display.LineWidth = 4.0
+wire_display.RenderLinesAsTubes = 1
+wire_display.DiffuseColor = wire_display.AmbientColor = [0.9, 0.15, 0.15]
 Show(axis, view).Opacity = 0.5
 ResetCamera(view)
 Render(view)

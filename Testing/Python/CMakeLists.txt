@@ -73,6 +73,15 @@ set_tests_properties(Python.ExampleStateMorphWing PROPERTIES
   ENVIRONMENT "PV_PLUGIN_PATH=$<TARGET_FILE_DIR:Deform>;PYTHONPATH=${DEFORM_PYTHONPATH}"
   TIMEOUT 300 RUN_SERIAL ON)
 
+# The lattice direct manipulation state: the picked points land on their targets.
+add_test(NAME Python.ExampleStateLatticeDirectManipulation
+  COMMAND sh "${CMAKE_CURRENT_SOURCE_DIR}/run_requiring.sh" "1 passed, 0 failed"
+    "${DEFORM_XVFB_RUN_PY}" -a "${DEFORM_PVPYTHON}" "${CMAKE_CURRENT_SOURCE_DIR}/example_lattice_state.py"
+    "${CMAKE_SOURCE_DIR}/Data/Examples/lattice_direct_manipulation_armadillo.py")
+set_tests_properties(Python.ExampleStateLatticeDirectManipulation PROPERTIES
+  ENVIRONMENT "PV_PLUGIN_PATH=$<TARGET_FILE_DIR:Deform>;PYTHONPATH=${DEFORM_PYTHONPATH}"
+  TIMEOUT 300 RUN_SERIAL ON)
+
 # The GUI itself loads the plugin and runs every filter (menus are rebuilt per XML file).
 find_program(DEFORM_PARAVIEW_GUI NAMES paraview REQUIRED)
 # It must exit 0, print its pass line, and print no warning, error or traceback (the GUI
@@ -93,5 +102,20 @@ foreach (state IN ITEMS skinning_twisted_cylinder skinning_armadillo_points)
       "${CMAKE_SOURCE_DIR}/Data/Examples/${state}.py")
   set_tests_properties(Python.ExampleState_${state} PROPERTIES
     ENVIRONMENT "PV_PLUGIN_PATH=$<TARGET_FILE_DIR:Deform>;PYTHONPATH=${DEFORM_PYTHONPATH}"
+    TIMEOUT 300 RUN_SERIAL ON)
+endforeach ()
+
+# Every example state loads in the real GUI (as File > Load State runs a Python state) with
+# nothing in Output Messages: no VTK warning or error, no traceback, and a view that shows
+# data (Utilities/gallery.py, which also makes the README's gallery).
+file(GLOB deform_example_states CONFIGURE_DEPENDS "${CMAKE_SOURCE_DIR}/Data/Examples/*.py")
+foreach (state_file IN LISTS deform_example_states)
+  get_filename_component(state "${state_file}" NAME_WE)
+  add_test(NAME GUI.LoadState_${state}
+    COMMAND sh "${CMAKE_CURRENT_SOURCE_DIR}/run_requiring.sh" "state loaded: ${state}"
+      "${DEFORM_XVFB_RUN_PY}" -a -s "-screen 0 1280x1024x24" "${DEFORM_PARAVIEW_GUI}"
+      "--script=${CMAKE_SOURCE_DIR}/Utilities/gallery.py" --exit)
+  set_tests_properties(GUI.LoadState_${state} PROPERTIES
+    ENVIRONMENT "DEFORM_PLUGIN=$<TARGET_FILE:Deform>;DEFORM_STATE=${state_file};PYTHONPATH=${DEFORM_PYTHONPATH}"
     TIMEOUT 300 RUN_SERIAL ON)
 endforeach ()
