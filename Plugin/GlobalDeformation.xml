@@ -25,7 +25,7 @@
           <DataType value="vtkImageData" />
           <DataType value="vtkRectilinearGrid" />
         </DataTypeDomain>
-        <InputArrayDomain name="input_array" attribute_type="any" number_of_components="3" optional="1" />
+        <InputArrayDomain name="input_array" attribute_type="any-except-field" number_of_components="3" optional="1" />
         <Documentation>The dataset to deform.</Documentation>
       </InputProperty>
       <IntVectorProperty name="Mode" command="SetMode" number_of_elements="1" default_values="1">

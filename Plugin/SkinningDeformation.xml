@@ -31,7 +31,7 @@
           <DataType value="vtkImageData" />
           <DataType value="vtkRectilinearGrid" />
         </DataTypeDomain>
-        <InputArrayDomain name="input_array" attribute_type="any" number_of_components="3" optional="1" />
+        <InputArrayDomain name="input_array" attribute_type="any-except-field" number_of_components="3" optional="1" />
         <InputArrayDomain name="weight_arrays" attribute_type="point" optional="1" />
         <InputArrayDomain name="blend_arrays" attribute_type="point" number_of_components="1" optional="1" />
         <Documentation>The dataset to deform, with a point array of weights.</Documentation>

@@ -24,7 +24,7 @@
         <DataTypeDomain name="input_type">
           <DataType value="vtkPointSet" />
         </DataTypeDomain>
-        <InputArrayDomain name="region_arrays" attribute_type="any" number_of_components="1" optional="1" />
+        <InputArrayDomain name="region_arrays" attribute_type="any-except-field" number_of_components="1" optional="1" />
         <Documentation>
           The shape to compute the weights on: a closed surface, a volume mesh, an open
           surface or a point cloud. The blocks of a multiblock or partitioned input, and

@@ -32,6 +32,13 @@ shown = [r for r in view.Representations
 if not shown:
     print("FAILED: %s shows nothing with points" % name)
     sys.exit(1)
+# Every Deform filter of the state gives points (an empty output is a failed filter).
+import deform  # noqa: E402
+for source_name, source in sources.items():
+    vtk_class = source.SMProxy.GetVTKClassName() or ""
+    if hasattr(deform, vtk_class) and source.GetDataInformation().GetNumberOfPoints() == 0:
+        print("FAILED: %s: the Deform filter %s gives no points" % (name, source_name[0]))
+        sys.exit(1)
 simple.SetActiveSource(None)  # no interactive widget over the picture
 simple.Render(view)
 folder = os.environ.get("DEFORM_GALLERY")

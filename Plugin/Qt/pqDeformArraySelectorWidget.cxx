@@ -55,15 +55,14 @@ void pqDeformArraySelectorWidget::setArrayName(const QString& name)
 
 void pqDeformArraySelectorWidget::updateItems()
 {
+  // The value does not change with the list: no signal, so Apply does not light up.
   const QString current = this->ComboBox->currentText();
+  const QSignalBlocker blocker(this->ComboBox);
+  this->ComboBox->clear();
+  const unsigned int count = this->Domain ? this->Domain->GetNumberOfStrings() : 0;
+  for (unsigned int i = 0; i < count; ++i)
   {
-    const QSignalBlocker blocker(this->ComboBox);
-    this->ComboBox->clear();
-    const unsigned int count = this->Domain ? this->Domain->GetNumberOfStrings() : 0;
-    for (unsigned int i = 0; i < count; ++i)
-    {
-      this->ComboBox->addItem(QString::fromUtf8(this->Domain->GetString(i)));
-    }
+    this->ComboBox->addItem(QString::fromUtf8(this->Domain->GetString(i)));
   }
   if (!current.isEmpty())
   {

@@ -4,8 +4,8 @@
 // ParaView 5.11's own array selector asks the domain for each entry's association, and an
 // array list with a none_string on an input port that is still empty holds the none string
 // without its association: "vtkSMArrayListDomain: Index out of range: 0", three times, each
-// time the filter is created. This widget lists the domain's strings only (None first, then
-// the arrays) and keeps a value that is not (yet) in the list.
+// time the filter is created. This widget lists the domain's strings only (None and the arrays,
+// in the domain's order) and keeps a value that is not (yet) in the list.
 #ifndef pqDeformArraySelectorWidget_h
 #define pqDeformArraySelectorWidget_h
 

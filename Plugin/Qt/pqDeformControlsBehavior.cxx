@@ -20,6 +20,8 @@
 #include <QVariant>
 
 #include <cstring>
+#include <set>
+#include <utility>
 
 namespace
 {
@@ -56,9 +58,12 @@ void ApplyStyle(vtkSMProxy* repr, const char* style)
   }
   else if (std::strcmp(style, "curve") == 0)
   {
+    // Bones and wires as tubes; point handles (vertex cells) of the same port as spheres.
     vtkSMPropertyHelper(repr, "Representation", true).Set("Wireframe");
     vtkSMPropertyHelper(repr, "LineWidth", true).Set(5.0);
     vtkSMPropertyHelper(repr, "RenderLinesAsTubes", true).Set(1);
+    vtkSMPropertyHelper(repr, "PointSize", true).Set(12.0);
+    vtkSMPropertyHelper(repr, "RenderPointsAsSpheres", true).Set(1);
     vtkSMPropertyHelper(repr, "DiffuseColor", true).Set(red, 3);
     vtkSMPropertyHelper(repr, "AmbientColor", true).Set(red, 3);
   }
@@ -111,14 +116,19 @@ void ShowControls(pqPipelineSource* source, pqView* view)
     return;
   }
   vtkNew<vtkSMParaViewPipelineControllerWithRendering> controller;
+  // What HideInput hid stays hidden: a control fed by the mesh's own producer (centres
+  // taken from the mesh) must not show the mesh again.
+  std::set<std::pair<vtkSMSourceProxy*, int>> hidden;
   for (unsigned int i = 0; i < hint->GetNumberOfNestedElements(); ++i)
   {
     vtkPVXMLElement* item = hint->GetNestedElement(i);
     const char* name = item->GetName();
     if (std::strcmp(name, "HideInput") == 0)
     {
-      ForEachInput(proxy, item->GetAttribute("property"),
-        [&](vtkSMSourceProxy* producer, int port) { controller->Hide(producer, port, viewProxy); });
+      ForEachInput(proxy, item->GetAttribute("property"), [&](vtkSMSourceProxy* producer, int port) {
+        controller->Hide(producer, port, viewProxy);
+        hidden.insert({ producer, port });
+      });
     }
     else if (std::strcmp(name, "Control") == 0)
     {
@@ -132,7 +142,10 @@ void ShowControls(pqPipelineSource* source, pqView* view)
           [&](vtkSMSourceProxy* producer, int port) { controller->Hide(producer, port, viewProxy); });
       }
       ForEachInput(proxy, useMoved ? moved : rest, [&](vtkSMSourceProxy* producer, int port) {
-        ApplyStyle(controller->Show(producer, port, viewProxy), style);
+        if (hidden.count({ producer, port }) == 0)
+        {
+          ApplyStyle(controller->Show(producer, port, viewProxy), style);
+        }
       });
     }
     else if (std::strcmp(name, "Output") == 0)

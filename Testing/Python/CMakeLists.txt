@@ -109,6 +109,13 @@ endforeach ()
 # nothing in Output Messages: no VTK warning or error, no traceback, and a view that shows
 # data (Utilities/gallery.py, which also makes the README's gallery).
 file(GLOB deform_example_states CONFIGURE_DEPENDS "${CMAKE_SOURCE_DIR}/Data/Examples/*.py")
+# States that need the optional parts: the Cage Builder (CGAL), Skinning Weights (TetGen).
+if (NOT TARGET Deform::Envelope)
+  list(FILTER deform_example_states EXCLUDE REGEX "cage_builder_")
+endif ()
+if (NOT TARGET Deform::Harmonic)
+  list(FILTER deform_example_states EXCLUDE REGEX "skinning_weights_bar|skinning_twisted_cylinder")
+endif ()
 foreach (state_file IN LISTS deform_example_states)
   get_filename_component(state "${state_file}" NAME_WE)
   add_test(NAME GUI.LoadState_${state}
