@@ -4,7 +4,7 @@
 find_program(DEFORM_PARAVIEW NAMES paraview REQUIRED)
 find_program(DEFORM_XVFB_RUN NAMES xvfb-run REQUIRED)
 foreach (test IN ITEMS TestTwistBendTaperGUI TestLatticeBuilderGUI TestCageDeformationGUI
-                       TestRBFDeformationGUI)
+                       TestRBFDeformationGUI TestLatticeBoxGUI)
   add_test(NAME GUI.${test}
     COMMAND "${DEFORM_XVFB_RUN}" -a -s "-screen 0 1280x1024x24"
       "${DEFORM_PARAVIEW}" --dr
