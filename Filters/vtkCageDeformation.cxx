@@ -474,8 +474,17 @@ std::string vtkCageDeformation::Bind(vtkPointSet* input, vtkDataObject* rest)
       auto harmonic = std::make_unique<deform::HarmonicCoordinates>();
       deform::HarmonicCoordinates::Options options;
       options.EdgeLength = this->HarmonicEdgeLength;
+      options.Progress = [this](double fraction)
+      {
+        this->UpdateBindProgress(0.5 * fraction);
+        return !this->CheckAbort();
+      };
       this->UpdateBindProgress(0.0);
       const std::string problem = harmonic->Build(I.Rest, I.Triangles, options);
+      if (problem == "aborted")
+      {
+        return std::string(); // the base class sees the abort: an empty output, no error
+      }
       if (!problem.empty())
       {
         return std::string(this->GetClassName()) + ": harmonic coordinates: " + problem +

@@ -928,6 +928,15 @@ std::string vtkSkinningWeights::ComputeWeights(
     deform::TetrahedralDomainOptions options;
     options.EdgeLength = this->EdgeLength;
     options.RadiusEdgeRatio = this->RadiusEdgeRatio;
+    int checks = 0;
+    options.KeepGoing = [this, &checks]()
+    {
+      // TetGen's refinement has no known length: creep towards 0.15 (a repeated value
+      // raises no progress event, and the GUI looks at its abort button on those).
+      ++checks;
+      this->UpdateProgress(0.15 * checks / (checks + 20.0));
+      return !this->CheckAbort();
+    };
     deform::TetrahedralDomain domain;
     std::string error;
     vtkPolyData* surface = vtkPolyData::SafeDownCast(input);
@@ -998,6 +1007,10 @@ std::string vtkSkinningWeights::ComputeWeights(
     {
       domainName = "the convex hull of the input's points";
       error = deform::TetrahedralizeConvexHull(points, samplePoints, options, domain);
+    }
+    if (error == "aborted")
+    {
+      return "aborted";
     }
     if (!error.empty())
     {

@@ -176,6 +176,9 @@ std::string HarmonicCoordinates::Build(const Eigen::MatrixX3d& vertices,
 {
   // Whatever happens, *this holds either the new result or nothing.
   *this = HarmonicCoordinates();
+  // Between steps and between right-hand sides; false from the callback stops the build.
+  auto proceed = [&options](double fraction)
+  { return !options.Progress || options.Progress(fraction); };
   double diagonal = 0.0;
   std::string error = ValidateCage(vertices, triangles, options, diagonal);
   if (!error.empty())
@@ -236,6 +239,11 @@ std::string HarmonicCoordinates::Build(const Eigen::MatrixX3d& vertices,
     }
   }
 
+  if (!proceed(0.05))
+  {
+    return "aborted";
+  }
+
   // 2. The quality mesh. -p: mesh the PLC; -q: radius-edge bound; -a: volume bound (that of
   //    the regular tetrahedron of the target edge); -o/: the largest dihedral angle that
   //    TetGen's final flips and smoothing aim for (165 degrees by default); -z: zero-based;
@@ -259,7 +267,14 @@ std::string HarmonicCoordinates::Build(const Eigen::MatrixX3d& vertices,
       maxVolume, MaxDihedralAngle);
     tetgenio in;
     FillPLC(cagePoints, cageTriangles, in);
-    error = RunTetGen(switches, in, out);
+    // The refinement reports (creeping from 0.05 towards 0.35: its length is unknown, and
+    // a repeated value raises no progress event, so the GUI would not look at its abort
+    // button) and stops.
+    int checks = 0;
+    error = RunTetGen(switches, in, out, "the cage", [&]() {
+      ++checks;
+      return proceed(0.05 + 0.3 * checks / (checks + 20.0));
+    });
     if (!error.empty())
     {
       return error;
@@ -316,6 +331,11 @@ std::string HarmonicCoordinates::Build(const Eigen::MatrixX3d& vertices,
   }
   const Eigen::MatrixX3d& nodes = result.NodePositions;
   const Eigen::MatrixX4i& tets = result.Tets;
+
+  if (!proceed(0.35))
+  {
+    return "aborted";
+  }
 
   // 3. Boundary nodes (on faces that belong to one tetrahedron) and their values: the
   //    barycentric coordinates of the nearest point on the nearest cage triangle. With
@@ -443,6 +463,11 @@ std::string HarmonicCoordinates::Build(const Eigen::MatrixX3d& vertices,
     boundaryValues.setFromTriplets(entries.begin(), entries.end());
   }
 
+  if (!proceed(0.4))
+  {
+    return "aborted";
+  }
+
   // 4. P1 stiffness matrix, K_ab = vol * grad(lambda_a) . grad(lambda_b), split into its
   //    interior-interior and interior-boundary blocks; and the tetrahedra's inverse
   //    Jacobians (lambda_1..3 = J^-1 (x - p_0)) for point location.
@@ -483,6 +508,11 @@ std::string HarmonicCoordinates::Build(const Eigen::MatrixX3d& vertices,
     kIB.setFromTriplets(ib.begin(), ib.end());
   }
 
+  if (!proceed(0.45))
+  {
+    return "aborted";
+  }
+
   // 5. Solve K_II H_I = -K_IB H_B, one factorisation for all k right-hand sides.
   result.NodeValues.setZero(numNodes, k);
   const Eigen::MatrixXd boundaryDense(boundaryValues);
@@ -495,11 +525,25 @@ std::string HarmonicCoordinates::Build(const Eigen::MatrixX3d& vertices,
       return "The stiffness matrix of the cage's mesh could not be factorised (it is not "
              "positive definite)";
     }
-    const Eigen::MatrixXd rhs = -(kIB * boundaryValues);
-    interiorValues = solver.solve(rhs);
-    if (solver.info() != Eigen::Success || !interiorValues.allFinite())
+    if (!proceed(0.6))
     {
-      return "The linear solve for the harmonic coordinates failed";
+      return "aborted";
+    }
+    // Column by column (the same work as one multi-column solve), so that progress and
+    // abort come between the cage vertices.
+    const Eigen::MatrixXd rhs = -(kIB * boundaryValues);
+    interiorValues.resize(rhs.rows(), rhs.cols());
+    for (Index j = 0; j < rhs.cols(); ++j)
+    {
+      interiorValues.col(j) = solver.solve(rhs.col(j));
+      if (solver.info() != Eigen::Success || !interiorValues.col(j).allFinite())
+      {
+        return "The linear solve for the harmonic coordinates failed";
+      }
+      if (!proceed(0.6 + 0.35 * static_cast<double>(j + 1) / static_cast<double>(rhs.cols())))
+      {
+        return "aborted";
+      }
     }
   }
   for (int n = 0; n < numNodes; ++n)
@@ -512,6 +556,11 @@ std::string HarmonicCoordinates::Build(const Eigen::MatrixX3d& vertices,
     {
       result.NodeValues.row(n) = interiorValues.row(slot[n]);
     }
+  }
+
+  if (!proceed(0.95))
+  {
+    return "aborted";
   }
 
   // 6. The locator grid over the (valid) tetrahedra's boxes, padded by the tolerance.
@@ -543,6 +592,7 @@ std::string HarmonicCoordinates::Build(const Eigen::MatrixX3d& vertices,
   }
 
   *this = std::move(result);
+  proceed(1.0);
   return std::string();
 }
 

@@ -4,6 +4,7 @@
 #include <tetgen.h>
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <exception>
 #include <limits>
@@ -234,6 +235,64 @@ std::string TetGenErrorText(int code)
   }
 }
 
+namespace
+{
+// TetGen's quality callback is a plain function: the caller's check lives in these.
+struct TetGenStopped
+{
+};
+thread_local const std::function<bool()>* KeepGoing = nullptr;
+thread_local long CallsSinceClock = 0;
+thread_local std::chrono::steady_clock::time_point LastCheck;
+
+bool CheckBetweenTetrahedra(REAL*, REAL*, REAL*, REAL*, REAL*, REAL)
+{
+  if (KeepGoing && ++CallsSinceClock >= 1024)
+  {
+    CallsSinceClock = 0;
+    const auto now = std::chrono::steady_clock::now();
+    if (now - LastCheck > std::chrono::milliseconds(200))
+    {
+      LastCheck = now;
+      if (!(*KeepGoing)())
+      {
+        throw TetGenStopped();
+      }
+    }
+  }
+  return false; // never unsuitable: TetGen's own quality and volume tests decide
+}
+} // namespace
+
+std::string RunTetGen(const std::string& switches, tetgenio& in, tetgenio& out,
+  const std::string& what, const std::function<bool()>& keepGoing)
+{
+  if (!keepGoing)
+  {
+    return RunTetGen(switches, in, out, what);
+  }
+  KeepGoing = &keepGoing;
+  CallsSinceClock = 0;
+  LastCheck = std::chrono::steady_clock::now();
+  in.tetunsuitable = CheckBetweenTetrahedra;
+  std::string result;
+  try
+  {
+    result = RunTetGen(switches, in, out, what);
+  }
+  catch (const TetGenStopped&)
+  {
+    result = "aborted";
+  }
+  in.tetunsuitable = nullptr;
+  KeepGoing = nullptr;
+  if (!keepGoing())
+  {
+    result = "aborted"; // asked during a step without the hook
+  }
+  return result;
+}
+
 std::string RunTetGen(
   const std::string& switches, tetgenio& in, tetgenio& out, const std::string& what)
 {
@@ -259,6 +318,10 @@ std::string RunTetGen(
   catch (const std::exception& e)
   {
     return std::string("TetGen could not mesh " + what + ": ") + e.what();
+  }
+  catch (const TetGenStopped&)
+  {
+    throw; // the caller's stop (RunTetGen with keepGoing), not a TetGen error
   }
   catch (...)
   {

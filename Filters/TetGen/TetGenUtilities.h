@@ -7,6 +7,7 @@
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -66,6 +67,17 @@ std::string TetGenErrorText(int code);
  */
 std::string RunTetGen(const std::string& switches, tetgenio& in, tetgenio& out,
   const std::string& what = "the cage");
+
+/**
+ * The same, calling `keepGoing` at most every 0.2 s while TetGen refines the mesh (from its
+ * per-tetrahedron quality test, tetgenio::tetunsuitable, which answers "suitable" so the
+ * mesh is unchanged); when it returns false the meshing stops and "aborted" is returned.
+ * TetGen's own meshing before the refinement (the Delaunay tetrahedralisation and the
+ * boundary recovery) has no such hook. Stopping leaks some of TetGen 1.5's work arrays,
+ * which its mesher frees only at the end of each step (Utilities/lsan.supp).
+ */
+std::string RunTetGen(const std::string& switches, tetgenio& in, tetgenio& out,
+  const std::string& what, const std::function<bool()>& keepGoing);
 } // namespace detail
 } // namespace deform
 

@@ -230,7 +230,8 @@ std::string MeshPLC(const Eigen::MatrixX3d& points, const Eigen::MatrixX3i& tria
   {
     tetgenio in;
     detail::FillPLC(plcPoints, plcTriangles, in);
-    const std::string error = detail::RunTetGen(Switches(options, diagonal), in, out, what);
+    const std::string error =
+      detail::RunTetGen(Switches(options, diagonal), in, out, what, options.KeepGoing);
     if (!error.empty())
     {
       return error;

@@ -22,6 +22,7 @@
 
 #include <Eigen/Core>
 
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -33,6 +34,9 @@ struct TetrahedralDomainOptions
   double EdgeLength = 1.0 / 20.0;
   /// TetGen's radius-edge quality bound (-q), at least 1.1.
   double RadiusEdgeRatio = 1.5;
+  /// Called at most every 0.2 s while TetGen refines the mesh; returning false stops it
+  /// (TetrahedralizeClosedSurface then returns "aborted"). Empty: not called.
+  std::function<bool()> KeepGoing;
 };
 
 struct TetrahedralDomain

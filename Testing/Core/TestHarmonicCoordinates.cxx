@@ -752,3 +752,27 @@ TEST_F(HarmonicFixture, ConcurrentEvaluate)
 }
 
 } // namespace
+
+TEST(HarmonicCoordinatesBuild, ProgressRisesAndFalseStopsTheBuildLeavingItEmpty)
+{
+  const Cage cube = MakeCube();
+  HarmonicCoordinates::Options options;
+  std::vector<double> seen;
+  options.Progress = [&seen](double f)
+  {
+    seen.push_back(f);
+    return true;
+  };
+  HarmonicCoordinates full;
+  ASSERT_EQ(full.Build(cube.Vertices, cube.Triangles, options), "");
+  ASSERT_GT(seen.size(), static_cast<std::size_t>(cube.Vertices.rows())); // one per cage vertex at least
+  EXPECT_TRUE(std::is_sorted(seen.begin(), seen.end()));
+  EXPECT_DOUBLE_EQ(seen.back(), 1.0);
+
+  // Stopped during the solves (past 0.6): "aborted", and nothing is kept.
+  options.Progress = [](double f) { return f < 0.7; };
+  HarmonicCoordinates stopped;
+  EXPECT_EQ(stopped.Build(cube.Vertices, cube.Triangles, options), "aborted");
+  EXPECT_EQ(stopped.Nodes().rows(), 0);
+  EXPECT_EQ(stopped.NumberOfCageVertices(), 0);
+}

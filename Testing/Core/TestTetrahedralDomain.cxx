@@ -201,3 +201,32 @@ TEST(TetrahedralDomain, HarmonicWeightsMatchHarmonicCoordinates)
   EXPECT_LT((w * cage - nodes).cwiseAbs().maxCoeff(), 1e-9);
 }
 } // namespace
+
+TEST(TetrahedralDomain, TheCallerCanStopTetGensRefinementAndOtherwiseGetsTheSameMesh)
+{
+  // Fine enough that TetGen refines for longer than the 0.2 s between checks.
+  Eigen::MatrixX3d v;
+  Eigen::MatrixX3i f;
+  UVSphere(32, 20, v, f);
+  const Eigen::MatrixX3d none(0, 3);
+  deform::TetrahedralDomainOptions options;
+  options.EdgeLength = 0.02;
+  deform::TetrahedralDomain plain;
+  ASSERT_EQ(deform::TetrahedralizeClosedSurface(v, f, none, options, plain), "");
+
+  int asked = 0;
+  options.KeepGoing = [&asked]()
+  {
+    ++asked;
+    return true;
+  };
+  deform::TetrahedralDomain checked;
+  ASSERT_EQ(deform::TetrahedralizeClosedSurface(v, f, none, options, checked), "");
+  EXPECT_GT(asked, 1); // during the refinement, not only once at the end
+  EXPECT_EQ(checked.Tets, plain.Tets); // the check answers "suitable": the same mesh
+  EXPECT_EQ(checked.Nodes, plain.Nodes);
+
+  options.KeepGoing = []() { return false; };
+  deform::TetrahedralDomain stopped;
+  EXPECT_EQ(deform::TetrahedralizeClosedSurface(v, f, none, options, stopped), "aborted");
+}
