@@ -483,7 +483,7 @@ std::string vtkCageDeformation::Bind(vtkPointSet* input, vtkDataObject* rest)
       const std::string problem = harmonic->Build(I.Rest, I.Triangles, options);
       if (problem == "aborted")
       {
-        return std::string(); // the base class sees the abort: an empty output, no error
+        return problem; // the base class's abort sentinel: an empty output, no error
       }
       if (!problem.empty())
       {

@@ -1389,7 +1389,7 @@ bool vtkDeformationFilter::BindBlock(const Block& block, vtkPointSet* input, vtk
     // A failed or aborted bind may leave the method's shared state half made: bind every
     // block again next time. Aborted: an empty output, without an error.
     I.Slots.clear();
-    if (problem.empty())
+    if (problem.empty() || problem == "aborted")
     {
       block.Output->Initialize();
     }

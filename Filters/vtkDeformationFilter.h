@@ -269,7 +269,8 @@ protected:
 
   /**
    * Precompute whatever depends on the input geometry and the rest control (null for a
-   * method without control ports). Return "" or a message.
+   * method without control ports). Return "" or a message; "aborted" when it stopped on
+   * CheckAbort() (an empty output, no error).
    */
   virtual std::string Bind(vtkPointSet* input, vtkDataObject* rest);
 

@@ -38,9 +38,10 @@ public:
     double EdgeLength = 1.0 / 24.0;
     /// TetGen's radius-edge quality bound (-q).
     double RadiusEdgeRatio = 1.5;
-    /// Called with the fraction done (0 to 1) between the steps (TetGen's meshing is one
-    /// step, silent) and after each cage vertex's solve; returning false stops the build,
-    /// which then returns "aborted" and leaves *this empty. Empty: not called.
+    /// Called with the fraction done (0 to 1) between the steps, during TetGen's refinement
+    /// (see detail::RunTetGen) and after each cage vertex's solve; returning false stops
+    /// the build, which then returns "aborted" and leaves *this empty. The sparse
+    /// factorisation between 0.45 and 0.6 is silent. Empty: not called.
     std::function<bool(double)> Progress;
   };
 

@@ -273,7 +273,8 @@ std::string RunTetGen(const std::string& switches, tetgenio& in, tetgenio& out,
   }
   KeepGoing = &keepGoing;
   CallsSinceClock = 0;
-  LastCheck = std::chrono::steady_clock::now();
+  // The first check comes after the first 1024 refinement calls, the later ones 0.2 s apart.
+  LastCheck = std::chrono::steady_clock::now() - std::chrono::seconds(1);
   in.tetunsuitable = CheckBetweenTetrahedra;
   std::string result;
   try

@@ -69,12 +69,15 @@ std::string RunTetGen(const std::string& switches, tetgenio& in, tetgenio& out,
   const std::string& what = "the cage");
 
 /**
- * The same, calling `keepGoing` at most every 0.2 s while TetGen refines the mesh (from its
- * per-tetrahedron quality test, tetgenio::tetunsuitable, which answers "suitable" so the
- * mesh is unchanged); when it returns false the meshing stops and "aborted" is returned.
- * TetGen's own meshing before the refinement (the Delaunay tetrahedralisation and the
- * boundary recovery) has no such hook. Stopping leaks some of TetGen 1.5's work arrays,
- * which its mesher frees only at the end of each step (Utilities/lsan.supp).
+ * The same, calling `keepGoing` during TetGen's Delaunay refinement (after its first 1024
+ * quality checks, then at most every 0.2 s), from tetgenio::tetunsuitable: TetGen calls it
+ * for the tetrahedra that pass its own volume and quality tests, and the answer is always
+ * "suitable", so the mesh is unchanged. When keepGoing returns false the meshing stops and
+ * "aborted" is returned; keepGoing is asked once more at the end. The steps before and
+ * after the refinement (the Delaunay tetrahedralisation, the boundary recovery, the
+ * splitting of encroached segments and faces, the -o/ optimisation) have no such hook.
+ * Stopping leaks some of TetGen 1.5's work arrays, which its refinement frees only at its
+ * end (Utilities/lsan.supp).
  */
 std::string RunTetGen(const std::string& switches, tetgenio& in, tetgenio& out,
   const std::string& what, const std::function<bool()>& keepGoing);

@@ -34,8 +34,9 @@ struct TetrahedralDomainOptions
   double EdgeLength = 1.0 / 20.0;
   /// TetGen's radius-edge quality bound (-q), at least 1.1.
   double RadiusEdgeRatio = 1.5;
-  /// Called at most every 0.2 s while TetGen refines the mesh; returning false stops it
-  /// (TetrahedralizeClosedSurface then returns "aborted"). Empty: not called.
+  /// Called during TetGen's quality refinement (see detail::RunTetGen); returning false
+  /// stops it, and TetrahedralizeClosedSurface or TetrahedralizeConvexHull then returns
+  /// "aborted". Empty: not called.
   std::function<bool()> KeepGoing;
 };
 

@@ -6,7 +6,7 @@ from the request to Update() returning. The goal is at most 1 s between events a
 from a request to the stop.
 
 Usage: PYTHONPATH=build/lib/python3/dist-packages python3 Testing/Benchmarks/abort_latency.py \
-         [SKINNING_EDGE=0.08] [HARMONIC_EDGE=0.02] [RBF_CENTRES=4000] [skinning,harmonic,cage,rbf]
+         [SKINNING_EDGE=0.02] [HARMONIC_EDGE=0.01] [RBF_CENTRES=6000] [skinning,harmonic,cage,rbf]
 """
 import sys
 import time

@@ -204,7 +204,8 @@ TEST(TetrahedralDomain, HarmonicWeightsMatchHarmonicCoordinates)
 
 TEST(TetrahedralDomain, TheCallerCanStopTetGensRefinementAndOtherwiseGetsTheSameMesh)
 {
-  // Fine enough that TetGen refines for longer than the 0.2 s between checks.
+  // Fine enough that TetGen refines for longer than the 0.2 s between checks (the first
+  // check comes after 1024 refinement calls, whatever the time).
   Eigen::MatrixX3d v;
   Eigen::MatrixX3i f;
   UVSphere(32, 20, v, f);
@@ -226,7 +227,15 @@ TEST(TetrahedralDomain, TheCallerCanStopTetGensRefinementAndOtherwiseGetsTheSame
   EXPECT_EQ(checked.Tets, plain.Tets); // the check answers "suitable": the same mesh
   EXPECT_EQ(checked.Nodes, plain.Nodes);
 
-  options.KeepGoing = []() { return false; };
+  // Stopped from inside the refinement: asked once there (the exception) and once at the
+  // end; a hook that never ran would be asked once.
+  int stops = 0;
+  options.KeepGoing = [&stops]()
+  {
+    ++stops;
+    return false;
+  };
   deform::TetrahedralDomain stopped;
   EXPECT_EQ(deform::TetrahedralizeClosedSurface(v, f, none, options, stopped), "aborted");
+  EXPECT_EQ(stops, 2);
 }

@@ -7,6 +7,7 @@
 // Every test is skipped in a build without TetGen.
 #include "CageTestUtilities.h"
 #include "DeformTestUtilities.h"
+#include "vtkCallbackCommand.h"
 #include "vtkCageDeformation.h"
 
 #include "vtkCellArray.h"
@@ -579,4 +580,66 @@ TEST(HarmonicCageFilter, CompositeInputFollowsTheCage)
     EXPECT_LT(MaxError(outB, Apply(b, map)), 1e-6 * size);
   }
   EXPECT_TRUE(d.Messages->Errors.empty());
+}
+
+// Aborted during the harmonic bind (as the GUI's abort button is read, on a progress
+// event): an empty output, no message, nothing kept; the next update binds and deforms.
+TEST(HarmonicCageFilter, AbortDuringTheBindEmptiesTheOutputWithoutAnErrorAndTheNextUpdateBinds)
+{
+  if (!vtkCageDeformation::HasHarmonicCoordinates()) GTEST_SKIP() << "built without TetGen";
+  auto rest = Cube();
+  auto input = PointCloud(InCube(200, 0.97, 1));
+  auto moved = vtkSmartPointer<vtkPolyData>::New();
+  moved->DeepCopy(rest);
+  for (vtkIdType i = 0; i < moved->GetNumberOfPoints(); ++i)
+  {
+    double x[3];
+    rest->GetPoint(i, x);
+    const Eigen::Vector3d y = Affine(Eigen::Vector3d(x[0], x[1], x[2]));
+    moved->GetPoints()->SetPoint(i, y.data());
+  }
+  Deformer d(input, rest, moved, 1.0 / 16.0);
+  struct State
+  {
+    vtkCageDeformation* Filter;
+    bool Abort = true;
+    int Events = 0;
+  } state{ d.Filter };
+  vtkNew<vtkCallbackCommand> onProgress;
+  onProgress->SetClientData(&state);
+  onProgress->SetCallback([](vtkObject*, unsigned long, void* data, void*) {
+    auto* s = static_cast<State*>(data);
+    const char* text = s->Filter->GetProgressText();
+    if (text && std::string(text) == "Binding" && ++s->Events == 3 && s->Abort)
+    {
+      s->Filter->SetAbortExecute(1);
+    }
+  });
+  d.Filter->AddObserver(vtkCommand::ProgressEvent, onProgress);
+  EXPECT_EQ(d.Update()->GetNumberOfPoints(), 0);
+  EXPECT_TRUE(d.Messages->Errors.empty());
+  EXPECT_TRUE(d.Messages->Warnings.empty());
+  // The bind reported, and stopped at the request: the build's later steps and its solves
+  // (one progress each, below) did not run.
+  EXPECT_GE(state.Events, 3);
+  EXPECT_LE(state.Events, 5);
+
+  state.Abort = false;
+  state.Events = 0;
+  d.Filter->SetAbortExecute(0);
+  d.Filter->Modified();
+  vtkPointSet* out = d.Update();
+  ASSERT_EQ(out->GetNumberOfPoints(), input->GetNumberOfPoints());
+  double worst = 0.0;
+  for (vtkIdType i = 0; i < input->GetNumberOfPoints(); ++i)
+  {
+    double x[3], y[3];
+    input->GetPoint(i, x);
+    out->GetPoint(i, y);
+    worst = std::max(worst, (Affine(Eigen::Vector3d(x[0], x[1], x[2])) -
+                              Eigen::Vector3d(y[0], y[1], y[2])).norm());
+  }
+  EXPECT_LT(worst, 1e-6 * Diagonal(rest)); // the affine map, reproduced (test 2's bound)
+  EXPECT_TRUE(d.Messages->Errors.empty());
+  EXPECT_GT(state.Events, 12); // a whole bind: the steps and the 8 cage vertices' solves
 }
