@@ -1,5 +1,7 @@
 #include "vtkRBFDeformation.h"
 
+#include "DeformArrayNames.h"
+
 #include "CageGeometry.h"
 
 #include "GreedyRBFInterpolant.h"
@@ -134,12 +136,7 @@ void vtkRBFDeformation::SetSmoothing(double lambda)
 
 void vtkRBFDeformation::SetDisplacementArray(const char* name)
 {
-  // ParaView's array list sends "None" for no array.
-  std::string value = name ? name : "";
-  if (value == "None")
-  {
-    value.clear();
-  }
+  const std::string value = deform::ArrayNameOrNone(name);
   if (value != this->DisplacementArray)
   {
     this->DisplacementArray = value;
@@ -203,11 +200,7 @@ void vtkRBFDeformation::SetHandleTransform(double m00, double m01, double m02, d
 
 void vtkRBFDeformation::SetConstraintDisplacementArray(const char* name)
 {
-  std::string value = name ? name : "";
-  if (value == "None")
-  {
-    value.clear();
-  }
+  const std::string value = deform::ArrayNameOrNone(name);
   if (value != this->ConstraintDisplacementArray)
   {
     this->ConstraintDisplacementArray = value;
@@ -217,11 +210,7 @@ void vtkRBFDeformation::SetConstraintDisplacementArray(const char* name)
 
 void vtkRBFDeformation::SetConstraintArray(const char* name)
 {
-  std::string value = name ? name : "";
-  if (value == "None")
-  {
-    value.clear();
-  }
+  const std::string value = deform::ArrayNameOrNone(name);
   if (value != this->ConstraintArray)
   {
     this->ConstraintArray = value;

@@ -1,5 +1,7 @@
 #include "vtkSkeletonPose.h"
 
+#include "DeformArrayNames.h"
+
 #include "Skinning.h"
 
 #include "vtkCellArray.h"
@@ -78,11 +80,7 @@ vtkSkeletonPose::vtkSkeletonPose()
 
 void vtkSkeletonPose::SetRotationArrayName(const char* name)
 {
-  std::string value = name ? name : "";
-  if (value == "None")
-  {
-    value.clear();
-  }
+  const std::string value = deform::ArrayNameOrNone(name);
   if (value != this->RotationArrayName)
   {
     this->RotationArrayName = value;

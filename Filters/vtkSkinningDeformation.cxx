@@ -1,5 +1,7 @@
 #include "vtkSkinningDeformation.h"
 
+#include "DeformArrayNames.h"
+
 #include "DeformSkinningHandles.h"
 #include "Skinning.h"
 
@@ -62,12 +64,6 @@ struct vtkSkinningDeformation::Internals
 
 namespace
 {
-std::string SetName(const char* name)
-{
-  std::string value = name ? name : "";
-  return value == "None" ? std::string() : value;
-}
-
 Eigen::Vector3d Point(vtkPointSet* ps, vtkIdType id)
 {
   double x[3];
@@ -107,7 +103,7 @@ vtkSkinningDeformation::~vtkSkinningDeformation()
 
 void vtkSkinningDeformation::SetWeightsArrayName(const char* name)
 {
-  const std::string value = SetName(name);
+  const std::string value = deform::ArrayNameOrNone(name);
   if (value != this->WeightsArrayName)
   {
     this->WeightsArrayName = value;
@@ -117,7 +113,7 @@ void vtkSkinningDeformation::SetWeightsArrayName(const char* name)
 
 void vtkSkinningDeformation::SetBlendArrayName(const char* name)
 {
-  const std::string value = SetName(name);
+  const std::string value = deform::ArrayNameOrNone(name);
   if (value != this->BlendArrayName)
   {
     this->BlendArrayName = value;

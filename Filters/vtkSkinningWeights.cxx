@@ -1,6 +1,8 @@
 // Skinning weights as point data (see the header).
 #include "vtkSkinningWeights.h"
 
+#include "DeformArrayNames.h"
+
 #include "CageGeometry.h"
 #include "DeformEigenAdapters.h"
 #include "DeformParallel.h"
@@ -51,8 +53,7 @@ vtkStandardNewMacro(vtkSkinningWeights);
 
 void vtkSkinningWeights::SetRegionArrayName(const char* name)
 {
-  // ParaView's array list sends "None" for no array.
-  const std::string value = name && std::string(name) != "None" ? name : "";
+  const std::string value = deform::ArrayNameOrNone(name);
   if (value != this->RegionArrayName)
   {
     this->RegionArrayName = value;

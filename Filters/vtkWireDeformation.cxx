@@ -1,5 +1,7 @@
 #include "vtkWireDeformation.h"
 
+#include "DeformArrayNames.h"
+
 #include "DeformCellUtilities.h"
 #include "DeformEigenAdapters.h"
 #include "WireDeformation.h"
@@ -119,12 +121,7 @@ void vtkWireDeformation::SetFalloff(int falloff)
 
 void vtkWireDeformation::SetTwistArrayName(const char* name)
 {
-  // ParaView's array list sends "None" for no array.
-  std::string value = name ? name : "";
-  if (value == "None")
-  {
-    value.clear();
-  }
+  const std::string value = deform::ArrayNameOrNone(name);
   if (value != this->TwistArrayName)
   {
     this->TwistArrayName = value;
