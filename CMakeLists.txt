@@ -21,6 +21,7 @@ set(CMAKE_INSTALL_RPATH "$ORIGIN;$ORIGIN/../../..")
 option(DEFORM_BUILD_PLUGIN "Build the ParaView plugin and the Python package" ON)
 option(DEFORM_USE_TETGEN "Build harmonic cage coordinates, which need TetGen (AGPL-3.0)" ON)
 option(DEFORM_USE_CGAL "Build the Cage Builder (automatic cages), which needs CGAL (GPL-3.0-or-later)" ON)
+option(DEFORM_ENABLE_SIMD "Use the hand-written x86-64 SIMD paths (AVX2/FMA, chosen at run time) where the compiler supports them; OFF: the portable code only" ON)
 option(DEFORM_ENABLE_SANITIZERS "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 include(CTest)
 

@@ -23,7 +23,7 @@ namespace deform
  * the lattice in the messages ("the lattice (port 1)"). Returns "" or a message.
  */
 inline std::string ReadLatticeFrame(
-  vtkStructuredGrid* grid, const std::string& what, LatticeParameters& p)
+  vtkStructuredGrid* grid, const std::string& what, LatticeOptions& p)
 {
   int dims[3];
   grid->GetDimensions(dims);
@@ -70,7 +70,7 @@ inline std::string ReadLatticeFrame(
  * B-spline degrees; border 0 extrapolated, 1 zero; outside 0 unchanged, 1 continued) into p.
  */
 inline void SetLatticeBasis(
-  const int basis[3], const int degree[3], int border, int outside, LatticeParameters& p)
+  const int basis[3], const int degree[3], int border, int outside, LatticeOptions& p)
 {
   for (int c = 0; c < 3; ++c)
   {

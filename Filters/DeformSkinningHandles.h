@@ -15,6 +15,7 @@
 #ifndef DeformSkinningHandles_h
 #define DeformSkinningHandles_h
 
+#include "DeformCellUtilities.h"
 #include "vtkCellArray.h"
 #include "vtkDataArray.h"
 #include "vtkIdList.h"
@@ -112,10 +113,9 @@ inline std::string ExtractSkinningHandles(
     {
       cagePoints.insert(ids->GetId(k));
     }
-    for (vtkIdType k = 1; k + 1 < n; ++k)
-    {
-      out.CageTriangles.push_back({ ids->GetId(0), ids->GetId(k), ids->GetId(k + 1) });
-    }
+    deform::FanTriangles(n, ids->GetPointer(0), [&out](vtkIdType a, vtkIdType b, vtkIdType c) {
+      out.CageTriangles.push_back({ a, b, c });
+    });
   }
 
   std::set<vtkIdType> pointHandles;

@@ -1,5 +1,7 @@
 #include "vtkCageBuilder.h"
 
+#include "DeformCellUtilities.h"
+
 #ifdef DEFORM_HAS_CGAL
 #include "CageBuilder.h"
 #include "DeformEigenAdapters.h"
@@ -69,10 +71,9 @@ Eigen::MatrixX3i InputTriangles(vtkPointSet* input)
 {
   std::vector<int> t;
   auto fan = [&t](vtkIdType n, const vtkIdType* ids) {
-    for (vtkIdType k = 1; k + 1 < n; ++k)
-    {
-      t.insert(t.end(), { int(ids[0]), int(ids[k]), int(ids[k + 1]) });
-    }
+    deform::FanTriangles(n, ids, [&t](vtkIdType a, vtkIdType b, vtkIdType c) {
+      t.insert(t.end(), { int(a), int(b), int(c) });
+    });
   };
   if (auto* poly = vtkPolyData::SafeDownCast(input))
   {

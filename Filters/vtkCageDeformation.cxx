@@ -189,26 +189,7 @@ namespace
 // The cage's polygons, fan-triangulated (cages are made of convex polygons).
 Eigen::MatrixX3i Triangulate(vtkPolyData* cage)
 {
-  std::vector<Eigen::Vector3i> triangles;
-  vtkCellArray* polys = cage->GetPolys();
-  vtkNew<vtkIdList> cell;
-  for (vtkIdType c = 0; c < polys->GetNumberOfCells(); ++c)
-  {
-    polys->GetCellAtId(c, cell);
-    const vtkIdType npts = cell->GetNumberOfIds();
-    const vtkIdType* ids = cell->GetPointer(0);
-    for (vtkIdType k = 1; k + 1 < npts; ++k)
-    {
-      triangles.emplace_back(
-        static_cast<int>(ids[0]), static_cast<int>(ids[k]), static_cast<int>(ids[k + 1]));
-    }
-  }
-  Eigen::MatrixX3i F(static_cast<Eigen::Index>(triangles.size()), 3);
-  for (std::size_t t = 0; t < triangles.size(); ++t)
-  {
-    F.row(static_cast<Eigen::Index>(t)) = triangles[t].transpose();
-  }
-  return F;
+  return deform::FanTriangulation(cage->GetPolys());
 }
 
 } // namespace
@@ -328,27 +309,14 @@ std::string vtkCageDeformation::ValidateControl(vtkDataObject* rest, vtkDataObje
     return msg.str();
   }
   // Closed and manifold: every edge is shared by exactly two triangles.
-  std::map<std::pair<int, int>, int> edges;
-  for (Eigen::Index t = 0; t < F.rows(); ++t)
-  {
-    for (int i = 0; i < 3; ++i)
-    {
-      const int a = F(t, i), b = F(t, (i + 1) % 3);
-      ++edges[std::make_pair(std::min(a, b), std::max(a, b))];
-    }
-  }
-  vtkIdType boundary = 0, nonManifold = 0;
-  for (const auto& e : edges)
-  {
-    boundary += e.second == 1 ? 1 : 0;
-    nonManifold += e.second > 2 ? 1 : 0;
-  }
-  if (boundary > 0 || nonManifold > 0)
+  const deform::NonManifoldEdges open = deform::CountNonManifoldEdges(F);
+  if (open.Boundary > 0 || open.NonManifold > 0)
   {
     msg << this->GetClassName() << ": the cage (port 1) must be a closed, manifold surface, "
-        << "but it has " << boundary << " boundary edges and " << nonManifold
-        << " edges shared by more than two faces; close it (for example with Fill Holes) "
-        << "or build a cage around the shape.";
+        << "but it has " << open.Boundary << " boundary edges and " << open.NonManifold
+        << " edges shared by more than two faces (the first: points " << open.FirstU
+        << " and " << open.FirstV << ", in " << open.FirstCount << " faces); close it "
+        << "(for example with Fill Holes) or build a cage around the shape.";
     return msg.str();
   }
   const Eigen::Index inconsistent = deform::CountInconsistentEdges(F);
@@ -472,7 +440,7 @@ std::string vtkCageDeformation::Bind(vtkPointSet* input, vtkDataObject* rest)
     {
       I.Harmonic.reset();
       auto harmonic = std::make_unique<deform::HarmonicCoordinates>();
-      deform::HarmonicCoordinates::Options options;
+      deform::HarmonicCoordinatesOptions options;
       options.EdgeLength = this->HarmonicEdgeLength;
       options.Progress = [this](double fraction)
       {

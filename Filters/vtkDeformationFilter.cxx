@@ -3,6 +3,7 @@
 #include "DeformFingerprint.h"
 #include "DeformCellQuality.h"
 #include "DeformParallel.h"
+#include "DeformThreads.h"
 
 #include "vtkArrayDispatch.h"
 #include "vtkCellData.h"
@@ -362,27 +363,9 @@ struct vtkDeformationFilter::Internals
 };
 
 //------------------------------------------------------------------------------
-void vtkDeformationFilter::UseParallelBackend()
-{
-  static std::once_flag once;
-  std::call_once(once, [] {
-    const char* requested = std::getenv("VTK_SMP_BACKEND_IN_USE");
-    if (requested && *requested)
-    {
-      return; // the user chose a backend
-    }
-    if (std::string(vtkSMPTools::GetBackend()) == "Sequential")
-    {
-      vtkSMPTools::SetBackend("STDThread");
-    }
-  });
-}
-
-//------------------------------------------------------------------------------
 vtkDeformationFilter::vtkDeformationFilter()
   : Internal(new Internals)
 {
-  vtkDeformationFilter::UseParallelBackend();
   this->SetNumberOfInputPorts(1);
   this->SetNumberOfOutputPorts(1);
   this->SetController(vtkMultiProcessController::GetGlobalController());
@@ -1082,6 +1065,17 @@ vtkIdType PointsOf(vtkDataSet* ds)
 } // namespace
 
 int vtkDeformationFilter::RequestData(
+  vtkInformation* request, vtkInformationVector** inputVector, vtkInformationVector* outputVector)
+{
+  // Every core for Deform's loops, the process's vtkSMPTools set-up left as it was.
+  int result = 0;
+  deform::WithDeformThreads(
+    [&] { result = this->ExecuteData(request, inputVector, outputVector); });
+  return result;
+}
+
+//------------------------------------------------------------------------------
+int vtkDeformationFilter::ExecuteData(
   vtkInformation*, vtkInformationVector** inputVector, vtkInformationVector* outputVector)
 {
   vtkDataObject* inputObject = vtkDataObject::GetData(inputVector[0], 0);

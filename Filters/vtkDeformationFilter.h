@@ -43,9 +43,11 @@
  *   keeps one binding for all blocks. Empty leaves pass through untouched. An error in
  *   one block names it (flat index and name) and empties the whole output.
  * - Threads. Evaluation runs in vtkSMPTools loops. Debian's VTK defaults vtkSMPTools to
- *   its Sequential backend; unless VTK_SMP_BACKEND_IN_USE is set, the first Deform filter
- *   created switches it to STDThread, so every core is used in ParaView, pvpython,
- *   pvbatch and plain Python alike.
+ *   its Sequential backend; unless VTK_SMP_BACKEND_IN_USE is set, each execution runs in
+ *   a vtkSMPTools::LocalScope with the STDThread backend (and the caller's thread count:
+ *   vtkSMPTools::Initialize, VTK_SMP_MAX_THREADS, or every core), so every core is used in
+ *   ParaView, pvpython, pvbatch and plain Python alike, and the process's backend, which
+ *   other VTK filters use, is left as it was.
  * - Progress and abort: UpdateProgress between chunks of work; CheckAbort is honoured.
  * - Errors: one vtkErrorMacro line saying what is wrong and how to fix it, then an empty
  *   output. The input is never modified.
@@ -215,12 +217,6 @@ public:
    * Number of control ports (0, or 2: rest and deformed).
    */
   int GetNumberOfControlPorts() { return this->GetNumberOfInputPorts() - 1; }
-
-  /**
-   * Switch vtkSMPTools to a parallel backend if it is on Sequential and the user did not
-   * choose one with VTK_SMP_BACKEND_IN_USE. Called once by every constructor.
-   */
-  static void UseParallelBackend();
 
   /**
    * Bind-time modification time: the latest change of a binding parameter.
@@ -411,6 +407,9 @@ private:
   Internals* Internal;
 
   struct Block;
+
+  // RequestData inside Deform's thread scope (deform::WithDeformThreads).
+  int ExecuteData(vtkInformation*, vtkInformationVector**, vtkInformationVector*);
 
   // Steps of RequestData.
   std::string CheckControl(vtkDataObject* rest, vtkDataObject* deformed);

@@ -16,11 +16,11 @@ struct vtkGlobalDeformation::Internals
 
 namespace
 {
-deform::GlobalDeformationParameters MakeParameters(int mode, const double origin[3],
+deform::GlobalDeformationOptions MakeParameters(int mode, const double origin[3],
   const double axis[3], const double bendDirection[3], double rate, bool limit,
   const double range[2])
 {
-  deform::GlobalDeformationParameters p;
+  deform::GlobalDeformationOptions p;
   p.Mode = static_cast<deform::GlobalDeformationMode>(mode);
   p.Origin = Eigen::Vector3d(origin[0], origin[1], origin[2]);
   p.Axis = Eigen::Vector3d(axis[0], axis[1], axis[2]);

@@ -256,7 +256,7 @@ int vtkLatticeBuilder::RequestData(
     }
   }
 
-  deform::LatticeParameters p;
+  deform::LatticeOptions p;
   p.Dimensions = { { this->Resolution[0], this->Resolution[1], this->Resolution[2] } };
   if (this->UseBox)
   {

@@ -18,7 +18,7 @@ vtkStandardNewMacro(vtkLatticeDeformation);
 struct vtkLatticeDeformation::Internals
 {
   std::unique_ptr<deform::LatticeDeformation> Lattice;
-  deform::LatticeParameters Frame; // the rest lattice's, read by ValidateControl
+  deform::LatticeOptions Frame; // the rest lattice's, read by ValidateControl
   Eigen::MatrixX3d Displacement; // N x 3, P' - P
 };
 
@@ -92,7 +92,7 @@ std::string vtkLatticeDeformation::PrepareEvaluation(vtkDataObject* rest, vtkDat
 {
   // Building the lattice is a few 3x3 operations: done at every execution (on the frame
   // ValidateControl read), so that the basis settings need no rebinding.
-  deform::LatticeParameters p = this->Internal->Frame;
+  deform::LatticeOptions p = this->Internal->Frame;
   deform::SetLatticeBasis(this->Basis, this->Degree, this->BSplineBorder, this->OutsidePolicy, p);
   const std::string problem = deform::LatticeDeformation::Validate(p);
   if (!problem.empty())

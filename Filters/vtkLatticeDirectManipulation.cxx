@@ -120,7 +120,7 @@ int vtkLatticeDirectManipulation::RequestData(
     return 1;
   }
 
-  deform::LatticeParameters p;
+  deform::LatticeOptions p;
   deform::SetLatticeBasis(this->Basis, this->Degree, this->BSplineBorder, this->OutsidePolicy, p);
   std::string problem = deform::ReadLatticeFrame(rest, "The rest lattice (port 0)", p);
   if (problem.empty())

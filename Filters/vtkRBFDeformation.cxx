@@ -56,9 +56,9 @@ struct vtkRBFDeformation::Internals
 
 namespace
 {
-deform::RBFParameters MakeParameters(int kernel, double shape, double radius, double smoothing)
+deform::RBFOptions MakeParameters(int kernel, double shape, double radius, double smoothing)
 {
-  deform::RBFParameters p;
+  deform::RBFOptions p;
   p.Kernel = static_cast<deform::RBFKernel>(kernel);
   p.ShapeParameter = shape;
   p.SupportRadius = radius;
@@ -70,7 +70,7 @@ deform::RBFParameters MakeParameters(int kernel, double shape, double radius, do
 // inverse length) is multiplied by it, the support radius divided, and the smoothing
 // divided by scale^h for the kernels homogeneous of degree h (r^3, r, r^2 log r: the
 // kernel matrix is divided by scale^h, so the same regularised solution needs that).
-deform::RBFParameters FrameParameters(deform::RBFParameters p, double scale)
+deform::RBFOptions FrameParameters(deform::RBFOptions p, double scale)
 {
   p.ShapeParameter *= scale;
   p.SupportRadius /= scale;

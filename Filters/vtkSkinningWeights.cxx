@@ -6,6 +6,7 @@
 #include "CageGeometry.h"
 #include "DeformEigenAdapters.h"
 #include "DeformParallel.h"
+#include "DeformThreads.h"
 #include "DeformSkinningHandles.h"
 #include "SkinningWeights.h"
 #include "TetrahedralFEM.h"
@@ -19,6 +20,7 @@
 
 #include "vtkCell.h"
 #include "vtkCellArray.h"
+#include "vtkSMPTools.h"
 #include "vtkCompositeDataIterator.h"
 #include "vtkCompositeDataSet.h"
 #include "vtkMultiProcessController.h"
@@ -560,6 +562,17 @@ int vtkSkinningWeights::RequestDataObject(
 
 //------------------------------------------------------------------------------
 int vtkSkinningWeights::RequestData(
+  vtkInformation* request, vtkInformationVector** inputVector, vtkInformationVector* outputVector)
+{
+  // The solve's threads follow vtkSMPTools' thread count, the process's set-up left alone.
+  int result = 0;
+  deform::WithDeformThreads(
+    [&] { result = this->ExecuteData(request, inputVector, outputVector); });
+  return result;
+}
+
+//------------------------------------------------------------------------------
+int vtkSkinningWeights::ExecuteData(
   vtkInformation*, vtkInformationVector** inputVector, vtkInformationVector* outputVector)
 {
   vtkDataObject* input = vtkDataObject::GetData(inputVector[0], 0);
@@ -1155,6 +1168,8 @@ std::string vtkSkinningWeights::ComputeWeights(
   solveOptions.Method = static_cast<deform::SkinningWeightMethod>(this->Method);
   solveOptions.Tolerance = this->Tolerance;
   solveOptions.MaximumIterations = this->MaximumIterations;
+  // VTK's thread settings (vtkSMPTools::Initialize, VTK_SMP_MAX_THREADS), not every core.
+  solveOptions.Threads = vtkSMPTools::GetEstimatedNumberOfThreads();
   solveOptions.Progress = [this](double f)
   {
     this->UpdateProgress(0.2 + 0.7 * f);

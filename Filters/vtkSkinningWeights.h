@@ -186,6 +186,9 @@ protected:
    */
   std::string ComputeWeights(vtkPointSet* input, vtkPolyData* handles, vtkFieldData* result);
 
+  // RequestData inside Deform's thread scope (deform::WithDeformThreads).
+  int ExecuteData(vtkInformation*, vtkInformationVector**, vtkInformationVector*);
+
   int Method = BOUNDED_BIHARMONIC;
   std::string RegionArrayName;
   int RegionAssociation = POINTS;

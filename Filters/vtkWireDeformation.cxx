@@ -337,7 +337,7 @@ std::string vtkWireDeformation::PrepareEvaluation(vtkDataObject* rest, vtkDataOb
   auto* wires = deformed ? vtkPolyData::SafeDownCast(deformed) : curves;
   Internals& I = *this->Internal;
   const vtkIdType nw = curves->GetNumberOfLines();
-  std::vector<deform::WireParameters> parameters(nw);
+  std::vector<deform::WireOptions> parameters(nw);
   for (vtkIdType c = 0; c < nw; ++c)
   {
     parameters[c].Scale =

@@ -15,6 +15,8 @@ packages=(
   libx11-dev libgl-dev zlib1g-dev
   # Build tools and the math core
   cmake ninja-build g++ libeigen3-dev libgtest-dev
+  # The portable CI build (Clang, no SIMD paths)
+  clang
   # LAPACK for the dense RBF fit (OpenBLAS: blocked and threaded)
   libopenblas-dev
   # The Cage Builder wraps and simplifies with CGAL (optional, GPL-3.0-or-later)

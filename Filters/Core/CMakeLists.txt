@@ -31,8 +31,10 @@ set(headers
   TetrahedralFEM.h
   VectorMath.h
   WireDeformation.h)
+set(private_headers
+  DeformSIMD.h)
 
-add_library(DeformCore STATIC ${sources} ${headers})
+add_library(DeformCore STATIC ${sources} ${headers} ${private_headers})
 add_library(Deform::Core ALIAS DeformCore)
 set_target_properties(DeformCore PROPERTIES
   POSITION_INDEPENDENT_CODE ON
@@ -41,11 +43,47 @@ target_compile_features(DeformCore PUBLIC cxx_std_17)
 target_include_directories(DeformCore PUBLIC
   "$<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}>"
   "$<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/Deform/Core>")
-# libmvec: glibc's vector math (VectorMath.cxx). LAPACK: the dense RBF fit's Cholesky
-# (Debian: OpenBLAS, libopenblas-dev).
+# LAPACK: the dense RBF fit's Cholesky (Debian: OpenBLAS, libopenblas-dev).
 find_package(LAPACK REQUIRED)
-target_link_libraries(DeformCore PUBLIC Eigen3::Eigen PRIVATE mvec m LAPACK::LAPACK)
-target_compile_options(DeformCore PRIVATE -Wall -Wextra)
+target_link_libraries(DeformCore PUBLIC Eigen3::Eigen PRIVATE LAPACK::LAPACK)
+# The math library, where the platform has one apart from libc.
+find_library(DEFORM_LIBM m)
+mark_as_advanced(DEFORM_LIBM)
+if (DEFORM_LIBM)
+  target_link_libraries(DeformCore PRIVATE m) # by name: the export stays relocatable
+endif ()
+# libmvec: glibc's vector math, which GCC calls from VectorMath.cxx's loops (fast-math
+# makes glibc declare the vector variants). Elsewhere those loops call the scalar functions.
+find_library(DEFORM_LIBMVEC mvec)
+mark_as_advanced(DEFORM_LIBMVEC)
+if (DEFORM_LIBMVEC)
+  target_link_libraries(DeformCore PRIVATE mvec)
+endif ()
+
+# Hand-written x86-64 SIMD (AVX2/FMA intrinsics, function multi-versioning, chosen at run time
+# by CPU), where the compiler can build it (DeformSIMD.h); the portable code otherwise.
+include(CheckCXXSourceCompiles)
+check_cxx_source_compiles([[
+#include <immintrin.h>
+__attribute__((target("avx2,fma"))) double Fused(const double* x)
+{
+  const __m256d a = _mm256_loadu_pd(x);
+  return _mm_cvtsd_f64(_mm256_castpd256_pd128(_mm256_fmadd_pd(a, a, a)));
+}
+__attribute__((target_clones("avx2", "default"))) int Cloned(int x) { return x + 1; }
+int main()
+{
+  const double x[4] = { 0, 0, 0, 0 };
+  const bool avx2 = __builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma");
+  return (avx2 ? static_cast<int>(Fused(x)) : 0) + Cloned(-1);
+}
+]] DEFORM_COMPILER_HAS_X86_SIMD)
+if (DEFORM_ENABLE_SIMD AND DEFORM_COMPILER_HAS_X86_SIMD)
+  target_compile_definitions(DeformCore PRIVATE DEFORM_X86_SIMD=1)
+endif ()
+target_compile_options(DeformCore PRIVATE -Wall -Wextra
+  # Clang names each omp simd loop it leaves scalar (no vector math library): expected.
+  $<$<CXX_COMPILER_ID:Clang>:-Wno-pass-failed>)
 # The RBF sums vectorise across query points (omp simd, no OpenMP runtime); sqrt needs no
 # errno for that.
 set_source_files_properties(RadialBasisFunctions.cxx GreedyRBFInterpolant.cxx CageGeometry.cxx Skinning.cxx PROPERTIES COMPILE_OPTIONS "-O3;-fno-math-errno;-fopenmp-simd")

@@ -2,7 +2,11 @@
 
 #include <Eigen/Geometry>
 
+#include "DeformSIMD.h"
+
+#if DEFORM_X86_SIMD
 #include <immintrin.h>
+#endif
 
 #include <algorithm>
 #include <cmath>
@@ -329,6 +333,7 @@ void WeightedSumsScalar(const T* weights, std::size_t n, std::size_t k, std::siz
   }
 }
 
+#if DEFORM_X86_SIMD
 // AVX2: 16 weights an iteration into 12 independent accumulators (4 per coordinate), which
 // hides the latency of the fused multiply-adds; the loop then runs at the speed of the loads.
 __attribute__((target("avx2,fma"))) inline __m256d Load4(const float* w)
@@ -392,21 +397,25 @@ __attribute__((target("avx2,fma"))) void WeightedSumsAVX2(const T* weights, std:
 }
 
 const bool HasAVX2 = __builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma");
+#define DEFORM_WEIGHTED_SUMS(T) (HasAVX2 ? WeightedSumsAVX2<T> : WeightedSumsScalar<T>)
+#else
+#define DEFORM_WEIGHTED_SUMS(T) WeightedSumsScalar<T>
+#endif
 } // namespace
 
 void WeightedSums(const float* weights, std::size_t n, std::size_t k, std::size_t stride,
   const double* x, const double* y, const double* z, double* out)
 {
-  (HasAVX2 ? WeightedSumsAVX2<float> : WeightedSumsScalar<float>)(weights, n, k, stride, x, y, z, out);
+  DEFORM_WEIGHTED_SUMS(float)(weights, n, k, stride, x, y, z, out);
 }
 
 void WeightedSums(const double* weights, std::size_t n, std::size_t k, std::size_t stride,
   const double* x, const double* y, const double* z, double* out)
 {
-  (HasAVX2 ? WeightedSumsAVX2<double> : WeightedSumsScalar<double>)(weights, n, k, stride, x, y, z, out);
+  DEFORM_WEIGHTED_SUMS(double)(weights, n, k, stride, x, y, z, out);
 }
 //------------------------------------------------------------------------------
-int FirstNonManifoldEdge(const Eigen::MatrixX3i& triangles, int& u, int& v)
+NonManifoldEdges CountNonManifoldEdges(const Eigen::MatrixX3i& triangles)
 {
   std::vector<std::pair<int, int>> edges;
   edges.reserve(3 * triangles.rows());
@@ -419,6 +428,7 @@ int FirstNonManifoldEdge(const Eigen::MatrixX3i& triangles, int& u, int& v)
     }
   }
   std::sort(edges.begin(), edges.end());
+  NonManifoldEdges result;
   for (std::size_t i = 0; i < edges.size();)
   {
     std::size_t j = i;
@@ -426,14 +436,30 @@ int FirstNonManifoldEdge(const Eigen::MatrixX3i& triangles, int& u, int& v)
     {
       ++j;
     }
-    if (j - i != 2)
+    const int count = static_cast<int>(j - i);
+    if (count != 2)
     {
-      u = edges[i].first;
-      v = edges[i].second;
-      return static_cast<int>(j - i);
+      (count == 1 ? result.Boundary : result.NonManifold) += 1;
+      if (result.FirstCount == 0)
+      {
+        result.FirstU = edges[i].first;
+        result.FirstV = edges[i].second;
+        result.FirstCount = count;
+      }
     }
     i = j;
   }
-  return 0;
+  return result;
+}
+
+int FirstNonManifoldEdge(const Eigen::MatrixX3i& triangles, int& u, int& v)
+{
+  const NonManifoldEdges edges = CountNonManifoldEdges(triangles);
+  if (edges.FirstCount != 0)
+  {
+    u = edges.FirstU;
+    v = edges.FirstV;
+  }
+  return edges.FirstCount;
 }
 } // namespace deform

@@ -21,10 +21,22 @@ double SignedVolume(const Eigen::MatrixX3d& vertices, const Eigen::MatrixX3i& tr
  */
 Eigen::Index CountInconsistentEdges(const Eigen::MatrixX3i& triangles);
 
+/** The undirected edges of a triangle mesh that do not belong to exactly two triangles. */
+struct NonManifoldEdges
+{
+  Eigen::Index Boundary = 0;    // edges of one triangle
+  Eigen::Index NonManifold = 0; // edges of more than two
+  int FirstU = -1, FirstV = -1; // the first such edge in ascending (u, v) order, u < v
+  int FirstCount = 0;           // its number of triangles (0: none, the mesh is closed)
+};
+
+/** Counts the edges of `triangles` (m x 3 vertex indices) not shared by exactly two. */
+NonManifoldEdges CountNonManifoldEdges(const Eigen::MatrixX3i& triangles);
+
 /**
  * The first undirected edge of `triangles` (m x 3 vertex indices) that does not belong to
  * exactly two triangles, in ascending (u, v) order: returns its count of triangles (0 when
- * the mesh is closed and manifold in that sense) and sets u < v.
+ * the mesh is closed and manifold in that sense) and sets u < v (CountNonManifoldEdges).
  */
 int FirstNonManifoldEdge(const Eigen::MatrixX3i& triangles, int& u, int& v);
 

@@ -68,7 +68,7 @@ inline double Sinc(double h)
 
 } // namespace
 
-std::string GlobalDeformation::Validate(const GlobalDeformationParameters& p)
+std::string GlobalDeformation::Validate(const GlobalDeformationOptions& p)
 {
   if (p.Mode != GlobalDeformationMode::Twist && p.Mode != GlobalDeformationMode::Bend &&
     p.Mode != GlobalDeformationMode::Taper)
@@ -121,7 +121,7 @@ std::string GlobalDeformation::Validate(const GlobalDeformationParameters& p)
   return std::string();
 }
 
-GlobalDeformation::GlobalDeformation(const GlobalDeformationParameters& p)
+GlobalDeformation::GlobalDeformation(const GlobalDeformationOptions& p)
   : Parameters(p)
 {
   assert(Validate(p).empty() && "GlobalDeformation: invalid parameters, call Validate() first");
@@ -145,7 +145,7 @@ GlobalDeformation::GlobalDeformation(const GlobalDeformationParameters& p)
   this->TMax = p.RangeMax;
 }
 
-const GlobalDeformationParameters& GlobalDeformation::GetParameters() const
+const GlobalDeformationOptions& GlobalDeformation::GetParameters() const
 {
   return this->Parameters;
 }

@@ -21,7 +21,7 @@ enum class GlobalDeformationMode
 
 /// Parameters of a global deformation. All lengths are in the units of the
 /// input points; all positions are in world coordinates.
-struct GlobalDeformationParameters
+struct GlobalDeformationOptions
 {
   /// Deformation to apply.
   GlobalDeformationMode Mode = GlobalDeformationMode::Twist;
@@ -97,13 +97,13 @@ public:
   ///   Axis, BendDirection or Rate; NaN range bounds, RangeMin == +inf or
   ///   RangeMax == -inf; a zero Axis; RangeMin > RangeMax; and in Bend mode a
   ///   zero BendDirection or one parallel to Axis (within about 1e-6 rad).
-  static std::string Validate(const GlobalDeformationParameters& p);
+  static std::string Validate(const GlobalDeformationOptions& p);
 
   /// Builds the deformation (orthonormal frame and precomputed constants).
   ///
   /// Inputs:
   ///   p  parameters; precondition: Validate(p).empty() (checked by assert)
-  explicit GlobalDeformation(const GlobalDeformationParameters& p);
+  explicit GlobalDeformation(const GlobalDeformationOptions& p);
 
   /// Maps one point.
   ///
@@ -128,13 +128,13 @@ public:
   void MapPoints(std::size_t n, const double* in, double* out, double* jacobians) const;
 
   /// Returns the parameters given to the constructor (unnormalised).
-  const GlobalDeformationParameters& GetParameters() const;
+  const GlobalDeformationOptions& GetParameters() const;
 
 private:
   template <int ModeId, bool WithJacobian>
   void Kernel(std::size_t n, const double* in, double* out, double* jacobians) const;
 
-  GlobalDeformationParameters Parameters;
+  GlobalDeformationOptions Parameters;
 
   // Precomputed constants.
   Eigen::Vector3d O; // Origin

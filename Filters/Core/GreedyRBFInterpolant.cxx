@@ -7,7 +7,7 @@
 
 namespace deform
 {
-std::string GreedyRBFInterpolant::SetNodes(const Eigen::MatrixX3d& nodes, const RBFParameters& p,
+std::string GreedyRBFInterpolant::SetNodes(const Eigen::MatrixX3d& nodes, const RBFOptions& p,
   const GreedyRBFOptions& options, const std::function<void(double)>& progress)
 {
   this->Interpolant = RBFInterpolant();

@@ -51,7 +51,7 @@ public:
    * (RBFInterpolant::CheckCentres) and, without Greedy, makes the one fit. Returns "" or a
    * message.
    */
-  std::string SetNodes(const Eigen::MatrixX3d& nodes, const RBFParameters& p,
+  std::string SetNodes(const Eigen::MatrixX3d& nodes, const RBFOptions& p,
     const GreedyRBFOptions& options, const std::function<void(double)>& progress = {});
 
   /**
@@ -104,7 +104,7 @@ private:
   std::string FitSelection(const std::function<void(double)>& progress);
 
   Eigen::MatrixX3d Nodes;
-  RBFParameters Parameters;
+  RBFOptions Parameters;
   GreedyRBFOptions Options;
   RBFInterpolant Interpolant;
   std::vector<Eigen::Index> Selected;

@@ -1,5 +1,7 @@
 #include "InverseDistanceInterpolant.h"
 
+#include "DeformSIMD.h"
+
 #include <Eigen/LU>
 #include <Eigen/SVD>
 
@@ -279,11 +281,7 @@ namespace
 {
 using Cluster = InverseDistanceInterpolant::Cluster;
 // (Inlined into each target clone below, so that they are compiled for its instructions.)
-#if defined(__GNUC__)
-#define DEFORM_IDW_INLINE __attribute__((always_inline)) inline
-#else
-#define DEFORM_IDW_INLINE inline
-#endif
+#define DEFORM_IDW_INLINE DEFORM_ALWAYS_INLINE
 constexpr int Lanes = 8; // query points summed together, so that each term vectorises
 // A cluster's term fades in between ratios t and BlendStart x t (its children fading out),
 // so that the sum has no jump where a cluster starts to count as one.
@@ -685,9 +683,10 @@ DEFORM_IDW_INLINE void SumGroup(const Tree& T, const double* X, const double* Y,
   }
 }
 
-// The instances, each compiled for AVX2 and for the baseline where GCC can (x86-64).
-#if defined(__GNUC__) && !defined(__clang__) && defined(__x86_64__)
-#define DEFORM_IDW_CLONES __attribute__((target_clones("avx2", "default")))
+// The instances, each compiled for AVX2 and for the baseline where GCC can (x86-64; Clang
+// does not inline the always_inline helpers into target clones).
+#if DEFORM_X86_SIMD && !defined(__clang__)
+#define DEFORM_IDW_CLONES DEFORM_CLONES_AVX2
 #else
 #define DEFORM_IDW_CLONES
 #endif

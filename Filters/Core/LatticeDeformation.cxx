@@ -53,7 +53,7 @@ std::string DimensionsString(const std::array<int, 3>& d)
 }
 
 // Degree of the 1D basis of one axis as a B-spline (Trilinear: 1), or -1 for Bernstein.
-int SplineDegree(const LatticeParameters& p, int axis)
+int SplineDegree(const LatticeOptions& p, int axis)
 {
   switch (p.Basis[axis])
   {
@@ -171,7 +171,7 @@ struct LatticeDeformation::AxisWeights
 };
 
 //------------------------------------------------------------------------------
-std::string LatticeDeformation::Validate(const LatticeParameters& p)
+std::string LatticeDeformation::Validate(const LatticeOptions& p)
 {
   if (!p.Origin.allFinite())
   {
@@ -230,7 +230,7 @@ std::string LatticeDeformation::Validate(const LatticeParameters& p)
 }
 
 //------------------------------------------------------------------------------
-LatticeDeformation::LatticeDeformation(const LatticeParameters& p)
+LatticeDeformation::LatticeDeformation(const LatticeOptions& p)
   : Parameters(p)
 {
   assert(Validate(p).empty());

@@ -58,10 +58,10 @@ enum class LatticeBasis
   /// B_i^l(s) = C(l, i) s^i (1 - s)^(l - i). Global support (every control point
   /// moves every inside point), interpolates the end control points, linear precision.
   Bernstein = 0,
-  /// Uniform (cardinal, centred) B-spline of degree d (1..5, LatticeParameters::Degree):
+  /// Uniform (cardinal, centred) B-spline of degree d (1..5, LatticeOptions::Degree):
   /// b_i(s) = N_d(l s - i), N_d the centred cardinal B-spline (support |x| < (d+1)/2).
   /// Nodes beyond 0..l (reached within (d-1)/2 node spacings of a face) follow
-  /// LatticeParameters::Border: by default their displacement continues the boundary's
+  /// LatticeOptions::Border: by default their displacement continues the boundary's
   /// linearly (partition of unity and linear precision everywhere); with Border Zero they
   /// have none, and the weights sum to 1 only for l s in [(d-1)/2, l - (d-1)/2]. C^(d-1); knots at the nodes (odd d) or
   /// halfway between them (even d); d+1 nodes per axis influence a point.
@@ -99,7 +99,7 @@ enum class LatticeBorder
 };
 
 /// A lattice: frame, resolution, bases and outside policy.
-struct LatticeParameters
+struct LatticeOptions
 {
   /// o, the corner of control point (0, 0, 0).
   Eigen::Vector3d Origin = Eigen::Vector3d::Zero();
@@ -185,12 +185,12 @@ public:
   /// non-finite Origin or Axes, a dimension below 2 (or above 64 on a Bernstein axis),
   /// a B-spline degree outside 1..5, an unknown basis or outside policy, or a degenerate
   /// frame: |det A| <= 1e-9 |S| |T| |U|.
-  static std::string Validate(const LatticeParameters& p);
+  static std::string Validate(const LatticeOptions& p);
 
   /// Builds the lattice. Precondition: Validate(p).empty() (checked by assert).
-  explicit LatticeDeformation(const LatticeParameters& p);
+  explicit LatticeDeformation(const LatticeOptions& p);
 
-  const LatticeParameters& GetParameters() const { return Parameters; }
+  const LatticeOptions& GetParameters() const { return Parameters; }
 
   /// N = (l+1)(m+1)(n+1).
   Eigen::Index GetNumberOfControlPoints() const;
@@ -270,7 +270,7 @@ private:
   struct AxisWeights;
   void EvaluateAxis(int axis, double s, bool clamped, AxisWeights& a) const;
 
-  LatticeParameters Parameters;
+  LatticeOptions Parameters;
   Eigen::Matrix3d InverseAxes;          // A^-1
   Eigen::Matrix3d InverseAxesTranspose; // A^-T
 };

@@ -1,5 +1,7 @@
 #include "RadialBasisFunctions.h"
 
+#include "DeformSIMD.h"
+
 #include <Eigen/QR>
 #include <Eigen/Sparse>
 #include <Eigen/LU>
@@ -162,7 +164,7 @@ double KernelSign(RBFKernel k)
 }
 
 template <typename F>
-auto WithKernel(const RBFParameters& p, F&& f)
+auto WithKernel(const RBFOptions& p, F&& f)
 {
   switch (p.Kernel)
   {
@@ -238,7 +240,7 @@ struct CentreGrid
 
 struct RBFInterpolant::Internals
 {
-  RBFParameters P;
+  RBFOptions P;
   Eigen::MatrixX3d Centres;
   Eigen::RowVector3d Mean = Eigen::RowVector3d::Zero(); // polynomial basis: (x - Mean) / Scale
   double Scale = 1.0;
@@ -269,12 +271,12 @@ struct RBFInterpolant::Internals
   bool IsSparse() const { return this->P.Kernel == RBFKernel::Wendland; }
 };
 
-double RBFValue(const RBFParameters& p, double r)
+double RBFValue(const RBFOptions& p, double r)
 {
   return WithKernel(p, [r](auto kernel) { return kernel.Phi(r); });
 }
 
-double RBFDerivativeOverR(const RBFParameters& p, double r)
+double RBFDerivativeOverR(const RBFOptions& p, double r)
 {
   return WithKernel(p, [r](auto kernel) { return kernel.DOverR(r); });
 }
@@ -313,7 +315,7 @@ RBFInterpolant::~RBFInterpolant() = default;
 RBFInterpolant::RBFInterpolant(RBFInterpolant&&) noexcept = default;
 RBFInterpolant& RBFInterpolant::operator=(RBFInterpolant&&) noexcept = default;
 
-std::string RBFInterpolant::Validate(const RBFParameters& p)
+std::string RBFInterpolant::Validate(const RBFOptions& p)
 {
   const int k = static_cast<int>(p.Kernel);
   if (k < 0 || k > static_cast<int>(RBFKernel::Wendland))
@@ -404,7 +406,7 @@ std::string RBFInterpolant::CheckCentres(const Eigen::MatrixX3d& centres, double
   return std::string();
 }
 
-std::string RBFInterpolant::Fit(const Eigen::MatrixX3d& centres, const RBFParameters& p,
+std::string RBFInterpolant::Fit(const Eigen::MatrixX3d& centres, const RBFOptions& p,
   const std::function<void(double)>& progress)
 {
   auto report = [&progress](double f) {
@@ -686,7 +688,7 @@ constexpr int Lanes = 8; // query points evaluated together, so the centre loop 
 
 // Sums the kernel terms for a block of `Lanes` points over all centres (dense kernels).
 template <bool WithJacobian, typename Kernel>
-inline __attribute__((always_inline)) void SumKernelTerms(const Kernel& kernel, std::size_t k,
+DEFORM_ALWAYS_INLINE void SumKernelTerms(const Kernel& kernel, std::size_t k,
   const double* cx, const double* cy, const double* cz, const double* wx, const double* wy,
   const double* wz, const double* __restrict X, const double* __restrict Y,
   const double* __restrict Z, double* __restrict acc)
@@ -724,7 +726,7 @@ inline __attribute__((always_inline)) void SumKernelTerms(const Kernel& kernel, 
 }
 
 #define DEFORM_RBF_SUM(NAME, KERNEL, JAC)                                                        \
-  __attribute__((target_clones("avx2", "default"))) void NAME(const KERNEL& kernel,             \
+  DEFORM_CLONES_AVX2 void NAME(const KERNEL& kernel,                                             \
     std::size_t k, const double* cx, const double* cy, const double* cz, const double* wx,     \
     const double* wy, const double* wz, const double* X, const double* Y, const double* Z,      \
     double* acc)                                                                                \

@@ -45,7 +45,7 @@ enum class RBFKernel
   Wendland = 5            // phi(r) = (1 - r/R)_+^4 (4 r/R + 1), R = SupportRadius (C^2)
 };
 
-struct RBFParameters
+struct RBFOptions
 {
   RBFKernel Kernel = RBFKernel::Triharmonic;
   double ShapeParameter = 1.0; // e, for Gaussian and InverseMultiquadric (1 / length)
@@ -56,10 +56,10 @@ struct RBFParameters
 };
 
 /** phi(r) of `kernel`. */
-double RBFValue(const RBFParameters& p, double r);
+double RBFValue(const RBFOptions& p, double r);
 
 /** phi'(r) / r of `kernel` (the gradient of phi(|x - c|) is this times (x - c)); finite at r = 0. */
-double RBFDerivativeOverR(const RBFParameters& p, double r);
+double RBFDerivativeOverR(const RBFOptions& p, double r);
 
 /**
  * Farthest point sampling: `count` row indices of `points` (n x 3), starting from row 0,
@@ -76,7 +76,7 @@ public:
   RBFInterpolant& operator=(RBFInterpolant&&) noexcept;
 
   /** "" if valid, else a message saying what is wrong and how to fix it. */
-  static std::string Validate(const RBFParameters& p);
+  static std::string Validate(const RBFOptions& p);
 
   /**
    * "" if `centres` (k x 3) can be fitted: at least 4, finite, spanning 3D, no two within
@@ -94,7 +94,7 @@ public:
    * non-finite values, or a singular system. On failure the interpolant is empty.
    * `progress`, if given, is called with the fraction done (0 to 1) between the steps.
    */
-  std::string Fit(const Eigen::MatrixX3d& centres, const RBFParameters& p,
+  std::string Fit(const Eigen::MatrixX3d& centres, const RBFOptions& p,
     const std::function<void(double)>& progress = {});
 
   /**

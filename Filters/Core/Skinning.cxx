@@ -1,5 +1,7 @@
 #include "Skinning.h"
 
+#include "DeformSIMD.h"
+
 #include <Eigen/Dense>
 #include <Eigen/SVD>
 
@@ -338,7 +340,7 @@ void SkinPoint(const SkinningTransforms& transforms, SkinningMethod method, doub
 // The point loop is compiled twice on x86-64, for AVX2 + FMA and for the baseline, and the
 // loader picks one at run time (GCC function multi-versioning): the blends are
 // multiply-adds over 8 or 12 doubles per influence.
-#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__) && !defined(__SANITIZE_ADDRESS__)
+#if DEFORM_X86_SIMD && !defined(__clang__) && !defined(__SANITIZE_ADDRESS__)
 #define DEFORM_SKINNING_CLONES __attribute__((target_clones("arch=haswell", "default")))
 #else
 #define DEFORM_SKINNING_CLONES

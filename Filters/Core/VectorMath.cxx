@@ -2,13 +2,15 @@
 // makes glibc declare its vector variants (math-vector.h); only these loops get it.
 #include "VectorMath.h"
 
+#include "DeformSIMD.h"
+
 #include <cmath>
 
 namespace deform
 {
 namespace vectormath
 {
-__attribute__((target_clones("avx2", "default"))) void Atan2(
+DEFORM_CLONES_AVX2 void Atan2(
   const double* y, const double* x, double* out, std::size_t n)
 {
 #pragma omp simd
@@ -18,7 +20,7 @@ __attribute__((target_clones("avx2", "default"))) void Atan2(
   }
 }
 
-__attribute__((target_clones("avx2", "default"))) void Atan(const double* x, double* out, std::size_t n)
+DEFORM_CLONES_AVX2 void Atan(const double* x, double* out, std::size_t n)
 {
 #pragma omp simd
   for (std::size_t i = 0; i < n; ++i)
@@ -27,7 +29,7 @@ __attribute__((target_clones("avx2", "default"))) void Atan(const double* x, dou
   }
 }
 
-__attribute__((target_clones("avx2", "default"))) void Log(const double* x, double* out, std::size_t n)
+DEFORM_CLONES_AVX2 void Log(const double* x, double* out, std::size_t n)
 {
 #pragma omp simd
   for (std::size_t i = 0; i < n; ++i)

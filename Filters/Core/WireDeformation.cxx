@@ -402,7 +402,7 @@ void WireReference::Query(const double x[3], std::vector<WireInfluence>& out) co
 
 //------------------------------------------------------------------------------
 std::string WireShape::Prepare(const WireReference& reference, const Eigen::MatrixX3d& points,
-  const std::vector<WireParameters>& parameters, const std::vector<double>& twist,
+  const std::vector<WireOptions>& parameters, const std::vector<double>& twist,
   WireRotation rotation)
 {
   if (points.rows() != reference.Points.rows())
@@ -532,7 +532,7 @@ Eigen::Vector3d WireShape::Displacement(
   const double t = influence.T;
   const double f = influence.Falloff;
   const Eigen::Index a = reference.SegmentPoints[2 * s], b = reference.SegmentPoints[2 * s + 1];
-  const WireParameters& parameters = this->Parameters[reference.SegmentWire[s]];
+  const WireOptions& parameters = this->Parameters[reference.SegmentWire[s]];
   const Eigen::Vector3d r = Lerp(reference.Points.row(a), reference.Points.row(b), t);
   const Eigen::Vector3d w = Lerp(this->Points.row(a), this->Points.row(b), t);
 

@@ -123,7 +123,7 @@ private:
 };
 
 /** Per-wire evaluation parameters. */
-struct WireParameters
+struct WireOptions
 {
   double Scale = 1.0;          // s
   double RotationAmount = 1.0; // multiplies the rotation angle (0: no rotation)
@@ -138,7 +138,7 @@ class WireShape
 {
 public:
   std::string Prepare(const WireReference& reference, const Eigen::MatrixX3d& points,
-    const std::vector<WireParameters>& parameters, const std::vector<double>& twist,
+    const std::vector<WireOptions>& parameters, const std::vector<double>& twist,
     WireRotation rotation);
 
   /** The displacement of wire `influence` at p (dp of the paper), added to nothing. */
@@ -154,7 +154,7 @@ public:
 
 private:
   Eigen::MatrixX3d Points;
-  std::vector<WireParameters> Parameters;
+  std::vector<WireOptions> Parameters;
   std::vector<double> Twist;
   WireRotation Rotation = WireRotation::Tangent;
   Eigen::MatrixX3d StartTangents, EndTangents; // of W, per segment

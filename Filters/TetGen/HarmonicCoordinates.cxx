@@ -45,7 +45,7 @@ using namespace detail;
 // Checks the cage; returns an empty string or what is wrong with it, and the bounding-box
 // diagonal of the vertices that the triangles use.
 std::string ValidateCage(const Eigen::MatrixX3d& vertices, const Eigen::MatrixX3i& triangles,
-  const HarmonicCoordinates::Options& options, double& diagonal)
+  const HarmonicCoordinatesOptions& options, double& diagonal)
 {
   std::ostringstream msg;
   if (vertices.rows() == 0 || triangles.rows() == 0)
@@ -172,7 +172,7 @@ std::string ValidateCage(const Eigen::MatrixX3d& vertices, const Eigen::MatrixX3
 } // namespace
 
 std::string HarmonicCoordinates::Build(const Eigen::MatrixX3d& vertices,
-  const Eigen::MatrixX3i& triangles, const Options& options)
+  const Eigen::MatrixX3i& triangles, const HarmonicCoordinatesOptions& options)
 {
   // Whatever happens, *this holds either the new result or nothing.
   *this = HarmonicCoordinates();

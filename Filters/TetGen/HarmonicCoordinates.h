@@ -28,23 +28,24 @@
 
 namespace deform
 {
+/** What HarmonicCoordinates::Build meshes and solves with, and how it reports progress. */
+struct HarmonicCoordinatesOptions
+{
+  /// Target tetrahedron edge length as a fraction of the cage's bounding-box diagonal.
+  /// TetGen's volume bound is that of the regular tetrahedron with this edge.
+  double EdgeLength = 1.0 / 24.0;
+  /// TetGen's radius-edge quality bound (-q).
+  double RadiusEdgeRatio = 1.5;
+  /// Called with the fraction done (0 to 1) between the steps, during TetGen's refinement
+  /// (see detail::RunTetGen) and after each cage vertex's solve; returning false stops
+  /// the build, which then returns "aborted" and leaves *this empty. The sparse
+  /// factorisation between 0.45 and 0.6 is silent. Empty: not called.
+  std::function<bool(double)> Progress;
+};
+
 class HarmonicCoordinates
 {
 public:
-  struct Options
-  {
-    /// Target tetrahedron edge length as a fraction of the cage's bounding-box diagonal.
-    /// TetGen's volume bound is that of the regular tetrahedron with this edge.
-    double EdgeLength = 1.0 / 24.0;
-    /// TetGen's radius-edge quality bound (-q).
-    double RadiusEdgeRatio = 1.5;
-    /// Called with the fraction done (0 to 1) between the steps, during TetGen's refinement
-    /// (see detail::RunTetGen) and after each cage vertex's solve; returning false stops
-    /// the build, which then returns "aborted" and leaves *this empty. The sparse
-    /// factorisation between 0.45 and 0.6 is silent. Empty: not called.
-    std::function<bool(double)> Progress;
-  };
-
   /**
    * Meshes the inside of the cage and solves for the coordinates.
    *
@@ -54,10 +55,10 @@ public:
    * cage TetGen cannot mesh, for example because it intersects itself, it says so).
    */
   std::string Build(const Eigen::MatrixX3d& vertices, const Eigen::MatrixX3i& triangles,
-    const Options& options);
+    const HarmonicCoordinatesOptions& options);
   std::string Build(const Eigen::MatrixX3d& vertices, const Eigen::MatrixX3i& triangles)
   {
-    return this->Build(vertices, triangles, Options());
+    return this->Build(vertices, triangles, HarmonicCoordinatesOptions());
   }
 
   /// N x 3 nodes of the tetrahedral mesh.

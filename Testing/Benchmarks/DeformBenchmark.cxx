@@ -1,41 +1,56 @@
-// On-demand benchmark (not a test): points per second of each Deform filter on 1M and 10M
-// points, with every core and with one, side by side with vtkWarpVector run in the same
-// process (the memory-bound "touch every point once" floor), as ratios.
+// On-demand benchmark (not a test): each Deform filter beside its nearest VTK peer, run in
+// the same process, the agreement of the two results printed beside every ratio where the
+// peer computes the same thing.
 //
-// Usage: DeformBenchmark [barr|rbf|cage|ffd|cagebuilder|all] [--vtk-2000] [--mesh FILE.vtp] [number of points ...]
-// Usage: DeformBenchmark [barr|rbf|cage|ffd|skin|bbw|all] [--vtk-2000] [--mesh FILE.vtp] [number of points ...]
-//   --mesh: also run the RBF and cage tables on this surface (the demo writes the
-//           armadillo to build/demo/armadillo.vtp)
-//   barr: Barr's twist/bend/taper vs vtkWarpVector     (default sizes 1M and 10M)
-//   rbf:  RBF handle deformation vs vtkThinPlateSplineTransform + vtkTransformFilter,
-//         with 500, 1000 and 2000 triharmonic centres and 10000 Wendland centres
-//         (default 1M points; VTK at 2000 centres only with --vtk-2000: many minutes)
+// Usage: DeformBenchmark [barr|rbf|cage|ffd|wire|multiblock|cagebuilder|skin|bbw|all]
+//                        [--vtk-2000] [--mesh FILE.vtp] [number of points ...]
+//   'all' runs every mode but bbw. --mesh adds that surface to rbf, ffd, cage and
+//   cagebuilder, and bbw needs it (the demo writes the armadillo to
+//   build/demo/armadillo.vtp). Default 1M points (barr: 1M and 10M).
+//
+//   barr: Barr's twist/bend/taper; vtkWarpVector on the same points is the floor (the cost
+//         of touching every point once, a different map: no agreement).
+//   rbf:  RBF handle deformation vs vtkThinPlateSplineTransform (basis R) through
+//         vtkTransformFilter, like with like: Deform's biharmonic r at 500 and 1000 centres
+//         (2000 with --vtk-2000: many minutes), with the agreement; Deform's r^3 at 500,
+//         1000 and 2000 centres and 10000 Wendland centres have no VTK peer.
 //   cage: cage deformation with a 322-vertex cage (a sphere around the data) for each
 //         coordinate type vs vtkDeformPointSet (its first execution binds, the next
 //         follows the moved cage), with memory per point and the redeform's bandwidth
-//         against a plain threaded copy of the same number of bytes (default: 1M points
-//         in a ball)
-//   ffd:  lattice deformation with 4^3, 8^3 and 16^3 control points and each basis vs
-//         vtkBSplineTransform through vtkTransformFilter (cubic B-spline, BorderMode Zero)
-//         (default 1M points)
-//   cagebuilder: vtkCageBuilder (alpha wrap + enclosing simplification, CGAL) on the mesh at
-//         200 and 1000 target vertices, and on a point cloud sampled on the mesh's surface
-//         (default 1M points), vs vtkHull (a convex polytope of 4 recursive sphere-plane
-//         levels around the same points: VTK's nearest built-in that encloses any point set
-//         in a closed surface; not a fitted cage). Single-threaded (CGAL code is serial).
-#include "vtkCageBuilder.h"
-//   skin: skinning with 20 point handles (random rigid 4x4 each), 4 and 20 influences per
-//         point, LBS and DQS, vs vtkWeightedTransformFilter on the same float weights and
-//         transforms (its transform-index form for 4 influences, dense for 20)
-//         (default 1M points)
+//         against a plain threaded copy of the same number of bytes (1M points in a ball).
+//   ffd:  lattice deformation with 4^3, 8^3 and 16^3 control points and each basis; the
+//         cubic B-spline rows vs vtkBSplineTransform through vtkTransformFilter (BorderMode
+//         Zero), with the agreement.
+//   wire: wire deformation with 1 and 100 wires; vtkStaticCellLocator's closest-point
+//         queries as a reference for the bind (VTK has no wire deformer) and vtkWarpVector
+//         as the floor.
 //   multiblock: a cage (mean value, 322 vertices) animated over 20 frames on the input as
 //         one block and split into 10 blocks: bind, time per frame, binds in all, the
-//         ratio per frame and the agreement (default 1M points in a ball)
+//         ratio per frame and the agreement (1M points in a ball).
+//   cagebuilder: vtkCageBuilder (alpha wrap + enclosing simplification, CGAL) on the mesh at
+//         200 and 1000 target vertices, and on a point cloud sampled on the mesh's surface,
+//         with CPU/wall; vtkHull (4 recursive sphere-plane levels) as a reference only.
+//   skin: skinning with 20 point handles (random rigid 4x4 each), 4 and 20 influences per
+//         point, LBS and DQS; the LBS rows vs vtkWeightedTransformFilter on the same float
+//         weights and transforms (its transform-index form for 4 influences, dense for 20),
+//         from scratch and for a re-pose, with the agreement; DQS has no VTK peer.
 //   bbw:  bounded biharmonic skinning weights (vtkSkinningWeights) on the tetrahedralised
 //         --mesh surface (needs TetGen) with 10 point handles and with a 20-bone skeleton:
 //         TetGen time, weights time, peak memory (VmHWM growth), CPU/wall; VTK has no
 //         skinning-weight filter, so vtkDelaunay3D on the same points is timed as the
-//         nearest built-in (a tetrahedralisation without the solve)
+//         nearest built-in (a tetrahedralisation without the solve).
+//
+// Timing (W: one warm-up; B3: the best of 3; 1x: one cold run), as each table's footnote
+// repeats:
+//   barr         every column W+B3, vtkWarpVector too
+//   rbf          every column 1x, VTK included
+//   cage         bind 1x; re-deform W+B3; vtkDeformPointSet bind 1x, re-deform W+B3;
+//                the copy W+B3
+//   ffd, skin    bind 1x; deform W+B3; the VTK peer W+B3 (serial)
+//   wire         bind+1st 1x; deform W+B3; the VTK query 1x on every 10th point, x10
+//   multiblock   bind 1x; per frame, the mean of 19 updates
+//   cagebuilder, bbw   every step 1x
+#include "vtkCageBuilder.h"
 #include "RadialBasisFunctions.h"
 #include "vtkSkinningWeights.h"
 #ifdef DEFORM_HAS_TETGEN
@@ -100,6 +115,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <limits>
 #include <functional>
 #include <string>
 #include <thread>
@@ -283,6 +299,8 @@ void BenchmarkBarr(const std::vector<vtkIdType>& sizes, int cores)
   }
 }
 
+double MaxDistance(vtkPointSet* a, vtkPointSet* b);
+
 void BenchmarkRBF(vtkPolyData* cloud, const std::string& what, int cores, bool vtk2000)
 {
   const vtkIdType n = cloud->GetNumberOfPoints();
@@ -292,8 +310,8 @@ void BenchmarkRBF(vtkPolyData* cloud, const std::string& what, int cores, bool v
     (bounds[3] - bounds[2]) * (bounds[3] - bounds[2]) + (bounds[5] - bounds[4]) * (bounds[5] - bounds[4]));
   std::printf("\nRBF handle deformation on %s, %lld points, %d cores, backend %s\n",
     what.c_str(), static_cast<long long>(n), cores, vtkSMPTools::GetBackend());
-  std::printf("%-30s %8s %8s %10s %10s %10s %12s %12s %8s\n", "centres / kernel", "fit",
-    "solve", "bind+eval", "re-deform", "1 thread", "VTK TPS", "VTK / ours", "Mpts/s");
+  std::printf("%-30s %8s %8s %10s %10s %10s %12s %12s %10s %8s\n", "centres / kernel", "fit",
+    "solve", "bind+eval", "re-deform", "1 thread", "VTK TPS", "VTK / ours", "vs VTK", "Mpts/s");
   struct Case
   {
     int Centres;
@@ -301,12 +319,18 @@ void BenchmarkRBF(vtkPolyData* cloud, const std::string& what, int cores, bool v
     const char* Name;
     bool CompareWithVTK;
   };
-  // VTK's solve is O(k^3) in a plain LU and took 7 s at 500 centres and 86 s at 1000 here,
-  // so the 2000-centre comparison runs only on request (--vtk-2000, many minutes).
-  const Case cases[] = { { 500, vtkRBFDeformation::TRIHARMONIC, "triharmonic r^3", true },
-    { 1000, vtkRBFDeformation::TRIHARMONIC, "triharmonic r^3", true },
-    { 2000, vtkRBFDeformation::TRIHARMONIC, "triharmonic r^3", vtk2000 },
-    { 2000, vtkRBFDeformation::BIHARMONIC, "biharmonic r (= VTK's R)", false },
+  // Like with like: VTK's thin-plate spline with basis R is phi(r) = r plus a linear
+  // polynomial, Deform's biharmonic kernel; only those rows run VTK, and the agreement of
+  // the two results is printed beside the ratio. VTK's solve is O(k^3) in a plain LU and
+  // took 7 s at 500 centres and 86 s at 1000 here, so the 2000-centre comparison runs only
+  // on request (--vtk-2000, many minutes). The r^3 (Deform's default) and Wendland rows
+  // have no VTK peer.
+  const Case cases[] = { { 500, vtkRBFDeformation::BIHARMONIC, "biharmonic r (= VTK's R)", true },
+    { 1000, vtkRBFDeformation::BIHARMONIC, "biharmonic r (= VTK's R)", true },
+    { 2000, vtkRBFDeformation::BIHARMONIC, "biharmonic r (= VTK's R)", vtk2000 },
+    { 500, vtkRBFDeformation::TRIHARMONIC, "triharmonic r^3", false },
+    { 1000, vtkRBFDeformation::TRIHARMONIC, "triharmonic r^3", false },
+    { 2000, vtkRBFDeformation::TRIHARMONIC, "triharmonic r^3", false },
     { 10000, vtkRBFDeformation::WENDLAND, "Wendland, r = 0.06 diag", false } };
   for (const Case& c : cases)
   {
@@ -333,7 +357,7 @@ void BenchmarkRBF(vtkPolyData* cloud, const std::string& what, int cores, bool v
       targets->SetOutput(moved);
       single = Seconds([&] { rbf->Update(); });
     });
-    double vtk = 0;
+    double vtk = 0, agreement = 0;
     if (c.CompareWithVTK)
     {
       vtkNew<vtkThinPlateSplineTransform> tps;
@@ -344,6 +368,8 @@ void BenchmarkRBF(vtkPolyData* cloud, const std::string& what, int cores, bool v
       apply->SetInputData(cloud);
       apply->SetTransform(tps);
       vtk = Seconds([&] { apply->Update(); });
+      // The last update above was for the same targets (`moved`).
+      agreement = MaxDistance(vtkPointSet::SafeDownCast(rbf->GetOutputDataObject(0)), apply->GetOutput());
     }
     // The core alone: factorisation (fit) and one back-substitution (solve).
     Eigen::MatrixX3d centres(c.Centres, 3);
@@ -357,7 +383,7 @@ void BenchmarkRBF(vtkPolyData* cloud, const std::string& what, int cores, bool v
       centres.row(j) << x[0], x[1], x[2];
       displacement.row(j) << y[0] - x[0], y[1] - x[1], y[2] - x[2];
     }
-    deform::RBFParameters parameters;
+    deform::RBFOptions parameters;
     parameters.Kernel = static_cast<deform::RBFKernel>(c.Kernel);
     parameters.SupportRadius = 0.06 * diagonal;
     deform::RBFInterpolant interpolant;
@@ -367,20 +393,21 @@ void BenchmarkRBF(vtkPolyData* cloud, const std::string& what, int cores, bool v
     std::snprintf(label, sizeof(label), "%5d %s", c.Centres, c.Name);
     if (vtk > 0)
     {
-      std::printf("%-30s %7.3fs %7.4fs %9.3fs %9.3fs %9.3fs %11.3fs %11.1fx %8.2f\n", label,
-        fit, solve, first, again, single, vtk, vtk / first, n / again / 1e6);
+      std::printf("%-30s %7.3fs %7.4fs %9.3fs %9.3fs %9.3fs %11.3fs %11.1fx %10.1e %8.2f\n",
+        label, fit, solve, first, again, single, vtk, vtk / first, agreement, n / again / 1e6);
     }
     else
     {
-      std::printf("%-30s %7.3fs %7.4fs %9.3fs %9.3fs %9.3fs %12s %12s %8.2f\n", label, fit,
-        solve, first, again, single, "-", "-", n / again / 1e6);
+      std::printf("%-30s %7.3fs %7.4fs %9.3fs %9.3fs %9.3fs %12s %12s %10s %8.2f\n", label, fit,
+        solve, first, again, single, "-", "-", "-", n / again / 1e6);
     }
   }
   std::printf("fit, solve: deform::RBFInterpolant alone (factorisation; one back-substitution).\n"
               "bind+eval: first update (factorisation, solve, evaluation); re-deform: update\n"
               "after the targets move (solve and evaluation only); 1 thread: re-deform on one\n"
-              "thread; VTK TPS: vtkThinPlateSplineTransform (basis R) through vtkTransformFilter,\n"
-              "end to end, compared with our bind+eval.\n");
+              "thread; VTK TPS: vtkThinPlateSplineTransform (basis R, the same kernel r) through\n"
+              "vtkTransformFilter, end to end, compared with our bind+eval; vs VTK: the largest\n"
+              "distance between the two results. Every column is one cold run.\n");
 }
 // A sphere cage of 322 vertices (640 triangles) around `bounds`, and the same cage moved:
 // each vertex displaced smoothly (a twist about z plus a bulge), a non-affine edit.
@@ -435,6 +462,10 @@ vtkSmartPointer<vtkPolyData> MakeBall(vtkIdType n)
 
 double MaxDistance(vtkPointSet* a, vtkPointSet* b)
 {
+  if (!a || !b || a->GetNumberOfPoints() == 0 || a->GetNumberOfPoints() != b->GetNumberOfPoints())
+  {
+    return std::numeric_limits<double>::quiet_NaN(); // a failed run shows as nan
+  }
   double worst = 0;
   for (vtkIdType i = 0; i < a->GetNumberOfPoints(); ++i)
   {
@@ -533,16 +564,15 @@ void BenchmarkCage(vtkPointSet* input, const std::string& label, int cores, bool
     filter->SetInputData(1, rest);
     filter->SetInputData(2, moved);
     const double bind = Seconds([&] { filter->Update(); });
-    double redeform = 1e300, single = 1e300;
-    for (int r = 0; r < 4; ++r)
-    {
-      filter->SetInputData(2, r % 2 ? moved : movedAgain);
-      const int threads = r < 2 ? cores : 1;
-      vtkSMPTools::LocalScope(vtkSMPTools::Config{ threads }, [&] {
-        const double t = Seconds([&] { filter->Update(); });
-        (r < 2 ? redeform : single) = std::min(r < 2 ? redeform : single, t);
-      });
-    }
+    // Re-deform as vtkDeformPointSet's is timed: one warm-up, then the best of 3, the cage
+    // alternating between two poses so that every update re-evaluates.
+    int pose = 0;
+    auto redeformOnce = [&] {
+      filter->SetInputData(2, pose++ % 2 ? moved : movedAgain);
+      filter->Update();
+    };
+    const double redeform = Measure(cores, redeformOnce).Wall;
+    const double single = Measure(1, redeformOnce).Wall;
     filter->SetInputData(2, moved);
     filter->Update();
     const double bytesPerPoint = filter->GetBytesPerPoint();
@@ -570,11 +600,11 @@ void BenchmarkCage(vtkPointSet* input, const std::string& label, int cores, bool
   }
   if (withVTK)
   {
-    std::printf("%-22s %8.3fs %9.4fs %10s %10.0f\n", "vtkDeformPointSet", vtkBind, vtkRedeform,
-      "(serial)", 8.0 * k);
+    std::printf("%-22s %8.3fs %9.4fs %10s %10.0f (nominal: k doubles)\n", "vtkDeformPointSet",
+      vtkBind, vtkRedeform, "(serial)", 8.0 * k);
   }
   std::printf("bind: first update (coordinates of every point); re-deform: update after the\n"
-              "cage moves (best of 2); GB/s: bytes moved (stored coordinates, input and output\n"
+              "cage moves (one warm-up, best of 3); GB/s: bytes moved (stored coordinates, input and output\n"
               "points) per second of re-deform; x copy: the re-deform's share of the bandwidth\n"
               "of a threaded copy of as many bytes (1.00 = as fast as a copy); x VTK: VTK's\n"
               "time over ours; vs VTK: largest distance from vtkDeformPointSet's points.\n");
@@ -773,9 +803,17 @@ void BenchmarkLattice(vtkPointSet* input, const std::string& label, int cores)
       }
       char lattice[16];
       std::snprintf(lattice, sizeof lattice, "%d^3", r);
-      std::printf("%-10s %-16s %8.3fs %9.4fs %9.4fs %10.1f %11.4fs %8.1fx %8.1fx %11s\n",
-        lattice, names[b], bind, all.Wall, one.Wall, n / all.Wall / 1e6, vtkTime.Wall,
-        vtkTime.Wall / all.Wall, vtkTime.Wall / one.Wall, versus);
+      if (bases[b] == vtkLatticeDeformation::BSPLINE) // VTK's peer is the cubic B-spline only
+      {
+        std::printf("%-10s %-16s %8.3fs %9.4fs %9.4fs %10.1f %11.4fs %8.1fx %8.1fx %11s\n",
+          lattice, names[b], bind, all.Wall, one.Wall, n / all.Wall / 1e6, vtkTime.Wall,
+          vtkTime.Wall / all.Wall, vtkTime.Wall / one.Wall, versus);
+      }
+      else
+      {
+        std::printf("%-10s %-16s %8.3fs %9.4fs %9.4fs %10.1f %12s %9s %9s %11s\n", lattice,
+          names[b], bind, all.Wall, one.Wall, n / all.Wall / 1e6, "-", "-", "-", versus);
+      }
     }
   }
   std::printf("bind: first update; deform: update after the lattice moves (best of 3, all\n"
@@ -831,8 +869,8 @@ void BenchmarkWire(vtkPolyData* cloud, int cores)
   const vtkIdType n = cloud->GetNumberOfPoints();
   std::printf("\nWire deformation: %lld points in [-1, 1]^3 (float), %d cores, backend %s\n",
     static_cast<long long>(n), cores, vtkSMPTools::GetBackend());
-  std::printf("%-22s %7s %9s %9s %10s %9s %8s %10s %9s %12s %9s\n", "wires", "radius", "in reach",
-    "bind+1st", "deform", "1 thread", "cpu/wall", "B/point", "VTK bind", "x VTK bind", "x warp");
+  std::printf("%-22s %7s %9s %9s %10s %9s %8s %10s %13s %11s\n", "wires", "radius", "in reach",
+    "bind+1st", "deform", "1 thread", "cpu/wall", "B/point", "VTK query ref", "warp floor");
   vtkNew<vtkWarpVector> warp;
   warp->SetInputData(cloud);
   const Timing warpTime = Measure(cores, [&] {
@@ -885,29 +923,31 @@ void BenchmarkWire(vtkPolyData* cloud, int cores)
     });
     char label[32];
     std::snprintf(label, sizeof label, "%d x %d segments", c.Wires, c.Segments);
-    std::printf("%-22s %7.2f %8.1f%% %8.3fs %9.4fs %8.4fs %8.2f %10.1f %8.3fs %11.1fx %8.1fx\n",
+    std::printf("%-22s %7.2f %8.1f%% %8.3fs %9.4fs %8.4fs %8.2f %10.1f %12.3fs %10.1fx\n",
       label, c.Radius, 100.0 * filter->GetNumberOfInfluencedPoints() / n, bind, all.Wall,
-      one.Wall, all.CpuPerWall, filter->GetBytesPerPoint(), vtkBind, vtkBind / bind,
-      all.Wall / warpTime.Wall);
+      one.Wall, all.CpuPerWall, filter->GetBytesPerPoint(), vtkBind, all.Wall / warpTime.Wall);
   }
   std::printf("bind+1st: first update (the closest points of every wire in reach, threaded,\n"
               "then the first deformation); deform:\n"
               "update after the wires move (best of 3, all cores; then one thread); B/point:\n"
-              "bytes stored per input point; VTK bind: vtkStaticCellLocator built on the\n"
+              "bytes stored per input point; VTK query ref: vtkStaticCellLocator built on the\n"
               "segments plus one FindClosestPointWithinRadius per point (serial, the queries timed\n"
-              "on every 10th point and scaled by 10; VTK has no wire deformer); x VTK bind: its\n"
-              "time over our bind+1st; x warp: our deform time over vtkWarpVector's on the same\n"
-              "points (all cores).\n");
+              "on every 10th point and scaled by 10), a reference only: VTK has no wire deformer,\n"
+              "and that query finds one closest segment where our bind finds every wire in reach\n"
+              "and deforms, so no ratio is printed; warp floor: our deform time over\n"
+              "vtkWarpVector's on the same points (all cores; a different map, the cost of\n"
+              "touching every point once).\n");
 }
 
 // The cage builder on `input` at each target, and vtkHull around the same points.
 void BenchmarkCageBuilder(vtkPointSet* input, const std::string& label, const std::vector<int>& targets)
 {
-  std::printf("\nCage Builder on %s (%lld points, %lld cells); one run each (seconds of\n"
-              "minutes would make 3 runs long); 'x hull' is the time over vtkHull's\n", label.c_str(),
+  std::printf("\nCage Builder on %s (%lld points, %lld cells); one cold run each (seconds to\n"
+              "minutes would make 3 runs long); vtkHull s is a reference, not a peer (a convex\n"
+              "polytope, not a fitted cage), so no ratio is printed\n", label.c_str(),
     static_cast<long long>(input->GetNumberOfPoints()), static_cast<long long>(input->GetNumberOfCells()));
-  std::printf("%8s %10s %8s %8s %10s %12s %6s %10s %8s\n", "target", "seconds", "vertices",
-    "faces", "wrap verts", "clearance", "valid", "vtkHull s", "x hull");
+  std::printf("%8s %10s %9s %8s %8s %10s %12s %6s %10s\n", "target", "seconds", "cpu/wall",
+    "vertices", "faces", "wrap verts", "clearance", "valid", "vtkHull s");
   vtkNew<vtkHull> hull;
   hull->SetInputData(input);
   hull->AddRecursiveSpherePlanes(4);
@@ -920,16 +960,18 @@ void BenchmarkCageBuilder(vtkPointSet* input, const std::string& label, const st
     vtkNew<vtkCageBuilder> builder;
     builder->SetInputData(input);
     builder->SetTargetNumberOfVertices(target);
+    const double cpu0 = CpuSeconds();
     const double seconds = Seconds([&]() { builder->Update(); });
+    const double cpuPerWall = (CpuSeconds() - cpu0) / seconds;
     vtkPolyData* cage = builder->GetOutput();
     auto value = [cage](const char* name) {
       vtkDataArray* a = cage->GetFieldData()->GetArray(name);
       return a ? a->GetTuple1(0) : -1.0;
     };
-    std::printf("%8d %10.2f %8lld %8lld %10.0f %12.4g %6s %10.3f %8.0f\n", target, seconds,
-      static_cast<long long>(cage->GetNumberOfPoints()), static_cast<long long>(cage->GetNumberOfPolys()),
-      value("CageWrapNumberOfVertices"), value("CageMinimumClearance"),
-      value("CageIsValid") == 1 ? "yes" : "NO", hullSeconds, seconds / hullSeconds);
+    std::printf("%8d %10.2f %9.2f %8lld %8lld %10.0f %12.4g %6s %10.3f\n", target, seconds,
+      cpuPerWall, static_cast<long long>(cage->GetNumberOfPoints()),
+      static_cast<long long>(cage->GetNumberOfPolys()), value("CageWrapNumberOfVertices"),
+      value("CageMinimumClearance"), value("CageIsValid") == 1 ? "yes" : "NO", hullSeconds);
   }
   std::printf("vtkHull: %lld faces (a convex polytope; the cage follows the shape)\n",
     static_cast<long long>(vtkPolyData::SafeDownCast(hull->GetOutputDataObject(0))->GetNumberOfPolys()));
@@ -1002,9 +1044,9 @@ void BenchmarkSkin(vtkIdType n, int cores)
   std::printf("\nSkinning, %lld points (float), %d point handles with random rigid 4x4s, %d "
               "cores, backend %s\n",
     static_cast<long long>(n), handles, cores, vtkSMPTools::GetBackend());
-  std::printf("%-12s %-6s %8s %9s %9s %8s %8s %10s %10s %9s %9s %10s\n", "influences", "method",
-    "bind", "deform", "1 thread", "CPU/wall", "Mpts/s", "VTK", "VTK/ours", "VTK/1T", "nnz/pt",
-    "vs VTK");
+  std::printf("%-12s %-6s %8s %9s %9s %8s %8s %10s %9s %10s %9s %9s %10s\n", "influences",
+    "method", "bind", "deform", "1 thread", "CPU/wall", "Mpts/s", "VTK", "VTK/1st", "VTK/ours",
+    "VTK/1T", "nnz/pt", "vs VTK");
   // Handles: 20 vertex points, posed with a 16-component PointMatrix.
   vtkNew<vtkPolyData> rest;
   vtkNew<vtkPoints> hp;
@@ -1122,17 +1164,29 @@ void BenchmarkSkin(vtkIdType n, int cores)
         std::snprintf(versus, sizeof versus, "%.1e",
           MaxDistance(vtkPointSet::SafeDownCast(skin->GetOutputDataObject(0)), vtk->GetOutput()));
       }
-      std::printf("%-12d %-6s %7.3fs %8.4fs %8.4fs %8.2f %8.1f %9.4fs %9.1fx %8.1fx %9.1f %10s\n",
-        k, method == vtkSkinningDeformation::LINEAR ? "LBS" : "DQS", bind, all.Wall, one.Wall,
-        all.CpuPerWall, n / all.Wall / 1e6, vtkTime.Wall, vtkTime.Wall / all.Wall,
-        vtkTime.Wall / one.Wall, static_cast<double>(skin->GetNumberOfNonZeroWeights()) / n, versus);
+      if (method == vtkSkinningDeformation::LINEAR) // VTK's peer blends linearly only
+      {
+        std::printf("%-12d %-6s %7.3fs %8.4fs %8.4fs %8.2f %8.1f %9.4fs %8.1fx %9.1fx %8.1fx %9.1f %10s\n",
+          k, "LBS", bind, all.Wall, one.Wall, all.CpuPerWall, n / all.Wall / 1e6, vtkTime.Wall,
+          vtkTime.Wall / bind, vtkTime.Wall / all.Wall, vtkTime.Wall / one.Wall,
+          static_cast<double>(skin->GetNumberOfNonZeroWeights()) / n, versus);
+      }
+      else
+      {
+        std::printf("%-12d %-6s %7.3fs %8.4fs %8.4fs %8.2f %8.1f %10s %9s %10s %9s %9.1f %10s\n",
+          k, "DQS", bind, all.Wall, one.Wall, all.CpuPerWall, n / all.Wall / 1e6, "-", "-", "-",
+          "-", static_cast<double>(skin->GetNumberOfNonZeroWeights()) / n, versus);
+      }
     }
   }
   std::printf("bind: first update (reads the dense weights, keeps the non-zeros); deform: update\n"
               "after the posed handles change (best of 3, all cores; then one thread); CPU/wall of\n"
               "the all-core run; VTK: vtkWeightedTransformFilter, serial (float output);\n"
-              "VTK/ours: its time over ours on all cores (VTK/1T: over ours on one thread); vs VTK:\n"
-              "largest distance between its points and our LBS's.\n");
+              "VTK has no bind: each of its runs reads the dense weights and skins every point.\n"
+              "VTK/1st: its run over our bind (first update: bind + first skin), the cost from\n"
+              "scratch; VTK/ours: its run over our re-pose on all cores (VTK/1T: on one thread),\n"
+              "the cost of posing again, where VTK must redo all of its work; vs VTK: largest\n"
+              "distance between its points and our LBS's. DQS has no VTK peer.\n");
 }
 
 
@@ -1453,7 +1507,14 @@ vtkSmartPointer<vtkPolyData> ReadSurface(const std::string& path)
 
 int main(int argc, char* argv[])
 {
-  vtkDeformationFilter::UseParallelBackend();
+  // This program owns its process: its VTK peers run on the backend Deform's loops use
+  // (STDThread, unless VTK_SMP_BACKEND_IN_USE chooses), so every ratio compares like with
+  // like. Deform itself scopes its backend and would leave the peers on Sequential.
+  if (!(std::getenv("VTK_SMP_BACKEND_IN_USE") && *std::getenv("VTK_SMP_BACKEND_IN_USE")) &&
+    std::string(vtkSMPTools::GetBackend()) == "Sequential")
+  {
+    vtkSMPTools::SetBackend("STDThread");
+  }
   std::setvbuf(stdout, nullptr, _IOLBF, 0); // rows appear as they are measured
   std::string which = "all";
   bool vtk2000 = false;
@@ -1481,9 +1542,10 @@ int main(int argc, char* argv[])
     }
   }
   const int cores = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
-  std::printf("Deform benchmark: time columns are the best of 3 runs after a warm-up.\n"
-              "'x warp' is the filter's time over vtkWarpVector's in the same process and\n"
-              "thread count (1.00 = as fast as touching every point once).\n");
+  std::printf("Deform benchmark: each table's footnote says how it was timed (see the\n"
+              "header of DeformBenchmark.cxx). 'x warp' is the filter's time over\n"
+              "vtkWarpVector's in the same process and thread count (1.00 = as fast as\n"
+              "touching every point once).\n");
   if (which == "barr" || which == "all")
   {
     BenchmarkBarr(sizes.empty() ? std::vector<vtkIdType>{ 1000000, 10000000 } : sizes, cores);

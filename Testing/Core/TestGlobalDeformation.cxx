@@ -16,7 +16,7 @@ namespace
 
 using deform::GlobalDeformation;
 using deform::GlobalDeformationMode;
-using deform::GlobalDeformationParameters;
+using deform::GlobalDeformationOptions;
 using Eigen::Matrix3d;
 using Eigen::Vector3d;
 
@@ -24,11 +24,11 @@ constexpr double Pi = 3.14159265358979323846;
 constexpr double Inf = std::numeric_limits<double>::infinity();
 constexpr double NaN = std::numeric_limits<double>::quiet_NaN();
 
-GlobalDeformationParameters MakeParams(GlobalDeformationMode mode, double rate,
+GlobalDeformationOptions MakeParams(GlobalDeformationMode mode, double rate,
   const Vector3d& origin = Vector3d::Zero(), const Vector3d& axis = Vector3d::UnitZ(),
   const Vector3d& bendDir = Vector3d::UnitX(), double rmin = -Inf, double rmax = Inf)
 {
-  GlobalDeformationParameters p;
+  GlobalDeformationOptions p;
   p.Mode = mode;
   p.Rate = rate;
   p.Origin = origin;
@@ -40,7 +40,7 @@ GlobalDeformationParameters MakeParams(GlobalDeformationMode mode, double rate,
 }
 
 // Builds a deformation, failing the test if the parameters are rejected.
-GlobalDeformation Make(const GlobalDeformationParameters& p)
+GlobalDeformation Make(const GlobalDeformationOptions& p)
 {
   EXPECT_EQ(GlobalDeformation::Validate(p), "");
   return GlobalDeformation(p);
@@ -132,7 +132,7 @@ std::vector<Vector3d> PointsInSlab(Rng& rng, const Vector3d& origin, const Frame
 
 // Checks the analytic Jacobian against central differences at points inside,
 // below and above the range (away from the range ends, where J jumps).
-void CheckJacobians(const GlobalDeformationParameters& p, unsigned seed)
+void CheckJacobians(const GlobalDeformationOptions& p, unsigned seed)
 {
   const GlobalDeformation g = Make(p);
   Rng rng(seed);
@@ -652,7 +652,7 @@ TEST(GlobalDeformation, GetParametersReturnsInput)
   const auto p = MakeParams(GlobalDeformationMode::Bend, 12.5, Vector3d(1, 2, 3), Vector3d(0, 0, 4),
     Vector3d(2, 0, 1), -1.5, 2.5);
   const GlobalDeformation g = Make(p);
-  const GlobalDeformationParameters& q = g.GetParameters();
+  const GlobalDeformationOptions& q = g.GetParameters();
   EXPECT_EQ(q.Mode, p.Mode);
   EXPECT_EQ(q.Rate, p.Rate);
   EXPECT_EQ(q.Origin, p.Origin);
@@ -667,7 +667,7 @@ TEST(GlobalDeformation, GetParametersReturnsInput)
 
 TEST(GlobalDeformationValidate, ValidParametersGiveEmptyMessage)
 {
-  EXPECT_EQ(GlobalDeformation::Validate(GlobalDeformationParameters()), "");
+  EXPECT_EQ(GlobalDeformation::Validate(GlobalDeformationOptions()), "");
   for (auto mode : { GlobalDeformationMode::Twist, GlobalDeformationMode::Bend,
          GlobalDeformationMode::Taper })
   {
@@ -698,7 +698,7 @@ TEST(GlobalDeformationValidate, InvalidParametersGiveMessage)
   struct Case
   {
     const char* name;
-    GlobalDeformationParameters p;
+    GlobalDeformationOptions p;
   };
   std::vector<Case> cases;
   for (auto mode : { GlobalDeformationMode::Twist, GlobalDeformationMode::Bend,

@@ -17,7 +17,7 @@ namespace
 using deform::GreedyRBFInterpolant;
 using deform::GreedyRBFOptions;
 using deform::RBFInterpolant;
-using deform::RBFParameters;
+using deform::RBFOptions;
 using Eigen::MatrixX3d;
 using Eigen::Vector3d;
 
@@ -77,7 +77,7 @@ TEST(GreedyRBF, MeetsTheToleranceAtEveryNodeWithFewerCentres)
   GreedyRBFOptions o;
   o.Tolerance = 1e-5;
   GreedyRBFInterpolant f;
-  ASSERT_EQ(f.SetNodes(x, RBFParameters(), o), "");
+  ASSERT_EQ(f.SetNodes(x, RBFOptions(), o), "");
   ASSERT_EQ(f.Solve(d), "");
   const Eigen::VectorXd e = Errors(f, x, d);
   EXPECT_LE(e.maxCoeff(), 1e-5);
@@ -88,7 +88,7 @@ TEST(GreedyRBF, MeetsTheToleranceAtEveryNodeWithFewerCentres)
   // A tighter tolerance needs more centres and meets it too.
   o.Tolerance = 1e-7;
   GreedyRBFInterpolant tight;
-  ASSERT_EQ(tight.SetNodes(x, RBFParameters(), o), "");
+  ASSERT_EQ(tight.SetNodes(x, RBFOptions(), o), "");
   ASSERT_EQ(tight.Solve(d), "");
   EXPECT_LE(Errors(tight, x, d).maxCoeff(), 1e-7);
   EXPECT_GT(tight.GetSelected().size(), f.GetSelected().size());
@@ -108,7 +108,7 @@ TEST(GreedyRBF, AnAffineMapNeedsOnlyTheFirstCentresAndIsReproducedEverywhere)
   GreedyRBFOptions o;
   o.Tolerance = 1e-9;
   GreedyRBFInterpolant f;
-  ASSERT_EQ(f.SetNodes(x, RBFParameters(), o), "");
+  ASSERT_EQ(f.SetNodes(x, RBFOptions(), o), "");
   ASSERT_EQ(f.Solve(d), "");
   EXPECT_EQ(f.GetSelected().size(), o.InitialCentres);
   std::mt19937 rng(1);
@@ -129,12 +129,12 @@ TEST(GreedyRBF, WithoutGreedyItIsTheDenseFitOfEveryNode)
   GreedyRBFOptions o;
   o.Greedy = false;
   GreedyRBFInterpolant f;
-  ASSERT_EQ(f.SetNodes(x, RBFParameters(), o), "");
+  ASSERT_EQ(f.SetNodes(x, RBFOptions(), o), "");
   ASSERT_EQ(f.Solve(d), "");
   EXPECT_EQ(f.GetSelected().size(), 500u);
   EXPECT_LT(Errors(f, x, d).maxCoeff(), 1e-10);
   RBFInterpolant dense;
-  ASSERT_EQ(dense.Fit(x, RBFParameters()), "");
+  ASSERT_EQ(dense.Fit(x, RBFOptions()), "");
   ASSERT_EQ(dense.Solve(d), "");
   EXPECT_LT((dense.GetWeights() - f.GetInterpolant().GetWeights()).cwiseAbs().maxCoeff(), 1e-12);
 }
@@ -147,7 +147,7 @@ TEST(GreedyRBF, WithoutGreedyAndFewerCentresItFitsAFarthestPointSample)
   o.Greedy = false;
   o.MaximumCentres = 100;
   GreedyRBFInterpolant f;
-  ASSERT_EQ(f.SetNodes(x, RBFParameters(), o), "");
+  ASSERT_EQ(f.SetNodes(x, RBFOptions(), o), "");
   ASSERT_EQ(f.Solve(d), "");
   EXPECT_EQ(f.GetSelected(), deform::FarthestPointSample(x, 100));
   const Eigen::VectorXd e = Errors(f, x, d);
@@ -165,7 +165,7 @@ TEST(GreedyRBF, ANewSolveStartsFromTheLastSelection)
   GreedyRBFOptions o;
   o.Tolerance = 1e-5;
   GreedyRBFInterpolant f;
-  ASSERT_EQ(f.SetNodes(x, RBFParameters(), o), "");
+  ASSERT_EQ(f.SetNodes(x, RBFOptions(), o), "");
   ASSERT_EQ(f.Solve(Pitch(x, 1500, 10.0)), "");
   const auto first = f.GetSelected();
   const MatrixX3d d = Pitch(x, 1500, 12.0);
@@ -183,7 +183,7 @@ TEST(GreedyRBF, StopsAtTheMaximumAndSaysSo)
   o.Tolerance = 0.0;
   o.MaximumCentres = 200;
   GreedyRBFInterpolant f;
-  ASSERT_EQ(f.SetNodes(x, RBFParameters(), o), "");
+  ASSERT_EQ(f.SetNodes(x, RBFOptions(), o), "");
   ASSERT_EQ(f.Solve(d), "");
   EXPECT_EQ(f.GetSelected().size(), 200u);
   EXPECT_FALSE(f.ReachedTolerance());
@@ -204,10 +204,10 @@ TEST(GreedyRBF, ParallelErrorsEqualSerialOnes)
     body(0, n / 2);
   };
   GreedyRBFInterpolant parallel, serial;
-  ASSERT_EQ(parallel.SetNodes(x, RBFParameters(), o), "");
+  ASSERT_EQ(parallel.SetNodes(x, RBFOptions(), o), "");
   ASSERT_EQ(parallel.Solve(d), "");
   o.ParallelFor = nullptr;
-  ASSERT_EQ(serial.SetNodes(x, RBFParameters(), o), "");
+  ASSERT_EQ(serial.SetNodes(x, RBFOptions(), o), "");
   ASSERT_EQ(serial.Solve(d), "");
   EXPECT_GT(calls, 0);
   EXPECT_EQ(parallel.GetSelected(), serial.GetSelected());
@@ -219,14 +219,14 @@ TEST(GreedyRBF, BadInputGetsAMessage)
   GreedyRBFInterpolant f;
   const MatrixX3d x = BodyAndFarField(100, 100);
   EXPECT_NE(f.Solve(MatrixX3d::Zero(200, 3)), ""); // no nodes
-  EXPECT_NE(f.SetNodes(x.topRows(3), RBFParameters(), {}).find("3 centres"), std::string::npos);
+  EXPECT_NE(f.SetNodes(x.topRows(3), RBFOptions(), {}).find("3 centres"), std::string::npos);
   MatrixX3d dup = x;
   dup.row(7) = dup.row(3);
-  EXPECT_NE(f.SetNodes(dup, RBFParameters(), {}).find("coincide"), std::string::npos);
+  EXPECT_NE(f.SetNodes(dup, RBFOptions(), {}).find("coincide"), std::string::npos);
   GreedyRBFOptions bad;
   bad.Tolerance = std::numeric_limits<double>::quiet_NaN();
-  EXPECT_NE(f.SetNodes(x, RBFParameters(), bad), "");
-  ASSERT_EQ(f.SetNodes(x, RBFParameters(), {}), "");
+  EXPECT_NE(f.SetNodes(x, RBFOptions(), bad), "");
+  ASSERT_EQ(f.SetNodes(x, RBFOptions(), {}), "");
   EXPECT_NE(f.Solve(MatrixX3d::Zero(199, 3)).find("199 displacements"), std::string::npos);
   MatrixX3d nan = MatrixX3d::Zero(200, 3);
   nan(5, 1) = std::numeric_limits<double>::quiet_NaN();

@@ -104,6 +104,40 @@ TEST(CageGeometry, VolumeOrientationAndWindingNumber)
   EXPECT_NEAR(V(F(t, 0), 2), 1.0, 0.0); // a top face
 }
 
+TEST(CageGeometry, NonManifoldEdgesAreCountedAndTheFirstIsNamed)
+{
+  // A tetrahedron: closed, every edge in two faces.
+  Eigen::MatrixX3i tet(4, 3);
+  tet << 0, 2, 1, 0, 1, 3, 1, 2, 3, 0, 3, 2;
+  deform::NonManifoldEdges closed = deform::CountNonManifoldEdges(tet);
+  EXPECT_EQ(closed.Boundary, 0);
+  EXPECT_EQ(closed.NonManifold, 0);
+  EXPECT_EQ(closed.FirstCount, 0);
+  int u = -1, v = -1;
+  EXPECT_EQ(deform::FirstNonManifoldEdge(tet, u, v), 0);
+  // Without its last face (0, 3, 2): the three edges of that face are boundary edges, the
+  // first in (u, v) order being (0, 2).
+  const Eigen::MatrixX3i open = tet.topRows(3);
+  const deform::NonManifoldEdges holes = deform::CountNonManifoldEdges(open);
+  EXPECT_EQ(holes.Boundary, 3);
+  EXPECT_EQ(holes.NonManifold, 0);
+  EXPECT_EQ(holes.FirstU, 0);
+  EXPECT_EQ(holes.FirstV, 2);
+  EXPECT_EQ(holes.FirstCount, 1);
+  EXPECT_EQ(deform::FirstNonManifoldEdge(open, u, v), 1);
+  EXPECT_EQ(u, 0);
+  EXPECT_EQ(v, 2);
+  // A fin on edge (1, 3): that edge is in three faces, the fin's two other edges in one.
+  Eigen::MatrixX3i fin(5, 3);
+  fin << tet, 1, 3, 4;
+  const deform::NonManifoldEdges fins = deform::CountNonManifoldEdges(fin);
+  EXPECT_EQ(fins.NonManifold, 1);
+  EXPECT_EQ(fins.Boundary, 2);
+  EXPECT_EQ(fins.FirstU, 1);
+  EXPECT_EQ(fins.FirstV, 3);
+  EXPECT_EQ(fins.FirstCount, 3);
+}
+
 TEST(CageGeometry, WeightedSumsMatchEigen)
 {
   const std::size_t n = 37, k = 19, stride = 23;

@@ -22,6 +22,7 @@ namespace
 {
 
 using deform::HarmonicCoordinates;
+using deform::HarmonicCoordinatesOptions;
 using Eigen::Index;
 using Eigen::MatrixX3d;
 using Eigen::MatrixX3i;
@@ -114,9 +115,9 @@ bool InsideL(const Vector3d& x, double& depth)
   return true;
 }
 
-HarmonicCoordinates::Options WithEdge(double edge)
+HarmonicCoordinatesOptions WithEdge(double edge)
 {
-  HarmonicCoordinates::Options o;
+  HarmonicCoordinatesOptions o;
   o.EdgeLength = edge;
   return o;
 }
@@ -642,7 +643,7 @@ TEST(Harmonic, BadInput)
   }
   EXPECT_NE(hc.Build(cube.Vertices, cube.Triangles, WithEdge(0.0)), "");
   EXPECT_NE(hc.Build(cube.Vertices, cube.Triangles, WithEdge(1e-5)), ""); // far too many tets
-  HarmonicCoordinates::Options o;
+  HarmonicCoordinatesOptions o;
   o.RadiusEdgeRatio = 0.5;
   EXPECT_NE(hc.Build(cube.Vertices, cube.Triangles, o), "");
   // A failed Build leaves nothing behind.
@@ -756,7 +757,7 @@ TEST_F(HarmonicFixture, ConcurrentEvaluate)
 TEST(HarmonicCoordinatesBuild, ProgressRisesAndFalseStopsTheBuildLeavingItEmpty)
 {
   const Cage cube = MakeCube();
-  HarmonicCoordinates::Options options;
+  HarmonicCoordinatesOptions options;
   std::vector<double> seen;
   options.Progress = [&seen](double f)
   {

@@ -35,7 +35,7 @@ using deform::LatticeBasis;
 using deform::LatticeBorder;
 using deform::LatticeDeformation;
 using deform::LatticeOutside;
-using deform::LatticeParameters;
+using deform::LatticeOptions;
 using Eigen::Matrix3d;
 using Eigen::MatrixX3d;
 using Eigen::MatrixXd;
@@ -78,10 +78,10 @@ const BasisConfig AllConfigs[] = {
 
 // Border Zero (missing nodes have no displacement) unless asked: the dense references
 // below model that border; the Extrapolated default has tests of its own.
-LatticeParameters Params(const BasisConfig& c, std::array<int, 3> dims = { { 4, 3, 5 } },
+LatticeOptions Params(const BasisConfig& c, std::array<int, 3> dims = { { 4, 3, 5 } },
   LatticeOutside outside = LatticeOutside::Unchanged, LatticeBorder border = LatticeBorder::Zero)
 {
-  LatticeParameters p;
+  LatticeOptions p;
   p.Border = border;
   p.Origin = ObliqueOrigin;
   p.Axes = ObliqueAxes();
@@ -92,7 +92,7 @@ LatticeParameters Params(const BasisConfig& c, std::array<int, 3> dims = { { 4, 
   return p;
 }
 
-Vector3d World(const LatticeParameters& p, const Vector3d& local)
+Vector3d World(const LatticeOptions& p, const Vector3d& local)
 {
   return p.Origin + p.Axes * local;
 }
@@ -173,7 +173,7 @@ double RefCardinal(int d, double x)
 }
 
 // Weight of node i of one axis at local coordinate s (already clamped as the policy says).
-double RefAxisWeight(const LatticeParameters& p, int axis, double s, int i)
+double RefAxisWeight(const LatticeOptions& p, int axis, double s, int i)
 {
   const int l = p.Dimensions[axis] - 1;
   switch (p.Basis[axis])
@@ -188,7 +188,7 @@ double RefAxisWeight(const LatticeParameters& p, int axis, double s, int i)
 }
 
 // Dense evaluation: loops over every control point.
-Vector3d RefDisplacement(const LatticeParameters& p, const MatrixX3d& D, const Vector3d& x)
+Vector3d RefDisplacement(const LatticeOptions& p, const MatrixX3d& D, const Vector3d& x)
 {
   Vector3d s = p.Axes.inverse() * (x - p.Origin);
   for (int a = 0; a < 3; ++a)
@@ -408,7 +408,7 @@ TEST(LatticeIdentity, UndeformedLatticeIsExactIdentity)
   {
     for (LatticeOutside outside : { LatticeOutside::Unchanged, LatticeOutside::Continued })
     {
-      const LatticeParameters p = Params(c, { { 4, 3, 5 } }, outside);
+      const LatticeOptions p = Params(c, { { 4, 3, 5 } }, outside);
       ASSERT_EQ(LatticeDeformation::Validate(p), "");
       const LatticeDeformation lat(p);
       const MatrixX3d D = MatrixX3d::Zero(lat.GetNumberOfControlPoints(), 3);
@@ -461,7 +461,7 @@ TEST(LatticeAffine, BernsteinAndTrilinearReproduceAffineMapsInside)
     { "BernsteinTrilinear", { { Bern, Lin, Bern } }, { { 3, 3, 3 } } } };
   for (const BasisConfig& c : configs)
   {
-    const LatticeParameters p = Params(c);
+    const LatticeOptions p = Params(c);
     const LatticeDeformation lat(p);
     const MatrixX3d D = AffineDisplacements(RegularGrid(p.Origin, p.Axes, p.Dimensions), M, b);
     for (int trial = 0; trial < 200; ++trial)
@@ -483,7 +483,7 @@ TEST(LatticeAffine, CubicBSplineReproducesAffineMapsOnlyAwayFromTheBoundary)
   std::mt19937 rng(5);
   Vector3d b;
   const Matrix3d M = SomeAffine(b);
-  const LatticeParameters p = Params(AllConfigs[3], { { 6, 5, 7 } });
+  const LatticeOptions p = Params(AllConfigs[3], { { 6, 5, 7 } });
   const LatticeDeformation lat(p);
   const MatrixX3d D = AffineDisplacements(lat.GetRestControlPoints(), M, b);
   std::uniform_real_distribution<double> u(0.0, 1.0);
@@ -518,7 +518,7 @@ TEST(LatticeWeights, PartitionOfUnityAndNonNegativity)
   std::mt19937 rng(6);
   for (const BasisConfig& c : AllConfigs)
   {
-    const LatticeParameters p = Params(c, { { 6, 5, 7 } });
+    const LatticeOptions p = Params(c, { { 6, 5, 7 } });
     const LatticeDeformation lat(p);
     std::vector<Eigen::Index> idx(lat.GetMaximumSupportSize());
     std::vector<double> w(idx.size());
@@ -575,7 +575,7 @@ TEST(LatticeContinuity, BSplinesAreCdMinus1AcrossKnots)
   for (int d = 1; d <= 5; ++d)
   {
     BasisConfig c = { "line", { { Spline, Bern, Spline } }, { { d, 3, 3 } } };
-    const LatticeParameters p = Params(c, { { 7, 3, 5 } });
+    const LatticeOptions p = Params(c, { { 7, 3, 5 } });
     const LatticeDeformation lat(p);
     const MatrixX3d D = RandomDisplacements(rng, lat.GetNumberOfControlPoints(), 0.2);
     const int l = p.Dimensions[0] - 1;
@@ -633,7 +633,7 @@ TEST(LatticeJacobian, MatchesCentralDifferences)
   {
     for (LatticeOutside outside : { LatticeOutside::Unchanged, LatticeOutside::Continued })
     {
-      const LatticeParameters p = Params(c, { { 4, 3, 5 } }, outside);
+      const LatticeOptions p = Params(c, { { 4, 3, 5 } }, outside);
       const LatticeDeformation lat(p);
       const MatrixX3d D = RandomDisplacements(rng, lat.GetNumberOfControlPoints(), 0.3);
       int checked = 0;
@@ -688,7 +688,7 @@ TEST(LatticeJacobian, IsOneSidedFromInsideOnTheFaces)
   std::mt19937 rng(17);
   for (const BasisConfig& c : { AllConfigs[1], AllConfigs[2], AllConfigs[3], AllConfigs[5] })
   {
-    const LatticeParameters p = Params(c);
+    const LatticeOptions p = Params(c);
     const LatticeDeformation lat(p);
     const MatrixX3d D = RandomDisplacements(rng, lat.GetNumberOfControlPoints(), 0.3);
     for (int axis = 0; axis < 3; ++axis)
@@ -719,7 +719,7 @@ TEST(LatticeOutsidePolicy, UnchangedLeavesOutsidePointsAndCountsTheBoundaryInsid
   std::mt19937 rng(9);
   for (const BasisConfig& c : AllConfigs)
   {
-    const LatticeParameters p = Params(c);
+    const LatticeOptions p = Params(c);
     const LatticeDeformation lat(p);
     const MatrixX3d D = RandomDisplacements(rng, lat.GetNumberOfControlPoints(), 0.3);
     for (int trial = 0; trial < 100; ++trial)
@@ -732,7 +732,7 @@ TEST(LatticeOutsidePolicy, UnchangedLeavesOutsidePointsAndCountsTheBoundaryInsid
   }
   // Bernstein interpolates the corner control points, so a rest corner (on the boundary)
   // goes to the moved corner: the boundary is inside.
-  const LatticeParameters p = Params(AllConfigs[0]);
+  const LatticeOptions p = Params(AllConfigs[0]);
   const LatticeDeformation lat(p);
   const MatrixX3d D = RandomDisplacements(rng, lat.GetNumberOfControlPoints(), 0.3);
   const MatrixX3d P = lat.GetRestControlPoints();
@@ -755,7 +755,7 @@ TEST(LatticeOutsidePolicy, ContinuedIsContinuousAcrossTheBoundary)
   std::mt19937 rng(10);
   for (const BasisConfig& c : { AllConfigs[0], AllConfigs[3], AllConfigs[6] })
   {
-    const LatticeParameters p = Params(c, { { 4, 3, 5 } }, LatticeOutside::Continued);
+    const LatticeOptions p = Params(c, { { 4, 3, 5 } }, LatticeOutside::Continued);
     const LatticeDeformation continued(p);
     const LatticeDeformation unchanged(Params(c, { { 4, 3, 5 } }, LatticeOutside::Unchanged));
     const MatrixX3d D = RandomDisplacements(rng, continued.GetNumberOfControlPoints(), 0.3);
@@ -798,7 +798,7 @@ TEST(LatticeSupport, SparseSumEqualsDenseEvaluation)
   {
     for (LatticeOutside outside : { LatticeOutside::Unchanged, LatticeOutside::Continued })
     {
-      const LatticeParameters p = Params(c, { { 6, 5, 7 } }, outside);
+      const LatticeOptions p = Params(c, { { 6, 5, 7 } }, outside);
       const LatticeDeformation lat(p);
       const Eigen::Index N = lat.GetNumberOfControlPoints();
       const MatrixX3d D = RandomDisplacements(rng, N, 0.3);
@@ -860,7 +860,7 @@ TEST(LatticeSupport, SparseSumEqualsDenseEvaluation)
     }
   }
   // Support size (d+1)^3 for interior cubic points; fewer nearer the boundary.
-  const LatticeParameters p = Params(AllConfigs[3], { { 6, 5, 7 } });
+  const LatticeOptions p = Params(AllConfigs[3], { { 6, 5, 7 } });
   const LatticeDeformation lat(p);
   EXPECT_EQ(lat.GetMaximumSupportSize(), 64);
   std::vector<Eigen::Index> idx(64);
@@ -886,7 +886,7 @@ TEST(LatticeSupport, SparseSumEqualsDenseEvaluation)
 TEST(LatticeManipulation, SingleConstraintIsReachedWithMinimumNorm)
 {
   std::mt19937 rng(12);
-  const LatticeParameters p = Params(AllConfigs[3], { { 4, 4, 4 } });
+  const LatticeOptions p = Params(AllConfigs[3], { { 4, 4, 4 } });
   const LatticeDeformation lat(p);
   for (int trial = 0; trial < 5; ++trial)
   {
@@ -922,7 +922,7 @@ TEST(LatticeManipulation, DeterminedAndUnderdeterminedConstraintsAreReached)
     { AllConfigs[3], { { 4, 3, 5 } }, 12 }, { AllConfigs[6], { { 4, 3, 5 } }, 20 } };
   for (const Case& k : cases)
   {
-    const LatticeParameters p = Params(k.Config, k.Dims);
+    const LatticeOptions p = Params(k.Config, k.Dims);
     const LatticeDeformation lat(p);
     MatrixX3d C(k.Q, 3), T(k.Q, 3);
     for (int q = 0; q < k.Q; ++q)
@@ -954,7 +954,7 @@ TEST(LatticeManipulation, DeterminedAndUnderdeterminedConstraintsAreReached)
 TEST(LatticeManipulation, OverdeterminedConstraintsGiveTheLeastSquaresResidual)
 {
   std::mt19937 rng(14);
-  const LatticeParameters p = Params(AllConfigs[5], { { 3, 2, 2 } }); // trilinear, N = 12
+  const LatticeOptions p = Params(AllConfigs[5], { { 3, 2, 2 } }); // trilinear, N = 12
   const LatticeDeformation lat(p);
   const int Q = 30;
   MatrixX3d C(Q, 3), T(Q, 3);
@@ -981,7 +981,7 @@ TEST(LatticeManipulation, OverdeterminedConstraintsGiveTheLeastSquaresResidual)
 TEST(LatticeManipulation, DuplicateConstraintsAreHandled)
 {
   std::mt19937 rng(15);
-  const LatticeParameters p = Params(AllConfigs[3]);
+  const LatticeOptions p = Params(AllConfigs[3]);
   const LatticeDeformation lat(p);
   MatrixX3d C(4, 3), T(4, 3);
   for (int q = 0; q < 4; ++q)
@@ -1018,7 +1018,7 @@ TEST(LatticeManipulation, DuplicateConstraintsAreHandled)
 TEST(LatticeManipulation, StartsFromCurrentDisplacements)
 {
   std::mt19937 rng(16);
-  const LatticeParameters p = Params(AllConfigs[2]);
+  const LatticeOptions p = Params(AllConfigs[2]);
   const LatticeDeformation lat(p);
   const MatrixX3d D0 = RandomDisplacements(rng, lat.GetNumberOfControlPoints(), 0.2);
   const Vector3d c = World(p, RandomLocal(rng, 0.1, 0.9));
@@ -1035,7 +1035,7 @@ TEST(LatticeManipulation, StartsFromCurrentDisplacements)
 
 TEST(LatticeManipulation, ReportsErrors)
 {
-  const LatticeParameters p = Params(AllConfigs[3]);
+  const LatticeOptions p = Params(AllConfigs[3]);
   const LatticeDeformation lat(p);
   const Vector3d inside = World(p, Vector3d(0.5, 0.5, 0.5));
   const Vector3d outside = World(p, Vector3d(0.5, 1.2, 0.5));
@@ -1060,7 +1060,7 @@ TEST(LatticeManipulation, ReportsErrors)
   res = deform::LatticeDirectManipulation(lat, C.topRows(1), T.topRows(1), &wrong);
   EXPECT_TRUE(Contains(res.Message, "current displacements")) << res.Message;
   // Under Continued the outside point follows the boundary and can be moved.
-  LatticeParameters pc = p;
+  LatticeOptions pc = p;
   pc.Outside = LatticeOutside::Continued;
   const LatticeDeformation continued(pc);
   res = deform::LatticeDirectManipulation(continued, C, T);
@@ -1123,12 +1123,12 @@ TEST(LatticeValidation, RestFrameChecks)
 
 TEST(LatticeValidation, ParameterChecks)
 {
-  EXPECT_EQ(LatticeDeformation::Validate(LatticeParameters()), "");
+  EXPECT_EQ(LatticeDeformation::Validate(LatticeOptions()), "");
   for (const BasisConfig& c : AllConfigs)
   {
     EXPECT_EQ(LatticeDeformation::Validate(Params(c)), "") << c.Name;
   }
-  LatticeParameters p = Params(AllConfigs[3]);
+  LatticeOptions p = Params(AllConfigs[3]);
   p.Degree[1] = 0;
   EXPECT_TRUE(Contains(LatticeDeformation::Validate(p), "degree 0 along T"));
   p.Degree[1] = 6;
@@ -1162,7 +1162,7 @@ TEST(LatticeBorder, ExtrapolatedBSplinesArePartitionOfUnityAndAffineEverywhere)
   const Matrix3d M = SomeAffine(b);
   for (const BasisConfig& c : AllConfigs)
   {
-    const LatticeParameters p =
+    const LatticeOptions p =
       Params(c, { { 6, 5, 7 } }, LatticeOutside::Unchanged, LatticeBorder::Extrapolated);
     EXPECT_EQ(LatticeDeformation::Validate(p), "");
     const LatticeDeformation lat(p);
@@ -1207,7 +1207,7 @@ TEST(LatticeBorder, ExtrapolatedCornersFollowTheirControlPointsAndJacobiansMatch
   std::uniform_real_distribution<double> u(-0.3, 0.3);
   for (const BasisConfig& c : AllConfigs)
   {
-    const LatticeParameters p =
+    const LatticeOptions p =
       Params(c, { { 4, 3, 5 } }, LatticeOutside::Unchanged, LatticeBorder::Extrapolated);
     const LatticeDeformation lat(p);
     MatrixX3d D(lat.GetNumberOfControlPoints(), 3);

@@ -27,7 +27,7 @@ namespace
 
 using deform::RBFInterpolant;
 using deform::RBFKernel;
-using deform::RBFParameters;
+using deform::RBFOptions;
 using Eigen::Matrix3d;
 using Eigen::MatrixX3d;
 using Eigen::MatrixXd;
@@ -66,7 +66,7 @@ std::string KernelName(RBFKernel k)
 // ---------------------------------------------------------------------------------------
 // Independent closed forms of the kernels: phi(r) and phi'(r).
 
-double RefPhi(const RBFParameters& p, double r)
+double RefPhi(const RBFOptions& p, double r)
 {
   switch (p.Kernel)
   {
@@ -95,7 +95,7 @@ double RefPhi(const RBFParameters& p, double r)
   return NaN;
 }
 
-double RefDPhi(const RBFParameters& p, double r)
+double RefDPhi(const RBFOptions& p, double r)
 {
   switch (p.Kernel)
   {
@@ -134,12 +134,12 @@ double Sign(RBFKernel k)
 
 struct Reference
 {
-  RBFParameters P;
+  RBFOptions P;
   MatrixX3d C;
   MatrixX3d W;                    // k x 3
   Eigen::Matrix<double, 4, 3> Poly; // rows c0, then C^T (same layout as GetPolynomial)
 
-  Reference(const MatrixX3d& centres, const RBFParameters& p, const MatrixX3d& d)
+  Reference(const MatrixX3d& centres, const RBFOptions& p, const MatrixX3d& d)
     : P(p)
     , C(centres)
   {
@@ -234,9 +234,9 @@ double Spacing(int k)
   return L / std::cbrt(static_cast<double>(k));
 }
 
-RBFParameters ParamsFor(RBFKernel kernel, int k, double smoothing = 0.0)
+RBFOptions ParamsFor(RBFKernel kernel, int k, double smoothing = 0.0)
 {
-  RBFParameters p;
+  RBFOptions p;
   p.Kernel = kernel;
   p.ShapeParameter = 1.0 / Spacing(k);
   p.SupportRadius = 2.0 * Spacing(k);
@@ -270,7 +270,7 @@ MatrixX3d TestPoints(std::mt19937& rng, const MatrixX3d& centres, int n, double 
 }
 
 // Fits and solves, failing the test on any message.
-RBFInterpolant MakeInterpolant(const MatrixX3d& centres, const RBFParameters& p, const MatrixX3d& d)
+RBFInterpolant MakeInterpolant(const MatrixX3d& centres, const RBFOptions& p, const MatrixX3d& d)
 {
   RBFInterpolant rbf;
   EXPECT_EQ(rbf.Fit(centres, p), "");
@@ -333,7 +333,7 @@ Matrix3d FiniteDifferenceJacobian(const RBFInterpolant& rbf, const Vector3d& x, 
   return J;
 }
 
-double MaxPhiOverCentres(const MatrixX3d& c, const RBFParameters& p)
+double MaxPhiOverCentres(const MatrixX3d& c, const RBFOptions& p)
 {
   double m = 0.0;
   for (Eigen::Index i = 0; i < c.rows(); ++i)
@@ -367,7 +367,7 @@ TEST_P(RBFPerKernel, InterpolatesAtCentres)
     SCOPED_TRACE("k = " + std::to_string(k));
     const MatrixX3d c = RandomInBox(rng, k);
     const MatrixX3d d = RandomDisplacements(rng, k);
-    const RBFParameters p = ParamsFor(GetParam(), k);
+    const RBFOptions p = ParamsFor(GetParam(), k);
     if (GetParam() == RBFKernel::Wendland)
     {
       // Precondition of the set-up: every centre reaches several others.
@@ -400,7 +400,7 @@ TEST_P(RBFPerKernel, ReproducesAffineDisplacements)
   std::mt19937 rng(202);
   const int k = 40;
   const MatrixX3d c = RandomInBox(rng, k);
-  const RBFParameters p = ParamsFor(GetParam(), k);
+  const RBFOptions p = ParamsFor(GetParam(), k);
   std::uniform_real_distribution<double> u(-0.3, 0.3);
   Matrix3d A;
   Vector3d b;
@@ -449,7 +449,7 @@ TEST_P(RBFPerKernel, MatchesDenseSaddlePointSolve)
     const int k = 45;
     const MatrixX3d c = RandomInBox(rng, k);
     const MatrixX3d d = RandomDisplacements(rng, k);
-    const RBFParameters p = ParamsFor(GetParam(), k, lambda);
+    const RBFOptions p = ParamsFor(GetParam(), k, lambda);
     const RBFInterpolant rbf = MakeInterpolant(c, p, d);
     const Reference ref(c, p, d);
 
@@ -493,7 +493,7 @@ TEST_P(RBFPerKernel, JacobianMatchesFiniteDifferences)
   const int k = 40;
   const MatrixX3d c = RandomInBox(rng, k);
   const MatrixX3d d = RandomDisplacements(rng, k);
-  const RBFParameters p = ParamsFor(GetParam(), k);
+  const RBFOptions p = ParamsFor(GetParam(), k);
   const RBFInterpolant rbf = MakeInterpolant(c, p, d);
   const double h = 1e-5 * L;
 
@@ -536,7 +536,7 @@ TEST_P(RBFPerKernel, ResolveMatchesFreshFit)
   const MatrixX3d c = RandomInBox(rng, k);
   const MatrixX3d d1 = RandomDisplacements(rng, k);
   const MatrixX3d d2 = RandomDisplacements(rng, k, 0.5);
-  const RBFParameters p = ParamsFor(GetParam(), k, 0.01);
+  const RBFOptions p = ParamsFor(GetParam(), k, 0.01);
 
   RBFInterpolant reused = MakeInterpolant(c, p, d1);
   const MatrixX3d x = TestPoints(rng, c, 37, 0.0);
@@ -567,7 +567,7 @@ TEST_P(RBFPerKernel, SmoothingResidualShrinksWithLambda)
   for (double lambda : { 1e-1, 1e-2, 1e-3, 1e-4, 0.0 })
   {
     SCOPED_TRACE("lambda = " + std::to_string(lambda));
-    const RBFParameters p = ParamsFor(GetParam(), k, lambda);
+    const RBFOptions p = ParamsFor(GetParam(), k, lambda);
     const RBFInterpolant rbf = MakeInterpolant(c, p, d);
     const MatrixX3d residual = d - Displacements(rbf, c);
     const double size = residual.cwiseAbs().maxCoeff();
@@ -655,7 +655,7 @@ INSTANTIATE_TEST_SUITE_P(RBF, RBFPerKernel, ::testing::ValuesIn(AllKernels), Par
 
 TEST(RBFKernelFunctions, ValuesMatchClosedForms)
 {
-  RBFParameters p;
+  RBFOptions p;
   p.ShapeParameter = 1.7;
   p.SupportRadius = 0.8;
   const double e = p.ShapeParameter, R = p.SupportRadius;
@@ -694,7 +694,7 @@ TEST(RBFKernelFunctions, ValuesMatchClosedForms)
 
 TEST(RBFKernelFunctions, DerivativeOverRMatchesClosedFormsAndFiniteDifferences)
 {
-  RBFParameters p;
+  RBFOptions p;
   p.ShapeParameter = 1.7;
   p.SupportRadius = 0.8;
   for (RBFKernel kernel : AllKernels)
@@ -741,7 +741,7 @@ TEST(RBFWendland, FarPointsGetOnlyThePolynomial)
   const int k = 50;
   const MatrixX3d c = RandomInBox(rng, k);
   const MatrixX3d d = RandomDisplacements(rng, k);
-  const RBFParameters p = ParamsFor(RBFKernel::Wendland, k);
+  const RBFOptions p = ParamsFor(RBFKernel::Wendland, k);
   const RBFInterpolant rbf = MakeInterpolant(c, p, d);
   const Eigen::Matrix<double, 4, 3>& poly = rbf.GetPolynomial();
   ASSERT_GT(rbf.GetWeights().cwiseAbs().maxCoeff(), 1e-3); // the kernel part is not trivial
@@ -793,11 +793,11 @@ MatrixX3d GoodCentres(int k = 20)
   return RandomInBox(rng, k);
 }
 
-void ExpectFitFails(const MatrixX3d& c, const RBFParameters& p, const std::string& substring)
+void ExpectFitFails(const MatrixX3d& c, const RBFOptions& p, const std::string& substring)
 {
   RBFInterpolant rbf;
   // First a good fit, so that the failure must also discard it.
-  ASSERT_EQ(rbf.Fit(GoodCentres(), RBFParameters()), "");
+  ASSERT_EQ(rbf.Fit(GoodCentres(), RBFOptions()), "");
   ASSERT_TRUE(rbf.IsFitted());
   const std::string message = rbf.Fit(c, p);
   EXPECT_FALSE(message.empty());
@@ -812,8 +812,8 @@ TEST(RBFErrors, FewerThanFourCentres)
   for (int k : { 0, 1, 3 })
   {
     SCOPED_TRACE("k = " + std::to_string(k));
-    ExpectFitFails(GoodCentres().topRows(k), RBFParameters(), "at least 4");
-    RBFParameters w = ParamsFor(RBFKernel::Wendland, 20);
+    ExpectFitFails(GoodCentres().topRows(k), RBFOptions(), "at least 4");
+    RBFOptions w = ParamsFor(RBFKernel::Wendland, 20);
     ExpectFitFails(GoodCentres().topRows(k), w, "at least 4");
   }
 }
@@ -833,7 +833,7 @@ TEST(RBFErrors, CoplanarCentres)
   for (RBFKernel kernel : AllKernels)
   {
     SCOPED_TRACE(KernelName(kernel));
-    const RBFParameters p = ParamsFor(kernel, 25);
+    const RBFOptions p = ParamsFor(kernel, 25);
     ExpectFitFails(plane, p, "one plane");
     ExpectFitFails(line, p, "one plane");
     ExpectFitFails(plane.topRows(4), p, "one plane");
@@ -845,7 +845,7 @@ TEST(RBFErrors, DuplicateCentres)
   for (RBFKernel kernel : { RBFKernel::Triharmonic, RBFKernel::Wendland })
   {
     SCOPED_TRACE(KernelName(kernel));
-    const RBFParameters p = ParamsFor(kernel, 20);
+    const RBFOptions p = ParamsFor(kernel, 20);
     MatrixX3d c = GoodCentres();
     c.row(11) = c.row(4);
     ExpectFitFails(c, p, "Centres 4 and 11 coincide");
@@ -857,7 +857,7 @@ TEST(RBFErrors, DuplicateCentres)
     ExpectFitFails(c, p, "Centres 4 and 11 coincide");
   }
   // With a coarse tolerance: inside it fails, outside it fits.
-  RBFParameters p;
+  RBFOptions p;
   p.DuplicateTolerance = 1e-3;
   MatrixX3d c = GoodCentres();
   const double diagonal = (c.colwise().maxCoeff() - c.colwise().minCoeff()).norm();
@@ -876,7 +876,7 @@ TEST(RBFErrors, NonFiniteCentres)
   {
     MatrixX3d c = GoodCentres();
     c(6, 1) = bad;
-    ExpectFitFails(c, RBFParameters(), "non-finite");
+    ExpectFitFails(c, RBFOptions(), "non-finite");
     ExpectFitFails(c, ParamsFor(RBFKernel::Wendland, 20), "non-finite");
   }
 }
@@ -888,7 +888,7 @@ TEST(RBFErrors, BadParameters)
   {
     for (double e : { 0.0, -1.0, NaN, Inf })
     {
-      RBFParameters p = ParamsFor(kernel, 20);
+      RBFOptions p = ParamsFor(kernel, 20);
       p.ShapeParameter = e;
       SCOPED_TRACE(KernelName(kernel) + " e = " + std::to_string(e));
       ExpectFitFails(c, p, "shape parameter");
@@ -897,7 +897,7 @@ TEST(RBFErrors, BadParameters)
   }
   for (double R : { 0.0, -0.5, NaN, Inf })
   {
-    RBFParameters p = ParamsFor(RBFKernel::Wendland, 20);
+    RBFOptions p = ParamsFor(RBFKernel::Wendland, 20);
     p.SupportRadius = R;
     SCOPED_TRACE("R = " + std::to_string(R));
     ExpectFitFails(c, p, "support radius");
@@ -907,14 +907,14 @@ TEST(RBFErrors, BadParameters)
   {
     for (double lambda : { -1e-6, -1.0, NaN })
     {
-      RBFParameters p = ParamsFor(kernel, 20);
+      RBFOptions p = ParamsFor(kernel, 20);
       p.Smoothing = lambda;
       SCOPED_TRACE(KernelName(kernel) + " lambda = " + std::to_string(lambda));
       ExpectFitFails(c, p, "Smoothing");
     }
   }
   // The shape parameter and radius only matter for their own kernels.
-  RBFParameters p;
+  RBFOptions p;
   p.ShapeParameter = -1;
   p.SupportRadius = -1;
   EXPECT_EQ(RBFInterpolant::Validate(p), "");
@@ -985,7 +985,7 @@ TEST(RBFEdge, FitWithoutSolveIsIdentity)
 {
   const MatrixX3d c = GoodCentres();
   RBFInterpolant rbf;
-  ASSERT_EQ(rbf.Fit(c, RBFParameters()), "");
+  ASSERT_EQ(rbf.Fit(c, RBFOptions()), "");
   std::mt19937 rng(1001);
   const MatrixX3d x = RandomInBox(rng, 9, 0.5);
   EXPECT_LE(Displacements(rbf, x).cwiseAbs().maxCoeff(), 1e-15);
@@ -1002,7 +1002,7 @@ TEST(RBFLarge, TwoThousandTriharmonicCentresInterpolate)
   std::mt19937 rng(1111);
   const int k = 2000;
   const MatrixX3d c = RandomInBox(rng, k);
-  const RBFParameters p; // Triharmonic
+  const RBFOptions p; // Triharmonic
   RBFInterpolant rbf;
   ASSERT_EQ(rbf.Fit(c, p), "");
 

@@ -153,7 +153,7 @@ TEST(TetrahedralDomain, HarmonicWeightsMatchHarmonicCoordinates)
   tris << 0, 2, 1, 1, 2, 3, 4, 5, 6, 5, 7, 6, 0, 1, 4, 1, 5, 4, 2, 6, 3, 3, 6, 7, 0, 4, 2, 2, 4, 6,
     1, 3, 5, 3, 7, 5;
   deform::HarmonicCoordinates hc;
-  deform::HarmonicCoordinates::Options hcOptions;
+  deform::HarmonicCoordinatesOptions hcOptions;
   hcOptions.EdgeLength = 0.2;
   ASSERT_EQ(hc.Build(cage, tris, hcOptions), "");
   const Eigen::MatrixX3d& nodes = hc.Nodes();

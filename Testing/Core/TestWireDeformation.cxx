@@ -18,7 +18,7 @@ namespace
 {
 using deform::WireFalloff;
 using deform::WireInfluence;
-using deform::WireParameters;
+using deform::WireOptions;
 using deform::WireReference;
 using deform::WireRotation;
 using deform::WireShape;

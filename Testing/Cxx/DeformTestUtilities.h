@@ -45,14 +45,15 @@ public:
 };
 
 /**
- * Largest distance between corresponding points; infinity when either set is missing or
- * empty or their sizes differ, so that a failed (empty) output never passes a comparison.
+ * Largest distance between corresponding points; NaN when either set is missing or empty
+ * or their sizes differ. NaN fails every comparison, so that a failed (empty) output passes
+ * neither a check that points stayed (EXPECT_LT) nor one that they moved (EXPECT_GT).
  */
 inline double MaxPointDistance(vtkPointSet* a, vtkPointSet* b)
 {
   if (!a || !b || a->GetNumberOfPoints() == 0 || a->GetNumberOfPoints() != b->GetNumberOfPoints())
   {
-    return std::numeric_limits<double>::infinity();
+    return std::numeric_limits<double>::quiet_NaN();
   }
   double worst = 0;
   for (vtkIdType i = 0; i < a->GetNumberOfPoints(); ++i)

@@ -308,6 +308,10 @@ TEST(DeformationFilterControl, FiniteDifferenceFallbackKeepsNormalsOfATranslatio
   ASSERT_NE(normals, in) << "normals must be a new array, not the input's";
   vtkDataArray* det = out->GetPointData()->GetArray("JacobianDeterminant");
   ASSERT_NE(det, nullptr);
+  ASSERT_GT(sphere->GetOutput()->GetNumberOfPoints(), 0);
+  ASSERT_EQ(out->GetNumberOfPoints(), sphere->GetOutput()->GetNumberOfPoints());
+  ASSERT_EQ(normals->GetNumberOfTuples(), out->GetNumberOfPoints());
+  ASSERT_EQ(det->GetNumberOfTuples(), out->GetNumberOfPoints());
   for (vtkIdType i = 0; i < out->GetNumberOfPoints(); ++i)
   {
     for (int k = 0; k < 3; ++k)

@@ -11,6 +11,7 @@
 #include "vtkCellArray.h"
 #include "vtkCellData.h"
 #include "vtkCellType.h"
+#include "vtkCommand.h"
 #include "vtkDoubleArray.h"
 #include "vtkExecutive.h"
 #include "vtkFieldData.h"
@@ -58,7 +59,7 @@ TEST(GlobalDeformationFilter, TwistMatchesTheCoreMap)
   auto* out = vtkPointSet::SafeDownCast(filter->GetOutputDataObject(0));
   ASSERT_EQ(out->GetNumberOfPoints(), sphere->GetOutput()->GetNumberOfPoints());
 
-  deform::GlobalDeformationParameters p;
+  deform::GlobalDeformationOptions p;
   p.Rate = 90;
   deform::GlobalDeformation map(p);
   for (vtkIdType i = 0; i < out->GetNumberOfPoints(); ++i)
@@ -104,9 +105,9 @@ Params MakeParams(const std::string& name, int mode, std::initializer_list<doubl
   return p;
 }
 
-deform::GlobalDeformationParameters ToCore(const Params& p)
+deform::GlobalDeformationOptions ToCore(const Params& p)
 {
-  deform::GlobalDeformationParameters c;
+  deform::GlobalDeformationOptions c;
   c.Mode = static_cast<deform::GlobalDeformationMode>(p.Mode);
   c.Origin = Eigen::Vector3d(p.Origin[0], p.Origin[1], p.Origin[2]);
   c.Axis = Eigen::Vector3d(p.Axis[0], p.Axis[1], p.Axis[2]);
@@ -537,9 +538,17 @@ vtkSmartPointer<vtkRectilinearGrid> MakeRectilinearGrid()
   return ::testing::AssertionFailure() << "array '" << name << "' of unexpected class";
 }
 
-// Every array of `expected` is in `got` with the same values.
-::testing::AssertionResult SameArrays(vtkFieldData* expected, vtkFieldData* got)
+// The same arrays in both, with the same values. None at all fails unless `mayBeEmpty`:
+// a comparison of two failed outputs must not pass.
+::testing::AssertionResult SameArrays(
+  vtkFieldData* expected, vtkFieldData* got, bool mayBeEmpty = false)
 {
+  if ((!mayBeEmpty && expected->GetNumberOfArrays() == 0) ||
+    expected->GetNumberOfArrays() != got->GetNumberOfArrays())
+  {
+    return ::testing::AssertionFailure() << expected->GetNumberOfArrays() << " arrays expected, "
+                                         << got->GetNumberOfArrays() << " found";
+  }
   for (int a = 0; a < expected->GetNumberOfArrays(); ++a)
   {
     vtkAbstractArray* e = expected->GetAbstractArray(a);
@@ -885,9 +894,9 @@ TEST(GlobalDeformationFilter, PassesPointCellStringAndFieldArraysAndLeavesTheInp
     EXPECT_EQ(sphere->GetPointData()->GetNumberOfArrays(),
       before->GetPointData()->GetNumberOfArrays())
       << p.Name;
-    EXPECT_TRUE(SameArrays(before->GetPointData(), sphere->GetPointData())) << p.Name;
-    EXPECT_TRUE(SameArrays(before->GetCellData(), sphere->GetCellData())) << p.Name;
-    EXPECT_TRUE(SameArrays(before->GetFieldData(), sphere->GetFieldData())) << p.Name;
+    EXPECT_TRUE(SameArrays(before->GetPointData(), sphere->GetPointData(), true)) << p.Name;
+    EXPECT_TRUE(SameArrays(before->GetCellData(), sphere->GetCellData(), true)) << p.Name;
+    EXPECT_TRUE(SameArrays(before->GetFieldData(), sphere->GetFieldData(), true)) << p.Name;
     EXPECT_TRUE(SameCells(before->GetPolys(), sphere->GetPolys())) << p.Name;
   }
 }
@@ -1532,14 +1541,89 @@ TEST(GlobalDeformationFilter, ZeroRateGivesTheInputPointsExactlyInEveryMode)
 //==============================================================================
 // 9. Threads: the parallel result equals the sequential one, bit for bit.
 
+namespace
+{
+// What vtkSMPTools says from inside an execution: read in the progress events that the
+// filter sends from the thread that runs the pipeline.
+class ThreadSetUpInside : public vtkCommand
+{
+public:
+  static ThreadSetUpInside* New() { return new ThreadSetUpInside; }
+  void Execute(vtkObject*, unsigned long, void* data) override
+  {
+    // The pipeline's own 0 and 1 are sent outside RequestData.
+    const double progress = *static_cast<double*>(data);
+    if (std::this_thread::get_id() == this->Main && progress > 0.0 && progress < 1.0)
+    {
+      this->Backend = vtkSMPTools::GetBackend();
+      this->Threads = vtkSMPTools::GetEstimatedNumberOfThreads();
+    }
+  }
+  std::thread::id Main = std::this_thread::get_id();
+  std::string Backend;
+  int Threads = 0;
+};
+
+bool BackendChosenByTheUser()
+{
+  const char* requested = std::getenv("VTK_SMP_BACKEND_IN_USE");
+  return requested && *requested;
+}
+} // namespace
+
+TEST(GlobalDeformationFilter, ThreadsAreScopedToTheExecution)
+{
+  if (BackendChosenByTheUser() || std::string(vtkSMPTools::GetBackend()) != "Sequential")
+  {
+    GTEST_SKIP() << "needs VTK's Sequential default and no VTK_SMP_BACKEND_IN_USE";
+  }
+  vtkNew<vtkSphereSource> sphere;
+  sphere->SetThetaResolution(200);
+  sphere->SetPhiResolution(200);
+  vtkNew<vtkGlobalDeformation> filter;
+  filter->SetInputConnection(sphere->GetOutputPort());
+  filter->SetRate(30.0);
+  vtkNew<ThreadSetUpInside> inside;
+  filter->AddObserver(vtkCommand::ProgressEvent, inside);
+  const char* maxThreads = std::getenv("VTK_SMP_MAX_THREADS");
+  const int cores = maxThreads && std::atoi(maxThreads) > 0
+    ? std::atoi(maxThreads)
+    : static_cast<int>(std::thread::hardware_concurrency());
+
+  // Inside: STDThread on every core (or VTK_SMP_MAX_THREADS); after: Sequential again,
+  // so the other VTK filters of the process keep the behaviour their user chose.
+  filter->Update();
+  ASSERT_EQ(filter->GetOutput()->GetNumberOfPoints(), sphere->GetOutput()->GetNumberOfPoints());
+  EXPECT_EQ(inside.GetPointer()->Backend, "STDThread");
+  EXPECT_EQ(inside.GetPointer()->Threads, cores);
+  EXPECT_STREQ(vtkSMPTools::GetBackend(), "Sequential");
+  EXPECT_EQ(vtkSMPTools::GetEstimatedNumberOfThreads(), 1);
+
+  // The caller's thread count is kept: vtkSMPTools::Initialize(1) gives one thread.
+  vtkSMPTools::Initialize(1);
+  inside.GetPointer()->Threads = 0;
+  filter->Modified();
+  filter->Update();
+  EXPECT_EQ(inside.GetPointer()->Backend, "STDThread");
+  EXPECT_EQ(inside.GetPointer()->Threads, 1);
+  vtkSMPTools::Initialize(0);
+
+  // An explicit VTK_SMP_BACKEND_IN_USE is obeyed, whatever it says.
+  ASSERT_EQ(setenv("VTK_SMP_BACKEND_IN_USE", "Sequential", 1), 0);
+  filter->Modified();
+  filter->Update();
+  ASSERT_EQ(unsetenv("VTK_SMP_BACKEND_IN_USE"), 0);
+  EXPECT_EQ(inside.GetPointer()->Backend, "Sequential");
+  EXPECT_STREQ(vtkSMPTools::GetBackend(), "Sequential");
+}
+
 TEST(GlobalDeformationFilter, ParallelAndSequentialResultsAreIdentical)
 {
   vtkNew<vtkGlobalDeformation> filter;
-  const char* requested = std::getenv("VTK_SMP_BACKEND_IN_USE");
-  if (!(requested && *requested))
-  {
-    EXPECT_STREQ(vtkSMPTools::GetBackend(), "STDThread");
-  }
+  const bool requested = BackendChosenByTheUser();
+  const std::string backend = vtkSMPTools::GetBackend();
+  vtkNew<ThreadSetUpInside> inside;
+  filter->AddObserver(vtkCommand::ProgressEvent, inside);
 
   const vtkIdType n = 200000;
   auto cloud = vtkSmartPointer<vtkPolyData>::New();
@@ -1576,24 +1660,29 @@ TEST(GlobalDeformationFilter, ParallelAndSequentialResultsAreIdentical)
   vtkNew<vtkPolyData> parallel;
   parallel->DeepCopy(filter->GetOutput());
   const vtkIdType parallelInverted = filter->GetNumberOfInvertedPoints();
-  if (!(requested && *requested) && std::thread::hardware_concurrency() > 1)
+  if (!requested && std::thread::hardware_concurrency() > 1)
   {
-    EXPECT_GT(vtkSMPTools::GetEstimatedNumberOfThreads(), 1)
+    EXPECT_GT(inside.GetPointer()->Threads, 1)
       << "the parallel run must really use several threads for the comparison to mean much";
   }
   ASSERT_EQ(parallel->GetNumberOfPoints(), n);
 
-  std::string insideBackend;
+  // The sequential run: the Sequential backend chosen as a user chooses it.
+  if (!requested)
+  {
+    ASSERT_EQ(setenv("VTK_SMP_BACKEND_IN_USE", "Sequential", 1), 0);
+  }
   vtkSMPTools::LocalScope(vtkSMPTools::Config{ 1, "Sequential", false }, [&]() {
-    insideBackend = vtkSMPTools::GetBackend();
     filter->Modified();
     filter->Update();
   });
-  EXPECT_EQ(insideBackend, "Sequential");
-  if (!(requested && *requested))
+  if (!requested)
   {
-    EXPECT_STREQ(vtkSMPTools::GetBackend(), "STDThread") << "LocalScope must restore it";
+    ASSERT_EQ(unsetenv("VTK_SMP_BACKEND_IN_USE"), 0);
   }
+  EXPECT_EQ(inside.GetPointer()->Backend, "Sequential");
+  EXPECT_EQ(inside.GetPointer()->Threads, 1);
+  EXPECT_EQ(vtkSMPTools::GetBackend(), backend) << "LocalScope must restore it";
   auto* sequential = filter->GetOutput();
   ASSERT_EQ(sequential->GetNumberOfPoints(), n);
   EXPECT_EQ(filter->GetNumberOfInvertedPoints(), parallelInverted);

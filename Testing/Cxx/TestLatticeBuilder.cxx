@@ -29,6 +29,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <random>
 #include <string>
 
@@ -110,9 +111,9 @@ Eigen::Matrix3d FieldAxes(vtkDataSet* ds)
 }
 
 // The lattice parameters of a builder output, read from its field data.
-deform::LatticeParameters ParametersOf(vtkStructuredGrid* grid)
+deform::LatticeOptions ParametersOf(vtkStructuredGrid* grid)
 {
-  deform::LatticeParameters p;
+  deform::LatticeOptions p;
   int dims[3];
   grid->GetDimensions(dims);
   p.Dimensions = { { dims[0], dims[1], dims[2] } };
@@ -126,6 +127,11 @@ double MaxOffGrid(vtkStructuredGrid* grid, const Eigen::Vector3d& o, const Eigen
 {
   int d[3];
   grid->GetDimensions(d);
+  const vtkIdType points = grid->GetNumberOfPoints();
+  if (points == 0 || points != vtkIdType(d[0]) * d[1] * d[2])
+  {
+    return std::numeric_limits<double>::quiet_NaN(); // an empty or broken grid fails
+  }
   double worst = 0;
   vtkIdType id = 0;
   for (int k = 0; k < d[2]; ++k)
@@ -207,7 +213,7 @@ Eigen::Vector3d MapThrough(vtkStructuredGrid* rest, vtkStructuredGrid* deformed,
   const Eigen::Vector3d& x, deform::LatticeBasis basis = deform::LatticeBasis::BSpline,
   deform::LatticeOutside outside = deform::LatticeOutside::Unchanged)
 {
-  deform::LatticeParameters p = ParametersOf(rest);
+  deform::LatticeOptions p = ParametersOf(rest);
   p.Basis = { { basis, basis, basis } };
   p.Outside = outside;
   const deform::LatticeDeformation lattice(p);
@@ -312,7 +318,7 @@ TEST(LatticeBuilder, FlatInputGivesAVolume)
     auto lattice = Build(plane->GetOutput(), builder);
     EXPECT_TRUE(observer->Errors.empty()) << frame;
     ASSERT_EQ(lattice->GetNumberOfPoints(), 64) << frame;
-    const deform::LatticeParameters p = ParametersOf(lattice);
+    const deform::LatticeOptions p = ParametersOf(lattice);
     EXPECT_EQ(deform::LatticeDeformation::Validate(p), "") << frame;
     // 0.05 of the diagonal sqrt(5) on both sides of the flat axis; the others padded.
     Eigen::Vector3d lengths = p.Axes.colwise().norm().transpose();
@@ -358,7 +364,7 @@ TEST(LatticeBuilder, OrientedFollowsTheRotatedBox)
   oriented->SetFrameToOriented();
   auto lattice = Build(cloud, oriented);
   ASSERT_EQ(lattice->GetNumberOfPoints(), 64);
-  const deform::LatticeParameters p = ParametersOf(lattice);
+  const deform::LatticeOptions p = ParametersOf(lattice);
   EXPECT_EQ(deform::LatticeDeformation::Validate(p), "");
   EXPECT_GT(p.Axes.determinant(), 0.0); // right-handed
   // S along the box's longest axis, T the middle one, U the shortest (up to sign), with
@@ -399,7 +405,7 @@ TEST(LatticeBuilder, OrientedRandomCloudContainsEveryPoint)
   builder->SetFrame(vtkLatticeBuilder::ORIENTED);
   builder->SetResolution(5, 3, 2);
   auto lattice = Build(Cloud(x), builder);
-  const deform::LatticeParameters p = ParametersOf(lattice);
+  const deform::LatticeOptions p = ParametersOf(lattice);
   const auto range = LocalRange(x, p.Origin, p.Axes);
   EXPECT_GT(range.first, 0.0);
   EXPECT_LT(range.second, 1.0);
@@ -587,6 +593,8 @@ TEST(LatticeDirectManipulation, ConflictingConstraintsGiveTheLeastSquaresComprom
   const deform::LatticeDeformation lattice(ParametersOf(rest));
   const deform::LatticeManipulationResult core = deform::LatticeDirectManipulation(lattice, c, t);
   ASSERT_EQ(core.Message, "");
+  ASSERT_GT(core.ControlPoints.rows(), 0);
+  ASSERT_EQ(PointsOf(m.Output).rows(), core.ControlPoints.rows());
   EXPECT_NEAR(FieldScalar(m.Output, "ConstraintRMSResidual"), core.RMSResidual, 1e-12);
   EXPECT_NEAR(FieldScalar(m.Output, "ConstraintMaxResidual"), core.MaxResidual, 1e-12);
   EXPECT_LT((PointsOf(m.Output) - core.ControlPoints).norm(), 1e-12);
@@ -628,7 +636,7 @@ TEST(LatticeDirectManipulation, FrameFromPointsWithoutFieldArrays)
   EXPECT_LT((FieldAxes(m.Output) - A).norm(), 1e-12);
   EXPECT_LT((MapThrough(m.Output, m.Output, c.row(0).transpose()) - c.row(0).transpose()).norm(),
     1e-12); // sanity: identity with itself
-  deform::LatticeParameters p;
+  deform::LatticeOptions p;
   p.Origin = o;
   p.Axes = A;
   const deform::LatticeDeformation lattice(p);

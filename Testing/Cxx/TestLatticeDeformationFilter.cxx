@@ -458,7 +458,7 @@ TEST(LatticeDeformationFilter, ThreadedEvaluationMatchesTheCoreOnManyPoints)
   filter->SetOutsidePolicy(vtkLatticeDeformation::CONTINUED);
   vtkPointSet* out = Deform(filter, input, rest, deformed);
 
-  deform::LatticeParameters p;
+  deform::LatticeOptions p;
   p.Origin = o;
   p.Axes = Oblique();
   p.Dimensions = { { 5, 4, 6 } };

@@ -89,6 +89,7 @@ TEST(MeanValueCoordinates, MatchVTKsInterpolatorInsideAndOutsideANonConvexCage)
   {
     Eigen::VectorXd w;
     deform::MeanValueCoordinates(cage.V, cage.F, x, w);
+    ASSERT_EQ(w.size(), cage.V.rows());
     worst = std::max(worst, (w - VTKWeights(cage, x)).cwiseAbs().maxCoeff());
   }
   EXPECT_LT(worst, 1e-9);
@@ -119,6 +120,7 @@ TEST(MeanValueCoordinates, LagrangePropertyOnFacesAndInTheirPlanes)
   {
     Eigen::VectorXd w;
     deform::MeanValueCoordinates(cage.V, cage.F, cage.V.row(j).transpose(), w);
+    ASSERT_EQ(w.size(), cage.V.rows());
     for (Eigen::Index k = 0; k < w.size(); ++k)
     {
       EXPECT_DOUBLE_EQ(w[k], j == k ? 1.0 : 0.0);
@@ -130,6 +132,7 @@ TEST(MeanValueCoordinates, LagrangePropertyOnFacesAndInTheirPlanes)
     0.2 * cage.V.row(f[0]) + 0.3 * cage.V.row(f[1]) + 0.5 * cage.V.row(f[2]);
   Eigen::VectorXd w;
   deform::MeanValueCoordinates(cage.V, cage.F, x, w);
+  ASSERT_EQ(w.size(), cage.V.rows());
   EXPECT_NEAR(w[f[0]], 0.2, 1e-9);
   EXPECT_NEAR(w[f[1]], 0.3, 1e-9);
   EXPECT_NEAR(w[f[2]], 0.5, 1e-9);

@@ -122,9 +122,10 @@ Mat Output(vtkRBFDeformation* f)
 double RelativeError(const Mat& got, const Mat& want)
 {
   EXPECT_EQ(got.rows(), want.rows());
-  if (got.rows() != want.rows())
+  EXPECT_GT(want.rows(), 0);
+  if (got.rows() != want.rows() || want.rows() == 0)
   {
-    return std::numeric_limits<double>::infinity();
+    return std::numeric_limits<double>::quiet_NaN();
   }
   const double scale = std::max(1.0, want.rowwise().norm().maxCoeff());
   return (got - want).rowwise().norm().maxCoeff() / scale;
@@ -295,6 +296,7 @@ TEST_P(RBFDeformationPerKernel, AffineTargetsReproduceTheAffineMapWithItsJacobia
     << k.Name;
   vtkDataArray* det = out->GetPointData()->GetArray("JacobianDeterminant");
   ASSERT_NE(det, nullptr);
+  ASSERT_EQ(det->GetNumberOfTuples(), wantNormals.rows());
   for (vtkIdType i = 0; i < det->GetNumberOfTuples(); ++i)
   {
     ASSERT_NEAR(det->GetComponent(i, 0), A.determinant(), 1e-9) << k.Name << " point " << i;
@@ -460,6 +462,7 @@ TEST(RBFDeformationFilter, DisplacementArrayEqualsMovedCentresOnPort2)
   filter->SetDisplacementArray("None");
   EXPECT_STREQ(filter->GetDisplacementArray(), "");
   filter->Update();
+  ASSERT_EQ(Output(filter).rows(), query.rows());
   EXPECT_EQ(Output(filter), query);
   EXPECT_TRUE(messages->Errors.empty());
 }
@@ -539,6 +542,7 @@ TEST(RBFDeformationFilter, WithoutAnyTargetTheOutputIsTheInputAndNothingBinds)
   messages->Watch(filter);
   filter->Update();
   EXPECT_TRUE(messages->Errors.empty());
+  ASSERT_EQ(Output(filter).rows(), query.rows());
   EXPECT_EQ(Output(filter), query);
   EXPECT_EQ(filter->GetBindCount(), 0);
 
@@ -550,6 +554,7 @@ TEST(RBFDeformationFilter, WithoutAnyTargetTheOutputIsTheInputAndNothingBinds)
   // ... and removing it gives the identity again.
   filter->SetHandleIndex(-1);
   filter->Update();
+  ASSERT_EQ(Output(filter).rows(), query.rows());
   EXPECT_EQ(Output(filter), query);
   EXPECT_EQ(filter->GetBindCount(), 1);
 }
@@ -566,6 +571,7 @@ TEST(RBFDeformationFilter, NotYetConfiguredGivesTheInputWithoutAMessage)
   filter->Update();
   EXPECT_TRUE(messages->Errors.empty());
   EXPECT_TRUE(messages->Warnings.empty());
+  ASSERT_EQ(Output(filter).rows(), query.rows());
   ASSERT_EQ(Output(filter).rows(), query.rows());
   EXPECT_EQ(Output(filter), query);
 
@@ -816,6 +822,7 @@ TEST(RBFDeformationFilter, SmoothingApproachesTheCentresAndStaysContinuous)
     {
       filter->SetSmoothing(lambda);
       filter->Update();
+      ASSERT_EQ(Output(filter).rows(), target.rows());
       const Mat residual = target - Output(filter);
       const double worst = residual.rowwise().norm().maxCoeff();
       const double largest = (target - rest).rowwise().norm().maxCoeff();
@@ -863,6 +870,7 @@ TEST(RBFDeformationFilter, SmoothingApproachesTheCentresAndStaysContinuous)
     filter->SetInputData(0, Cloud(line));
     filter->Update();
     const Mat mapped = Output(filter);
+    ASSERT_EQ(mapped.rows(), line.rows());
     const double step = (mapped.bottomRows(n - 1) - mapped.topRows(n - 1)).rowwise().norm().maxCoeff();
     EXPECT_LT(step, 5 * 1e-4);
     EXPECT_GT(step, 0.2 * 1e-4);
@@ -886,11 +894,7 @@ TEST(RBFDeformationFilter, SmoothingApproachesTheCentresAndStaysContinuous)
 TEST(RBFDeformationFilter, LargeThreadedRunMatchesTheCoreInterpolant)
 {
   vtkNew<vtkRBFDeformation> filter;
-  const char* requested = std::getenv("VTK_SMP_BACKEND_IN_USE");
-  if (!(requested && *requested))
-  {
-    EXPECT_STREQ(vtkSMPTools::GetBackend(), "STDThread");
-  }
+  const std::string backend = vtkSMPTools::GetBackend();
   const Mat rest = RandomMatrix(500, 131, -1, 1);
   const Mat target = rest + 0.1 * RandomMatrix(500, 132, -1, 1);
   const int n = 100000;
@@ -899,13 +903,14 @@ TEST(RBFDeformationFilter, LargeThreadedRunMatchesTheCoreInterpolant)
   filter->SetInputData(1, Cloud(rest));
   filter->SetInputData(2, Cloud(target));
   filter->Update();
+  EXPECT_EQ(vtkSMPTools::GetBackend(), backend) << "the filter must leave the backend alone";
   const Mat got = Output(filter);
   ASSERT_EQ(got.rows(), n);
 
   // The core, called as the filter calls it: in the centres' frame (bounding box centred,
   // diagonal 1), displacements divided by the diagonal, mapped back.
   deform::RBFInterpolant core;
-  deform::RBFParameters p;
+  deform::RBFOptions p;
   p.Kernel = deform::RBFKernel::Triharmonic;
   Eigen::RowVector3d centre;
   double scale = 1.0;

@@ -205,11 +205,12 @@ TEST(SkinningDeformation, TwistedCylinderDualQuaternionKeepsTheVolume)
     100 * lossLbs, 100 * lossDqs);
   ::testing::Test::RecordProperty("VolumeLossLBS", std::to_string(lossLbs));
   ::testing::Test::RecordProperty("VolumeLossDQS", std::to_string(lossDqs));
-  EXPECT_LT(std::abs(lossDqs), 0.01);
+  // DQS: measured 0.05% (the README's figure), the polygonal cylinder's share; twice that.
+  EXPECT_LT(std::abs(lossDqs), 0.001);
   // LBS: the area of a slice with weights (1 - w, w) shrinks by 2 w (1 - w) at 90 degrees;
-  // integrated over the logistic, the expected loss is 2 * width / length = 12.5%.
-  EXPECT_GT(lossLbs, 0.10);
-  EXPECT_LT(lossLbs, 0.15);
+  // integrated over the logistic, the expected loss is 2 * width / length = 12.5%
+  // (measured 12.53%).
+  EXPECT_NEAR(lossLbs, 0.125, 0.002);
   // The far end turned by 90 degrees about z with both methods.
   for (vtkPolyData* out : { lbs.GetPointer(), dqs.GetPointer() })
   {
@@ -390,6 +391,9 @@ TEST(SkinningDeformation, OneRigidMotionOfEveryHandleTypeMovesRigidly)
       vtkDataArray* n = attributes->GetNormals();
       vtkDataArray* n0 = inAttributes->GetNormals();
       ASSERT_NE(n, nullptr);
+      ASSERT_NE(n0, nullptr);
+      ASSERT_GT(n0->GetNumberOfTuples(), 0);
+      ASSERT_EQ(n->GetNumberOfTuples(), n0->GetNumberOfTuples());
       double worst = 0;
       for (vtkIdType i = 0; i < n->GetNumberOfTuples(); ++i)
       {

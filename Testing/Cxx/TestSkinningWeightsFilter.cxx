@@ -127,6 +127,7 @@ struct Result
 {
   vtkSmartPointer<vtkPointSet> Output;
   vtkDataArray* Weights = nullptr;
+  vtkIdType InputPoints = -1; // of a point-set input; -1 for a composite one
   std::vector<std::string> Errors, Warnings;
 };
 
@@ -140,6 +141,10 @@ Result RunFilter(vtkSkinningWeights* filter, vtkDataObject* input, vtkPolyData* 
   Result r;
   r.Output = vtkPointSet::SafeDownCast(filter->GetOutputDataObject(0));
   r.Weights = r.Output ? r.Output->GetPointData()->GetArray("SkinningWeights") : nullptr;
+  if (auto* points = vtkPointSet::SafeDownCast(input))
+  {
+    r.InputPoints = points->GetNumberOfPoints();
+  }
   r.Errors = messages->Errors;
   r.Warnings = messages->Warnings;
   return r;
@@ -151,10 +156,17 @@ double Field(vtkPointSet* output, const char* name, vtkIdType i = 0)
   return a ? a->GetComponent(i, 0) : std::nan("");
 }
 
-// Partition of unity and bounds.
-void ExpectUnitPartitionAndBounds(vtkDataArray* w, double tolerance = 1e-12)
+// Partition of unity and bounds, on one weight tuple per input point (a failed, empty
+// output must not pass).
+void ExpectUnitPartitionAndBounds(const Result& r, double tolerance = 1e-12)
 {
+  vtkDataArray* w = r.Weights;
   ASSERT_NE(w, nullptr);
+  ASSERT_GT(w->GetNumberOfTuples(), 0);
+  if (r.InputPoints >= 0)
+  {
+    ASSERT_EQ(w->GetNumberOfTuples(), r.InputPoints);
+  }
   double worstSum = 0.0, lo = 1.0, hi = 0.0;
   for (vtkIdType i = 0; i < w->GetNumberOfTuples(); ++i)
   {
@@ -196,7 +208,7 @@ TEST(SkinningWeightsFilter, PointHandlesOnASphereArePartitionedBoundedAndMirrore
   EXPECT_NE(r.Output->GetPointData()->GetArray("Foo"), nullptr);
   EXPECT_EQ(sphere->GetPointData()->GetNumberOfArrays(), inputArrays); // input untouched
   EXPECT_EQ(r.Output->GetNumberOfCells(), sphere->GetNumberOfCells());
-  ExpectUnitPartitionAndBounds(r.Weights);
+  ExpectUnitPartitionAndBounds(r);
   EXPECT_GT(Field(r.Output, "SkinningWeightsTetrahedra"), 100);
   EXPECT_EQ(Field(r.Output, "SkinningWeightsViolatedBounds", 0), 0);
   EXPECT_LT(Field(r.Output, "SkinningWeightsResidual", 0), 1e-6);
@@ -238,7 +250,7 @@ TEST(SkinningWeightsFilter, BoneChainInACylinderIsLocalAndSymmetric)
     EXPECT_STREQ(r.Weights->GetComponentName(1), "bone 1");
     if (method == vtkSkinningWeights::BOUNDED_BIHARMONIC)
     {
-      ExpectUnitPartitionAndBounds(r.Weights);
+      ExpectUnitPartitionAndBounds(r);
     }
     double bottom = 1.0, topOfBone0 = 0.0, asymmetry = 0.0;
     vtkNew<vtkStaticPointLocator> locator;
@@ -311,7 +323,7 @@ TEST(SkinningWeightsFilter, TetrahedralInputsUseTheirCellsAndInterpolateTheHandl
   ASSERT_NE(r.Weights, nullptr);
   EXPECT_TRUE(vtkUnstructuredGrid::SafeDownCast(r.Output) != nullptr);
   EXPECT_EQ(Field(r.Output, "SkinningWeightsTetrahedra"), 6 * 64);
-  ExpectUnitPartitionAndBounds(r.Weights);
+  ExpectUnitPartitionAndBounds(r);
   auto at = [&](int i, int j, int k, int c) { return r.Weights->GetComponent((k * 5 + j) * 5 + i, c); };
   EXPECT_NEAR(at(1, 1, 1, 0), 1.0, 1e-12);
   EXPECT_NEAR(at(3, 1, 2, 1), 1.0, 1e-12);
@@ -413,7 +425,7 @@ TEST(SkinningWeightsFilter, CageHandlesAreLinearOnTheCageFacesAndMixWithOtherHan
   EXPECT_STREQ(r.Weights->GetComponentName(0), "point 8");
   EXPECT_STREQ(r.Weights->GetComponentName(1), "cage vertex 0");
   EXPECT_STREQ(r.Weights->GetComponentName(9), "region 0");
-  ExpectUnitPartitionAndBounds(r.Weights);
+  ExpectUnitPartitionAndBounds(r);
   // Region 0: the Lagrange property on its points.
   for (vtkIdType i = 0; i < sphere->GetNumberOfPoints(); ++i)
   {
@@ -488,7 +500,7 @@ TEST(SkinningWeightsFilter, OpenSurfacesAndPointCloudsUseAnEnclosingDomain)
     filter->SetEdgeLength(0.1);
     Result r = RunFilter(filter, open, handles);
     ASSERT_TRUE(r.Errors.empty()) << r.Errors[0];
-    ExpectUnitPartitionAndBounds(r.Weights);
+    ExpectUnitPartitionAndBounds(r);
   }
   // A handle outside the hull but inside the box.
   auto outside = Handles({ { 0, -0.1, 0 }, { 0.2, 0.3, 0 } }, { 0, 1 });
@@ -529,7 +541,7 @@ TEST(SkinningWeightsFilter, TheEnvelopeDomainMeshesAThinShellAroundAnOpenSurface
     return;
   }
   ASSERT_TRUE(r.Errors.empty()) << r.Errors[0];
-  ExpectUnitPartitionAndBounds(r.Weights);
+  ExpectUnitPartitionAndBounds(r);
   // By symmetry x -> -x, the weights are mirrored: the point of the bowl's apex (0, 1, 0)
   // is half way along the shell from both handles.
   vtkIdType apex = -1;

@@ -2,29 +2,32 @@
 find_package(Python3 REQUIRED COMPONENTS Interpreter)
 find_program(DEFORM_PVPYTHON NAMES pvpython REQUIRED)
 
-add_test(NAME Python.Package
-  COMMAND /usr/bin/python3 -m pytest -q -p no:cacheprovider "${CMAKE_CURRENT_SOURCE_DIR}/test_deform_python.py")
-set_tests_properties(Python.Package PROPERTIES ENVIRONMENT "PYTHONPATH=${DEFORM_PYTHONPATH}")
+# The plain-Python tests: one ctest per pytest function, so that a skipped test shows as
+# skipped (run_pytest.py exits 77 then) and a failure names its test.
+function(deform_add_pytest_file prefix file)
+  file(STRINGS "${CMAKE_CURRENT_SOURCE_DIR}/${file}" definitions REGEX "^def test_[A-Za-z0-9_]+\\(")
+  foreach (definition IN LISTS definitions)
+    string(REGEX REPLACE "^def (test_[A-Za-z0-9_]+)\\(.*" "\\1" name "${definition}")
+    add_test(NAME "${prefix}.${name}"
+      COMMAND /usr/bin/python3 "${CMAKE_CURRENT_SOURCE_DIR}/run_pytest.py"
+        "${CMAKE_CURRENT_SOURCE_DIR}/${file}::${name}")
+    set_tests_properties("${prefix}.${name}" PROPERTIES
+      ENVIRONMENT "PYTHONPATH=${DEFORM_PYTHONPATH}" SKIP_RETURN_CODE 77)
+  endforeach ()
+  set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS "${file}")
+endfunction()
+
+deform_add_pytest_file(Python.Package test_deform_python.py)
+deform_add_pytest_file(Python.RBF test_rbf_python.py)
+deform_add_pytest_file(Python.Cage test_cage_python.py)
+deform_add_pytest_file(Python.Wire test_wire_python.py)
+deform_add_pytest_file(Python.Skinning test_skinning_python.py)
+deform_add_pytest_file(Python.Lattice test_lattice_python.py)
+deform_add_pytest_file(Python.SkinningWeights test_skinning_weights_python.py)
 
 add_test(NAME Python.PvpythonPlugin
   COMMAND "${DEFORM_PVPYTHON}" "${CMAKE_CURRENT_SOURCE_DIR}/pvpython_plugin.py" "$<TARGET_FILE:Deform>")
 set_tests_properties(Python.PvpythonPlugin PROPERTIES ENVIRONMENT "PYTHONPATH=${DEFORM_PYTHONPATH}")
-
-add_test(NAME Python.RBF
-  COMMAND /usr/bin/python3 -m pytest -q -p no:cacheprovider "${CMAKE_CURRENT_SOURCE_DIR}/test_rbf_python.py")
-set_tests_properties(Python.RBF PROPERTIES ENVIRONMENT "PYTHONPATH=${DEFORM_PYTHONPATH}")
-
-add_test(NAME Python.Cage
-  COMMAND /usr/bin/python3 -m pytest -q -p no:cacheprovider "${CMAKE_CURRENT_SOURCE_DIR}/test_cage_python.py")
-set_tests_properties(Python.Cage PROPERTIES ENVIRONMENT "PYTHONPATH=${DEFORM_PYTHONPATH}")
-
-add_test(NAME Python.Wire
-  COMMAND /usr/bin/python3 -m pytest -q -p no:cacheprovider "${CMAKE_CURRENT_SOURCE_DIR}/test_wire_python.py")
-set_tests_properties(Python.Wire PROPERTIES ENVIRONMENT "PYTHONPATH=${DEFORM_PYTHONPATH}")
-
-add_test(NAME Python.Skinning
-  COMMAND /usr/bin/python3 -m pytest -q -p no:cacheprovider "${CMAKE_CURRENT_SOURCE_DIR}/test_skinning_python.py")
-set_tests_properties(Python.Skinning PROPERTIES ENVIRONMENT "PYTHONPATH=${DEFORM_PYTHONPATH}")
 
 # The example state file (pin the bottom of a mesh, drag its top) loads and works.
 find_program(DEFORM_XVFB_RUN_PY NAMES xvfb-run REQUIRED)

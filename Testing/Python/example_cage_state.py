@@ -36,7 +36,8 @@ def check(label):
         worst = max(worst, max(abs(a - c) for a, c in zip(p, q)))
     print("%-30s %d points, worst error %.3g (relative %.3g)" %
           (label, got.GetNumberOfPoints(), worst, worst / size))
-    if got.GetNumberOfPoints() != want.GetNumberOfPoints() or worst > 1e-5 * size:
+    if want.GetNumberOfPoints() == 0 or got.GetNumberOfPoints() != want.GetNumberOfPoints() \
+            or worst > 1e-5 * size:
         sys.exit("FAILED: %s does not reproduce the cage's similarity" % label)
     return got
 

@@ -127,6 +127,7 @@ def test_diagnostics_through_the_helper(inside_points):
     data = cloud(np.vstack([inside_points, outside]))
     result = dsa.WrapDataObject(deform.cage_deform(data, cage, cage, ComputeDiagnostics=True))
     inside = np.asarray(result.PointData["InsideCage"])
+    assert len(inside) == data.GetNumberOfPoints() > 2
     assert inside[:-2].all() and not inside[-2:].any()
     assert np.abs(np.asarray(result.PointData["CageWeightSum"]) - 1).max() < 1e-5
     # the cube is convex: mean value coordinates are non-negative inside it

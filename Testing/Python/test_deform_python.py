@@ -4,6 +4,7 @@ The expected points come from numpy implementations of Barr's formulas written h
 independently of the C++ core.
 """
 import math
+import os
 
 import numpy as np
 import pytest
@@ -117,9 +118,28 @@ def test_invalid_parameters_give_one_error_and_an_empty_output():
     assert f.GetOutput().GetNumberOfPoints() == 0
 
 
-def test_uses_a_parallel_backend_by_default():
-    vtkGlobalDeformation()
-    assert vtkSMPTools.GetBackend() != "Sequential"
+def test_uses_every_core_and_leaves_the_backend_alone():
+    if os.environ.get("VTK_SMP_BACKEND_IN_USE") or vtkSMPTools.GetBackend() != "Sequential":
+        pytest.skip("needs VTK's Sequential default and no VTK_SMP_BACKEND_IN_USE")
+    inside = []
+    f = vtkGlobalDeformation()
+
+    def during(obj, event):
+        # The pipeline's own 0 and 1 are sent outside RequestData.
+        if 0.0 < obj.GetProgress() < 1.0:
+            inside.append((vtkSMPTools.GetBackend(), vtkSMPTools.GetEstimatedNumberOfThreads()))
+
+    f.AddObserver(vtkCommand.ProgressEvent, during)
+    src = sphere(200)
+    f.SetInputConnection(src.GetOutputPort())
+    f.SetRate(30.0)
+    f.Update()
+    assert f.GetOutput().GetNumberOfPoints() == src.GetOutput().GetNumberOfPoints()
+    assert inside, "no progress event was seen"
+    assert all(b == "STDThread" for b, _ in inside)
+    if (os.cpu_count() or 1) > 1 and not os.environ.get("VTK_SMP_MAX_THREADS"):
+        assert all(t > 1 for _, t in inside)
+    assert vtkSMPTools.GetBackend() == "Sequential"
 
 
 def test_multiblock_input_deforms_each_block():

@@ -34,7 +34,7 @@ int main()
     worst = std::fmax(worst, std::fabs(y[0] - (std::cos(a) * x[0] - std::sin(a) * x[1])));
     worst = std::fmax(worst, std::fabs(y[1] - (std::sin(a) * x[0] + std::cos(a) * x[1])));
   }
-  deform::GlobalDeformationParameters p;
+  deform::GlobalDeformationOptions p;
   p.Rate = 90;
   const Eigen::Vector3d q = deform::GlobalDeformation(p).Map(Eigen::Vector3d(1, 0, 1));
   std::printf("downstream: max twist error %g, core maps (1,0,1) to (%g, %g, %g)\n", worst, q[0],
