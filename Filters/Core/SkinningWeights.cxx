@@ -561,9 +561,9 @@ std::string SolveSkinningWeights(const Eigen::MatrixX3d& nodes, const Eigen::Mat
           ++done;
         }
       };
-      // With a progress callback the calling thread only reports (and forwards aborts);
-      // otherwise it is one of the workers.
-      const bool poll = static_cast<bool>(options.Progress) && numThreads > 1;
+      // With a progress callback the calling thread only reports (and forwards aborts),
+      // with one worker or several; otherwise it is one of the workers.
+      const bool poll = static_cast<bool>(options.Progress);
       std::vector<std::thread> threads;
       for (int t = poll ? 0 : 1; t < numThreads; ++t)
       {
@@ -584,6 +584,10 @@ std::string SolveSkinningWeights(const Eigen::MatrixX3d& nodes, const Eigen::Mat
       for (auto& t : threads)
       {
         t.join();
+      }
+      if (abort.load())
+      {
+        return "aborted"; // asked to stop, even if the last handles finished meanwhile
       }
       for (int j = 0; j < m; ++j)
       {

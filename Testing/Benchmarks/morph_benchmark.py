@@ -187,9 +187,12 @@ def peers_at_scale(constraints, nodes, result, rng):
         y = x[sample] + peer(x[sample])
         peer_eval = (time.perf_counter() - t) * scale_up
         agree = np.abs(y - moved[sample]).max()
-        print("  k %6d, scipy %-12s: fit %7.2f s (Deform's %.2f s), evaluation %7.1f s "
-              "(%d nodes timed, scaled to all; Deform's %.2f s): %.0fx in all; Deform - "
-              "scipy %.1e (%.1e of the largest motion)" %
+        # Not like with like: Deform's Automatic method fits its greedy selection of
+        # centres, scipy all k of them (dense) or 64 neighbours per point; the agreement says
+        # how far apart the two interpolants of the same data are.
+        print("  k %6d, scipy %-12s: fit %7.2f s (Deform's automatic, greedy: %.2f s), "
+              "evaluation %7.1f s (%d nodes timed, scaled to all; Deform's %.2f s): %.0fx in "
+              "all (different interpolants); Deform - scipy %.1e (%.1e of the largest motion)" %
               (len(centres), name, peer_fit, fit, peer_eval, len(sample), evaluate,
                (peer_fit + peer_eval) / (fit + evaluate), agree,
                agree / np.abs(targets - centres).max()), flush=True)
@@ -236,6 +239,7 @@ def idw_at_scale(constraints, nodes, rng):
     centres = np.vstack([x[:per_layer], x[-per_layer:]])
     targets = np.vstack([pitch(x[:per_layer], 10.0), x[-per_layer:]])
     sample = x[rng.choice(np.arange(per_layer, len(x) - per_layer), size=4000, replace=False)]
+    shepard(centres, targets - centres, sample[:100])  # warm-up, as Deform's first Update below
     t = time.perf_counter()
     peer = shepard(centres, targets - centres, sample)
     peer_time = time.perf_counter() - t

@@ -296,6 +296,44 @@ TEST(SkinningWeights, BoundedBiharmonicIsBoundedInterpolatingAndSymmetric)
   EXPECT_LT(u.minCoeff(), -1e-4);
 }
 
+// With one worker thread (VTK_SMP_MAX_THREADS=1 in a filter) the QP still reports progress
+// from the calling thread while the worker solves, and a false return stops it there.
+TEST(SkinningWeights, OneThreadStillReportsProgressDuringTheQPAndStops)
+{
+  const Grid g = MakeGrid(10, 10, 10, 0.1);
+  const PointHandles h = Points({ g.Id(2, 8, 5), g.Id(8, 2, 5), g.Id(0, 0, 10) });
+  deform::SkinningWeightOptions options;
+  options.Threads = 1;
+  // The QP starts at the report of 0.3; the calls after it and before 1.0 are the polls.
+  bool inQP = false;
+  int polls = 0;
+  bool stopAtFirstPoll = false;
+  options.Progress = [&](double f) {
+    if (f >= 1.0)
+    {
+      return true;
+    }
+    if (inQP)
+    {
+      ++polls;
+      return !stopAtFirstPoll;
+    }
+    inQP = f >= 0.3;
+    return true;
+  };
+  Eigen::MatrixXd w;
+  deform::SkinningWeightReport report;
+  ASSERT_EQ(deform::SolveSkinningWeights(g.Nodes, g.Tets, h.Nodes, h.Values, options, w, report), "");
+  EXPECT_GT(polls, 0) << "no progress while the one worker solved";
+  EXPECT_TRUE(report.AllConverged());
+  inQP = false;
+  polls = 0;
+  stopAtFirstPoll = true;
+  EXPECT_EQ(deform::SolveSkinningWeights(g.Nodes, g.Tets, h.Nodes, h.Values, options, w, report),
+    "aborted");
+  EXPECT_EQ(polls, 1);
+}
+
 TEST(SkinningWeights, AFarHandleHasLittleInfluence)
 {
   // A bar along x with handles at both ends and in the middle: beyond the middle handle the

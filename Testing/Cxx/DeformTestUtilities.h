@@ -3,6 +3,7 @@
 #define DeformTestUtilities_h
 
 #include "vtkCleanPolyData.h"
+#include "vtkAlgorithm.h"
 #include "vtkCommand.h"
 #include "vtkCubeSource.h"
 #include "vtkNew.h"
@@ -43,6 +44,20 @@ public:
   std::vector<std::string> Errors;
   std::vector<std::string> Warnings;
 };
+
+/**
+ * Updates `filter` and says whether it raised an error, for helpers that must tell an
+ * expected error (an empty output is then right) from a failure. The test's own
+ * observers still see every message.
+ */
+inline bool UpdateRaisedError(vtkAlgorithm* filter)
+{
+  vtkNew<MessageObserver> seen;
+  const unsigned long tag = filter->AddObserver(vtkCommand::ErrorEvent, seen);
+  filter->Update();
+  filter->RemoveObserver(tag);
+  return !seen->Errors.empty();
+}
 
 /**
  * Largest distance between corresponding points; NaN when either set is missing or empty

@@ -343,6 +343,7 @@ TEST(CageBuilder, ArmadilloEndToEndIdentity)
   deform->SetInputData(2, moved);
   deform->Update();
   out = vtkPointSet::SafeDownCast(deform->GetOutput());
+  ASSERT_EQ(out->GetNumberOfPoints(), armadillo->GetNumberOfPoints());
   double worst = 0;
   for (vtkIdType i = 0; i < armadillo->GetNumberOfPoints(); ++i)
   {

@@ -196,6 +196,7 @@ TEST(CageDeformationFilter, IdentityAndAffineReproduction)
   filter->SetInputData(2, Moved(rest, [&](const Eigen::Vector3d& p) -> Eigen::Vector3d { return A * p + t; }));
   filter->Update();
   auto* out = vtkPointSet::SafeDownCast(filter->GetOutputDataObject(0));
+  ASSERT_EQ(out->GetNumberOfPoints(), sphere->GetNumberOfPoints());
   double worst = 0;
   for (vtkIdType i = 0; i < sphere->GetNumberOfPoints(); ++i)
   {

@@ -178,6 +178,9 @@ TEST(CellQuality, TetrahedraMatchVTKsSignedVolumesUnderATwist)
   auto moved = signedVolumes(out);
   vtkDataArray* ratio = CellArray(out, "CellVolumeRatio");
   ASSERT_NE(ratio, nullptr);
+  ASSERT_GT(out->GetNumberOfCells(), 0);
+  ASSERT_EQ(out->GetNumberOfCells(), tets->GetOutput()->GetNumberOfCells());
+  ASSERT_EQ(ratio->GetNumberOfTuples(), out->GetNumberOfCells());
   double worst = 0;
   for (vtkIdType c = 0; c < out->GetNumberOfCells(); ++c)
   {
@@ -233,6 +236,9 @@ TEST(CellQuality, EveryCellTypeUnderAnAffineMap)
   vtkDataArray* ratio = CellArray(out, "CellVolumeRatio");
   vtkDataArray* inverted = CellArray(out, "CellInverted");
   ASSERT_TRUE(ratio && inverted);
+  ASSERT_EQ(out->GetNumberOfCells(), n);
+  ASSERT_EQ(ratio->GetNumberOfTuples(), n);
+  ASSERT_EQ(inverted->GetNumberOfTuples(), n);
   const auto rest = VTKSizes(grid);
   const auto moved = VTKSizes(out);
   for (vtkIdType c = 0; c < n; ++c)

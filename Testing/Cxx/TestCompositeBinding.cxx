@@ -728,6 +728,7 @@ TEST(CompositeBinding, SkinningWeightsSolveOnceOnTheWholeOfTheBlocks)
     vtkDataArray* w = leaf->GetPointData()->GetArray("SkinningWeights");
     ASSERT_NE(w, nullptr) << "block " << k;
     ASSERT_EQ(w->GetNumberOfTuples(), cylinder->GetNumberOfPoints());
+    ASSERT_EQ(reference->GetNumberOfTuples(), cylinder->GetNumberOfPoints());
     double worst = 0;
     for (vtkIdType i = 0; i < w->GetNumberOfTuples(); ++i)
     {

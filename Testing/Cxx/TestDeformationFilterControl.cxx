@@ -193,6 +193,7 @@ TEST(DeformationFilterControl, BindsOnceWhenOnlyTheDeformedControlChanges)
     deformedSource->SetOutput(MakeControl(step));
     filter->Update();
     double x[3];
+    ASSERT_GT(vtkPointSet::SafeDownCast(filter->GetOutputDataObject(0))->GetNumberOfPoints(), 0);
     vtkPointSet::SafeDownCast(filter->GetOutputDataObject(0))->GetPoint(0, x);
     double x0[3];
     vtkPointSet::SafeDownCast(filter->GetInputDataObject(0, 0))->GetPoint(0, x0);
@@ -226,6 +227,7 @@ TEST(DeformationFilterControl, BindsAgainWhenTheRestPoseMovesWithTheSameCounts)
   EXPECT_DOUBLE_EQ(filter->GetBoundRestPoint()[0], 1.0);
   double x[3];
   double x0[3];
+  ASSERT_GT(vtkPointSet::SafeDownCast(filter->GetOutputDataObject(0))->GetNumberOfPoints(), 0);
   vtkPointSet::SafeDownCast(filter->GetOutputDataObject(0))->GetPoint(0, x);
   vtkPointSet::SafeDownCast(filter->GetInputDataObject(0, 0))->GetPoint(0, x0);
   EXPECT_NEAR(x[0] - x0[0], 2.0, 1e-6);
@@ -280,6 +282,7 @@ TEST(DeformationFilterControl, PropagatesTheDeformedControlsTimeStepsAndBindsOnc
     filter->UpdateTimeStep(t);
     double x[3];
     double x0[3];
+    ASSERT_GT(vtkPointSet::SafeDownCast(filter->GetOutputDataObject(0))->GetNumberOfPoints(), 0);
     vtkPointSet::SafeDownCast(filter->GetOutputDataObject(0))->GetPoint(0, x);
     sphere->GetPoint(0, x0);
     EXPECT_NEAR(x[0] - x0[0], t, 1e-6) << "time " << t;

@@ -1586,9 +1586,10 @@ TEST(GlobalDeformationFilter, ThreadsAreScopedToTheExecution)
   vtkNew<ThreadSetUpInside> inside;
   filter->AddObserver(vtkCommand::ProgressEvent, inside);
   const char* maxThreads = std::getenv("VTK_SMP_MAX_THREADS");
-  const int cores = maxThreads && std::atoi(maxThreads) > 0
-    ? std::atoi(maxThreads)
-    : static_cast<int>(std::thread::hardware_concurrency());
+  const int hardware = static_cast<int>(std::thread::hardware_concurrency());
+  // STDThread clamps VTK_SMP_MAX_THREADS to the cores.
+  const int cores = maxThreads && std::atoi(maxThreads) > 0 ? std::min(std::atoi(maxThreads), hardware)
+                                                           : hardware;
 
   // Inside: STDThread on every core (or VTK_SMP_MAX_THREADS); after: Sequential again,
   // so the other VTK filters of the process keep the behaviour their user chose.

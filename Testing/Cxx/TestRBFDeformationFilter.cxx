@@ -572,7 +572,6 @@ TEST(RBFDeformationFilter, NotYetConfiguredGivesTheInputWithoutAMessage)
   EXPECT_TRUE(messages->Errors.empty());
   EXPECT_TRUE(messages->Warnings.empty());
   ASSERT_EQ(Output(filter).rows(), query.rows());
-  ASSERT_EQ(Output(filter).rows(), query.rows());
   EXPECT_EQ(Output(filter), query);
 
   // Asking for a motion without centres is an error that says what to connect.

@@ -464,6 +464,9 @@ TEST(SkinningWeightsFilter, MaximumInfluencesKeepsTheLargestAndReportsTheChange)
   two->SetMaximumInfluences(1);
   Result k2 = RunFilter(two, cylinder, bones);
   ASSERT_TRUE(k2.Errors.empty()) << k2.Errors[0];
+  ASSERT_TRUE(k2.Weights && full.Weights);
+  ASSERT_EQ(k2.Weights->GetNumberOfTuples(), cylinder->GetNumberOfPoints());
+  ASSERT_EQ(full.Weights->GetNumberOfTuples(), cylinder->GetNumberOfPoints());
   double change = 0.0;
   for (vtkIdType i = 0; i < cylinder->GetNumberOfPoints(); ++i)
   {

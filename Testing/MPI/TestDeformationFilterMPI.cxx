@@ -147,6 +147,12 @@ int main(int argc, char* argv[])
     serial->SetInputData(2, MakeControl(0.75));
     serial->Update();
     auto* serialOut = vtkPointSet::SafeDownCast(serial->GetOutputDataObject(0));
+    if (!serialOut || serialOut->GetNumberOfPoints() != whole->GetOutput()->GetNumberOfPoints())
+    {
+      std::printf("FAILED: the serial run lost points\n");
+      ++failures;
+      serialOut = whole->GetOutput(); // keep the reads below in range; the test has failed
+    }
     std::map<Key, vtkIdType> serialIndex;
     for (vtkIdType i = 0; i < whole->GetOutput()->GetNumberOfPoints(); ++i)
     {
@@ -155,6 +161,7 @@ int main(int argc, char* argv[])
 
     double worst = 0;
     vtkIdType compared = 0;
+    std::vector<char> seen(static_cast<std::size_t>(whole->GetOutput()->GetNumberOfPoints()), 0);
     for (int r = 0; r < ranks; ++r)
     {
       auto* part = vtkPolyData::SafeDownCast(gathered[r]);
@@ -179,12 +186,18 @@ int main(int argc, char* argv[])
         double q[3];
         part->GetPoint(i, p);
         serialOut->GetPoint(found->second, q);
+        seen[static_cast<std::size_t>(found->second)] = 1;
         worst = std::max(worst, std::max({ std::abs(p[0] - q[0]), std::abs(p[1] - q[1]), std::abs(p[2] - q[2]) }));
         ++compared;
       }
     }
     std::printf("compared %lld points from %d ranks with the serial run: max difference %g\n",
       static_cast<long long>(compared), ranks, worst);
+    if (std::count(seen.begin(), seen.end(), 1) != static_cast<std::ptrdiff_t>(seen.size()))
+    {
+      std::printf("FAILED: the ranks' pieces do not cover every serial point\n");
+      ++failures;
+    }
     if (worst > 1e-12)
     {
       std::printf("FAILED: parallel and serial results differ\n");

@@ -83,9 +83,12 @@ class Pairing:
 
     def compare(self, checks, name, parts, serial, tolerance=1e-12):
         """Every piece's points against the serial output's; the serial output must have
-        moved (a no-op would pass trivially) and every rank must hold points."""
+        moved (a no-op would pass trivially), every rank must hold points, and the pieces
+        together must hold every serial point (a rank that dropped some would otherwise
+        pass)."""
         worst = 0.0
         counts = []
+        seen = set()
         for piece in parts:
             counts.append(piece.GetNumberOfPoints() if piece else 0)
             x0 = piece.GetPointData().GetArray("X0") if piece else None
@@ -93,8 +96,14 @@ class Pairing:
                 worst = float("inf")
                 continue
             for i in range(piece.GetNumberOfPoints()):
-                j = self.index[x0.GetTuple3(i)]
+                j = self.index.get(x0.GetTuple3(i))
+                if j is None or j >= serial.GetNumberOfPoints():
+                    worst = float("inf")  # not a point of the serial mesh
+                    continue
+                seen.add(j)
                 worst = max(worst, max(abs(a - b) for a, b in zip(piece.GetPoint(i), serial.GetPoint(j))))
+        if len(seen) != len(set(self.index.values())):  # every distinct rest position
+            worst = float("inf")
         n = serial.GetNumberOfPoints()
         moved = max(max(abs(a - b) for a, b in zip(serial.GetPoint(j), self.mesh.GetPoint(j)))
                     for j in range(n)) if n else 0.0

@@ -58,6 +58,10 @@ serial.SetRange(settings["Range"])
 serial.Update()
 source_points = source.GetOutput()
 serial_points = serial.GetOutput()
+if source_points.GetNumberOfPoints() == 0 or \
+        serial_points.GetNumberOfPoints() != source_points.GetNumberOfPoints():
+    fail("the serial run has %d points, its input %d"
+         % (serial_points.GetNumberOfPoints(), source_points.GetNumberOfPoints()))
 
 
 locator = vtkStaticPointLocator()
@@ -65,6 +69,7 @@ locator.SetDataSet(source_points)
 locator.BuildLocator()
 
 worst = 0.0
+seen = set()
 for rank, piece in enumerate(pieces):
     x0 = piece.GetPointData().GetArray("X0")
     for i in range(piece.GetNumberOfPoints()):
@@ -73,10 +78,13 @@ for rank, piece in enumerate(pieces):
         if max(abs(a - b) for a, b in zip(source_points.GetPoint(j), x)) > 1e-6:
             fail("point %d of rank %d (%s) is not a point of the serial input (nearest %s)"
                  % (i, rank, x, source_points.GetPoint(j)))
+        seen.add(j)
         want = serial_points.GetPoint(j)
         got = piece.GetPoint(i)
         worst = max(worst, max(abs(a - b) for a, b in zip(got, want)))
 print("compared %s points per rank with the serial run: max difference %g" % (sizes, worst))
+if len(seen) != source_points.GetNumberOfPoints():
+    fail("the ranks' pieces hold %d of the %d serial points" % (len(seen), source_points.GetNumberOfPoints()))
 if worst > 1e-6:
     fail("parallel and serial results differ")
 print("1 passed, 0 failed")

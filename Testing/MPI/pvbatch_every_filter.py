@@ -199,6 +199,7 @@ def main():
     rows = {x0.GetTuple3(i): i for i in range(serial.GetNumberOfPoints())}
     worst = 0.0
     counts = []
+    seen = set()
     for piece in pieces(proxy, ranks):
         counts.append(piece.GetNumberOfPoints())
         w = piece.GetPointData().GetArray("SkinningWeights")
@@ -208,8 +209,10 @@ def main():
             continue
         for i in range(piece.GetNumberOfPoints()):
             j = rows[px0.GetTuple3(i)]
+            seen.add(j)
             worst = B.max(worst, B.max(B.abs(a - b) for a, b in zip(w.GetTuple(i), serial_weights.GetTuple(j))))
-    checks.check(B.min(counts) > 0 and worst <= 1e-10,
+    # Every distinct rest position of the serial run reached some rank.
+    checks.check(B.min(counts) > 0 and worst <= 1e-10 and len(rows) > 0 and len(seen) == len(rows),
                  "Skinning Weights (gathered, solved once, scattered): points per rank %s, "
                  "largest weight difference %.3g" % (counts, worst))
     return checks.summary()

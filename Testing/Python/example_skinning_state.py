@@ -1,7 +1,7 @@
 """pvpython (under xvfb-run): the skinning example states load and do what they say.
 - Data/Examples/skinning_twisted_cylinder.py: the volumes of the closed cylinder under the
   90 degree twist (vtkMassProperties): dual-quaternion skinning changes it by less than
-  0.1%, linear blend skinning loses between 5% and 15% (the candy wrapper); the twisted end turned by 90 degrees.
+  0.1%, linear blend skinning loses between 10% and 18% (the candy wrapper: 14%); the twisted end turned by 90 degrees.
 - Data/Examples/skinning_armadillo_points.py: each point handle's own mesh point lands on
   the posed handle (its weight is 1 there, to the weights' tolerance), unmoved handles'
   points stay, and the linear and dual-quaternion results agree (point handles only
@@ -44,10 +44,10 @@ if simple.FindSource("Dual quaternion") is not None:
     if rest.GetNumberOfPoints() == 0 or B.any(
             out.GetNumberOfPoints() != rest.GetNumberOfPoints() for out in (lbs, dqs)):
         fail("the skinned cylinder lost points")
-    if not B.abs(loss_dqs) < 0.001:  # measured 0.05%
+    if not B.abs(loss_dqs) < 0.001:  # this state's weights: measured 0.03% (README)
         fail("dual-quaternion skinning changed the volume by %.3f%%" % (100 * loss_dqs))
-    if not 0.05 < loss_lbs < 0.15:  # 12.5% in closed form (the filter test)
-        fail("linear blend skinning lost %.3f%%, not the candy wrapper's 12.5%%" % (100 * loss_lbs))
+    if not 0.10 < loss_lbs < 0.18:  # this state's weights: measured 13.8% (README: 14%)
+        fail("linear blend skinning lost %.3f%%, not the candy wrapper's 14%%" % (100 * loss_lbs))
     # The far end (z = 4) is turned by 90 degrees about z (weights 0.9997 there).
     worst = 0.0
     for i in range(rest.GetNumberOfPoints()):

@@ -15,6 +15,9 @@ if dragged is None or beam is None:
     sys.exit("FAILED: the state did not create its pipeline")
 after = servermanager.Fetch(dragged)
 before = servermanager.Fetch(beam)
+if before.GetNumberOfPoints() == 0 or after.GetNumberOfPoints() != before.GetNumberOfPoints():
+    sys.exit("FAILED: the dragged beam has %d points, the beam %d"
+             % (after.GetNumberOfPoints(), before.GetNumberOfPoints()))
 move = list(dragged.HandleTranslation)
 worst_pinned = worst_handle = 0.0
 middle = []

@@ -201,6 +201,7 @@ check(vtk_at.GetHandleIndex() == 11 and
       all(abs(a - b) < 1e-12 for a, b in zip(vtk_at.GetHandleTarget(), [0.9, -0.8, 0.05])),
       "RBF: HandleIndex and HandleTarget reach the VTK object")
 got = servermanager.Fetch(at_centres)
+check(got.GetNumberOfPoints() == 20, "RBF: the centres deformed keep their 20 points")
 want = {i: affine(centre_data.GetPoint(i)) for i in range(20)}
 want[2] = (0.5, 0.6, 0.7)
 want[7] = (-0.4, 0.1, 0.9)
@@ -212,7 +213,8 @@ check(worst < 1e-5, "RBF: overridden, handled and other centres land on their ta
 at_centres.HandleTarget = [0.7, -0.6, 0.2]
 UpdatePipeline(proxy=at_centres)
 got = servermanager.Fetch(at_centres)
-check(max(abs(a - b) for a, b in zip(got.GetPoint(11), (0.7, -0.6, 0.2))) < 1e-5,
+check(got.GetNumberOfPoints() == 20 and
+      max(abs(a - b) for a, b in zip(got.GetPoint(11), (0.7, -0.6, 0.2))) < 1e-5,
       "RBF: the moved handle centre follows HandleTarget")
 check(vtk_at.GetBindCount() == 1, "RBF: moving the handle does not bind again")
 at_centres.TargetOverrides = []
@@ -263,6 +265,8 @@ wired.DropoffRadius = 1.0
 UpdatePipeline(proxy=wired)
 before = servermanager.Fetch(ball)
 after = servermanager.Fetch(wired)
+check(before.GetNumberOfPoints() > 0 and after.GetNumberOfPoints() == before.GetNumberOfPoints(),
+      "wire: the lifted ball keeps its points")
 worst = 0.0
 for i in range(before.GetNumberOfPoints()):
     x, y, z = before.GetPoint(i)

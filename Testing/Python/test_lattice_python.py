@@ -7,7 +7,8 @@ import numpy as np
 import pytest
 from vtkmodules.numpy_interface import dataset_adapter as dsa
 from vtkmodules.util.numpy_support import numpy_to_vtk
-from vtkmodules.vtkCommonCore import vtkPoints
+from vtkmodules.util.misc import calldata_type
+from vtkmodules.vtkCommonCore import VTK_STRING, vtkCommand, vtkPoints
 from vtkmodules.vtkCommonExecutionModel import vtkAlgorithm
 from vtkmodules.vtkCommonDataModel import vtkCellArray, vtkPolyData, vtkStructuredGrid
 from vtkmodules.vtkFiltersSources import vtkSphereSource
@@ -116,8 +117,8 @@ def test_direct_manipulation_moves_picked_points_onto_their_targets():
     assert moved.GetNumberOfPoints() == lattice.GetNumberOfPoints()
     residual = moved.GetFieldData().GetArray("ConstraintMaxResidual").GetValue(0)
     assert residual < 1e-9
-    # The shape deformed by that lattice puts the picked points on their targets, and
-    # moves the rest of it less than the largest target offset.
+    # The shape deformed by that lattice puts the picked points on their targets (and so
+    # really moves).
     f = deform.vtkLatticeDeformation()
     f.SetInputConnection(0, src.GetOutputPort())
     f.SetInputData(1, lattice)
@@ -134,9 +135,11 @@ def test_mismatched_constraints_and_targets_give_an_empty_output():
     lattice = build(src).GetOutput()
     rest = points_of(src.GetOutput())
     ldm = deform.vtkLatticeDirectManipulation()
-    ldm.GlobalWarningDisplayOff()
+    errors = []
+    ldm.AddObserver(vtkCommand.ErrorEvent, calldata_type(VTK_STRING)(lambda o, e, text: errors.append(text)))
     ldm.SetInputData(0, lattice)
     ldm.SetInputData(1, cloud(rest[:3]))
     ldm.SetInputData(2, cloud(rest[:2]))
     ldm.Update()
     assert ldm.GetOutput().GetNumberOfPoints() == 0
+    assert len(errors) == 1 and "does not match target count" in errors[0]

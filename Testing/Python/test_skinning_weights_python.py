@@ -8,7 +8,8 @@ import numpy as np
 import pytest
 from vtkmodules.numpy_interface import dataset_adapter as dsa
 from vtkmodules.util.numpy_support import numpy_to_vtk
-from vtkmodules.vtkCommonCore import vtkPoints
+from vtkmodules.util.misc import calldata_type
+from vtkmodules.vtkCommonCore import VTK_STRING, vtkCommand, vtkPoints
 from vtkmodules.vtkCommonDataModel import vtkCellArray, vtkImageData, vtkPolyData
 from vtkmodules.vtkFiltersCore import vtkAppendFilter
 from vtkmodules.vtkFiltersGeneral import vtkDataSetTriangleFilter
@@ -92,8 +93,10 @@ def test_the_weights_drive_skinning_deformation():
 def test_a_handle_outside_the_grid_is_an_error():
     grid = tet_grid()
     f = deform.vtkSkinningWeights()
-    f.GlobalWarningDisplayOff()
+    errors = []
+    f.AddObserver(vtkCommand.ErrorEvent, calldata_type(VTK_STRING)(lambda o, e, text: errors.append(text)))
     f.SetInputData(0, grid)
     f.SetInputData(1, point_handles(np.vstack((HANDLES, [[5.0, 5.0, 5.0]]))))
     f.Update()
     assert f.GetOutput().GetNumberOfPoints() == 0
+    assert len(errors) == 1 and "Handle 3" in errors[0] and "outside the domain" in errors[0]
