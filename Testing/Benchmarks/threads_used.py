@@ -51,7 +51,7 @@ def main(n):
         raise SystemExit("the filter failed")
 
 
-def skinning_weights(n=24, handles=4):
+def skinning_weights(n=14, handles=4):
     image = vtkImageData()
     image.SetDimensions(n, n, n)
     image.SetSpacing(1.0 / (n - 1), 1.0 / (n - 1), 1.0 / (n - 1))
