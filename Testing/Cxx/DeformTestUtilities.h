@@ -14,6 +14,8 @@
 #include "vtkTriangleFilter.h"
 #include "vtkSmartPointer.h"
 
+#include <gtest/gtest.h>
+
 #include <cmath>
 #include <limits>
 #include <string>
@@ -46,17 +48,28 @@ public:
 };
 
 /**
- * Updates `filter` and says whether it raised an error, for helpers that must tell an
- * expected error (an empty output is then right) from a failure. The test's own
- * observers still see every message.
+ * Updates a deformation filter and returns its point-set output. Unless the filter raised
+ * an error (an empty output is then right, and the test checks the message), an output
+ * whose point count is not `input`'s, or an empty input, fails the test; `input` is then
+ * returned instead, so that the loops that follow read valid points. The test's own
+ * observers still see every message. `input` null (a composite input): no check.
  */
-inline bool UpdateRaisedError(vtkAlgorithm* filter)
+inline vtkPointSet* UpdateKeepingPoints(vtkAlgorithm* filter, vtkPointSet* input)
 {
   vtkNew<MessageObserver> seen;
   const unsigned long tag = filter->AddObserver(vtkCommand::ErrorEvent, seen);
   filter->Update();
   filter->RemoveObserver(tag);
-  return !seen->Errors.empty();
+  auto* out = vtkPointSet::SafeDownCast(filter->GetOutputDataObject(0));
+  if (seen->Errors.empty() && input &&
+    (!out || out->GetNumberOfPoints() != input->GetNumberOfPoints() ||
+      input->GetNumberOfPoints() == 0))
+  {
+    ADD_FAILURE() << "the output has " << (out ? out->GetNumberOfPoints() : -1)
+                  << " points, its input " << input->GetNumberOfPoints();
+    return input;
+  }
+  return out;
 }
 
 /**

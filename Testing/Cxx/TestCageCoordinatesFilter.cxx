@@ -142,22 +142,11 @@ struct Deformer
       this->Filter->SetInputData(2, deformed);
     }
   }
-  // The output. Unless the filter raised an error (which the test then checks), a
-  // point-set output whose point count is not its input's fails the test, and the input is
-  // returned instead, so that the loops that follow read valid points.
+  // The output (deformtest::UpdateKeepingPoints: an output that lost points fails).
   vtkPointSet* Update()
   {
-    const bool error = deformtest::UpdateRaisedError(this->Filter);
-    auto* out = vtkPointSet::SafeDownCast(this->Filter->GetOutputDataObject(0));
-    auto* in = vtkPointSet::SafeDownCast(this->Filter->GetInputDataObject(0, 0));
-    if (!error && in && (!out || out->GetNumberOfPoints() != in->GetNumberOfPoints() ||
-                 in->GetNumberOfPoints() == 0))
-    {
-      ADD_FAILURE() << "the output has " << (out ? out->GetNumberOfPoints() : -1)
-                    << " points, its input " << in->GetNumberOfPoints();
-      return in;
-    }
-    return out;
+    return deformtest::UpdateKeepingPoints(
+      this->Filter, vtkPointSet::SafeDownCast(this->Filter->GetInputDataObject(0, 0)));
   }
 };
 

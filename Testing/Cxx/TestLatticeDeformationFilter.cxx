@@ -115,20 +115,7 @@ vtkPointSet* Deform(vtkLatticeDeformation* f, vtkDataObject* input, vtkStructure
   f->SetInputData(0, input);
   f->SetInputData(1, rest);
   f->SetInputData(2, deformed);
-  // Unless the filter raised an error (which the test then checks), a point-set output
-  // whose point count is not its input's fails the test; the input is returned instead, so
-  // that the loops that follow read valid points.
-  const bool error = deformtest::UpdateRaisedError(f);
-  auto* out = vtkPointSet::SafeDownCast(f->GetOutputDataObject(0));
-  auto* in = vtkPointSet::SafeDownCast(input);
-  if (!error && in && (!out || out->GetNumberOfPoints() != in->GetNumberOfPoints() ||
-               in->GetNumberOfPoints() == 0))
-  {
-    ADD_FAILURE() << "the output has " << (out ? out->GetNumberOfPoints() : -1)
-                  << " points, its input " << in->GetNumberOfPoints();
-    return in;
-  }
-  return out;
+  return deformtest::UpdateKeepingPoints(f, vtkPointSet::SafeDownCast(input));
 }
 
 Eigen::Matrix3d Oblique()

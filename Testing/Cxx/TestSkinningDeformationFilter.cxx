@@ -61,18 +61,8 @@ vtkSmartPointer<vtkPolyData> Skin(vtkPolyData* mesh, vtkPolyData* rest, vtkPolyD
   {
     setup(skin);
   }
-  const bool error = deformtest::UpdateRaisedError(skin);
   auto out = vtkSmartPointer<vtkPolyData>::New();
-  out->DeepCopy(vtkPolyData::SafeDownCast(skin->GetOutputDataObject(0)));
-  // Unless the filter raised an error (which the test then checks), an output that lost
-  // points fails the test, and the mesh is returned instead, so that the loops that follow
-  // read valid points.
-  if (!error && (out->GetNumberOfPoints() != mesh->GetNumberOfPoints() || mesh->GetNumberOfPoints() == 0))
-  {
-    ADD_FAILURE() << "the skinned output has " << out->GetNumberOfPoints() << " points, the mesh "
-                  << mesh->GetNumberOfPoints();
-    out->DeepCopy(mesh);
-  }
+  out->DeepCopy(deformtest::UpdateKeepingPoints(skin, mesh));
   return out;
 }
 

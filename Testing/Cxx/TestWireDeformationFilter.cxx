@@ -109,19 +109,7 @@ vtkPolyData* RunWires(vtkWireDeformation* filter, vtkPolyData* input, vtkPolyDat
   filter->SetInputData(0, input);
   filter->SetInputData(1, rest);
   filter->SetInputData(2, moved);
-  // Unless the filter raised an error (which the test then checks), an output whose point
-  // count is not its input's fails the test; the input is returned instead, so that the
-  // loops that follow read valid points.
-  const bool error = deformtest::UpdateRaisedError(filter);
-  auto* out = vtkPolyData::SafeDownCast(filter->GetOutput());
-  if (!error && (!out || out->GetNumberOfPoints() != input->GetNumberOfPoints() ||
-                   input->GetNumberOfPoints() == 0))
-  {
-    ADD_FAILURE() << "the output has " << (out ? out->GetNumberOfPoints() : -1)
-                  << " points, its input " << input->GetNumberOfPoints();
-    return input;
-  }
-  return out;
+  return vtkPolyData::SafeDownCast(deformtest::UpdateKeepingPoints(filter, input));
 }
 
 TEST(WireDeformationFilter, IdentityWhenTheWireIsNotMoved)
