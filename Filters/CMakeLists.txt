@@ -17,7 +17,10 @@ vtk_module_add_module(Deform::Filters
   # Internal helpers: the cell-quality guard, content fingerprints (bind caching) and
   # distributed-memory steps.
   PRIVATE_CLASSES DeformCellQuality DeformFingerprint DeformParallel
-  PRIVATE_HEADERS DeformArrayNames.h DeformThreads.h DeformEigenAdapters.h DeformCellUtilities.h DeformLatticeSettings.h DeformSkinningHandles.h)
+  # vtkDeformationFilter's parts: its binding cache, distributed steps and geometric arrays.
+  SOURCES vtkDeformationFilterBindingCache.cxx vtkDeformationFilterDistributed.cxx
+    vtkDeformationFilterGeometricArrays.cxx
+  PRIVATE_HEADERS vtkDeformationFilterInternals.h DeformArrayNames.h DeformThreads.h DeformEigenAdapters.h DeformCellUtilities.h DeformLatticeSettings.h DeformSkinningHandles.h)
 vtk_module_link(Deform::Filters PRIVATE Deform::Core)
 if (TARGET Deform::Harmonic)
   vtk_module_link(Deform::Filters PRIVATE Deform::Harmonic)

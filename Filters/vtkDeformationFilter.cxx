@@ -1,29 +1,29 @@
+// vtkDeformationFilter: the pipeline (ports, data objects, time, update extents) and one
+// execution: its checks, the blocks of a composite input, and each block bound and mapped.
+// The binding cache, the distributed steps and the map of points and geometric arrays
+// have files of their own (see vtkDeformationFilterInternals.h).
 #include "vtkDeformationFilter.h"
+#include "vtkDeformationFilterInternals.h"
 
-#include "DeformFingerprint.h"
 #include "DeformCellQuality.h"
+#include "DeformFingerprint.h"
 #include "DeformParallel.h"
 #include "DeformThreads.h"
 
-#include "vtkArrayDispatch.h"
 #include "vtkCellData.h"
 #include "vtkCompositeDataIterator.h"
 #include "vtkCompositeDataSet.h"
-#include "vtkDataObjectTreeIterator.h"
-#include "vtkPartitionedDataSet.h"
-#include "vtkPartitionedDataSetCollection.h"
-#include "vtkDataArrayRange.h"
 #include "vtkDataObjectTypes.h"
 #include "vtkDoubleArray.h"
 #include "vtkFieldData.h"
-#include "vtkFloatArray.h"
-#include "vtkIdList.h"
 #include "vtkIdTypeArray.h"
 #include "vtkImageData.h"
 #include "vtkInformation.h"
 #include "vtkInformationVector.h"
 #include "vtkMultiProcessController.h"
 #include "vtkObjectFactory.h"
+#include "vtkPartitionedDataSet.h"
+#include "vtkPartitionedDataSetCollection.h"
 #include "vtkPointData.h"
 #include "vtkPointSet.h"
 #include "vtkPoints.h"
@@ -33,24 +33,11 @@
 #include "vtkStructuredGrid.h"
 
 #include <algorithm>
-#include <atomic>
 #include <cmath>
-#include <cstdint>
-#include <cstdlib>
 #include <limits>
-#include <map>
-#include <mutex>
 #include <sstream>
 
-namespace
-{
-// Points are mapped in blocks through small stack buffers, so that subclasses see plain
-// double arrays whatever the input's precision, at no extra memory.
-constexpr vtkIdType BlockSize = 256;
-// Work is split into this many sequential chunks, between which progress is reported.
-constexpr int ProgressChunks = 10;
-
-bool AllFinite(vtkDataSet* ds)
+bool deform::detail::AllFinite(vtkDataSet* ds)
 {
   const vtkIdType n = ds->GetNumberOfPoints();
   for (vtkIdType i = 0; i < n; ++i)
@@ -64,6 +51,10 @@ bool AllFinite(vtkDataSet* ds)
   }
   return true;
 }
+
+namespace
+{
+using deform::detail::AllFinite;
 
 // Whether every coordinate difference of the points is a finite double: spans beyond
 // about 1.8e308 (points at -1e308 and 1e308, say) overflow in any distance.
@@ -113,254 +104,7 @@ vtkSmartPointer<vtkPointSet> AsPointSet(vtkDataSet* input)
   grid->GetFieldData()->PassData(input->GetFieldData());
   return grid;
 }
-
-inline double Det3(const double* J)
-{
-  return J[0] * (J[4] * J[8] - J[5] * J[7]) - J[1] * (J[3] * J[8] - J[5] * J[6]) +
-    J[2] * (J[3] * J[7] - J[4] * J[6]);
-}
-
-// n' = cof(J) n = det(J) J^-T n, normalised: J^-T n where J keeps orientation, and the
-// deformed faces' own winding where J inverts it (det J < 0). Rows r0, r1, r2 of J give
-// cof(J) = [r1 x r2; r2 x r0; r0 x r1]. A degenerate J (zero result) keeps the normal.
-inline void TransformNormal(const double* J, const double n[3], double out[3])
-{
-  const double* r0 = J;
-  const double* r1 = J + 3;
-  const double* r2 = J + 6;
-  double c[3][3];
-  c[0][0] = r1[1] * r2[2] - r1[2] * r2[1];
-  c[0][1] = r1[2] * r2[0] - r1[0] * r2[2];
-  c[0][2] = r1[0] * r2[1] - r1[1] * r2[0];
-  c[1][0] = r2[1] * r0[2] - r2[2] * r0[1];
-  c[1][1] = r2[2] * r0[0] - r2[0] * r0[2];
-  c[1][2] = r2[0] * r0[1] - r2[1] * r0[0];
-  c[2][0] = r0[1] * r1[2] - r0[2] * r1[1];
-  c[2][1] = r0[2] * r1[0] - r0[0] * r1[2];
-  c[2][2] = r0[0] * r1[1] - r0[1] * r1[0];
-  double len2 = 0;
-  for (int k = 0; k < 3; ++k)
-  {
-    out[k] = c[k][0] * n[0] + c[k][1] * n[1] + c[k][2] * n[2];
-    len2 += out[k] * out[k];
-  }
-  if (len2 > 0 && std::isfinite(len2))
-  {
-    const double inv = 1.0 / std::sqrt(len2);
-    out[0] *= inv;
-    out[1] *= inv;
-    out[2] *= inv;
-  }
-  else
-  {
-    out[0] = n[0];
-    out[1] = n[1];
-    out[2] = n[2];
-  }
-}
-
-inline void TransformVector(const double* J, const double v[3], double out[3])
-{
-  for (int r = 0; r < 3; ++r)
-  {
-    out[r] = J[3 * r] * v[0] + J[3 * r + 1] * v[1] + J[3 * r + 2] * v[2];
-  }
-}
-
-// Maps a range of points through `evaluate` in blocks, from the input's array type to the
-// output's, and flags non-finite input coordinates on the way.
 } // namespace
-
-// A 3-component array carried through the map: vectors by J, normals by J^-T.
-struct vtkDeformationFilter::GeometricArray
-{
-  vtkDataArray* In;
-  vtkSmartPointer<vtkDataArray> Out;
-  bool IsNormal;
-  int Attribute; // vtkDataSetAttributes::NORMALS or VECTORS if active, else -1
-};
-
-namespace
-{
-using GeometricArray = vtkDeformationFilter::GeometricArray;
-
-template <typename T>
-void TransformTuples(const T* in, T* out, vtkIdType n, const double* J, bool normal)
-{
-  for (vtkIdType i = 0; i < n; ++i)
-  {
-    const double v[3] = { static_cast<double>(in[3 * i]), static_cast<double>(in[3 * i + 1]),
-      static_cast<double>(in[3 * i + 2]) };
-    double w[3];
-    if (normal)
-    {
-      TransformNormal(J + 9 * i, v, w);
-    }
-    else
-    {
-      TransformVector(J + 9 * i, v, w);
-    }
-    out[3 * i] = static_cast<T>(w[0]);
-    out[3 * i + 1] = static_cast<T>(w[1]);
-    out[3 * i + 2] = static_cast<T>(w[2]);
-  }
-}
-
-// Transforms tuples first .. first + n - 1 of each array with their Jacobians `J`.
-void TransformBlock(
-  const std::vector<GeometricArray>& arrays, vtkIdType first, vtkIdType n, const double* J)
-{
-  for (const auto& a : arrays)
-  {
-    auto* inF = vtkArrayDownCast<vtkFloatArray>(a.In);
-    auto* outF = vtkArrayDownCast<vtkFloatArray>(a.Out);
-    auto* inD = vtkArrayDownCast<vtkDoubleArray>(a.In);
-    auto* outD = vtkArrayDownCast<vtkDoubleArray>(a.Out);
-    if (inF && outF)
-    {
-      TransformTuples(inF->GetPointer(3 * first), outF->GetPointer(3 * first), n, J, a.IsNormal);
-    }
-    else if (inD && outD)
-    {
-      TransformTuples(inD->GetPointer(3 * first), outD->GetPointer(3 * first), n, J, a.IsNormal);
-    }
-    else
-    {
-      for (vtkIdType i = 0; i < n; ++i)
-      {
-        double v[3];
-        double w[3];
-        a.In->GetTuple(first + i, v);
-        if (a.IsNormal)
-        {
-          TransformNormal(J + 9 * i, v, w);
-        }
-        else
-        {
-          TransformVector(J + 9 * i, v, w);
-        }
-        a.Out->SetTuple(first + i, w);
-      }
-    }
-  }
-}
-
-// Writes n 3-vectors (or scalars) of doubles into a float or double array at `first`.
-void WriteTuples(vtkDataArray* array, vtkIdType first, vtkIdType n, const double* values)
-{
-  const int c = array->GetNumberOfComponents();
-  if (auto* f = vtkArrayDownCast<vtkFloatArray>(array))
-  {
-    float* out = f->GetPointer(c * first);
-    for (vtkIdType i = 0; i < c * n; ++i)
-    {
-      out[i] = static_cast<float>(values[i]);
-    }
-  }
-  else
-  {
-    std::copy(values, values + c * n, vtkArrayDownCast<vtkDoubleArray>(array)->GetPointer(c * first));
-  }
-}
-
-// Converts a range of points, in blocks, from the input's array type to doubles, hands
-// each block to `process` (which maps it), and writes the mapped block to the output's
-// array type. Flags non-finite input coordinates on the way.
-template <typename Process>
-struct MapPointsWorker
-{
-  Process& Run;
-  vtkIdType Begin;
-  vtkIdType End;
-  std::atomic<bool> NonFinite{ false };       // an input point is not finite
-  std::atomic<bool> NonFiniteOutput{ false }; // a mapped point is not finite
-
-  MapPointsWorker(Process& run, vtkIdType begin, vtkIdType end)
-    : Run(run)
-    , Begin(begin)
-    , End(end)
-  {
-  }
-
-  template <typename InArray, typename OutArray>
-  void operator()(InArray* inArray, OutArray* outArray)
-  {
-    vtkSMPTools::For(this->Begin, this->End, 4 * BlockSize, [&](vtkIdType b, vtkIdType e) {
-      const auto in = vtk::DataArrayTupleRange<3>(inArray, b, e);
-      auto out = vtk::DataArrayTupleRange<3>(outArray, b, e);
-      double bufIn[3 * BlockSize];
-      double bufOut[3 * BlockSize];
-      bool finite = true;
-      bool finiteOut = true;
-      for (vtkIdType s = b; s < e; s += BlockSize)
-      {
-        const vtkIdType n = std::min(BlockSize, e - s);
-        for (vtkIdType i = 0; i < n; ++i)
-        {
-          const auto p = in[s - b + i];
-          bufIn[3 * i] = static_cast<double>(p[0]);
-          bufIn[3 * i + 1] = static_cast<double>(p[1]);
-          bufIn[3 * i + 2] = static_cast<double>(p[2]);
-          finite &= std::isfinite(bufIn[3 * i]) && std::isfinite(bufIn[3 * i + 1]) &&
-            std::isfinite(bufIn[3 * i + 2]);
-        }
-        this->Run(s, n, bufIn, bufOut);
-        using OutValue = vtk::GetAPIType<OutArray>;
-        for (vtkIdType i = 0; i < n; ++i)
-        {
-          auto q = out[s - b + i];
-          q[0] = static_cast<OutValue>(bufOut[3 * i]);
-          q[1] = static_cast<OutValue>(bufOut[3 * i + 1]);
-          q[2] = static_cast<OutValue>(bufOut[3 * i + 2]);
-          finiteOut &= std::isfinite(static_cast<double>(q[0])) &&
-            std::isfinite(static_cast<double>(q[1])) && std::isfinite(static_cast<double>(q[2]));
-        }
-      }
-      if (!finite)
-      {
-        this->NonFinite = true;
-      }
-      if (!finiteOut)
-      {
-        this->NonFiniteOutput = true;
-      }
-    });
-  }
-};
-
-// One binding: what it was made from, and the method's results (null for a method that
-// keeps one binding only, in its own members).
-struct BindingSlot
-{
-  vtkDataSet* Input = nullptr; // identity and time first: the cheap check
-  vtkMTimeType InputMTime = 0;
-  std::uint64_t InputContent = 0; // then the content
-  std::uint64_t RestContent = 0;
-  vtkMTimeType ParametersTime = 0;
-  std::shared_ptr<vtkDeformationFilter::Binding> Data;
-  bool Used = false; // by the current execution
-};
-
-} // namespace
-
-// A leaf of the input (or the input itself) and its output.
-struct vtkDeformationFilter::Block
-{
-  long long Index = 0;          // flat index in a composite input, 0 otherwise
-  vtkDataSet* Input = nullptr;  // as given
-  vtkPointSet* Output = nullptr;
-  std::string Label;            // "block 3 ('wing'): " in a composite input, else ""
-  double ProgressBase = 0.0;    // its share of the progress range
-  double ProgressSpan = 1.0;
-};
-
-struct vtkDeformationFilter::Internals
-{
-  // By flat index; -1 is the one binding of a method whose bind ignores the input.
-  std::map<long long, BindingSlot> Slots;
-  long long Binding = 0;        // the slot being bound
-  std::uint64_t RestContent = 0; // this execution's rest control
-};
 
 //------------------------------------------------------------------------------
 vtkDeformationFilter::vtkDeformationFilter()
@@ -378,34 +122,6 @@ vtkDeformationFilter::~vtkDeformationFilter()
 }
 
 vtkCxxSetObjectMacro(vtkDeformationFilter, Controller, vtkMultiProcessController);
-
-int vtkDeformationFilter::GetNumberOfBindings() const
-{
-  return static_cast<int>(this->Internal->Slots.size());
-}
-
-double vtkDeformationFilter::GetBindingMemorySize() const
-{
-  double bytes = 0.0;
-  for (const auto& slot : this->Internal->Slots)
-  {
-    bytes += slot.second.Data ? static_cast<double>(slot.second.Data->GetMemorySize()) : 0.0;
-  }
-  return bytes;
-}
-
-std::size_t vtkDeformationFilter::GetBindingMemoryOfOtherBlocks() const
-{
-  std::size_t bytes = 0;
-  for (const auto& slot : this->Internal->Slots)
-  {
-    if (slot.first != this->Internal->Binding && slot.second.Data)
-    {
-      bytes += slot.second.Data->GetMemorySize();
-    }
-  }
-  return bytes;
-}
 
 std::string vtkDeformationFilter::ControlFromInput(
   vtkDataObject*, vtkMultiProcessController*, vtkSmartPointer<vtkDataObject>&)
@@ -710,324 +426,6 @@ void vtkDeformationFilter::Fail(vtkPointSet* output, const std::string& message)
   }
 }
 
-//------------------------------------------------------------------------------
-std::vector<GeometricArray> vtkDeformationFilter::CollectGeometricArrays(
-  vtkDataSetAttributes* attributes, vtkIdType expectedTuples)
-{
-  std::vector<GeometricArray> arrays;
-  auto add = [&](vtkDataArray* array, bool isNormal) {
-    if (!array)
-    {
-      return;
-    }
-    for (const auto& a : arrays)
-    {
-      if (a.In == array)
-      {
-        return;
-      }
-    }
-    if (array->GetNumberOfComponents() != 3)
-    {
-      vtkWarningMacro(<< "Array '" << (array->GetName() ? array->GetName() : "")
-                      << "' has " << array->GetNumberOfComponents()
-                      << " components, not 3; it is passed through untransformed.");
-      return;
-    }
-    if (array->GetNumberOfTuples() != expectedTuples)
-    {
-      vtkWarningMacro(<< "Array '" << (array->GetName() ? array->GetName() : "") << "' has "
-                      << array->GetNumberOfTuples() << " tuples for " << expectedTuples
-                      << " points or cells; it is passed through untransformed.");
-      return;
-    }
-    GeometricArray a;
-    a.In = array;
-    a.Out = vtkSmartPointer<vtkDataArray>::Take(array->NewInstance());
-    a.Out->SetName(array->GetName());
-    a.Out->SetNumberOfComponents(3);
-    a.Out->SetNumberOfTuples(array->GetNumberOfTuples());
-    a.IsNormal = isNormal;
-    a.Attribute = array == attributes->GetNormals() ? vtkDataSetAttributes::NORMALS
-      : array == attributes->GetVectors()           ? vtkDataSetAttributes::VECTORS
-                                                    : -1;
-    arrays.push_back(a);
-  };
-  if (this->TransformNormals)
-  {
-    add(attributes->GetNormals(), true);
-  }
-  if (this->TransformVectors)
-  {
-    add(attributes->GetVectors(), false);
-  }
-  for (const auto& name : this->GeometricNormalArrays)
-  {
-    add(attributes->GetArray(name.c_str()), true);
-  }
-  for (const auto& name : this->GeometricVectorArrays)
-  {
-    add(attributes->GetArray(name.c_str()), false);
-  }
-  return arrays;
-}
-
-//------------------------------------------------------------------------------
-void vtkDeformationFilter::InstallGeometricArrays(
-  const std::vector<GeometricArray>& arrays, vtkDataSetAttributes* output)
-{
-  for (const auto& a : arrays)
-  {
-    if (a.Attribute >= 0)
-    {
-      output->SetAttribute(a.Out, a.Attribute);
-    }
-    else
-    {
-      output->AddArray(a.Out);
-    }
-  }
-}
-
-//------------------------------------------------------------------------------
-void vtkDeformationFilter::JacobiansOfPositions(
-  vtkIdType n, const double* positions, double* jacobians, double step) const
-{
-  double mapped[3 * BlockSize];
-  for (vtkIdType s = 0; s < n; s += BlockSize)
-  {
-    const vtkIdType m = std::min(BlockSize, n - s);
-    if (this->HasAnalyticJacobian())
-    {
-      this->EvaluatePositions(m, positions + 3 * s, mapped, jacobians + 9 * s);
-      continue;
-    }
-    // Central differences: J(r, c) = (f(x + h e_c) - f(x - h e_c))_r / 2h.
-    double probe[18 * BlockSize];
-    double probed[18 * BlockSize];
-    for (vtkIdType i = 0; i < m; ++i)
-    {
-      for (int c = 0; c < 3; ++c)
-      {
-        for (int sign = 0; sign < 2; ++sign)
-        {
-          double* q = probe + 3 * (6 * i + 2 * c + sign);
-          std::copy(positions + 3 * (s + i), positions + 3 * (s + i) + 3, q);
-          q[c] += sign ? -step : step;
-        }
-      }
-    }
-    this->EvaluatePositions(6 * m, probe, probed, nullptr);
-    for (vtkIdType i = 0; i < m; ++i)
-    {
-      double* J = jacobians + 9 * (s + i);
-      for (int c = 0; c < 3; ++c)
-      {
-        const double* plus = probed + 3 * (6 * i + 2 * c);
-        const double* minus = plus + 3;
-        for (int r = 0; r < 3; ++r)
-        {
-          J[3 * r + c] = (plus[r] - minus[r]) / (2 * step);
-        }
-      }
-    }
-  }
-}
-
-//------------------------------------------------------------------------------
-bool vtkDeformationFilter::MapPoints(vtkPointSet* input, vtkPointSet* output, bool identity)
-{
-  vtkPoints* inPoints = input->GetPoints();
-  const vtkIdType n = input->GetNumberOfPoints();
-  this->NumberOfInvertedPoints = 0;
-  if (!inPoints || n == 0)
-  {
-    return true;
-  }
-
-  // What each block produces besides its points.
-  const std::vector<GeometricArray> arrays =
-    identity ? std::vector<GeometricArray>() : this->CollectGeometricArrays(input->GetPointData(), n);
-  const int type = inPoints->GetDataType();
-  const int outType = type == VTK_FLOAT || type == VTK_DOUBLE ? type : VTK_DOUBLE;
-  auto newArray = [&](const char* name, int components) {
-    auto a = vtkSmartPointer<vtkDataArray>::Take(vtkDataArray::CreateDataArray(outType));
-    a->SetName(name);
-    a->SetNumberOfComponents(components);
-    a->SetNumberOfTuples(n);
-    return a;
-  };
-  vtkSmartPointer<vtkDataArray> displacement =
-    this->ComputeDisplacement ? newArray("Displacement", 3) : nullptr;
-  vtkSmartPointer<vtkDataArray> determinant =
-    this->ComputeJacobianDeterminant ? newArray("JacobianDeterminant", 1) : nullptr;
-
-  if (identity)
-  {
-    output->SetPoints(inPoints);
-    if (displacement)
-    {
-      displacement->Fill(0.0);
-      output->GetPointData()->AddArray(displacement);
-    }
-    if (determinant)
-    {
-      determinant->Fill(1.0);
-      output->GetPointData()->AddArray(determinant);
-    }
-    return true;
-  }
-
-  vtkNew<vtkPoints> outPoints;
-  outPoints->SetDataType(outType);
-  outPoints->SetNumberOfPoints(n);
-
-  const bool needJacobian = determinant || !arrays.empty();
-  const bool analytic = this->HasAnalyticJacobian();
-  const double step = this->FiniteDifferenceStep * this->FiniteDifferenceLength;
-  std::atomic<vtkIdType> inverted{ 0 };
-  auto process = [&](vtkIdType first, vtkIdType m, const double* in, double* out) {
-    double J[9 * BlockSize];
-    this->EvaluateBoundPoints(first, m, in, out, needJacobian && analytic ? J : nullptr);
-    if (displacement)
-    {
-      double d[3 * BlockSize];
-      for (vtkIdType i = 0; i < 3 * m; ++i)
-      {
-        d[i] = out[i] - in[i];
-      }
-      WriteTuples(displacement, first, m, d);
-    }
-    if (!needJacobian)
-    {
-      return;
-    }
-    if (!analytic)
-    {
-      this->JacobiansOfPositions(m, in, J, step);
-    }
-    TransformBlock(arrays, first, m, J);
-    double det[BlockSize];
-    vtkIdType folded = 0;
-    for (vtkIdType i = 0; i < m; ++i)
-    {
-      det[i] = Det3(J + 9 * i);
-      folded += det[i] <= 0 ? 1 : 0;
-    }
-    if (folded)
-    {
-      inverted += folded;
-    }
-    if (determinant)
-    {
-      WriteTuples(determinant, first, m, det);
-    }
-  };
-
-  const vtkIdType chunk =
-    std::max<vtkIdType>(64 * BlockSize, (n + ProgressChunks - 1) / ProgressChunks);
-  bool nonFinite = false;
-  bool nonFiniteOutput = false;
-  for (vtkIdType begin = 0; begin < n && !nonFinite && !nonFiniteOutput; begin += chunk)
-  {
-    const vtkIdType end = std::min(n, begin + chunk);
-    MapPointsWorker<decltype(process)> worker(process, begin, end);
-    using Dispatcher =
-      vtkArrayDispatch::Dispatch2ByValueType<vtkArrayDispatch::AllTypes, vtkArrayDispatch::Reals>;
-    if (!Dispatcher::Execute(inPoints->GetData(), outPoints->GetData(), worker))
-    {
-      worker(inPoints->GetData(), outPoints->GetData());
-    }
-    nonFinite = worker.NonFinite;
-    nonFiniteOutput = worker.NonFiniteOutput;
-    this->UpdateProgress(this->ProgressBase +
-      this->ProgressSpan *
-        (this->ProgressOffset + (1.0 - this->ProgressOffset) * static_cast<double>(end) / n));
-    if (this->CheckAbort())
-    {
-      output->Initialize();
-      return false;
-    }
-  }
-  if (nonFinite)
-  {
-    this->Fail(output, "The input has non-finite (NaN or infinite) point coordinates; remove "
-                       "or fix those points before deforming.");
-    return false;
-  }
-  if (nonFiniteOutput)
-  {
-    // A safety net: no method should get here, but a non-finite result is never passed on.
-    this->Fail(output, "The deformation came out non-finite (NaN or infinite) at some "
-                       "points: the input's coordinates or the control's values are too "
-                       "large for this method (or for the output's float points, beyond "
-                       "3.4e38); rescale the data and the control.");
-    return false;
-  }
-
-  output->SetPoints(outPoints);
-  this->InstallGeometricArrays(arrays, output->GetPointData());
-  if (displacement)
-  {
-    output->GetPointData()->AddArray(displacement);
-  }
-  if (determinant)
-  {
-    output->GetPointData()->AddArray(determinant);
-  }
-  if (needJacobian)
-  {
-    this->NumberOfInvertedPoints = inverted;
-    if (this->NumberOfInvertedPoints > 0)
-    {
-      vtkWarningMacro(<< this->NumberOfInvertedPoints << " of " << n
-                      << " points are inverted (det J <= 0): the deformation folds space "
-                         "there, and cells around them are turned inside out.");
-    }
-  }
-  return true;
-}
-
-//------------------------------------------------------------------------------
-void vtkDeformationFilter::MapCellArrays(vtkPointSet* input, vtkPointSet* output)
-{
-  const std::vector<GeometricArray> arrays =
-    this->CollectGeometricArrays(input->GetCellData(), input->GetNumberOfCells());
-  const vtkIdType nc = input->GetNumberOfCells();
-  if (arrays.empty() || nc == 0)
-  {
-    return;
-  }
-  // J at each cell's centre (the mean of its points).
-  std::vector<double> centres(3 * nc, 0.0);
-  vtkNew<vtkIdList> ids;
-  for (vtkIdType c = 0; c < nc; ++c)
-  {
-    input->GetCellPoints(c, ids);
-    const vtkIdType m = ids->GetNumberOfIds();
-    for (vtkIdType k = 0; k < m; ++k)
-    {
-      double x[3];
-      input->GetPoint(ids->GetId(k), x);
-      for (int d = 0; d < 3; ++d)
-      {
-        centres[3 * c + d] += x[d] / m;
-      }
-    }
-  }
-  const double step = this->FiniteDifferenceStep * this->FiniteDifferenceLength;
-  vtkSMPTools::For(0, nc, BlockSize, [&](vtkIdType b, vtkIdType e) {
-    double J[9 * BlockSize];
-    for (vtkIdType s = b; s < e; s += BlockSize)
-    {
-      const vtkIdType m = std::min(BlockSize, e - s);
-      this->JacobiansOfPositions(m, centres.data() + 3 * s, J, step);
-      TransformBlock(arrays, s, m, J);
-    }
-  });
-  this->InstallGeometricArrays(arrays, output->GetCellData());
-}
-
 
 //------------------------------------------------------------------------------
 namespace
@@ -1075,6 +473,74 @@ int vtkDeformationFilter::RequestData(
 }
 
 //------------------------------------------------------------------------------
+std::vector<vtkDeformationFilter::Block> vtkDeformationFilter::Internals::CollectBlocks(
+  vtkDataObject* inputObject, vtkDataObject* outputObject)
+{
+  std::vector<Block> blocks;
+  auto* inputs = vtkCompositeDataSet::SafeDownCast(inputObject);
+  auto* outputs = vtkCompositeDataSet::SafeDownCast(outputObject);
+  if (!inputs)
+  {
+    Block block;
+    block.Input = vtkDataSet::SafeDownCast(inputObject);
+    block.Output = vtkPointSet::SafeDownCast(outputObject);
+    blocks.push_back(block);
+  }
+  else
+  {
+    outputs->CopyStructure(inputs);
+    auto it = vtkSmartPointer<vtkCompositeDataIterator>::Take(inputs->NewIterator());
+    it->SkipEmptyNodesOn();
+    for (it->InitTraversal(); !it->IsDoneWithTraversal(); it->GoToNextItem())
+    {
+      auto* leaf = vtkDataSet::SafeDownCast(it->GetCurrentDataObject());
+      if (!leaf)
+      {
+        continue; // not a dataset (a table, say): nothing to deform, left out
+      }
+      vtkSmartPointer<vtkPointSet> out;
+      if (vtkPointSet::SafeDownCast(leaf))
+      {
+        out = vtkSmartPointer<vtkPointSet>::Take(vtkPointSet::SafeDownCast(leaf->NewInstance()));
+      }
+      else
+      {
+        out = vtkSmartPointer<vtkStructuredGrid>::New();
+      }
+      Block block;
+      block.Index = static_cast<long long>(it->GetCurrentFlatIndex());
+      block.Input = leaf;
+      block.Output = out; // held by `outputs` from here on
+      const std::string name = LeafName(inputs, it);
+      std::ostringstream label;
+      label << "block " << block.Index;
+      if (!name.empty())
+      {
+        label << " ('" << name << "')";
+      }
+      label << ": ";
+      block.Label = label.str();
+      blocks.push_back(block);
+      outputs->SetDataSet(it, out);
+    }
+  }
+  vtkIdType total = 0;
+  for (const Block& block : blocks)
+  {
+    total += PointsOf(block.Input);
+  }
+  vtkIdType done = 0;
+  for (Block& block : blocks)
+  {
+    const vtkIdType n = PointsOf(block.Input);
+    block.ProgressBase = total > 0 ? static_cast<double>(done) / total : 0.0;
+    block.ProgressSpan = total > 0 ? static_cast<double>(n) / total : 1.0;
+    done += n;
+  }
+  return blocks;
+}
+
+//------------------------------------------------------------------------------
 int vtkDeformationFilter::ExecuteData(
   vtkInformation*, vtkInformationVector** inputVector, vtkInformationVector* outputVector)
 {
@@ -1089,42 +555,18 @@ int vtkDeformationFilter::ExecuteData(
   this->ParallelController =
     deform::ParallelControllerFor(this->Controller, outputVector->GetInformationObject(0));
   this->CurrentBlockLabel.clear();
+  Internals& I = *this->Internal;
 
   // 1. What every rank must do together, once per execution and before any rank-local
   //    early return: the control objects made whole on every rank (or made from the
   //    whole input), and the extent of the whole input (the finite-difference step).
   vtkSmartPointer<vtkDataObject> rest;
   vtkSmartPointer<vtkDataObject> deformed;
-  std::string problem;
-  if (this->GetNumberOfControlPorts() > 0)
+  std::string problem = Internals::ShareControls(this, inputVector, inputObject, rest, deformed);
+  const std::string extentProblem = Internals::MeasureWholeInput(this, inputObject);
+  if (problem.empty())
   {
-    rest = deform::ShareControl(this->ParallelController,
-      inputVector[1]->GetNumberOfInformationObjects() > 0 ? vtkDataObject::GetData(inputVector[1], 0)
-                                                           : nullptr);
-    deformed = inputVector[2]->GetNumberOfInformationObjects() > 0
-      ? deform::ShareControl(this->ParallelController, vtkDataObject::GetData(inputVector[2], 0))
-      : nullptr;
-    if (this->RestControlOptional)
-    {
-      problem = this->ControlFromInput(inputObject, this->ParallelController, rest);
-    }
-  }
-  double bounds[6];
-  deform::GlobalBounds(this->ParallelController, inputObject, bounds);
-  // (std::hypot: no overflow of the squares at 1e200.)
-  const double diagonal = bounds[0] <= bounds[1]
-    ? std::hypot(bounds[1] - bounds[0], bounds[3] - bounds[2], bounds[5] - bounds[4])
-    : 0.0;
-  this->FiniteDifferenceLength = diagonal > 0 && std::isfinite(diagonal) ? diagonal : 1.0;
-  // (Non-finite points are reported as such, when binding or mapping.)
-  const bool finiteBounds = std::isfinite(bounds[0]) && std::isfinite(bounds[1]) &&
-    std::isfinite(bounds[2]) && std::isfinite(bounds[3]) && std::isfinite(bounds[4]) &&
-    std::isfinite(bounds[5]);
-  if (problem.empty() && bounds[0] <= bounds[1] && finiteBounds && !std::isfinite(diagonal))
-  {
-    problem = "The input spans more than the largest double (its coordinates differ by "
-              "more than 1.8e308, so no distance between its points can be computed); "
-              "rescale it.";
+    problem = extentProblem;
   }
 
   // 2. Check the parameters and the control objects, once.
@@ -1148,92 +590,18 @@ int vtkDeformationFilter::ExecuteData(
     return 1;
   }
   const bool identity = this->GetNumberOfControlPorts() > 0 && this->IsIdentity(rest, deformed);
-  this->Internal->RestContent =
-    rest ? deform::ControlFingerprint(rest, this->BindingControlArrays()) : 0;
+  I.RestContent = rest ? deform::ControlFingerprint(rest, this->BindingControlArrays()) : 0;
   if (!identity)
   {
-    // Bindings of another rest control or other parameters are stale: every block binds
-    // again, and the method's shared state (the prepared control) is rebuilt by that.
-    const vtkMTimeType parameters = this->BindingParametersTime.GetMTime();
-    for (auto s = this->Internal->Slots.begin(); s != this->Internal->Slots.end();)
-    {
-      const bool stale = s->second.RestContent != this->Internal->RestContent ||
-        s->second.ParametersTime != parameters;
-      s = stale ? this->Internal->Slots.erase(s) : std::next(s);
-    }
+    I.ForgetStaleBindings(this->BindingParametersTime.GetMTime());
   }
 
   // 3. The blocks: the dataset, or each leaf of a composite one.
-  std::vector<Block> blocks;
-  auto* inputs = vtkCompositeDataSet::SafeDownCast(inputObject);
-  auto* outputs = vtkCompositeDataSet::SafeDownCast(outputObject);
-  std::vector<vtkSmartPointer<vtkPointSet>> made; // the output leaves
-  vtkSmartPointer<vtkCompositeDataIterator> it;
-  if (!inputs)
-  {
-    Block block;
-    block.Input = vtkDataSet::SafeDownCast(inputObject);
-    block.Output = vtkPointSet::SafeDownCast(outputObject);
-    blocks.push_back(block);
-  }
-  else
-  {
-    outputs->CopyStructure(inputs);
-    it = vtkSmartPointer<vtkCompositeDataIterator>::Take(inputs->NewIterator());
-    it->SkipEmptyNodesOn();
-    for (it->InitTraversal(); !it->IsDoneWithTraversal(); it->GoToNextItem())
-    {
-      auto* leaf = vtkDataSet::SafeDownCast(it->GetCurrentDataObject());
-      if (!leaf)
-      {
-        continue; // not a dataset (a table, say): nothing to deform, left out
-      }
-      vtkSmartPointer<vtkPointSet> out;
-      if (vtkPointSet::SafeDownCast(leaf))
-      {
-        out = vtkSmartPointer<vtkPointSet>::Take(vtkPointSet::SafeDownCast(leaf->NewInstance()));
-      }
-      else
-      {
-        out = vtkSmartPointer<vtkStructuredGrid>::New();
-      }
-      Block block;
-      block.Index = static_cast<long long>(it->GetCurrentFlatIndex());
-      block.Input = leaf;
-      block.Output = out;
-      const std::string name = LeafName(inputs, it);
-      std::ostringstream label;
-      label << "block " << block.Index;
-      if (!name.empty())
-      {
-        label << " ('" << name << "')";
-      }
-      label << ": ";
-      block.Label = label.str();
-      blocks.push_back(block);
-      made.push_back(out);
-      outputs->SetDataSet(it, out);
-    }
-  }
-  vtkIdType total = 0;
-  for (const Block& block : blocks)
-  {
-    total += PointsOf(block.Input);
-  }
-  vtkIdType done = 0;
-  for (Block& block : blocks)
-  {
-    const vtkIdType n = PointsOf(block.Input);
-    block.ProgressBase = total > 0 ? static_cast<double>(done) / total : 0.0;
-    block.ProgressSpan = total > 0 ? static_cast<double>(n) / total : 1.0;
-    done += n;
-  }
+  const std::vector<Block> blocks = Internals::CollectBlocks(inputObject, outputObject);
+  const bool composite = vtkCompositeDataSet::SafeDownCast(inputObject) != nullptr;
 
   // 4. Bind each block that needs it, prepare the evaluation once, map each block.
-  for (auto& slot : this->Internal->Slots)
-  {
-    slot.second.Used = false;
-  }
+  I.MarkAllUnused();
   bool prepared = false;
   bool ok = true;
   this->NumberOfInvertedCells = 0;
@@ -1242,7 +610,7 @@ int vtkDeformationFilter::ExecuteData(
   {
     this->CurrentBlockLabel = block.Label;
     // Empty leaves have nothing to bind or map: they pass through.
-    const bool empty = inputs && PointsOf(block.Input) == 0;
+    const bool empty = composite && PointsOf(block.Input) == 0;
     if (!this->DeformBlock(block, rest, deformed, identity || empty, prepared))
     {
       ok = false;
@@ -1256,15 +624,9 @@ int vtkDeformationFilter::ExecuteData(
   {
     this->MinimumCellVolumeRatio = 1.0; // nothing measured
   }
-  // Inverted cells: reported, or refused (by every rank when any rank has some; every
-  // rank gets here, a failed one with its count of 0).
-  long long inverted = ok ? static_cast<long long>(this->NumberOfInvertedCells) : 0;
-  if (this->RefuseInvertedCells)
-  {
-    std::vector<double> total{ static_cast<double>(inverted) };
-    deform::SumOverRanks(this->ParallelController, total);
-    inverted = static_cast<long long>(total[0]);
-  }
+
+  // 5. Inverted cells: reported, or refused (by every rank when any rank has some).
+  const long long inverted = Internals::InvertedCellsToReport(this, ok);
   if (ok && inverted > 0)
   {
     std::ostringstream msg;
@@ -1289,125 +651,13 @@ int vtkDeformationFilter::ExecuteData(
     outputObject->Initialize();
     return 1;
   }
-  // The bindings of blocks that are gone.
   if (!identity)
   {
-    for (auto s = this->Internal->Slots.begin(); s != this->Internal->Slots.end();)
-    {
-      s = s->second.Used ? std::next(s) : this->Internal->Slots.erase(s);
-    }
+    I.ForgetUnusedBindings(); // of blocks that are gone
   }
   return 1;
 }
 
-//------------------------------------------------------------------------------
-bool vtkDeformationFilter::BindBlock(const Block& block, vtkPointSet* input, vtkDataObject* rest)
-{
-  Internals& I = *this->Internal;
-  const bool perInput = this->BindDependsOnInput();
-  const long long index = perInput ? block.Index : -1;
-  const vtkMTimeType parameters = this->BindingParametersTime.GetMTime();
-  auto sameControl = [&](const BindingSlot& slot) {
-    return slot.RestContent == I.RestContent && slot.ParametersTime == parameters;
-  };
-  auto use = [&](BindingSlot& slot) {
-    slot.Used = true;
-    if (slot.Data)
-    {
-      this->SetCurrentBinding(slot.Data);
-    }
-    return true;
-  };
-
-  // The binding of this block, by identity and time, then by content (a new object with
-  // the same points, as readers make at every time step; or a renumbered block).
-  auto found = I.Slots.find(index);
-  if (found != I.Slots.end() && sameControl(found->second) &&
-    (!perInput ||
-      (found->second.Input == block.Input &&
-        found->second.InputMTime == block.Input->GetMTime())))
-  {
-    return use(found->second);
-  }
-  const std::uint64_t content =
-    perInput ? deform::InputFingerprint(input, this->BindingInputArrays()) : 0;
-  if (perInput)
-  {
-    BindingSlot* same = nullptr;
-    if (found != I.Slots.end() && sameControl(found->second) &&
-      found->second.InputContent == content)
-    {
-      same = &found->second;
-    }
-    for (auto& slot : I.Slots)
-    {
-      if (!same && slot.second.Data && sameControl(slot.second) &&
-        slot.second.InputContent == content)
-      {
-        same = &slot.second;
-      }
-    }
-    if (same)
-    {
-      BindingSlot& slot = I.Slots[index];
-      if (&slot != same)
-      {
-        slot = *same;
-      }
-      slot.Input = block.Input;
-      slot.InputMTime = block.Input->GetMTime();
-      return use(slot);
-    }
-  }
-
-  // Bind.
-  // Nothing is bound to non-finite points (the methods' searches and solves would fail
-  // in ways that say nothing about the cause, or crash).
-  if (!AllFinite(input))
-  {
-    I.Slots.clear();
-    this->Fail(block.Output, "The input has non-finite (NaN or infinite) point coordinates; "
-                             "remove or fix those points before deforming.");
-    return false;
-  }
-  I.Binding = index;
-  I.Slots.erase(index);
-  this->SetProgressText("Binding");
-  this->UpdateBindProgress(0.0);
-  const std::string problem = this->Bind(input, rest);
-  ++this->BindCount;
-  this->UpdateBindProgress(1.0);
-  this->ProgressOffset = 0.5;
-  if (!problem.empty() || this->CheckAbort())
-  {
-    // A failed or aborted bind may leave the method's shared state half made: bind every
-    // block again next time. Aborted: an empty output, without an error.
-    I.Slots.clear();
-    if (problem.empty() || problem == "aborted")
-    {
-      block.Output->Initialize();
-    }
-    else
-    {
-      this->Fail(block.Output, problem);
-    }
-    return false;
-  }
-  BindingSlot slot;
-  slot.Input = block.Input;
-  slot.InputMTime = block.Input->GetMTime();
-  slot.InputContent = content;
-  slot.RestContent = I.RestContent;
-  slot.ParametersTime = parameters;
-  slot.Data = this->GetCurrentBinding();
-  slot.Used = true;
-  if (!slot.Data)
-  {
-    I.Slots.clear(); // the method keeps one binding: the others are gone
-  }
-  I.Slots[index] = slot;
-  return true;
-}
 
 //------------------------------------------------------------------------------
 bool vtkDeformationFilter::DeformBlock(const Block& block, vtkDataObject* rest,

@@ -402,7 +402,6 @@ private:
   vtkDeformationFilter(const vtkDeformationFilter&) = delete;
   void operator=(const vtkDeformationFilter&) = delete;
 
-  struct BindKey;
   struct Internals;
   Internals* Internal;
 
