@@ -141,6 +141,157 @@ Kind KindOf(int type)
   }
 }
 
+using FaceTables = std::array<FaceTable, VTK_NUMBER_OF_CELL_TYPES>;
+
+// The face tables of the linear 3D types present (made before the threads start).
+FaceTables LinearFaceTables()
+{
+  FaceTables tables;
+  for (int type : { VTK_TETRA, VTK_HEXAHEDRON, VTK_WEDGE, VTK_PYRAMID, VTK_PENTAGONAL_PRISM,
+         VTK_HEXAGONAL_PRISM })
+  {
+    tables[type] = TableOf(type);
+  }
+  return tables;
+}
+
+// Per-thread scratch of the measures, reused from cell to cell: the cell's rest (R) and
+// moved (D) point coordinates, its corners, and a polyhedron's faces.
+struct CellScratch
+{
+  std::vector<double> R, D;
+  std::vector<long long> Corners, FaceCorners;
+  std::vector<std::size_t> FaceSizes;
+};
+
+// The rest and moved coordinates of the cell's npts points into s.R and s.D, and its first
+// `used` corners (0, 1, ...) into s.Corners.
+void GatherCellPoints(int type, vtkIdType npts, const vtkIdType* pts, vtkIdType used,
+  vtkPoints* restPoints, vtkPoints* movedPoints, CellScratch& s)
+{
+  std::vector<double>& r = s.R;
+  std::vector<double>& d = s.D;
+  std::vector<long long>& corners = s.Corners;
+  r.resize(3 * static_cast<std::size_t>(npts));
+  d.resize(3 * static_cast<std::size_t>(npts));
+  // A voxel's points in the hexahedron's order (its faces are pixels, not cyclic).
+  static const vtkIdType voxelAsHexahedron[8] = { 0, 1, 3, 2, 4, 5, 7, 6 };
+  const bool voxel = type == VTK_VOXEL && npts == 8;
+  for (vtkIdType i = 0; i < npts; ++i)
+  {
+    const vtkIdType id = pts[voxel ? voxelAsHexahedron[i] : i];
+    restPoints->GetPoint(id, r.data() + 3 * i);
+    movedPoints->GetPoint(id, d.data() + 3 * i);
+  }
+  corners.resize(static_cast<std::size_t>(used));
+  for (vtkIdType i = 0; i < used; ++i)
+  {
+    corners[i] = i;
+  }
+}
+
+// The measure of polyhedron cell c from its face stream into m; false where it has none
+// (not an unstructured grid, no faces) or a face uses a point not in the cell.
+bool MeasurePolyhedron(vtkUnstructuredGrid* grid, vtkIdType c, vtkIdType npts, const vtkIdType* pts,
+  CellScratch& s, CellMeasure& m)
+{
+  const std::vector<double>& r = s.R;
+  const std::vector<double>& d = s.D;
+  std::vector<long long>& faceCorners = s.FaceCorners;
+  std::vector<std::size_t>& faceSizes = s.FaceSizes;
+  vtkIdType nfaces = 0;
+  const vtkIdType* stream = nullptr;
+  if (grid)
+  {
+    grid->GetFaceStream(c, nfaces, stream);
+  }
+  bool measured = grid && stream && nfaces > 0;
+  faceSizes.clear();
+  faceCorners.clear();
+  for (vtkIdType f = 0; measured && f < nfaces; ++f)
+  {
+    const vtkIdType n = *stream++;
+    faceSizes.push_back(static_cast<std::size_t>(n));
+    for (vtkIdType i = 0; i < n; ++i, ++stream)
+    {
+      const vtkIdType* at = std::find(pts, pts + npts, *stream);
+      measured = measured && at != pts + npts;
+      faceCorners.push_back(static_cast<long long>(at - pts));
+    }
+  }
+  if (measured)
+  {
+    m = PolyhedronMeasure(r.data(), d.data(), static_cast<std::size_t>(npts),
+      faceSizes.size(), faceSizes.data(), faceCorners.data());
+  }
+  return measured;
+}
+
+// The measure of cell c (of the given kind, its points gathered in s) into m; false where the
+// cell has none.
+bool MeasureCell(const Kind& kind, const FaceTables& tables, vtkUnstructuredGrid* grid, vtkIdType c,
+  vtkIdType npts, const vtkIdType* pts, vtkIdType used, CellScratch& s, CellMeasure& m)
+{
+  const std::vector<double>& r = s.R;
+  const std::vector<double>& d = s.D;
+  std::vector<long long>& corners = s.Corners;
+  bool measured = true;
+  switch (kind.S)
+  {
+    case Shape::Solid:
+    {
+      const FaceTable& t = tables[kind.Linear];
+      measured = npts >= kind.Corners;
+      if (measured)
+      {
+        m = PolyhedronMeasure(r.data(), d.data(), static_cast<std::size_t>(kind.Corners),
+          t.Sizes.size(), t.Sizes.data(), t.Corners.data());
+      }
+      break;
+    }
+    case Shape::Polyhedron:
+      measured = MeasurePolyhedron(grid, c, npts, pts, s, m);
+      break;
+    case Shape::Pixel:
+      if (npts == 4)
+      {
+        const long long cyclic[4] = { 0, 1, 3, 2 };
+        m = PolygonMeasure(r.data(), d.data(), 4, cyclic);
+      }
+      measured = npts == 4;
+      break;
+    case Shape::Polygon:
+      measured = used >= 3;
+      if (measured)
+      {
+        m = PolygonMeasure(r.data(), d.data(), static_cast<std::size_t>(used), corners.data());
+      }
+      break;
+    case Shape::Strip:
+      measured = npts >= 3;
+      if (measured)
+      {
+        corners.resize(static_cast<std::size_t>(npts));
+        for (vtkIdType i = 0; i < npts; ++i)
+        {
+          corners[i] = i;
+        }
+        m = TriangleStripMeasure(
+          r.data(), d.data(), static_cast<std::size_t>(npts), corners.data());
+      }
+      break;
+    case Shape::Curve:
+      measured = used >= 2;
+      m = PolylineMeasure(r.data(), d.data(), static_cast<std::size_t>(used), corners.data());
+      break;
+    case Shape::None:
+    default:
+      measured = false;
+      break;
+  }
+  return measured;
+}
+
 } // namespace
 
 CellQuality MeasureCellQuality(vtkPointSet* rest, vtkPointSet* deformed, bool arrays)
@@ -161,12 +312,7 @@ CellQuality MeasureCellQuality(vtkPointSet* rest, vtkPointSet* deformed, bool ar
     return q;
   }
   // The face tables of the linear 3D types present, made here (not in the threads).
-  std::array<FaceTable, VTK_NUMBER_OF_CELL_TYPES> tables;
-  for (int type : { VTK_TETRA, VTK_HEXAHEDRON, VTK_WEDGE, VTK_PYRAMID, VTK_PENTAGONAL_PRISM,
-         VTK_HEXAGONAL_PRISM })
-  {
-    tables[type] = TableOf(type);
-  }
+  const FaceTables tables = LinearFaceTables();
   // The first call builds the cells' links (vtkPolyData): after it the calls are
   // thread-safe.
   {
@@ -189,9 +335,7 @@ CellQuality MeasureCellQuality(vtkPointSet* rest, vtkPointSet* deformed, bool ar
   vtkSMPTools::For(0, nc, 1024, [&](vtkIdType begin, vtkIdType end) {
     Local& local = locals.Local();
     vtkIdList* list = lists.Local();
-    std::vector<double> r, d;
-    std::vector<long long> corners, faceCorners;
-    std::vector<std::size_t> faceSizes;
+    CellScratch scratch;
     for (vtkIdType c = begin; c < end; ++c)
     {
       const int type = rest->GetCellType(c);
@@ -202,102 +346,9 @@ CellQuality MeasureCellQuality(vtkPointSet* rest, vtkPointSet* deformed, bool ar
       vtkIdType used = kind.Corners > 0 ? std::min<vtkIdType>(kind.Corners, npts)
         : kind.Corners == -2            ? npts / 2
                                         : npts;
-      r.resize(3 * static_cast<std::size_t>(npts));
-      d.resize(3 * static_cast<std::size_t>(npts));
-      // A voxel's points in the hexahedron's order (its faces are pixels, not cyclic).
-      static const vtkIdType voxelAsHexahedron[8] = { 0, 1, 3, 2, 4, 5, 7, 6 };
-      const bool voxel = type == VTK_VOXEL && npts == 8;
-      for (vtkIdType i = 0; i < npts; ++i)
-      {
-        const vtkIdType id = pts[voxel ? voxelAsHexahedron[i] : i];
-        restPoints->GetPoint(id, r.data() + 3 * i);
-        movedPoints->GetPoint(id, d.data() + 3 * i);
-      }
-      corners.resize(static_cast<std::size_t>(used));
-      for (vtkIdType i = 0; i < used; ++i)
-      {
-        corners[i] = i;
-      }
+      GatherCellPoints(type, npts, pts, used, restPoints, movedPoints, scratch);
       CellMeasure m;
-      bool measured = true;
-      switch (kind.S)
-      {
-        case Shape::Solid:
-        {
-          const FaceTable& t = tables[kind.Linear];
-          measured = npts >= kind.Corners;
-          if (measured)
-          {
-            m = PolyhedronMeasure(r.data(), d.data(), static_cast<std::size_t>(kind.Corners),
-              t.Sizes.size(), t.Sizes.data(), t.Corners.data());
-          }
-          break;
-        }
-        case Shape::Polyhedron:
-        {
-          vtkIdType nfaces = 0;
-          const vtkIdType* stream = nullptr;
-          if (grid)
-          {
-            grid->GetFaceStream(c, nfaces, stream);
-          }
-          measured = grid && stream && nfaces > 0;
-          faceSizes.clear();
-          faceCorners.clear();
-          for (vtkIdType f = 0; measured && f < nfaces; ++f)
-          {
-            const vtkIdType n = *stream++;
-            faceSizes.push_back(static_cast<std::size_t>(n));
-            for (vtkIdType i = 0; i < n; ++i, ++stream)
-            {
-              const vtkIdType* at = std::find(pts, pts + npts, *stream);
-              measured = measured && at != pts + npts;
-              faceCorners.push_back(static_cast<long long>(at - pts));
-            }
-          }
-          if (measured)
-          {
-            m = PolyhedronMeasure(r.data(), d.data(), static_cast<std::size_t>(npts),
-              faceSizes.size(), faceSizes.data(), faceCorners.data());
-          }
-          break;
-        }
-        case Shape::Pixel:
-          if (npts == 4)
-          {
-            const long long cyclic[4] = { 0, 1, 3, 2 };
-            m = PolygonMeasure(r.data(), d.data(), 4, cyclic);
-          }
-          measured = npts == 4;
-          break;
-        case Shape::Polygon:
-          measured = used >= 3;
-          if (measured)
-          {
-            m = PolygonMeasure(r.data(), d.data(), static_cast<std::size_t>(used), corners.data());
-          }
-          break;
-        case Shape::Strip:
-          measured = npts >= 3;
-          if (measured)
-          {
-            corners.resize(static_cast<std::size_t>(npts));
-            for (vtkIdType i = 0; i < npts; ++i)
-            {
-              corners[i] = i;
-            }
-            m = TriangleStripMeasure(r.data(), d.data(), static_cast<std::size_t>(npts), corners.data());
-          }
-          break;
-        case Shape::Curve:
-          measured = used >= 2;
-          m = PolylineMeasure(r.data(), d.data(), static_cast<std::size_t>(used), corners.data());
-          break;
-        case Shape::None:
-        default:
-          measured = false;
-          break;
-      }
+      const bool measured = MeasureCell(kind, tables, grid, c, npts, pts, used, scratch, m);
       const double ratio = measured ? m.Ratio() : 1.0;
       const bool folded = measured && m.Folded;
       if (measured)

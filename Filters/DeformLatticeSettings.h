@@ -9,6 +9,7 @@
 
 #include "vtkDataArray.h"
 #include "vtkFieldData.h"
+#include "vtkLatticeDeformation.h"
 #include "vtkStructuredGrid.h"
 
 #include <array>
@@ -16,6 +17,19 @@
 
 namespace deform
 {
+// The filters' constants (vtkLatticeDirectManipulation takes vtkLatticeDeformation's) are the
+// core's enumerators, so that SetLatticeBasis can cast them.
+static_assert(vtkLatticeDeformation::BERNSTEIN == static_cast<int>(LatticeBasis::Bernstein) &&
+    vtkLatticeDeformation::BSPLINE == static_cast<int>(LatticeBasis::BSpline) &&
+    vtkLatticeDeformation::TRILINEAR == static_cast<int>(LatticeBasis::Trilinear),
+  "lattice basis constants");
+static_assert(vtkLatticeDeformation::UNCHANGED == static_cast<int>(LatticeOutside::Unchanged) &&
+    vtkLatticeDeformation::CONTINUED == static_cast<int>(LatticeOutside::Continued),
+  "lattice outside-policy constants");
+static_assert(vtkLatticeDeformation::EXTRAPOLATED == static_cast<int>(LatticeBorder::Extrapolated) &&
+    vtkLatticeDeformation::ZERO == static_cast<int>(LatticeBorder::Zero),
+  "lattice B-spline border constants");
+
 /**
  * Sets p.Dimensions, p.Origin and p.Axes from a rest lattice: from its field arrays
  * LatticeOrigin and LatticeAxes (S, T, U) when both are there, checked against the points,

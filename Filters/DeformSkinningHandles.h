@@ -72,35 +72,13 @@ struct SkinningHandles
   }
 };
 
-/**
- * Read the handles of `handles`. `regionIds`: the region ids to add as region handles, in
- * ascending order (the weights filter takes them from its input's region array); pass
- * nullptr to take them from the `RegionId` samples of `handles` (the deformation filter).
- * Returns "" or a message that says what is wrong: no handles at all, triangle strips, a
- * point that is both a point handle and a cage vertex, a point handle listed twice, a bone
- * shorter than 1e-9 of the handles' bounding-box diagonal (by index and length), a region
- * of `regionIds` with no samples is allowed (its transform then cannot be fitted: the
- * deformation filter reports that).
- */
-inline std::string ExtractSkinningHandles(
-  vtkPolyData* handles, const std::vector<int>* regionIds, SkinningHandles& out)
+namespace detail
 {
-  out = SkinningHandles();
-  if (!handles)
-  {
-    return "no handle polydata is connected.";
-  }
-  if (handles->GetNumberOfStrips() > 0)
-  {
-    return "the handles contain triangle strips; use Triangulate first (cages must be "
-           "polygons).";
-  }
-  vtkDataArray* regionArray = handles->GetPointData()->GetArray(RegionIdArrayName);
-  auto regionOf = [regionArray](vtkIdType id)
-  { return regionArray ? static_cast<int>(std::lround(regionArray->GetComponent(id, 0))) : -1; };
-
-  std::set<vtkIdType> cagePoints;
-  auto ids = vtkSmartPointer<vtkIdList>::New();
+// The cage polygons of `handles`: their points into cagePoints, their fan triangles into
+// out.CageTriangles. Returns "" or what is wrong.
+inline std::string ExtractCagePolygons(
+  vtkPolyData* handles, vtkIdList* ids, std::set<vtkIdType>& cagePoints, SkinningHandles& out)
+{
   vtkCellArray* polys = handles->GetPolys();
   for (polys->InitTraversal(); polys->GetNextCell(ids);)
   {
@@ -117,9 +95,19 @@ inline std::string ExtractSkinningHandles(
       out.CageTriangles.push_back({ a, b, c });
     });
   }
+  return std::string();
+}
+
+// The vertex cells of `handles`: point handles into out.Handles, region samples (points
+// with a region >= 0 in regionArray) into samplesByRegion. Returns "" or what is wrong.
+inline std::string ExtractPointHandles(vtkPolyData* handles, vtkIdList* ids,
+  vtkDataArray* regionArray, const std::set<vtkIdType>& cagePoints,
+  std::vector<std::vector<vtkIdType>>& samplesByRegion, SkinningHandles& out)
+{
+  auto regionOf = [regionArray](vtkIdType id)
+  { return regionArray ? static_cast<int>(std::lround(regionArray->GetComponent(id, 0))) : -1; };
 
   std::set<vtkIdType> pointHandles;
-  std::vector<std::vector<vtkIdType>> samplesByRegion; // indexed by region id
   vtkCellArray* verts = handles->GetVerts();
   for (verts->InitTraversal(); verts->GetNextCell(ids);)
   {
@@ -156,7 +144,13 @@ inline std::string ExtractSkinningHandles(
       out.Handles.push_back(h);
     }
   }
+  return std::string();
+}
 
+// The line cells of `handles`: each segment a bone into out.Handles. Returns "" or what is
+// wrong (a bone shorter than 1e-9 of the handles' bounding-box diagonal).
+inline std::string ExtractBones(vtkPolyData* handles, vtkIdList* ids, SkinningHandles& out)
+{
   double box[6] = { 0, 0, 0, 0, 0, 0 };
   if (handles->GetNumberOfPoints() > 0)
   {
@@ -190,7 +184,12 @@ inline std::string ExtractSkinningHandles(
       out.Handles.push_back(h);
     }
   }
+  return std::string();
+}
 
+// Every cage point a cage-vertex handle, into out.Handles (ascending point id).
+inline void AddCageVertexHandles(const std::set<vtkIdType>& cagePoints, SkinningHandles& out)
+{
   for (vtkIdType id : cagePoints)
   {
     SkinningHandle h;
@@ -199,7 +198,13 @@ inline std::string ExtractSkinningHandles(
     h.Name = "cage vertex " + std::to_string(id);
     out.Handles.push_back(h);
   }
+}
 
+// The region handles into out.Handles: those of regionIds, or (nullptr) every region with
+// samples, in ascending order; each with its samples.
+inline void AddRegionHandles(const std::vector<int>* regionIds,
+  const std::vector<std::vector<vtkIdType>>& samplesByRegion, SkinningHandles& out)
+{
   std::vector<int> regions;
   if (regionIds)
   {
@@ -227,6 +232,58 @@ inline std::string ExtractSkinningHandles(
     h.Name = "region " + std::to_string(r);
     out.Handles.push_back(h);
   }
+}
+} // namespace detail
+
+/**
+ * Read the handles of `handles`. `regionIds`: the region ids to add as region handles, in
+ * ascending order (the weights filter takes them from its input's region array); pass
+ * nullptr to take them from the `RegionId` samples of `handles` (the deformation filter).
+ * Returns "" or a message that says what is wrong: no handles at all, triangle strips, a
+ * point that is both a point handle and a cage vertex, a point handle listed twice, a bone
+ * shorter than 1e-9 of the handles' bounding-box diagonal (by index and length), a region
+ * of `regionIds` with no samples is allowed (its transform then cannot be fitted: the
+ * deformation filter reports that).
+ */
+inline std::string ExtractSkinningHandles(
+  vtkPolyData* handles, const std::vector<int>* regionIds, SkinningHandles& out)
+{
+  out = SkinningHandles();
+  if (!handles)
+  {
+    return "no handle polydata is connected.";
+  }
+  if (handles->GetNumberOfStrips() > 0)
+  {
+    return "the handles contain triangle strips; use Triangulate first (cages must be "
+           "polygons).";
+  }
+  vtkDataArray* regionArray = handles->GetPointData()->GetArray(RegionIdArrayName);
+
+  std::set<vtkIdType> cagePoints;
+  auto ids = vtkSmartPointer<vtkIdList>::New();
+  std::string problem = detail::ExtractCagePolygons(handles, ids, cagePoints, out);
+  if (!problem.empty())
+  {
+    return problem;
+  }
+
+  std::vector<std::vector<vtkIdType>> samplesByRegion; // indexed by region id
+  problem =
+    detail::ExtractPointHandles(handles, ids, regionArray, cagePoints, samplesByRegion, out);
+  if (!problem.empty())
+  {
+    return problem;
+  }
+
+  problem = detail::ExtractBones(handles, ids, out);
+  if (!problem.empty())
+  {
+    return problem;
+  }
+
+  detail::AddCageVertexHandles(cagePoints, out);
+  detail::AddRegionHandles(regionIds, samplesByRegion, out);
 
   if (out.Handles.empty())
   {

@@ -123,6 +123,73 @@ void AddValue(vtkFieldData* fd, const char* name, T value)
   a->InsertNextValue(value);
   fd->AddArray(a);
 }
+
+// The local input's points and the triangles of its 2D cells (indices into those points):
+// every point set block of a composite input, one after the other, or the point set itself.
+void GatherLocalInput(
+  vtkDataObject* input, Eigen::MatrixX3d& localPoints, Eigen::MatrixXi& localTriangles)
+{
+  std::vector<vtkPointSet*> leaves;
+  if (auto* composite = vtkCompositeDataSet::SafeDownCast(input))
+  {
+    vtkSmartPointer<vtkCompositeDataIterator> it =
+      vtkSmartPointer<vtkCompositeDataIterator>::Take(composite->NewIterator());
+    for (it->InitTraversal(); !it->IsDoneWithTraversal(); it->GoToNextItem())
+    {
+      if (auto* leaf = vtkPointSet::SafeDownCast(it->GetCurrentDataObject()))
+      {
+        leaves.push_back(leaf);
+      }
+    }
+  }
+  else if (auto* single = vtkPointSet::SafeDownCast(input))
+  {
+    leaves.push_back(single);
+  }
+  for (vtkPointSet* leaf : leaves)
+  {
+    if (leaf->GetNumberOfPoints() == 0)
+    {
+      continue;
+    }
+    const Eigen::MatrixX3d points = deform::PointsToEigen(leaf);
+    const Eigen::MatrixX3i triangles = InputTriangles(leaf);
+    const Eigen::Index p0 = localPoints.rows(), t0 = localTriangles.rows();
+    localPoints.conservativeResize(p0 + points.rows(), 3);
+    localPoints.bottomRows(points.rows()) = points;
+    localTriangles.conservativeResize(t0 + triangles.rows(), 3);
+    localTriangles.bottomRows(triangles.rows()) = triangles.array() + static_cast<int>(p0);
+  }
+}
+
+// The built cage into `output`: its points, its triangles and its figures as field data.
+void FillCageOutput(const deform::CageBuilderResult& r, vtkPolyData* output)
+{
+  vtkNew<vtkPoints> cagePoints;
+  cagePoints->SetDataTypeToDouble();
+  cagePoints->SetNumberOfPoints(r.Vertices.rows());
+  for (Eigen::Index i = 0; i < r.Vertices.rows(); ++i)
+  {
+    cagePoints->SetPoint(i, r.Vertices(i, 0), r.Vertices(i, 1), r.Vertices(i, 2));
+  }
+  vtkNew<vtkCellArray> cells;
+  cells->AllocateExact(r.Triangles.rows(), 3 * r.Triangles.rows());
+  for (Eigen::Index f = 0; f < r.Triangles.rows(); ++f)
+  {
+    const vtkIdType ids[3] = { r.Triangles(f, 0), r.Triangles(f, 1), r.Triangles(f, 2) };
+    cells->InsertNextCell(3, ids);
+  }
+  output->SetPoints(cagePoints);
+  output->SetPolys(cells);
+
+  vtkFieldData* fd = output->GetFieldData();
+  AddValue<vtkIdTypeArray>(fd, "CageNumberOfVertices", vtkIdType(r.Vertices.rows()));
+  AddValue<vtkIdTypeArray>(fd, "CageNumberOfFaces", vtkIdType(r.Triangles.rows()));
+  AddValue<vtkIdTypeArray>(fd, "CageWrapNumberOfVertices", vtkIdType(r.WrapVertices));
+  AddValue<vtkDoubleArray>(fd, "CageMinimumClearance", r.MinimumClearance);
+  AddValue<vtkDoubleArray>(fd, "CageRequiredClearance", r.RequiredClearance);
+  AddValue<vtkUnsignedCharArray>(fd, "CageIsValid", static_cast<unsigned char>(r.Valid ? 1 : 0));
+}
 } // namespace
 #endif
 
@@ -152,39 +219,9 @@ int vtkCageBuilder::RequestData(
   // The whole input (every rank's piece), in canonical form: the cage does not depend on
   // the order or the partition of the points.
   // Every block of a composite input, one after the other.
-  std::vector<vtkPointSet*> leaves;
-  if (auto* composite = vtkCompositeDataSet::SafeDownCast(input))
-  {
-    vtkSmartPointer<vtkCompositeDataIterator> it =
-      vtkSmartPointer<vtkCompositeDataIterator>::Take(composite->NewIterator());
-    for (it->InitTraversal(); !it->IsDoneWithTraversal(); it->GoToNextItem())
-    {
-      if (auto* leaf = vtkPointSet::SafeDownCast(it->GetCurrentDataObject()))
-      {
-        leaves.push_back(leaf);
-      }
-    }
-  }
-  else if (auto* single = vtkPointSet::SafeDownCast(input))
-  {
-    leaves.push_back(single);
-  }
   Eigen::MatrixX3d localPoints(0, 3);
   Eigen::MatrixXi localTriangles(0, 3);
-  for (vtkPointSet* leaf : leaves)
-  {
-    if (leaf->GetNumberOfPoints() == 0)
-    {
-      continue;
-    }
-    const Eigen::MatrixX3d points = deform::PointsToEigen(leaf);
-    const Eigen::MatrixX3i triangles = InputTriangles(leaf);
-    const Eigen::Index p0 = localPoints.rows(), t0 = localTriangles.rows();
-    localPoints.conservativeResize(p0 + points.rows(), 3);
-    localPoints.bottomRows(points.rows()) = points;
-    localTriangles.conservativeResize(t0 + triangles.rows(), 3);
-    localTriangles.bottomRows(triangles.rows()) = triangles.array() + static_cast<int>(p0);
-  }
+  GatherLocalInput(input, localPoints, localTriangles);
   // Non-finite points would be merged or dropped by the canonical form: refuse them first
   // (on every rank, when one has some).
   if (deform::MaximumOverRanks(parallel, localPoints.allFinite() ? 0 : 1))
@@ -260,30 +297,7 @@ int vtkCageBuilder::RequestData(
     return 1;
   }
 
-  vtkNew<vtkPoints> cagePoints;
-  cagePoints->SetDataTypeToDouble();
-  cagePoints->SetNumberOfPoints(r.Vertices.rows());
-  for (Eigen::Index i = 0; i < r.Vertices.rows(); ++i)
-  {
-    cagePoints->SetPoint(i, r.Vertices(i, 0), r.Vertices(i, 1), r.Vertices(i, 2));
-  }
-  vtkNew<vtkCellArray> cells;
-  cells->AllocateExact(r.Triangles.rows(), 3 * r.Triangles.rows());
-  for (Eigen::Index f = 0; f < r.Triangles.rows(); ++f)
-  {
-    const vtkIdType ids[3] = { r.Triangles(f, 0), r.Triangles(f, 1), r.Triangles(f, 2) };
-    cells->InsertNextCell(3, ids);
-  }
-  output->SetPoints(cagePoints);
-  output->SetPolys(cells);
-
-  vtkFieldData* fd = output->GetFieldData();
-  AddValue<vtkIdTypeArray>(fd, "CageNumberOfVertices", vtkIdType(r.Vertices.rows()));
-  AddValue<vtkIdTypeArray>(fd, "CageNumberOfFaces", vtkIdType(r.Triangles.rows()));
-  AddValue<vtkIdTypeArray>(fd, "CageWrapNumberOfVertices", vtkIdType(r.WrapVertices));
-  AddValue<vtkDoubleArray>(fd, "CageMinimumClearance", r.MinimumClearance);
-  AddValue<vtkDoubleArray>(fd, "CageRequiredClearance", r.RequiredClearance);
-  AddValue<vtkUnsignedCharArray>(fd, "CageIsValid", static_cast<unsigned char>(r.Valid ? 1 : 0));
+  FillCageOutput(r, output);
   this->MinimumClearance = r.MinimumClearance;
   this->CageIsValid = r.Valid;
   if (parallel)

@@ -2,7 +2,7 @@
 
 #include "CageGeometry.h"
 #include "GreenCoordinates.h"
-#include "MeanValueCoordinates.h"
+#include "MeanValueCage.h"
 #ifdef DEFORM_HAS_TETGEN
 #include "HarmonicCoordinates.h"
 #endif
@@ -374,7 +374,7 @@ std::string vtkCageDeformation::ValidateControl(vtkDataObject* rest, vtkDataObje
   return std::string();
 }
 
-std::string vtkCageDeformation::Bind(vtkPointSet* input, vtkDataObject* rest)
+std::string vtkCageDeformation::BindRestCage(vtkPointSet* input, vtkDataObject* rest)
 {
   auto* cage = vtkPolyData::SafeDownCast(rest);
   Internals& I = *this->Internal;
@@ -408,154 +408,168 @@ std::string vtkCageDeformation::Bind(vtkPointSet* input, vtkDataObject* rest)
       return msg.str();
     }
   }
-  // A new binding for this input (the previous one may still serve another block).
-  I.Bound = std::make_shared<CageBinding>();
-  CageBinding& B = *I.Bound;
-  B.Double = this->DoublePrecisionCoordinates;
-
-  const vtkIdType n = input->GetNumberOfPoints();
-  const std::size_t k = static_cast<std::size_t>(I.Rest.rows());
-  const std::size_t m = static_cast<std::size_t>(I.Triangles.rows());
-  I.Stride = I.Type == GREEN ? k + m : k;
-  const double scalar = B.Double ? 8.0 : 4.0;
-  // The budget covers the coordinates of every block of a composite input.
-  const double budget = this->MemoryBudget * 1024.0 * 1024.0 -
-    static_cast<double>(this->GetBindingMemoryOfOtherBlocks());
-  const bool diagnostics = this->ComputeDiagnostics;
-  if (diagnostics)
-  {
-    B.WeightSum.resize(n);
-    B.MinimumWeight.resize(n);
-    B.Inside.resize(n);
-  }
-  std::atomic<vtkIdType> outside{ 0 };
+  return std::string();
+}
 
 #ifdef DEFORM_HAS_TETGEN
-  if (I.Type == HARMONIC)
+std::string vtkCageDeformation::BuildHarmonic()
+{
+  Internals& I = *this->Internal;
+  // The solve depends on the cage alone: keep it while only the input changes.
+  if (!I.Harmonic || I.HarmonicEdge != this->HarmonicEdgeLength ||
+    I.HarmonicCage.rows() != I.Rest.rows() || I.HarmonicCage != I.Rest ||
+    I.HarmonicTriangles.rows() != I.Triangles.rows() || I.HarmonicTriangles != I.Triangles)
   {
-    // The solve depends on the cage alone: keep it while only the input changes.
-    if (!I.Harmonic || I.HarmonicEdge != this->HarmonicEdgeLength ||
-      I.HarmonicCage.rows() != I.Rest.rows() || I.HarmonicCage != I.Rest ||
-      I.HarmonicTriangles.rows() != I.Triangles.rows() || I.HarmonicTriangles != I.Triangles)
+    I.Harmonic.reset();
+    auto harmonic = std::make_unique<deform::HarmonicCoordinates>();
+    deform::HarmonicCoordinatesOptions options;
+    options.EdgeLength = this->HarmonicEdgeLength;
+    options.Progress = [this](double fraction)
     {
-      I.Harmonic.reset();
-      auto harmonic = std::make_unique<deform::HarmonicCoordinates>();
-      deform::HarmonicCoordinatesOptions options;
-      options.EdgeLength = this->HarmonicEdgeLength;
-      options.Progress = [this](double fraction)
-      {
-        this->UpdateBindProgress(0.5 * fraction);
-        return !this->CheckAbort();
-      };
-      this->UpdateBindProgress(0.0);
-      const std::string problem = harmonic->Build(I.Rest, I.Triangles, options);
-      if (problem == "aborted")
-      {
-        return problem; // the base class's abort sentinel: an empty output, no error
-      }
-      if (!problem.empty())
-      {
-        return std::string(this->GetClassName()) + ": harmonic coordinates: " + problem +
-          (problem.find("too small") != std::string::npos ? "; raise Harmonic Edge Length."
-                                                          : "");
-      }
-      I.Harmonic = std::move(harmonic);
-      I.HarmonicCage = I.Rest;
-      I.HarmonicTriangles = I.Triangles;
-      I.HarmonicEdge = this->HarmonicEdgeLength;
+      this->UpdateBindProgress(0.5 * fraction);
+      return !this->CheckAbort();
+    };
+    this->UpdateBindProgress(0.0);
+    const std::string problem = harmonic->Build(I.Rest, I.Triangles, options);
+    if (problem == "aborted")
+    {
+      return problem; // the base class's abort sentinel: an empty output, no error
     }
-    this->UpdateBindProgress(0.5);
-    B.Tet.resize(n);
-    (B.Double ? B.BarycentricD.resize(4 * static_cast<std::size_t>(n))
-              : B.Barycentric.resize(4 * static_cast<std::size_t>(n)));
-    vtkSMPTools::For(0, n, 1024, [&](vtkIdType b, vtkIdType e) {
-      Eigen::Vector4d bary;
-      vtkIdType missed = 0;
-      for (vtkIdType i = b; i < e; ++i)
+    if (!problem.empty())
+    {
+      return std::string(this->GetClassName()) + ": harmonic coordinates: " + problem +
+        (problem.find("too small") != std::string::npos ? "; raise Harmonic Edge Length."
+                                                        : "");
+    }
+    I.Harmonic = std::move(harmonic);
+    I.HarmonicCage = I.Rest;
+    I.HarmonicTriangles = I.Triangles;
+    I.HarmonicEdge = this->HarmonicEdgeLength;
+  }
+  return std::string();
+}
+
+void vtkCageDeformation::BindHarmonicDiagnostics(vtkPointSet* input)
+{
+  Internals& I = *this->Internal;
+  CageBinding& B = *I.Bound;
+  const vtkIdType n = input->GetNumberOfPoints();
+  vtkSMPTools::For(0, n, 256, [&](vtkIdType b, vtkIdType e) {
+    Eigen::VectorXd w;
+    for (vtkIdType i = b; i < e; ++i)
+    {
+      double x[3];
+      input->GetPoint(i, x);
+      const Eigen::Vector3d p = I.Local(Eigen::Vector3d(x[0], x[1], x[2]));
+      if (B.Tet[i] < 0 || !I.Harmonic->Evaluate(p, w))
+      {
+        I.MeanValue.Coordinates(p, w);
+      }
+      B.WeightSum[i] = static_cast<float>(w.sum());
+      B.MinimumWeight[i] = static_cast<float>(w.minCoeff());
+      B.Inside[i] = B.Tet[i] >= 0 ? 1 : 0;
+    }
+  });
+}
+
+std::string vtkCageDeformation::BindHarmonic(vtkPointSet* input, double scalar, double budget)
+{
+  Internals& I = *this->Internal;
+  CageBinding& B = *I.Bound;
+  const vtkIdType n = input->GetNumberOfPoints();
+  const std::size_t k = static_cast<std::size_t>(I.Rest.rows());
+  const bool diagnostics = this->ComputeDiagnostics;
+  std::atomic<vtkIdType> outside{ 0 };
+  const std::string problem = this->BuildHarmonic();
+  if (!problem.empty())
+  {
+    return problem;
+  }
+  this->UpdateBindProgress(0.5);
+  B.Tet.resize(n);
+  (B.Double ? B.BarycentricD.resize(4 * static_cast<std::size_t>(n))
+            : B.Barycentric.resize(4 * static_cast<std::size_t>(n)));
+  vtkSMPTools::For(0, n, 1024, [&](vtkIdType b, vtkIdType e) {
+    Eigen::Vector4d bary;
+    vtkIdType missed = 0;
+    for (vtkIdType i = b; i < e; ++i)
+    {
+      double x[3];
+      input->GetPoint(i, x);
+      const int t = I.Harmonic->Locate(I.Local(Eigen::Vector3d(x[0], x[1], x[2])), bary);
+      B.Tet[i] = t;
+      for (int c = 0; c < 4; ++c)
+      {
+        const double value = t >= 0 ? bary[c] : 0.0;
+        if (B.Double)
+          B.BarycentricD[4 * i + c] = value;
+        else
+          B.Barycentric[4 * i + c] = static_cast<float>(value);
+      }
+      missed += t < 0 ? 1 : 0;
+    }
+    outside += missed;
+  });
+  // Outside points: a table of mean value coordinates, one row each, in point order.
+  const vtkIdType rows = outside;
+  B.OutsideCached = static_cast<double>(rows) * k * scalar <= budget;
+  int row = 0;
+  std::vector<vtkIdType> outsidePoints;
+  for (vtkIdType i = 0; i < n; ++i)
+  {
+    if (B.Tet[i] < 0)
+    {
+      B.Tet[i] = -1 - row++;
+      outsidePoints.push_back(i);
+    }
+  }
+  if (B.OutsideCached)
+  {
+    (B.Double ? B.WeightsD.resize(static_cast<std::size_t>(rows) * k)
+              : B.WeightsF.resize(static_cast<std::size_t>(rows) * k));
+    vtkSMPTools::For(0, rows, 64, [&](vtkIdType b, vtkIdType e) {
+      Eigen::VectorXd w;
+      for (vtkIdType r = b; r < e; ++r)
       {
         double x[3];
-        input->GetPoint(i, x);
-        const int t = I.Harmonic->Locate(I.Local(Eigen::Vector3d(x[0], x[1], x[2])), bary);
-        B.Tet[i] = t;
-        for (int c = 0; c < 4; ++c)
-        {
-          const double value = t >= 0 ? bary[c] : 0.0;
-          if (B.Double)
-            B.BarycentricD[4 * i + c] = value;
-          else
-            B.Barycentric[4 * i + c] = static_cast<float>(value);
-        }
-        missed += t < 0 ? 1 : 0;
+        input->GetPoint(outsidePoints[r], x);
+        I.MeanValue.Coordinates(I.Local(Eigen::Vector3d(x[0], x[1], x[2])), w);
+        const std::size_t offset = static_cast<std::size_t>(r) * k;
+        if (B.Double)
+          std::copy(w.data(), w.data() + k, B.WeightsD.data() + offset);
+        else
+          std::transform(w.data(), w.data() + k, B.WeightsF.data() + offset,
+            [](double v) { return static_cast<float>(v); });
       }
-      outside += missed;
     });
-    // Outside points: a table of mean value coordinates, one row each, in point order.
-    const vtkIdType rows = outside;
-    B.OutsideCached = static_cast<double>(rows) * k * scalar <= budget;
-    int row = 0;
-    std::vector<vtkIdType> outsidePoints;
-    for (vtkIdType i = 0; i < n; ++i)
-    {
-      if (B.Tet[i] < 0)
-      {
-        B.Tet[i] = -1 - row++;
-        outsidePoints.push_back(i);
-      }
-    }
-    if (B.OutsideCached)
-    {
-      (B.Double ? B.WeightsD.resize(static_cast<std::size_t>(rows) * k)
-                : B.WeightsF.resize(static_cast<std::size_t>(rows) * k));
-      vtkSMPTools::For(0, rows, 64, [&](vtkIdType b, vtkIdType e) {
-        Eigen::VectorXd w;
-        for (vtkIdType r = b; r < e; ++r)
-        {
-          double x[3];
-          input->GetPoint(outsidePoints[r], x);
-          I.MeanValue.Coordinates(I.Local(Eigen::Vector3d(x[0], x[1], x[2])), w);
-          const std::size_t offset = static_cast<std::size_t>(r) * k;
-          if (B.Double)
-            std::copy(w.data(), w.data() + k, B.WeightsD.data() + offset);
-          else
-            std::transform(w.data(), w.data() + k, B.WeightsF.data() + offset,
-              [](double v) { return static_cast<float>(v); });
-        }
-      });
-    }
-    B.Cached = B.OutsideCached;
-    this->CoordinatesCached = B.Cached;
-    this->BytesPerPoint = 4.0 + 4.0 * scalar +
-      (B.OutsideCached && n > 0 ? static_cast<double>(rows) * k * scalar / n : 0.0);
-    this->NumberOfPointsOutside = rows;
-    if (diagnostics)
-    {
-      vtkSMPTools::For(0, n, 256, [&](vtkIdType b, vtkIdType e) {
-        Eigen::VectorXd w;
-        for (vtkIdType i = b; i < e; ++i)
-        {
-          double x[3];
-          input->GetPoint(i, x);
-          const Eigen::Vector3d p = I.Local(Eigen::Vector3d(x[0], x[1], x[2]));
-          if (B.Tet[i] < 0 || !I.Harmonic->Evaluate(p, w))
-          {
-            I.MeanValue.Coordinates(p, w);
-          }
-          B.WeightSum[i] = static_cast<float>(w.sum());
-          B.MinimumWeight[i] = static_cast<float>(w.minCoeff());
-          B.Inside[i] = B.Tet[i] >= 0 ? 1 : 0;
-        }
-      });
-    }
-    if (rows > 0)
-    {
-      vtkWarningMacro(<< rows << " of " << n << " points are outside the cage; they are "
-                      << "deformed with mean value coordinates, which agree with the harmonic "
-                      << "ones on the cage. Enlarge the cage to enclose the data.");
-    }
-    return std::string();
   }
+  B.Cached = B.OutsideCached;
+  this->CoordinatesCached = B.Cached;
+  this->BytesPerPoint = 4.0 + 4.0 * scalar +
+    (B.OutsideCached && n > 0 ? static_cast<double>(rows) * k * scalar / n : 0.0);
+  this->NumberOfPointsOutside = rows;
+  if (diagnostics)
+  {
+    this->BindHarmonicDiagnostics(input);
+  }
+  if (rows > 0)
+  {
+    vtkWarningMacro(<< rows << " of " << n << " points are outside the cage; they are "
+                    << "deformed with mean value coordinates, which agree with the harmonic "
+                    << "ones on the cage. Enlarge the cage to enclose the data.");
+  }
+  return std::string();
+}
 #endif
 
+std::string vtkCageDeformation::BindCoefficients(vtkPointSet* input, double scalar, double budget)
+{
+  Internals& I = *this->Internal;
+  CageBinding& B = *I.Bound;
+  const vtkIdType n = input->GetNumberOfPoints();
+  const std::size_t k = static_cast<std::size_t>(I.Rest.rows());
+  const bool diagnostics = this->ComputeDiagnostics;
+  std::atomic<vtkIdType> outside{ 0 };
   const double bytes = static_cast<double>(n) * I.Stride * scalar;
   B.Cached = bytes <= budget;
   this->CoordinatesCached = B.Cached;
@@ -597,15 +611,12 @@ std::string vtkCageDeformation::Bind(vtkPointSet* input, vtkDataObject* rest)
         const bool inside = I.Coefficients(Eigen::Vector3d(x[0], x[1], x[2]), w, needInside);
         missed += inside ? 0 : 1;
         const std::size_t offset = static_cast<std::size_t>(i) * I.Stride;
-        if (!B.Cached)
-        {
-          // only counting the points outside (and diagnostics)
-        }
-        else if (B.Double)
+        // Not cached: only counting the points outside (and diagnostics).
+        if (B.Cached && B.Double)
         {
           std::copy(w.data(), w.data() + I.Stride, B.WeightsD.data() + offset);
         }
-        else
+        else if (B.Cached)
         {
           std::transform(w.data(), w.data() + I.Stride, B.WeightsF.data() + offset,
             [](double v) { return static_cast<float>(v); });
@@ -632,6 +643,47 @@ std::string vtkCageDeformation::Bind(vtkPointSet* input, vtkDataObject* rest)
                     << "Enlarge the cage to enclose the data.");
   }
   return std::string();
+}
+
+std::string vtkCageDeformation::Bind(vtkPointSet* input, vtkDataObject* rest)
+{
+  Internals& I = *this->Internal;
+  // The rest cage, prepared in the scale-free frame, and the input's distance from it.
+  const std::string problem = this->BindRestCage(input, rest);
+  if (!problem.empty())
+  {
+    return problem;
+  }
+  // A new binding for this input (the previous one may still serve another block).
+  I.Bound = std::make_shared<CageBinding>();
+  CageBinding& B = *I.Bound;
+  B.Double = this->DoublePrecisionCoordinates;
+
+  const vtkIdType n = input->GetNumberOfPoints();
+  const std::size_t k = static_cast<std::size_t>(I.Rest.rows());
+  const std::size_t m = static_cast<std::size_t>(I.Triangles.rows());
+  I.Stride = I.Type == GREEN ? k + m : k;
+  const double scalar = B.Double ? 8.0 : 4.0;
+  // The budget covers the coordinates of every block of a composite input.
+  const double budget = this->MemoryBudget * 1024.0 * 1024.0 -
+    static_cast<double>(this->GetBindingMemoryOfOtherBlocks());
+  const bool diagnostics = this->ComputeDiagnostics;
+  if (diagnostics)
+  {
+    B.WeightSum.resize(n);
+    B.MinimumWeight.resize(n);
+    B.Inside.resize(n);
+  }
+
+#ifdef DEFORM_HAS_TETGEN
+  if (I.Type == HARMONIC)
+  {
+    // Each point's tetrahedron, and mean value coordinates for the points outside.
+    return this->BindHarmonic(input, scalar, budget);
+  }
+#endif
+  // Mean value or Green coordinates of every point, stored unless over the budget.
+  return this->BindCoefficients(input, scalar, budget);
 }
 
 std::shared_ptr<vtkDeformationFilter::Binding> vtkCageDeformation::GetCurrentBinding() const

@@ -153,6 +153,13 @@ private:
 
   struct Internals;
   Internals* Internal;
+
+  // Bind's steps. The harmonic ones are defined only when built with TetGen.
+  std::string BindRestCage(vtkPointSet* input, vtkDataObject* rest);
+  std::string BuildHarmonic();
+  void BindHarmonicDiagnostics(vtkPointSet* input);
+  std::string BindHarmonic(vtkPointSet* input, double scalar, double budget);
+  std::string BindCoefficients(vtkPointSet* input, double scalar, double budget);
 };
 
 #endif

@@ -44,6 +44,7 @@
 #define vtkLatticeDirectManipulation_h
 
 #include "DeformFiltersModule.h" // for export macro
+#include "vtkLatticeDeformation.h" // for the basis, border and outside constants
 #include "vtkStructuredGridAlgorithm.h"
 
 class DEFORMFILTERS_EXPORT vtkLatticeDirectManipulation : public vtkStructuredGridAlgorithm
@@ -53,16 +54,22 @@ public:
   vtkTypeMacro(vtkLatticeDirectManipulation, vtkStructuredGridAlgorithm);
   void PrintSelf(ostream& os, vtkIndent indent) override;
 
+  // vtkLatticeDeformation's constants, whose settings these must match.
   enum BasisType
   {
-    BERNSTEIN = 0,
-    BSPLINE = 1,
-    TRILINEAR = 2
+    BERNSTEIN = vtkLatticeDeformation::BERNSTEIN,
+    BSPLINE = vtkLatticeDeformation::BSPLINE,
+    TRILINEAR = vtkLatticeDeformation::TRILINEAR
   };
   enum OutsidePolicyType
   {
-    UNCHANGED = 0,
-    CONTINUED = 1
+    UNCHANGED = vtkLatticeDeformation::UNCHANGED,
+    CONTINUED = vtkLatticeDeformation::CONTINUED
+  };
+  enum BSplineBorderType
+  {
+    EXTRAPOLATED = vtkLatticeDeformation::EXTRAPOLATED,
+    ZERO = vtkLatticeDeformation::ZERO
   };
 
   ///@{
@@ -92,10 +99,10 @@ public:
   vtkGetMacro(OutsidePolicy, int);
 
   /**
-   * B-splines' nodes beyond the lattice: 0 extrapolated (default), 1 zero; as
+   * B-splines' nodes beyond the lattice: EXTRAPOLATED (default) or ZERO; as
    * vtkLatticeDeformation's BSplineBorder, which must match.
    */
-  vtkSetClampMacro(BSplineBorder, int, 0, 1);
+  vtkSetClampMacro(BSplineBorder, int, EXTRAPOLATED, ZERO);
   vtkGetMacro(BSplineBorder, int);
   ///@}
 
@@ -118,7 +125,7 @@ protected:
   int Basis[3] = { BSPLINE, BSPLINE, BSPLINE };
   int Degree[3] = { 3, 3, 3 };
   int OutsidePolicy = UNCHANGED;
-  int BSplineBorder = 0;
+  int BSplineBorder = EXTRAPOLATED;
 
 private:
   vtkLatticeDirectManipulation(const vtkLatticeDirectManipulation&) = delete;

@@ -404,42 +404,44 @@ namespace
 // the handle points' displacements (Constraint Displacement Array).
 constexpr const char* ConstraintMarks = "ConstraintMark";
 constexpr const char* ConstraintDisplacements = "ConstraintDisplacement";
-} // namespace
 
-std::vector<std::string> vtkRBFDeformation::BindingControlArrays() const
+// The marked points (x, y, z, mark[, dx, dy, dz]) of this rank's piece, and what was wrong
+// with its datasets (each flag 0 or 1).
+struct MarkedPoints
 {
-  return { ConstraintMarks };
-}
+  std::vector<double> Local;
+  long long Missing = 0;         // a non-empty dataset without the array
+  long long NoDisplacement = 0;  // ... without a fitting displacement array
+  long long Infinite = 0;        // marked points with NaN or infinite coordinates
+  long long BadDisplacement = 0; // handle points with NaN or infinite displacements
+};
 
-std::string vtkRBFDeformation::ControlFromInput(
-  vtkDataObject* input, vtkMultiProcessController* controller, vtkSmartPointer<vtkDataObject>& rest)
+// The points of every block of `input` marked 1 or 2 in the point array `markName`, with
+// their displacements in the point array `displacementName` (none where it is "").
+MarkedPoints CollectMarkedPoints(
+  vtkDataObject* input, const std::string& markName, const std::string& displacementName)
 {
-  if (this->ConstraintArray.empty())
-  {
-    return std::string(); // the centres are port 1's
-  }
-  // The marked points (x, y, z, mark[, dx, dy, dz]) of every block of this rank's piece.
-  const bool displaced = !this->ConstraintDisplacementArray.empty();
-  const std::size_t width = displaced ? 7 : 4;
-  std::vector<double> local;
-  long long missing = 0;     // a non-empty dataset without the array
-  long long noDisplacement = 0; // ... without a fitting displacement array
-  long long infinite = 0;    // marked points with NaN or infinite coordinates
-  long long badDisplacement = 0; // handle points with NaN or infinite displacements
+  const bool displaced = !displacementName.empty();
+  MarkedPoints m;
+  std::vector<double>& local = m.Local;
+  long long& missing = m.Missing;
+  long long& noDisplacement = m.NoDisplacement;
+  long long& infinite = m.Infinite;
+  long long& badDisplacement = m.BadDisplacement;
   auto collect = [&](vtkDataSet* ds) {
     if (!ds || ds->GetNumberOfPoints() == 0)
     {
       return;
     }
     const vtkIdType n = ds->GetNumberOfPoints();
-    vtkDataArray* marks = ds->GetPointData()->GetArray(this->ConstraintArray.c_str());
+    vtkDataArray* marks = ds->GetPointData()->GetArray(markName.c_str());
     if (!marks || marks->GetNumberOfComponents() != 1 || marks->GetNumberOfTuples() < n)
     {
       missing = 1;
       return;
     }
     vtkDataArray* moves =
-      displaced ? ds->GetPointData()->GetArray(this->ConstraintDisplacementArray.c_str()) : nullptr;
+      displaced ? ds->GetPointData()->GetArray(displacementName.c_str()) : nullptr;
     if (displaced && (!moves || moves->GetNumberOfComponents() != 3 || moves->GetNumberOfTuples() < n))
     {
       noDisplacement = 1;
@@ -487,12 +489,94 @@ std::string vtkRBFDeformation::ControlFromInput(
   {
     collect(vtkDataSet::SafeDownCast(input));
   }
+  return m;
+}
+
+// The marked points of all ranks (`all`, `width` numbers each), sorted, and each position
+// once (a handle mark wins): independent of the order and partition of blocks and ranks,
+// and without the duplicates that pieces share.
+std::vector<std::array<double, 7>> UniqueMarkedPoints(
+  const std::vector<double>& all, std::size_t width)
+{
+  std::vector<std::array<double, 7>> marked(all.size() / width);
+  for (std::size_t j = 0; j < marked.size(); ++j)
+  {
+    marked[j].fill(0.0);
+    std::copy(all.begin() + j * width, all.begin() + (j + 1) * width, marked[j].begin());
+  }
+  std::sort(marked.begin(), marked.end());
+  std::vector<std::array<double, 7>> unique;
+  for (const auto& m : marked)
+  {
+    if (!unique.empty() && unique.back()[0] == m[0] && unique.back()[1] == m[1] &&
+      unique.back()[2] == m[2])
+    {
+      if (m[3] > unique.back()[3])
+      {
+        unique.back() = m; // (sorted: the last of a position has the largest mark)
+      }
+      continue;
+    }
+    unique.push_back(m);
+  }
+  return unique;
+}
+
+// The centres of the unique marked points: their positions, their marks (ConstraintMarks)
+// and, where `displaced`, their displacements (ConstraintDisplacements).
+vtkSmartPointer<vtkPolyData> ConstraintCentres(
+  const std::vector<std::array<double, 7>>& unique, bool displaced)
+{
+  vtkNew<vtkPoints> points;
+  points->SetDataTypeToDouble();
+  points->SetNumberOfPoints(static_cast<vtkIdType>(unique.size()));
+  vtkNew<vtkUnsignedCharArray> marks;
+  marks->SetName(ConstraintMarks);
+  marks->SetNumberOfValues(static_cast<vtkIdType>(unique.size()));
+  vtkNew<vtkDoubleArray> moves;
+  moves->SetName(ConstraintDisplacements);
+  moves->SetNumberOfComponents(3);
+  moves->SetNumberOfTuples(static_cast<vtkIdType>(unique.size()));
+  for (std::size_t j = 0; j < unique.size(); ++j)
+  {
+    points->SetPoint(static_cast<vtkIdType>(j), unique[j].data());
+    marks->SetValue(static_cast<vtkIdType>(j), static_cast<unsigned char>(unique[j][3]));
+    moves->SetTuple(static_cast<vtkIdType>(j), unique[j].data() + 4);
+  }
+  auto centres = vtkSmartPointer<vtkPolyData>::New();
+  centres->SetPoints(points);
+  centres->GetPointData()->AddArray(marks);
+  if (displaced)
+  {
+    centres->GetPointData()->AddArray(moves);
+  }
+  return centres;
+}
+} // namespace
+
+std::vector<std::string> vtkRBFDeformation::BindingControlArrays() const
+{
+  return { ConstraintMarks };
+}
+
+std::string vtkRBFDeformation::ControlFromInput(
+  vtkDataObject* input, vtkMultiProcessController* controller, vtkSmartPointer<vtkDataObject>& rest)
+{
+  if (this->ConstraintArray.empty())
+  {
+    return std::string(); // the centres are port 1's
+  }
+  // The marked points (x, y, z, mark[, dx, dy, dz]) of every block of this rank's piece.
+  const bool displaced = !this->ConstraintDisplacementArray.empty();
+  const std::size_t width = displaced ? 7 : 4;
+  MarkedPoints m =
+    CollectMarkedPoints(input, this->ConstraintArray, this->ConstraintDisplacementArray);
   // Every rank learns the same, so that every rank reports the same.
-  missing = deform::MaximumOverRanks(controller, missing);
-  noDisplacement = deform::MaximumOverRanks(controller, noDisplacement);
-  infinite = deform::MaximumOverRanks(controller, infinite);
-  badDisplacement = deform::MaximumOverRanks(controller, badDisplacement);
-  const std::vector<double> all = deform::GatherOnAllRanks(controller, local);
+  const long long missing = deform::MaximumOverRanks(controller, m.Missing);
+  const long long noDisplacement = deform::MaximumOverRanks(controller, m.NoDisplacement);
+  const long long infinite = deform::MaximumOverRanks(controller, m.Infinite);
+  const long long badDisplacement = deform::MaximumOverRanks(controller, m.BadDisplacement);
+  const std::vector<double> all = deform::GatherOnAllRanks(controller, m.Local);
   if (missing)
   {
     return std::string(this->GetClassName()) + ": the input has no 1-component point array '" +
@@ -517,58 +601,14 @@ std::string vtkRBFDeformation::ControlFromInput(
       this->ConstraintArray + "') have non-finite (NaN or infinite) displacements in '" +
       this->ConstraintDisplacementArray + "'; fix them, or mark those points 0 or 1.";
   }
-  // Sorted, and each position once (a handle mark wins): independent of the order and
-  // partition of blocks and ranks, and without the duplicates that pieces share.
-  std::vector<std::array<double, 7>> marked(all.size() / width);
-  for (std::size_t j = 0; j < marked.size(); ++j)
-  {
-    marked[j].fill(0.0);
-    std::copy(all.begin() + j * width, all.begin() + (j + 1) * width, marked[j].begin());
-  }
-  std::sort(marked.begin(), marked.end());
-  std::vector<std::array<double, 7>> unique;
-  for (const auto& m : marked)
-  {
-    if (!unique.empty() && unique.back()[0] == m[0] && unique.back()[1] == m[1] &&
-      unique.back()[2] == m[2])
-    {
-      if (m[3] > unique.back()[3])
-      {
-        unique.back() = m; // (sorted: the last of a position has the largest mark)
-      }
-      continue;
-    }
-    unique.push_back(m);
-  }
+  // Sorted, and each position once (a handle mark wins).
+  const std::vector<std::array<double, 7>> unique = UniqueMarkedPoints(all, width);
   if (unique.empty())
   {
     return std::string(this->GetClassName()) + ": no point of the input is marked 1 (pinned) "
       "or 2 (handle) in '" + this->ConstraintArray + "' (Constraint Array); mark some.";
   }
-  vtkNew<vtkPoints> points;
-  points->SetDataTypeToDouble();
-  points->SetNumberOfPoints(static_cast<vtkIdType>(unique.size()));
-  vtkNew<vtkUnsignedCharArray> marks;
-  marks->SetName(ConstraintMarks);
-  marks->SetNumberOfValues(static_cast<vtkIdType>(unique.size()));
-  vtkNew<vtkDoubleArray> moves;
-  moves->SetName(ConstraintDisplacements);
-  moves->SetNumberOfComponents(3);
-  moves->SetNumberOfTuples(static_cast<vtkIdType>(unique.size()));
-  for (std::size_t j = 0; j < unique.size(); ++j)
-  {
-    points->SetPoint(static_cast<vtkIdType>(j), unique[j].data());
-    marks->SetValue(static_cast<vtkIdType>(j), static_cast<unsigned char>(unique[j][3]));
-    moves->SetTuple(static_cast<vtkIdType>(j), unique[j].data() + 4);
-  }
-  auto centres = vtkSmartPointer<vtkPolyData>::New();
-  centres->SetPoints(points);
-  centres->GetPointData()->AddArray(marks);
-  if (displaced)
-  {
-    centres->GetPointData()->AddArray(moves);
-  }
-  rest = centres;
+  rest = ConstraintCentres(unique, displaced);
   return std::string();
 }
 
@@ -631,6 +671,177 @@ std::string vtkRBFDeformation::FitInFrame()
     options, [this](double f) { this->UpdateBindProgress(f); });
 }
 
+namespace
+{
+// The handle motion of a Constraint Array without displacements: the matrix, then the
+// rotation about its centre, then the translation.
+struct HandleMotion
+{
+  Eigen::Matrix4d M;
+  Eigen::Affine3d R = Eigen::Affine3d::Identity();
+  Eigen::Vector3d T;
+};
+
+// The handle motion of `transform` (4x4, row-major), the rotation by `angle` degrees about
+// `rotationAxis` through `rotationCentre`, and `translation`.
+HandleMotion MakeHandleMotion(const double transform[16], double angle,
+  const double rotationAxis[3], const double rotationCentre[3], const double translation[3])
+{
+  HandleMotion motion;
+  Eigen::Matrix4d& M = motion.M;
+  for (int r = 0; r < 4; ++r)
+  {
+    for (int q = 0; q < 4; ++q)
+    {
+      M(r, q) = transform[4 * r + q];
+    }
+  }
+  const Eigen::Vector3d axis(rotationAxis);
+  const Eigen::Vector3d pivot(rotationCentre);
+  if (angle != 0)
+  {
+    motion.R = Eigen::Translation3d(pivot) *
+      Eigen::AngleAxisd(vtkMath::RadiansFromDegrees(angle), axis.normalized()) *
+      Eigen::Translation3d(-pivot);
+  }
+  motion.T = Eigen::Vector3d(translation);
+  return motion;
+}
+
+// The targets of the handle points among the constraints `c`: moved by their displacements
+// `moves` where given, else by `motion`, and then (where `linear` is set: IDW's
+// BlendRotations) with the motion's derivative there. False if the motion maps a handle
+// point to infinity.
+bool MoveHandles(const HandleMotion& motion, const Eigen::MatrixX3d& c,
+  const std::vector<bool>& isHandle, vtkDataArray* moves, Eigen::MatrixX3d& targets,
+  Eigen::MatrixXd& linear)
+{
+  const Eigen::Matrix4d& M = motion.M;
+  const Eigen::Affine3d& R = motion.R;
+  const Eigen::Vector3d& t = motion.T;
+  for (Eigen::Index j = 0; j < c.rows(); ++j)
+  {
+    if (!isHandle[j])
+    {
+      continue;
+    }
+    if (moves)
+    {
+      double d[3];
+      moves->GetTuple(j, d);
+      targets.row(j) += Eigen::RowVector3d(d[0], d[1], d[2]);
+      continue;
+    }
+    const Eigen::Vector4d h = M * Eigen::Vector4d(c(j, 0), c(j, 1), c(j, 2), 1.0);
+    if (!(std::abs(h[3]) > 0))
+    {
+      return false;
+    }
+    const Eigen::Vector3d p = h.head<3>() / h[3];
+    targets.row(j) = (R * p + t).transpose();
+    if (linear.size())
+    {
+      // The motion's derivative at the point (for IDW's proposals): R dp/dc, with
+      // dp/dc = (M3 - p m^T) / w for the projective map p = M [c; 1] / w.
+      const Eigen::Matrix3d D =
+        R.linear() * (M.topLeftCorner<3, 3>() - p * M.block<1, 3>(3, 0)) / h[3];
+      for (int r = 0; r < 3; ++r)
+      {
+        for (int q = 0; q < 3; ++q)
+        {
+          linear(j, 3 * r + q) = D(r, q);
+        }
+      }
+    }
+  }
+  return true;
+}
+
+// The size of the constraints `c` that move (the diagonal of their bounding box), or
+// `fallback` if none moves.
+double MovingConstraintsSize(
+  const Eigen::MatrixX3d& c, const Eigen::MatrixX3d& displacements, double fallback)
+{
+  Eigen::RowVector3d lo = Eigen::RowVector3d::Constant(std::numeric_limits<double>::infinity());
+  Eigen::RowVector3d hi = -lo;
+  for (Eigen::Index j = 0; j < c.rows(); ++j)
+  {
+    if (displacements.row(j).cwiseAbs().maxCoeff() > 0)
+    {
+      lo = lo.cwiseMin(c.row(j));
+      hi = hi.cwiseMax(c.row(j));
+    }
+  }
+  double size = (lo.array() <= hi.array()).all() ? (hi - lo).stableNorm() : 0.0;
+  if (!(size > 0))
+  {
+    size = fallback;
+  }
+  return size;
+}
+
+// IDW's rotations of the constraints, estimated from the neighbours' motion (displacements
+// in the frame of `scale`); `isHandle` marks the handle points (if not empty).
+Eigen::MatrixXd EstimatedRotations(const deform::InverseDistanceInterpolant& idw,
+  const Eigen::MatrixX3d& displacements, double scale, const std::vector<bool>& isHandle)
+{
+  Eigen::MatrixXd linear = idw.EstimateRotations(displacements / scale);
+  for (Eigen::Index j = 0; j < displacements.rows(); ++j)
+  {
+    // Pinned points, and constraints that do not move, stay and do not turn (else the
+    // fixed neighbours of a dragged handle would turn about themselves).
+    const bool pinned = !isHandle.empty() && !isHandle[j];
+    if (pinned || displacements.row(j).cwiseAbs().maxCoeff() == 0)
+    {
+      linear.row(j) << 1, 0, 0, 0, 1, 0, 0, 0, 1;
+    }
+  }
+  return linear;
+}
+
+// The largest distance (world units) between IDW's images of its k nodes and `targets`,
+// the frame being x' = (x - centre) / scale.
+double LargestNodeMiss(const deform::InverseDistanceInterpolant& idw, Eigen::Index k,
+  const Eigen::MatrixX3d& targets, const Eigen::RowVector3d& centre, double scale)
+{
+  std::vector<double> mapped(3 * static_cast<std::size_t>(k));
+  idw.MapNodes(mapped.data());
+  double worst = 0.0;
+  for (Eigen::Index j = 0; j < k; ++j)
+  {
+    const Eigen::RowVector3d y(mapped[3 * j], mapped[3 * j + 1], mapped[3 * j + 2]);
+    worst = std::max(worst, (scale * y + centre - targets.row(j)).norm());
+  }
+  return worst;
+}
+
+// The warning for a fit that stopped at Maximum Number Of Centres (`used` centres) with the
+// boundary error `error` above `tolerance`, or "".
+std::string StoppedAtMaximumWarning(
+  const deform::GreedyRBFInterpolant& morph, vtkIdType used, double error, double tolerance)
+{
+  std::ostringstream msg;
+  if (!morph.ReachedTolerance() && morph.StoppedAtMaximum())
+  {
+    if (morph.IsGreedy())
+    {
+      msg << "The greedy fit stopped at " << used
+          << " centres (Maximum Number Of Centres) with a boundary error of " << error
+          << ", above the tolerance " << tolerance
+          << "; raise Maximum Number Of Centres or Boundary Tolerance.";
+    }
+    else
+    {
+      msg << "The dense fit used a sample of " << used << " of the " << morph.GetNumberOfNodes()
+          << " constraints (Maximum Number Of Centres) and misses the others by up to " << error
+          << ", above the tolerance " << tolerance
+          << "; use the greedy method, or raise Maximum Number Of Centres.";
+    }
+  }
+  return msg.str();
+}
+} // namespace
+
 std::string vtkRBFDeformation::PrepareEvaluation(vtkDataObject* rest, vtkDataObject* deformed)
 {
   Internals& I = *this->Internal;
@@ -654,59 +865,12 @@ std::string vtkRBFDeformation::PrepareEvaluation(vtkDataObject* rest, vtkDataObj
     vtkDataArray* moves = vtkPointSet::SafeDownCast(rest)->GetPointData()->GetArray(ConstraintDisplacements);
     rotationsGiven = moves == nullptr;
     // The handle motion: the matrix, the rotation about its centre, the translation.
-    Eigen::Matrix4d M;
-    for (int r = 0; r < 4; ++r)
+    const HandleMotion motion = MakeHandleMotion(this->HandleTransform, this->HandleRotationAngle,
+      this->HandleRotationAxis, this->HandleRotationCentre, this->HandleTranslation);
+    if (!MoveHandles(motion, c, I.IsHandle, moves, targets, linear))
     {
-      for (int q = 0; q < 4; ++q)
-      {
-        M(r, q) = this->HandleTransform[4 * r + q];
-      }
-    }
-    Eigen::Affine3d R = Eigen::Affine3d::Identity();
-    const Eigen::Vector3d axis(this->HandleRotationAxis);
-    const Eigen::Vector3d pivot(this->HandleRotationCentre);
-    if (this->HandleRotationAngle != 0)
-    {
-      R = Eigen::Translation3d(pivot) *
-        Eigen::AngleAxisd(vtkMath::RadiansFromDegrees(this->HandleRotationAngle), axis.normalized()) *
-        Eigen::Translation3d(-pivot);
-    }
-    const Eigen::Vector3d t(this->HandleTranslation);
-    for (Eigen::Index j = 0; j < c.rows(); ++j)
-    {
-      if (!I.IsHandle[j])
-      {
-        continue;
-      }
-      if (moves)
-      {
-        double d[3];
-        moves->GetTuple(j, d);
-        targets.row(j) += Eigen::RowVector3d(d[0], d[1], d[2]);
-        continue;
-      }
-      const Eigen::Vector4d h = M * Eigen::Vector4d(c(j, 0), c(j, 1), c(j, 2), 1.0);
-      if (!(std::abs(h[3]) > 0))
-      {
-        return std::string(this->GetClassName()) + ": HandleTransform maps a handle point to "
-          "infinity (its last row gives w = 0); give an affine matrix (last row 0 0 0 1).";
-      }
-      const Eigen::Vector3d p = h.head<3>() / h[3];
-      targets.row(j) = (R * p + t).transpose();
-      if (linear.size())
-      {
-        // The motion's derivative at the point (for IDW's proposals): R dp/dc, with
-        // dp/dc = (M3 - p m^T) / w for the projective map p = M [c; 1] / w.
-        const Eigen::Matrix3d D =
-          R.linear() * (M.topLeftCorner<3, 3>() - p * M.block<1, 3>(3, 0)) / h[3];
-        for (int r = 0; r < 3; ++r)
-        {
-          for (int q = 0; q < 3; ++q)
-          {
-            linear(j, 3 * r + q) = D(r, q);
-          }
-        }
-      }
+      return std::string(this->GetClassName()) + ": HandleTransform maps a handle point to "
+        "infinity (its last row gives w = 0); give an affine matrix (last row 0 0 0 1).";
     }
   }
   else if (auto* moved = vtkPointSet::SafeDownCast(deformed))
@@ -745,38 +909,14 @@ std::string vtkRBFDeformation::PrepareEvaluation(vtkDataObject* rest, vtkDataObj
   }
 
   // The tolerance: a fraction of the size of the constraints that move (of all if none).
-  Eigen::RowVector3d lo = Eigen::RowVector3d::Constant(std::numeric_limits<double>::infinity());
-  Eigen::RowVector3d hi = -lo;
-  for (Eigen::Index j = 0; j < c.rows(); ++j)
-  {
-    if (displacements.row(j).cwiseAbs().maxCoeff() > 0)
-    {
-      lo = lo.cwiseMin(c.row(j));
-      hi = hi.cwiseMax(c.row(j));
-    }
-  }
-  double size = (lo.array() <= hi.array()).all() ? (hi - lo).stableNorm() : 0.0;
-  if (!(size > 0))
-  {
-    size = I.Scale;
-  }
-  this->BoundaryToleranceUsed = this->BoundaryTolerance * size;
+  this->BoundaryToleranceUsed =
+    this->BoundaryTolerance * MovingConstraintsSize(c, displacements, I.Scale);
   if (this->Method == INVERSE_DISTANCE)
   {
     // Rotations not given by the handle transform: estimated from the neighbours' motion.
     if (this->BlendRotations && !rotationsGiven)
     {
-      linear = I.Idw.EstimateRotations(displacements / I.Scale);
-      for (Eigen::Index j = 0; j < c.rows(); ++j)
-      {
-        // Pinned points, and constraints that do not move, stay and do not turn (else the
-        // fixed neighbours of a dragged handle would turn about themselves).
-        const bool pinned = !I.IsHandle.empty() && !I.IsHandle[j];
-        if (pinned || displacements.row(j).cwiseAbs().maxCoeff() == 0)
-        {
-          linear.row(j) << 1, 0, 0, 0, 1, 0, 0, 0, 1;
-        }
-      }
+      linear = EstimatedRotations(I.Idw, displacements, I.Scale, I.IsHandle);
     }
     const std::string problem = I.Idw.Solve(displacements / I.Scale, linear);
     if (!problem.empty())
@@ -786,15 +926,7 @@ std::string vtkRBFDeformation::PrepareEvaluation(vtkDataObject* rest, vtkDataObj
     // Exact at the constraints by construction: MapNodes gives what MapPoints does there
     // (a node's own proposal) in O(k), checked against the targets computed here.
     const Eigen::Index k = c.rows();
-    std::vector<double> mapped(3 * static_cast<std::size_t>(k));
-    I.Idw.MapNodes(mapped.data());
-    double worst = 0.0;
-    for (Eigen::Index j = 0; j < k; ++j)
-    {
-      const Eigen::RowVector3d y(mapped[3 * j], mapped[3 * j + 1], mapped[3 * j + 2]);
-      worst = std::max(worst, (I.Scale * y + I.Centre - targets.row(j)).norm());
-    }
-    this->BoundaryError = worst;
+    this->BoundaryError = LargestNodeMiss(I.Idw, k, targets, I.Centre, I.Scale);
     this->NumberOfCentresUsed = static_cast<vtkIdType>(k);
     return std::string();
   }
@@ -814,25 +946,11 @@ std::string vtkRBFDeformation::PrepareEvaluation(vtkDataObject* rest, vtkDataObj
   }
   this->BoundaryError = I.Morph.GetMaximumError() * I.Scale;
   this->NumberOfCentresUsed = static_cast<vtkIdType>(I.Morph.GetSelected().size());
-  if (!I.Morph.ReachedTolerance() && I.Morph.StoppedAtMaximum())
+  const std::string warning = StoppedAtMaximumWarning(
+    I.Morph, this->NumberOfCentresUsed, this->BoundaryError, this->BoundaryToleranceUsed);
+  if (!warning.empty())
   {
-    if (I.Morph.IsGreedy())
-    {
-      vtkWarningMacro(<< "The greedy fit stopped at " << this->NumberOfCentresUsed
-                      << " centres (Maximum Number Of Centres) with a boundary error of "
-                      << this->BoundaryError << ", above the tolerance "
-                      << this->BoundaryToleranceUsed
-                      << "; raise Maximum Number Of Centres or Boundary Tolerance.");
-    }
-    else
-    {
-      vtkWarningMacro(<< "The dense fit used a sample of " << this->NumberOfCentresUsed << " of the "
-                      << I.Morph.GetNumberOfNodes()
-                      << " constraints (Maximum Number Of Centres) and misses the others by up to "
-                      << this->BoundaryError << ", above the tolerance "
-                      << this->BoundaryToleranceUsed
-                      << "; use the greedy method, or raise Maximum Number Of Centres.");
-    }
+    vtkWarningMacro(<< warning);
   }
   return std::string();
 }

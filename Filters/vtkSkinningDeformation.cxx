@@ -88,6 +88,189 @@ std::vector<vtkIdType> BoneCells(vtkPolyData* handles)
   }
   return cells;
 }
+
+// An optional per-handle array of the posed handles: the array `name` of `attributes`, used
+// when present, and then it must fit (components, `tuples` tuples, finite values). Returns
+// nullptr where it is absent, or where `problem` is set (before, or here with the reason).
+vtkDataArray* OptionalPosedArray(const char* className, vtkDataSetAttributes* attributes,
+  const std::string& name, int components, vtkIdType tuples, const char* what, std::string& problem)
+{
+  vtkDataArray* a = name.empty() ? nullptr : attributes->GetArray(name.c_str());
+  if (a && problem.empty() &&
+    (a->GetNumberOfComponents() != components || a->GetNumberOfTuples() != tuples))
+  {
+    std::ostringstream m;
+    m << className << ": the posed handles' " << what << " array '" << name << "' has "
+      << a->GetNumberOfComponents() << " components and " << a->GetNumberOfTuples()
+      << " tuples; it needs " << components << " components and " << tuples
+      << " tuples (rename it, or clear the array name to ignore it).";
+    problem = m.str();
+  }
+  for (vtkIdType i = 0; a && problem.empty() && i < a->GetNumberOfTuples(); ++i)
+  {
+    for (int c = 0; c < components; ++c)
+    {
+      if (!std::isfinite(a->GetComponent(i, c)))
+      {
+        std::ostringstream m;
+        m << className << ": the posed handles' " << what << " array '" << name
+          << "' has a non-finite value at tuple " << i << "; fix it, or clear the array "
+          << "name to ignore it.";
+        problem = m.str();
+        break;
+      }
+    }
+  }
+  return problem.empty() ? a : nullptr;
+}
+
+using CageRings = std::map<vtkIdType, std::set<vtkIdType>>;
+using CageNormals = std::map<vtkIdType, std::pair<Eigen::Vector3d, Eigen::Vector3d>>;
+
+// The one-ring of each cage vertex, and the sums of its triangles' rest and posed normals.
+void CageOneRings(const deform::SkinningHandles& handles, vtkPolyData* R, vtkPolyData* P,
+  CageRings& rings, CageNormals& normals)
+{
+  for (const auto& t : handles.CageTriangles)
+  {
+    const Eigen::Vector3d a = Point(R, t[0]), b = Point(R, t[1]), c = Point(R, t[2]);
+    const Eigen::Vector3d pa = Point(P, t[0]), pb = Point(P, t[1]), pc = Point(P, t[2]);
+    const Eigen::Vector3d n = (b - a).cross(c - a);
+    const Eigen::Vector3d pn = (pb - pa).cross(pc - pa);
+    for (int k = 0; k < 3; ++k)
+    {
+      rings[t[k]].insert(t[(k + 1) % 3]);
+      rings[t[k]].insert(t[(k + 2) % 3]);
+      auto it = normals.find(t[k]);
+      if (it == normals.end())
+      {
+        it = normals.emplace(t[k], std::make_pair(Eigen::Vector3d::Zero().eval(),
+                                      Eigen::Vector3d::Zero().eval())).first;
+      }
+      auto& nn = it->second;
+      nn.first += n;
+      nn.second += pn;
+    }
+  }
+}
+
+// What the handles' maps are made from: the rest (R) and posed (P) handles, the posed
+// handles' optional arrays, the line cell of each bone, the cage one-rings and the filter's
+// settings.
+struct PoseInputs
+{
+  vtkPolyData* R = nullptr;
+  vtkPolyData* P = nullptr;
+  vtkDataArray* PointMatrix = nullptr;
+  vtkDataArray* BoneMatrix = nullptr;
+  vtkDataArray* BoneRoll = nullptr;
+  std::vector<vtkIdType> BoneCellIds;
+  CageRings Rings;
+  CageNormals Normals;
+  int CageTransform = vtkSkinningDeformation::RIGID;
+  int RegionTransform = vtkSkinningDeformation::RIGID;
+  std::string BoneMatrixArrayName;
+};
+
+// A point handle's map: its 4x4 of the point matrix array, or its point's translation.
+void PointHandleMap(const PoseInputs& in, const deform::SkinningHandle& h, deform::AffineMap& map)
+{
+  double m16[16];
+  if (in.PointMatrix)
+  {
+    in.PointMatrix->GetTuple(h.A, m16);
+    map = deform::AffineMap::FromRowMajor4x4(m16);
+  }
+  else
+  {
+    map.t = Point(in.P, h.A) - Point(in.R, h.A);
+  }
+}
+
+// Bone `bone`'s map: its 4x4 of the bone matrix array, or the motion of its joints (and its
+// roll). False, with the reason in msg, where its posed joints coincide.
+bool BoneHandleMap(const PoseInputs& in, const deform::SkinningHandle& h, int bone,
+  deform::AffineMap& map, std::ostream& msg)
+{
+  const vtkIdType cell = in.BoneCellIds[bone];
+  if (in.BoneMatrix)
+  {
+    double m16[16];
+    in.BoneMatrix->GetTuple(cell, m16);
+    map = deform::AffineMap::FromRowMajor4x4(m16);
+    return true;
+  }
+  const Eigen::Vector3d pa = Point(in.P, h.A), pb = Point(in.P, h.B);
+  if (!((pb - pa).norm() > 1e-9 * (Point(in.R, h.B) - Point(in.R, h.A)).norm()))
+  {
+    msg << "posed bone " << bone << " (points " << h.A << " to " << h.B
+        << ") has zero length; its direction is undefined. Keep its joints apart, or "
+           "give the bone's transform in the cell array '"
+        << in.BoneMatrixArrayName << "'.";
+    return false;
+  }
+  const double roll = in.BoneRoll ? in.BoneRoll->GetComponent(cell, 0) : 0.0;
+  map = deform::BoneMotion(Point(in.R, h.A), Point(in.R, h.B), pa, pb, roll);
+  return true;
+}
+
+// A cage vertex's map: its translation, or the fit (rigid or affine) of its one-ring.
+void CageVertexMap(PoseInputs& in, const deform::SkinningHandle& h, deform::AffineMap& map)
+{
+  const Eigen::Vector3d v = Point(in.R, h.A), pv = Point(in.P, h.A);
+  if (in.CageTransform == vtkSkinningDeformation::TRANSLATION)
+  {
+    map.t = pv - v;
+    return;
+  }
+  const std::set<vtkIdType>& ring = in.Rings[h.A];
+  Eigen::MatrixX3d X(ring.size(), 3), Y(ring.size(), 3);
+  Eigen::Index r = 0;
+  for (vtkIdType id : ring)
+  {
+    X.row(r) = Point(in.R, id).transpose();
+    Y.row(r++) = Point(in.P, id).transpose();
+  }
+  map = deform::FitOneRing(v, pv, X, Y, in.Normals[h.A].first, in.Normals[h.A].second,
+    in.CageTransform == vtkSkinningDeformation::AFFINE);
+}
+
+// A region's map, fitted to its samples (translation, rigid or affine). False, with the
+// reason in msg, where it has no samples or an affine fit is undetermined.
+bool RegionHandleMap(
+  const PoseInputs& in, const deform::SkinningHandle& h, deform::AffineMap& map, std::ostream& msg)
+{
+  const vtkIdType k = static_cast<vtkIdType>(h.Samples.size());
+  if (k == 0)
+  {
+    msg << "region " << h.Region << " has no samples in the handles (points with "
+        << deform::RegionIdArrayName << " = " << h.Region
+        << "); its transform cannot be fitted.";
+    return false;
+  }
+  Eigen::MatrixX3d X(k, 3), Y(k, 3);
+  for (vtkIdType s = 0; s < k; ++s)
+  {
+    X.row(s) = Point(in.R, h.Samples[s]).transpose();
+    Y.row(s) = Point(in.P, h.Samples[s]).transpose();
+  }
+  if (in.RegionTransform == vtkSkinningDeformation::TRANSLATION)
+  {
+    map.t = (Y.colwise().mean() - X.colwise().mean()).transpose();
+  }
+  else if (in.RegionTransform == vtkSkinningDeformation::RIGID)
+  {
+    map = deform::FitRigid(X, Y);
+  }
+  else if (!deform::FitAffine(X, Y, map))
+  {
+    msg << "region " << h.Region << " has " << k
+        << " samples that do not span 3D (fewer than 4, or coplanar): an affine fit is "
+           "undetermined. Use Region Transform Rigid, or add samples.";
+    return false;
+  }
+  return true;
+}
 } // namespace
 
 vtkSkinningDeformation::vtkSkinningDeformation()
@@ -365,80 +548,33 @@ std::string vtkSkinningDeformation::PrepareEvaluation(vtkDataObject* rest, vtkDa
 
   // The optional per-handle arrays of the posed handles: used when present, and then
   // they must fit (components, one tuple per point or cell).
+  PoseInputs in;
+  in.R = R;
+  in.P = P;
+  in.CageTransform = this->CageTransform;
+  in.RegionTransform = this->RegionTransform;
+  in.BoneMatrixArrayName = this->BoneMatrixArrayName;
   std::string problem;
-  auto optional = [&](vtkDataSetAttributes* attributes, const std::string& name, int components,
-                    vtkIdType tuples, const char* what) -> vtkDataArray* {
-    vtkDataArray* a = name.empty() ? nullptr : attributes->GetArray(name.c_str());
-    if (a && problem.empty() &&
-      (a->GetNumberOfComponents() != components || a->GetNumberOfTuples() != tuples))
-    {
-      std::ostringstream m;
-      m << this->GetClassName() << ": the posed handles' " << what << " array '" << name << "' has "
-        << a->GetNumberOfComponents() << " components and " << a->GetNumberOfTuples()
-        << " tuples; it needs " << components << " components and " << tuples
-        << " tuples (rename it, or clear the array name to ignore it).";
-      problem = m.str();
-    }
-    for (vtkIdType i = 0; a && problem.empty() && i < a->GetNumberOfTuples(); ++i)
-    {
-      for (int c = 0; c < components; ++c)
-      {
-        if (!std::isfinite(a->GetComponent(i, c)))
-        {
-          std::ostringstream m;
-          m << this->GetClassName() << ": the posed handles' " << what << " array '" << name
-            << "' has a non-finite value at tuple " << i << "; fix it, or clear the array "
-            << "name to ignore it.";
-          problem = m.str();
-          break;
-        }
-      }
-    }
-    return problem.empty() ? a : nullptr;
-  };
-  vtkDataArray* pointMatrix =
-    optional(P->GetPointData(), this->PointMatrixArrayName, 16, P->GetNumberOfPoints(), "point");
-  vtkDataArray* boneMatrix =
-    optional(P->GetCellData(), this->BoneMatrixArrayName, 16, P->GetNumberOfCells(), "cell");
-  vtkDataArray* boneRoll =
-    optional(P->GetCellData(), this->BoneRollArrayName, 1, P->GetNumberOfCells(), "cell");
+  in.PointMatrix = OptionalPosedArray(this->GetClassName(), P->GetPointData(),
+    this->PointMatrixArrayName, 16, P->GetNumberOfPoints(), "point", problem);
+  in.BoneMatrix = OptionalPosedArray(this->GetClassName(), P->GetCellData(),
+    this->BoneMatrixArrayName, 16, P->GetNumberOfCells(), "cell", problem);
+  in.BoneRoll = OptionalPosedArray(this->GetClassName(), P->GetCellData(), this->BoneRollArrayName,
+    1, P->GetNumberOfCells(), "cell", problem);
   if (!problem.empty())
   {
     return problem;
   }
-  const std::vector<vtkIdType> boneCells = BoneCells(P);
+  in.BoneCellIds = BoneCells(P);
 
   // Cage one-rings.
-  std::map<vtkIdType, std::set<vtkIdType>> rings;
-  std::map<vtkIdType, std::pair<Eigen::Vector3d, Eigen::Vector3d>> normals;
   if (this->CageTransform != TRANSLATION)
   {
-    for (const auto& t : I.Handles.CageTriangles)
-    {
-      const Eigen::Vector3d a = Point(R, t[0]), b = Point(R, t[1]), c = Point(R, t[2]);
-      const Eigen::Vector3d pa = Point(P, t[0]), pb = Point(P, t[1]), pc = Point(P, t[2]);
-      const Eigen::Vector3d n = (b - a).cross(c - a);
-      const Eigen::Vector3d pn = (pb - pa).cross(pc - pa);
-      for (int k = 0; k < 3; ++k)
-      {
-        rings[t[k]].insert(t[(k + 1) % 3]);
-        rings[t[k]].insert(t[(k + 2) % 3]);
-        auto it = normals.find(t[k]);
-        if (it == normals.end())
-        {
-          it = normals.emplace(t[k], std::make_pair(Eigen::Vector3d::Zero().eval(),
-                                        Eigen::Vector3d::Zero().eval())).first;
-        }
-        auto& nn = it->second;
-        nn.first += n;
-        nn.second += pn;
-      }
-    }
+    CageOneRings(I.Handles, R, P, in.Rings, in.Normals);
   }
 
   std::vector<deform::AffineMap> maps(handles.size());
   int bone = 0;
-  double m16[16];
   for (std::size_t j = 0; j < handles.size(); ++j)
   {
     const deform::SkinningHandle& h = handles[j];
@@ -446,90 +582,23 @@ std::string vtkSkinningDeformation::PrepareEvaluation(vtkDataObject* rest, vtkDa
     switch (h.Kind)
     {
       case deform::SkinningHandleKind::Point:
-        if (pointMatrix)
-        {
-          pointMatrix->GetTuple(h.A, m16);
-          map = deform::AffineMap::FromRowMajor4x4(m16);
-        }
-        else
-        {
-          map.t = Point(P, h.A) - Point(R, h.A);
-        }
+        PointHandleMap(in, h, map);
         break;
       case deform::SkinningHandleKind::Bone:
-      {
-        const vtkIdType cell = boneCells[bone++];
-        if (boneMatrix)
+        if (!BoneHandleMap(in, h, bone++, map, msg))
         {
-          boneMatrix->GetTuple(cell, m16);
-          map = deform::AffineMap::FromRowMajor4x4(m16);
-          break;
-        }
-        const Eigen::Vector3d pa = Point(P, h.A), pb = Point(P, h.B);
-        if (!((pb - pa).norm() > 1e-9 * (Point(R, h.B) - Point(R, h.A)).norm()))
-        {
-          msg << "posed bone " << bone - 1 << " (points " << h.A << " to " << h.B
-              << ") has zero length; its direction is undefined. Keep its joints apart, or "
-                 "give the bone's transform in the cell array '"
-              << this->BoneMatrixArrayName << "'.";
           return msg.str();
         }
-        const double roll = boneRoll ? boneRoll->GetComponent(cell, 0) : 0.0;
-        map = deform::BoneMotion(Point(R, h.A), Point(R, h.B), pa, pb, roll);
         break;
-      }
       case deform::SkinningHandleKind::CageVertex:
-      {
-        const Eigen::Vector3d v = Point(R, h.A), pv = Point(P, h.A);
-        if (this->CageTransform == TRANSLATION)
-        {
-          map.t = pv - v;
-          break;
-        }
-        const std::set<vtkIdType>& ring = rings[h.A];
-        Eigen::MatrixX3d X(ring.size(), 3), Y(ring.size(), 3);
-        Eigen::Index r = 0;
-        for (vtkIdType id : ring)
-        {
-          X.row(r) = Point(R, id).transpose();
-          Y.row(r++) = Point(P, id).transpose();
-        }
-        map = deform::FitOneRing(v, pv, X, Y, normals[h.A].first, normals[h.A].second,
-          this->CageTransform == AFFINE);
+        CageVertexMap(in, h, map);
         break;
-      }
       case deform::SkinningHandleKind::Region:
-      {
-        const vtkIdType k = static_cast<vtkIdType>(h.Samples.size());
-        if (k == 0)
+        if (!RegionHandleMap(in, h, map, msg))
         {
-          msg << "region " << h.Region << " has no samples in the handles (points with "
-              << deform::RegionIdArrayName << " = " << h.Region << "); its transform cannot be fitted.";
-          return msg.str();
-        }
-        Eigen::MatrixX3d X(k, 3), Y(k, 3);
-        for (vtkIdType s = 0; s < k; ++s)
-        {
-          X.row(s) = Point(R, h.Samples[s]).transpose();
-          Y.row(s) = Point(P, h.Samples[s]).transpose();
-        }
-        if (this->RegionTransform == TRANSLATION)
-        {
-          map.t = (Y.colwise().mean() - X.colwise().mean()).transpose();
-        }
-        else if (this->RegionTransform == RIGID)
-        {
-          map = deform::FitRigid(X, Y);
-        }
-        else if (!deform::FitAffine(X, Y, map))
-        {
-          msg << "region " << h.Region << " has " << k
-              << " samples that do not span 3D (fewer than 4, or coplanar): an affine fit is "
-                 "undetermined. Use Region Transform Rigid, or add samples.";
           return msg.str();
         }
         break;
-      }
     }
   }
   const std::string warning = I.Transforms.Set(maps);

@@ -874,12 +874,16 @@ CageBuilderResult BuildCage(const Eigen::MatrixX3d& points, const Eigen::MatrixX
 
 namespace
 {
-deform::CageBuilderResult BuildCageInFrame(const Eigen::MatrixX3d& points,
-  const Eigen::MatrixX3i& triangles, const deform::CageBuilderOptions& options,
-  const std::function<bool(double)>& progress, double unit)
+// Reports the fraction done; true when the caller asks to stop.
+bool Report(const std::function<bool(double)>& progress, double f)
 {
-  deform::CageBuilderResult r;
-  auto report = [&](double f) { return progress && progress(f); };
+  return progress && progress(f);
+}
+
+// Checks the options and the triangles' point indices; false (with r.Error) when invalid.
+bool CheckOptions(const Eigen::MatrixX3d& points, const Eigen::MatrixX3i& triangles,
+  const deform::CageBuilderOptions& options, deform::CageBuilderResult& r)
+{
   if (!(options.Alpha > 0) || !(options.Offset > 0) || !(options.ClearanceFraction > 0) ||
     !(options.ClearanceFraction < 1) || options.TargetNumberOfVertices < 4 ||
     options.ReductionRatio < 0 || options.ReductionRatio > 1 || options.SmoothingIterations < 0)
@@ -892,7 +896,7 @@ deform::CageBuilderResult BuildCageInFrame(const Eigen::MatrixX3d& points,
       << ") in [0, 1] and SmoothingIterations (" << options.SmoothingIterations
       << ") not negative.";
     r.Error = s.str();
-    return r;
+    return false;
   }
   for (Eigen::Index t = 0; t < triangles.rows(); ++t)
   {
@@ -902,11 +906,18 @@ deform::CageBuilderResult BuildCageInFrame(const Eigen::MatrixX3d& points,
       s << "Triangle " << t << " refers to a point that does not exist (the input has "
         << points.rows() << " points).";
       r.Error = s.str();
-      return r;
+      return false;
     }
   }
+  return true;
+}
 
-  // Size and shape of the input.
+// Size and shape of the input: sets r.Diagonal; refuses (false, with r.Error) an input
+// without extent or one whose wrap would be too large; warns about collinear or coplanar
+// points.
+bool CheckInputShape(const Eigen::MatrixX3d& points, const Eigen::MatrixX3i& triangles,
+  const deform::CageBuilderOptions& options, deform::CageBuilderResult& r)
+{
   const Vec lo = points.colwise().minCoeff().transpose();
   const Vec hi = points.colwise().maxCoeff().transpose();
   r.Diagonal = (hi - lo).norm();
@@ -918,7 +929,7 @@ deform::CageBuilderResult BuildCageInFrame(const Eigen::MatrixX3d& points,
       << "extent, so a cage whose Alpha and Offset are relative to its diagonal would be "
       << "empty, and one point is no shape to deform. Give an input with some extent.";
     r.Error = s.str();
-    return r;
+    return false;
   }
   {
     const double estimate = EstimatedWrapTriangles(points, triangles, options.Alpha, options.Offset);
@@ -934,7 +945,7 @@ deform::CageBuilderResult BuildCageInFrame(const Eigen::MatrixX3d& points,
         << " thousand this filter builds (beyond, many minutes and gigabytes); raise Alpha "
         << "to at least " << least << ".";
       r.Error = s.str();
-      return r;
+      return false;
     }
   }
   {
@@ -957,21 +968,28 @@ deform::CageBuilderResult BuildCageInFrame(const Eigen::MatrixX3d& points,
                            "a thicker cage.");
     }
   }
-  const double offset = options.Offset * r.Diagonal;
-  r.RequiredClearance = options.ClearanceFraction * offset;
-  if (report(0.0))
-  {
-    r.Error = "Aborted.";
-    return r;
-  }
+  return true;
+}
 
-  // 1. The wrap's input: the triangles (without degenerate ones) and the loose points.
-  std::vector<Point> cgalPoints(static_cast<std::size_t>(points.rows()));
+// The wrap's input: the points, the triangles (without degenerate ones) and the loose
+// points (those no triangle uses).
+struct WrapInput
+{
+  std::vector<Point> Points;
+  std::vector<std::array<std::size_t, 3>> Faces;
+  std::vector<Point> Loose;
+};
+
+WrapInput MakeWrapInput(const Eigen::MatrixX3d& points, const Eigen::MatrixX3i& triangles)
+{
+  WrapInput input;
+  std::vector<Point>& cgalPoints = input.Points;
+  cgalPoints.resize(static_cast<std::size_t>(points.rows()));
   for (Eigen::Index i = 0; i < points.rows(); ++i)
   {
     cgalPoints[i] = Point(points(i, 0), points(i, 1), points(i, 2));
   }
-  std::vector<std::array<std::size_t, 3>> faces;
+  std::vector<std::array<std::size_t, 3>>& faces = input.Faces;
   std::vector<char> used(cgalPoints.size(), 0);
   for (Eigen::Index t = 0; t < triangles.rows(); ++t)
   {
@@ -987,7 +1005,7 @@ deform::CageBuilderResult BuildCageInFrame(const Eigen::MatrixX3d& points,
       used[v] = 1;
     }
   }
-  std::vector<Point> loose;
+  std::vector<Point>& loose = input.Loose;
   for (std::size_t i = 0; i < cgalPoints.size(); ++i)
   {
     if (!used[i])
@@ -995,16 +1013,75 @@ deform::CageBuilderResult BuildCageInFrame(const Eigen::MatrixX3d& points,
       loose.push_back(cgalPoints[i]);
     }
   }
-  // 2. Simplify within the clearance.
-  PointGrid grid;
-  grid.Build(points, 0.25 * r.RequiredClearance);
-  MoveChecker checker;
-  checker.Grid = &grid;
-  checker.Clearance = r.RequiredClearance + grid.RepresentativeRadius();
-  checker.MinArea2 = std::pow(1e-10 * r.Diagonal * r.Diagonal, 2);
+  return input;
+}
 
-  std::vector<std::string> backoff;
-  std::size_t target = 4;
+// What the wrapping and simplification steps share.
+struct CageJob
+{
+  const Eigen::MatrixX3d& Points;
+  const Eigen::MatrixX3i& Triangles;
+  const deform::CageBuilderOptions& Options;
+  const std::function<bool(double)>& Progress;
+  double Unit; // the world length of one frame unit (for messages)
+  const MoveChecker& Checker;
+};
+
+// Simplifies (and smooths) a copy of the valid `wrap` towards `target` vertices, and
+// simplifies less while the result is not valid (noting why in `backoff`); r has the last
+// cage's checks. Returns false (with r.Error) when aborted.
+bool SimplifyWrap(const CageJob& job, const Mesh& wrap, std::size_t target,
+  std::vector<std::string>& backoff, deform::CageBuilderResult& r)
+{
+  const Eigen::MatrixX3d& points = job.Points;
+  const double unit = job.Unit;
+  std::size_t attempt = target;
+  while (r.Valid)
+  {
+    Mesh cage = wrap;
+    bool aborted = false;
+    if (attempt < wrap.number_of_vertices())
+    {
+      Simplify(cage, job.Checker, attempt, job.Progress, 0.4, 0.85, aborted);
+    }
+    if (aborted)
+    {
+      r.Error = "Aborted.";
+      return false;
+    }
+    Smooth(cage, job.Checker, job.Options.SmoothingIterations);
+    if (Report(job.Progress, 0.9))
+    {
+      r.Error = "Aborted.";
+      return false;
+    }
+    Verify(cage, points, r.RequiredClearance, r);
+    if (r.Valid || attempt >= wrap.number_of_vertices())
+    {
+      break;
+    }
+    // Not valid (self-intersecting, in practice): simplify less. The wrap is valid, so
+    // this ends with a valid cage.
+    std::ostringstream s;
+    s << r.Vertices.rows() << " vertices:" << Describe(r, unit);
+    backoff.push_back(s.str());
+    attempt = std::min<std::size_t>(wrap.number_of_vertices(),
+      2 * std::max<std::size_t>(attempt, static_cast<std::size_t>(r.Vertices.rows())));
+    r.Valid = true; // go on
+  }
+  return true;
+}
+
+// Wraps the input with ball size Alpha and offset `offset` and simplifies the wrap within
+// the clearance, wrapping again with half Alpha while no valid cage is found. `target` gets
+// the last wrap's vertex target. Returns false (with r.Error) on an error or an abort.
+bool WrapAndSimplify(const CageJob& job, const WrapInput& input, double offset,
+  std::size_t& target, std::vector<std::string>& backoff, deform::CageBuilderResult& r)
+{
+  const Eigen::MatrixX3d& points = job.Points;
+  const Eigen::MatrixX3i& triangles = job.Triangles;
+  const deform::CageBuilderOptions& options = job.Options;
+  const double unit = job.Unit;
   // The wrap's faces are chords between points at the offset; with a coarse Alpha they can
   // pass closer to the input than the clearance. Then it is wrapped again with half Alpha.
   for (int wrapping = 0; wrapping < 3; ++wrapping)
@@ -1023,17 +1100,17 @@ deform::CageBuilderResult BuildCageInFrame(const Eigen::MatrixX3d& points,
       break; // keep the last wrap, with its warning
     }
     Mesh wrap;
-    Wrap(cgalPoints, faces, loose, alpha, offset, wrap);
+    Wrap(input.Points, input.Faces, input.Loose, alpha, offset, wrap);
     r.WrapVertices = static_cast<Eigen::Index>(wrap.number_of_vertices());
     if (wrap.number_of_faces() == 0)
     {
       r.Error = "The alpha wrap is empty; try a smaller Alpha or a larger Offset.";
-      return r;
+      return false;
     }
-    if (report(0.4))
+    if (Report(job.Progress, 0.4))
     {
       r.Error = "Aborted.";
-      return r;
+      return false;
     }
     target = options.ReductionRatio > 0
       ? static_cast<std::size_t>(std::llround(options.ReductionRatio * double(r.WrapVertices)))
@@ -1046,39 +1123,9 @@ deform::CageBuilderResult BuildCageInFrame(const Eigen::MatrixX3d& points,
       Mesh copy = wrap;
       Verify(copy, points, r.RequiredClearance, r);
     }
-    std::size_t attempt = target;
-    while (r.Valid)
+    if (!SimplifyWrap(job, wrap, target, backoff, r))
     {
-      Mesh cage = wrap;
-      bool aborted = false;
-      if (attempt < wrap.number_of_vertices())
-      {
-        Simplify(cage, checker, attempt, progress, 0.4, 0.85, aborted);
-      }
-      if (aborted)
-      {
-        r.Error = "Aborted.";
-        return r;
-      }
-      Smooth(cage, checker, options.SmoothingIterations);
-      if (report(0.9))
-      {
-        r.Error = "Aborted.";
-        return r;
-      }
-      Verify(cage, points, r.RequiredClearance, r);
-      if (r.Valid || attempt >= wrap.number_of_vertices())
-      {
-        break;
-      }
-      // Not valid (self-intersecting, in practice): simplify less. The wrap is valid, so
-      // this ends with a valid cage.
-      std::ostringstream s;
-      s << r.Vertices.rows() << " vertices:" << Describe(r, unit);
-      backoff.push_back(s.str());
-      attempt = std::min<std::size_t>(wrap.number_of_vertices(),
-        2 * std::max<std::size_t>(attempt, static_cast<std::size_t>(r.Vertices.rows())));
-      r.Valid = true; // go on
+      return false;
     }
     if (r.Valid)
     {
@@ -1088,7 +1135,13 @@ deform::CageBuilderResult BuildCageInFrame(const Eigen::MatrixX3d& points,
     s << "the wrap with Alpha " << alpha / r.Diagonal << ":" << Describe(r, unit);
     backoff.push_back(s.str());
   }
+  return true;
+}
 
+// The warnings about the result: the back-offs, a target too small, an invalid cage.
+void AddResultWarnings(const std::vector<std::string>& backoff, std::size_t target,
+  double unit, deform::CageBuilderResult& r)
+{
   const Eigen::Index k = r.Vertices.rows();
   if (!backoff.empty())
   {
@@ -1115,7 +1168,51 @@ deform::CageBuilderResult BuildCageInFrame(const Eigen::MatrixX3d& points,
     r.Warnings.push_back("Even the alpha wrap fails the checks (" + Describe(r, unit) +
       "); try a larger Offset or a smaller Alpha.");
   }
-  report(1.0);
+}
+
+deform::CageBuilderResult BuildCageInFrame(const Eigen::MatrixX3d& points,
+  const Eigen::MatrixX3i& triangles, const deform::CageBuilderOptions& options,
+  const std::function<bool(double)>& progress, double unit)
+{
+  deform::CageBuilderResult r;
+  if (!CheckOptions(points, triangles, options, r))
+  {
+    return r;
+  }
+
+  // Size and shape of the input.
+  if (!CheckInputShape(points, triangles, options, r))
+  {
+    return r;
+  }
+  const double offset = options.Offset * r.Diagonal;
+  r.RequiredClearance = options.ClearanceFraction * offset;
+  if (Report(progress, 0.0))
+  {
+    r.Error = "Aborted.";
+    return r;
+  }
+
+  // 1. The wrap's input: the triangles (without degenerate ones) and the loose points.
+  const WrapInput input = MakeWrapInput(points, triangles);
+  // 2. Simplify within the clearance.
+  PointGrid grid;
+  grid.Build(points, 0.25 * r.RequiredClearance);
+  MoveChecker checker;
+  checker.Grid = &grid;
+  checker.Clearance = r.RequiredClearance + grid.RepresentativeRadius();
+  checker.MinArea2 = std::pow(1e-10 * r.Diagonal * r.Diagonal, 2);
+
+  std::vector<std::string> backoff;
+  std::size_t target = 4;
+  const CageJob job{ points, triangles, options, progress, unit, checker };
+  if (!WrapAndSimplify(job, input, offset, target, backoff, r))
+  {
+    return r;
+  }
+
+  AddResultWarnings(backoff, target, unit, r);
+  Report(progress, 1.0);
   return r;
 }
 } // namespace

@@ -8,7 +8,7 @@ set(sources
   InverseDistanceInterpolant.cxx
   GreenCoordinates.cxx
   LatticeDeformation.cxx
-  MeanValueCoordinates.cxx
+  MeanValueCage.cxx
   RadialBasisFunctions.cxx
   Skinning.cxx
   SkinningWeights.cxx
@@ -24,7 +24,7 @@ set(headers
   InverseDistanceInterpolant.h
   GreenCoordinates.h
   LatticeDeformation.h
-  MeanValueCoordinates.h
+  MeanValueCage.h
   RadialBasisFunctions.h
   Skinning.h
   SkinningWeights.h

@@ -406,23 +406,18 @@ std::string RBFInterpolant::CheckCentres(const Eigen::MatrixX3d& centres, double
   return std::string();
 }
 
-std::string RBFInterpolant::Fit(const Eigen::MatrixX3d& centres, const RBFOptions& p,
-  const std::function<void(double)>& progress)
+namespace
 {
-  auto report = [&progress](double f) {
-    if (progress)
-    {
-      progress(f);
-    }
-  };
-  this->Internal.reset(new Internals);
-  Internals& I = *this->Internal;
-  std::string problem = Validate(p);
+// Why Fit cannot fit `centres` with `p`: invalid options, centres it cannot fit, or more
+// centres than the dense fit takes; or "".
+std::string FitProblem(const Eigen::MatrixX3d& centres, const RBFOptions& p)
+{
+  std::string problem = RBFInterpolant::Validate(p);
   if (!problem.empty())
   {
     return problem;
   }
-  problem = CheckCentres(centres, p.DuplicateTolerance);
+  problem = RBFInterpolant::CheckCentres(centres, p.DuplicateTolerance);
   if (!problem.empty())
   {
     return problem;
@@ -439,6 +434,140 @@ std::string RBFInterpolant::Fit(const Eigen::MatrixX3d& centres, const RBFOption
         << "method (it selects the centres it needs), or fewer centres.";
     return msg.str();
   }
+  return std::string();
+}
+
+// The Wendland kernel matrix of the centres plus s lambda I (`sign` s), sparse: the pairs
+// that `grid` finds within the support radius.
+Eigen::SparseMatrix<double> SparseKernelMatrix(
+  const CentreGrid& grid, const Eigen::MatrixX3d& centres, const RBFOptions& p, double sign)
+{
+  const Eigen::Index k = centres.rows();
+  std::vector<Eigen::Triplet<double>> entries;
+  const Wendland kernel{ 1.0 / p.SupportRadius };
+  for (Eigen::Index i = 0; i < k; ++i)
+  {
+    const double x[3] = { centres(i, 0), centres(i, 1), centres(i, 2) };
+    grid.ForNeighbours(x, [&](int j) {
+      const double r = (centres.row(i) - centres.row(j)).norm();
+      const double v = kernel.Phi(r) + (i == j ? sign * p.Smoothing : 0.0);
+      if (v != 0.0)
+      {
+        entries.emplace_back(static_cast<int>(i), j, v);
+      }
+    });
+  }
+  Eigen::SparseMatrix<double> system(k, k);
+  system.setFromTriplets(entries.begin(), entries.end());
+  return system;
+}
+
+// The kernel matrix, then Q^T (Phi + s lambda I) Q in place in `A` (k x k; `sign` s, Q of
+// `qr`, the polynomial block's), its trailing (k - 4)^2 block times s, and `top` =
+// Q1^T (Phi + s lambda I). `separation` gets the smallest squared distance between centres.
+void ProjectKernelMatrix(const Eigen::MatrixX3d& centres, const RBFOptions& p, double sign,
+  const Eigen::HouseholderQR<Eigen::MatrixXd>& qr, Eigen::MatrixXd& A,
+  Eigen::Matrix<double, 4, Eigen::Dynamic>& top, double& separation)
+{
+  const Eigen::Index k = centres.rows();
+  A.resize(k, k);
+  WithKernel(p, [&](auto kernel) {
+    // Whole columns (each entry twice, contiguous, vectorised) rather than one
+    // triangle and a strided transpose.
+    for (Eigen::Index j = 0; j < k; ++j)
+    {
+      const double xj = centres(j, 0), yj = centres(j, 1), zj = centres(j, 2);
+      const double* cx = centres.col(0).data();
+      const double* cy = centres.col(1).data();
+      const double* cz = centres.col(2).data();
+      double* column = A.col(j).data();
+      double nearest = std::numeric_limits<double>::infinity();
+#pragma omp simd reduction(min : nearest)
+      for (Eigen::Index i = 0; i < k; ++i)
+      {
+        const double dx = cx[i] - xj, dy = cy[i] - yj, dz = cz[i] - zj;
+        const double r2 = dx * dx + dy * dy + dz * dz;
+        column[i] = kernel.Phi(std::sqrt(r2));
+        nearest = std::min(nearest, i == j ? std::numeric_limits<double>::infinity() : r2);
+      }
+      separation = std::min(separation, nearest);
+    }
+    return 0;
+  });
+  A.diagonal().array() += sign * p.Smoothing;
+  // Q = H0 H1 H2 H3 = I - V T V^T (the compact WY form of the 4 reflections), so
+  // Q^T A Q is A minus two rank-4 products: three passes over A at GEMM speed.
+  Eigen::MatrixXd V = Eigen::MatrixXd::Zero(k, 4);
+  Eigen::Matrix4d T = Eigen::Matrix4d::Zero();
+  for (int c = 0; c < 4; ++c)
+  {
+    V(c, c) = 1.0;
+    V.col(c).tail(k - c - 1) = qr.matrixQR().col(c).tail(k - c - 1);
+    const double tau = qr.hCoeffs()[c];
+    T(c, c) = tau;
+    if (c > 0)
+    {
+      const Eigen::VectorXd w = V.leftCols(c).transpose() * V.col(c);
+      T.col(c).head(c) = -tau * (T.topLeftCorner(c, c) * w);
+    }
+  }
+  const Eigen::MatrixXd Y = V.transpose() * A;      // V^T A (4 x k)
+  const Eigen::MatrixXd TY = T.transpose() * Y;     // Q^T A = A - V TY
+  top = A.topRows(4) - V.topRows(4) * TY;           // Q1^T A
+  const Eigen::MatrixXd M = Y.transpose() - V * (TY * V); // (Q^T A) V (k x 4)
+  A.noalias() -= V * TY;
+  A.noalias() -= M * (T * V.transpose());
+  if (sign < 0 && k > 4)
+  {
+    A.bottomRightCorner(k - 4, k - 4) *= -1.0;
+  }
+}
+
+// The Cholesky factor of the trailing (k - 4)^2 block of the projected `A` (k x k, k > 4),
+// in place, where it can succeed. False if it was not tried (`kernel` r^3 on centres
+// clustered at `separation`, squared, for their extent `diagonal`), failed, or is noise:
+// then A must be projected again.
+bool TryCholesky(Eigen::MatrixXd& A, RBFKernel kernel, double separation, double diagonal)
+{
+  const Eigen::Index k = A.rows();
+  const Eigen::Index m = k - 4;
+  // It fails where the conditioning, about (extent / separation)^3 for r^3, reaches
+  // 1 / (k eps): then r^3 does not try it (a failure costs most of a factorisation).
+  // Measured on mesh boundary nodes (Testing/Benchmarks/morph_benchmark.py), with a
+  // margin of 4 on the separation.
+  const double largest = A.bottomRightCorner(m, m).diagonal().cwiseAbs().maxCoeff();
+  const double clustered =
+    0.25 * std::cbrt(static_cast<double>(k) * std::numeric_limits<double>::epsilon());
+  const bool hopeless =
+    kernel == RBFKernel::Triharmonic && std::sqrt(separation) < clustered * diagonal;
+  bool factored = !hopeless && CholeskyInPlace(A.data() + 4 * k + 4, m, k);
+  if (factored)
+  {
+    // A factor that only just exists (condition beyond 1e16) is noise.
+    const double smallest = A.bottomRightCorner(m, m).diagonal().minCoeff();
+    factored = smallest * smallest > 1e-16 * largest;
+  }
+  return factored;
+}
+} // namespace
+
+std::string RBFInterpolant::Fit(const Eigen::MatrixX3d& centres, const RBFOptions& p,
+  const std::function<void(double)>& progress)
+{
+  auto report = [&progress](double f) {
+    if (progress)
+    {
+      progress(f);
+    }
+  };
+  this->Internal.reset(new Internals);
+  Internals& I = *this->Internal;
+  const std::string problem = FitProblem(centres, p);
+  if (!problem.empty())
+  {
+    return problem;
+  }
+  const Eigen::Index k = centres.rows();
   const Eigen::RowVector3d lo = centres.colwise().minCoeff();
   const Eigen::RowVector3d hi = centres.colwise().maxCoeff();
   const double diagonal = (hi - lo).stableNorm();
@@ -457,22 +586,7 @@ std::string RBFInterpolant::Fit(const Eigen::MatrixX3d& centres, const RBFOption
   if (I.IsSparse())
   {
     I.Grid.Build(centres, p.SupportRadius);
-    std::vector<Eigen::Triplet<double>> entries;
-    const Wendland kernel{ 1.0 / p.SupportRadius };
-    for (Eigen::Index i = 0; i < k; ++i)
-    {
-      const double x[3] = { centres(i, 0), centres(i, 1), centres(i, 2) };
-      I.Grid.ForNeighbours(x, [&](int j) {
-        const double r = (centres.row(i) - centres.row(j)).norm();
-        const double v = kernel.Phi(r) + (i == j ? sign * p.Smoothing : 0.0);
-        if (v != 0.0)
-        {
-          entries.emplace_back(static_cast<int>(i), j, v);
-        }
-      });
-    }
-    Eigen::SparseMatrix<double> system(k, k);
-    system.setFromTriplets(entries.begin(), entries.end());
+    const Eigen::SparseMatrix<double> system = SparseKernelMatrix(I.Grid, centres, p, sign);
     report(0.3);
     I.Sparse.compute(system);
     report(0.9);
@@ -503,84 +617,17 @@ std::string RBFInterpolant::Fit(const Eigen::MatrixX3d& centres, const RBFOption
     // (Bunch-Kaufman, dsytrf), as robust as the LU of the whole saddle system that other
     // implementations use (scipy), at 0.7 of its time (1.4 times Cholesky's).
     double separation = std::numeric_limits<double>::infinity(); // smallest squared distance
-    auto project = [&]() {
-      I.A.resize(k, k);
-      WithKernel(p, [&](auto kernel) {
-        // Whole columns (each entry twice, contiguous, vectorised) rather than one
-        // triangle and a strided transpose.
-        for (Eigen::Index j = 0; j < k; ++j)
-        {
-          const double xj = centres(j, 0), yj = centres(j, 1), zj = centres(j, 2);
-          const double* cx = centres.col(0).data();
-          const double* cy = centres.col(1).data();
-          const double* cz = centres.col(2).data();
-          double* column = I.A.col(j).data();
-          double nearest = std::numeric_limits<double>::infinity();
-#pragma omp simd reduction(min : nearest)
-          for (Eigen::Index i = 0; i < k; ++i)
-          {
-            const double dx = cx[i] - xj, dy = cy[i] - yj, dz = cz[i] - zj;
-            const double r2 = dx * dx + dy * dy + dz * dz;
-            column[i] = kernel.Phi(std::sqrt(r2));
-            nearest = std::min(nearest, i == j ? std::numeric_limits<double>::infinity() : r2);
-          }
-          separation = std::min(separation, nearest);
-        }
-        return 0;
-      });
-      I.A.diagonal().array() += sign * p.Smoothing;
-      // Q = H0 H1 H2 H3 = I - V T V^T (the compact WY form of the 4 reflections), so
-      // Q^T A Q is A minus two rank-4 products: three passes over A at GEMM speed.
-      Eigen::MatrixXd V = Eigen::MatrixXd::Zero(k, 4);
-      Eigen::Matrix4d T = Eigen::Matrix4d::Zero();
-      for (int c = 0; c < 4; ++c)
-      {
-        V(c, c) = 1.0;
-        V.col(c).tail(k - c - 1) = I.QR.matrixQR().col(c).tail(k - c - 1);
-        const double tau = I.QR.hCoeffs()[c];
-        T(c, c) = tau;
-        if (c > 0)
-        {
-          const Eigen::VectorXd w = V.leftCols(c).transpose() * V.col(c);
-          T.col(c).head(c) = -tau * (T.topLeftCorner(c, c) * w);
-        }
-      }
-      const Eigen::MatrixXd Y = V.transpose() * I.A;      // V^T A (4 x k)
-      const Eigen::MatrixXd TY = T.transpose() * Y;       // Q^T A = A - V TY
-      I.Top = I.A.topRows(4) - V.topRows(4) * TY;         // Q1^T A
-      const Eigen::MatrixXd M = Y.transpose() - V * (TY * V); // (Q^T A) V (k x 4)
-      I.A.noalias() -= V * TY;
-      I.A.noalias() -= M * (T * V.transpose());
-      if (sign < 0 && k > 4)
-      {
-        I.A.bottomRightCorner(k - 4, k - 4) *= -1.0;
-      }
-    };
-    project();
+    ProjectKernelMatrix(centres, p, sign, I.QR, I.A, I.Top, separation);
     report(0.3);
     if (k > 4)
     {
       const Eigen::Index m = k - 4;
       // Cholesky when it can succeed (1.4 times faster); else, or when it fails (the
-      // matrix made again), Bunch-Kaufman. It fails where the conditioning, about
-      // (extent / separation)^3 for r^3, reaches 1 / (k eps): then r^3 does not try it
-      // (a failure costs most of a factorisation). Measured on mesh boundary nodes
-      // (Testing/Benchmarks/morph_benchmark.py), with a margin of 4 on the separation.
-      const double largest = I.A.bottomRightCorner(m, m).diagonal().cwiseAbs().maxCoeff();
-      const double clustered =
-        0.25 * std::cbrt(static_cast<double>(k) * std::numeric_limits<double>::epsilon());
-      const bool hopeless =
-        p.Kernel == RBFKernel::Triharmonic && std::sqrt(separation) < clustered * diagonal;
-      bool factored = !hopeless && CholeskyInPlace(I.A.data() + 4 * k + 4, m, k);
-      if (factored)
-      {
-        // A factor that only just exists (condition beyond 1e16) is noise.
-        const double smallest = I.A.bottomRightCorner(m, m).diagonal().minCoeff();
-        factored = smallest * smallest > 1e-16 * largest;
-      }
+      // matrix made again), Bunch-Kaufman.
+      bool factored = TryCholesky(I.A, p.Kernel, separation, diagonal);
       if (!factored)
       {
-        project();
+        ProjectKernelMatrix(centres, p, sign, I.QR, I.A, I.Top, separation);
         I.Pivots.resize(static_cast<std::size_t>(m));
         factored = IndefiniteInPlace(I.A.data() + 4 * k + 4, m, k, I.Pivots.data());
       }

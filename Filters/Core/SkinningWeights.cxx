@@ -257,11 +257,13 @@ BoundedProblem ExplicitProblem(const SpMat& a, const Eigen::VectorXd& q)
 }
 } // namespace
 
-std::string SolveSkinningWeights(const Eigen::MatrixX3d& nodes, const Eigen::MatrixX4i& tets,
-  const std::vector<int>& constrained, const Eigen::MatrixXd& values,
-  const SkinningWeightOptions& options, Eigen::MatrixXd& weights, SkinningWeightReport& report)
+namespace
 {
-  report = SkinningWeightReport();
+// The checks of the arguments alone (sizes, options, indices): "" or the message.
+std::string CheckArguments(const Eigen::MatrixX3d& nodes, const Eigen::MatrixX4i& tets,
+  const std::vector<int>& constrained, const Eigen::MatrixXd& values,
+  const SkinningWeightOptions& options)
+{
   const int numNodes = static_cast<int>(nodes.rows());
   const int m = static_cast<int>(values.cols());
   std::ostringstream msg;
@@ -283,8 +285,13 @@ std::string SolveSkinningWeights(const Eigen::MatrixX3d& nodes, const Eigen::Mat
   {
     return "a tetrahedron refers to a node that does not exist";
   }
-  std::vector<char> used(numNodes, 0);
-  std::vector<int> parent(numNodes);
+  return std::string();
+}
+
+// The nodes that tetrahedra use (`used`) and the connected parts they form (`parent`, a
+// union-find forest over all nodes; both sized to the number of nodes).
+void ConnectNodes(const Eigen::MatrixX4i& tets, std::vector<char>& used, std::vector<int>& parent)
+{
   std::iota(parent.begin(), parent.end(), 0);
   for (Eigen::Index t = 0; t < tets.rows(); ++t)
   {
@@ -295,7 +302,15 @@ std::string SolveSkinningWeights(const Eigen::MatrixX3d& nodes, const Eigen::Mat
       parent[FindRoot(parent, tets(t, c))] = r0;
     }
   }
-  std::vector<int> constrainedSlot(numNodes, -1);
+}
+
+// The row of the prescribed values of every constrained node (`constrainedSlot`, -1 for the
+// others): "" or why a constrained node is invalid.
+std::string AssignConstrainedSlots(const std::vector<int>& constrained,
+  const std::vector<char>& used, std::vector<int>& constrainedSlot)
+{
+  const int numNodes = static_cast<int>(used.size());
+  std::ostringstream msg;
   for (std::size_t i = 0; i < constrained.size(); ++i)
   {
     const int c = constrained[i];
@@ -316,28 +331,369 @@ std::string SolveSkinningWeights(const Eigen::MatrixX3d& nodes, const Eigen::Mat
     }
     constrainedSlot[c] = static_cast<int>(i);
   }
-  // Every connected part needs a constrained node, otherwise its weights are undetermined.
+  return std::string();
+}
+
+// Every connected part needs a constrained node, otherwise its weights are undetermined:
+// "" or the message that names the first part without one.
+std::string CheckEveryPartConstrained(const Eigen::MatrixX3d& nodes,
+  const std::vector<int>& constrained, const std::vector<char>& used, std::vector<int>& parent)
+{
+  const int numNodes = static_cast<int>(nodes.rows());
+  std::ostringstream msg;
+  std::vector<char> touched(numNodes, 0);
+  for (int c : constrained)
   {
-    std::vector<char> touched(numNodes, 0);
-    for (int c : constrained)
+    touched[FindRoot(parent, c)] = 1;
+  }
+  for (int i = 0; i < numNodes; ++i)
+  {
+    if (used[i] && !touched[FindRoot(parent, i)])
     {
-      touched[FindRoot(parent, c)] = 1;
-    }
-    for (int i = 0; i < numNodes; ++i)
-    {
-      if (used[i] && !touched[FindRoot(parent, i)])
+      int size = 0;
+      const int root = FindRoot(parent, i);
+      for (int k = 0; k < numNodes; ++k)
       {
-        int size = 0;
-        const int root = FindRoot(parent, i);
-        for (int k = 0; k < numNodes; ++k)
+        size += used[k] && FindRoot(parent, k) == root;
+      }
+      msg << "a connected part of the domain (" << size << " nodes, one at ("
+          << nodes.row(i) << ")) holds no handle, so its weights are undetermined";
+      return msg.str();
+    }
+  }
+  return std::string();
+}
+
+// Where each node goes in the reduced systems: constrained nodes read their row of the
+// prescribed values, free nodes (used and not constrained) are the unknowns.
+struct NodeSlots
+{
+  std::vector<int> Constrained; // node -> row of the prescribed values, or -1
+  std::vector<int> Free;        // node -> index among the free nodes, or -1
+  std::vector<int> FreeNodes;   // index among the free nodes -> node
+};
+
+// Harmonic weights, K_II w_I = -K_IC w_C: one factorisation, m right-hand sides. Fills the
+// free rows of `full` and the report's residuals; "" or the message.
+std::string SolveHarmonic(const SpMat& k, const Eigen::MatrixXd& values, const NodeSlots& slots,
+  Eigen::MatrixXd& full, SkinningWeightReport& report)
+{
+  const int m = static_cast<int>(values.cols());
+  const int numFree = static_cast<int>(slots.FreeNodes.size());
+  const std::vector<int>& freeSlot = slots.Free;
+  const std::vector<int>& constrainedSlot = slots.Constrained;
+  const std::vector<int>& freeNodes = slots.FreeNodes;
+  std::vector<Eigen::Triplet<double>> entries;
+  entries.reserve(static_cast<std::size_t>(k.nonZeros()));
+  Eigen::MatrixXd rhs = Eigen::MatrixXd::Zero(numFree, m);
+  for (int c = 0; c < k.outerSize(); ++c)
+  {
+    for (SpMat::InnerIterator it(k, c); it; ++it)
+    {
+      const int r = freeSlot[it.row()];
+      if (r < 0)
+      {
+        continue;
+      }
+      if (freeSlot[c] >= 0)
+      {
+        if (r >= freeSlot[c])
         {
-          size += used[k] && FindRoot(parent, k) == root;
+          entries.emplace_back(r, freeSlot[c], it.value());
         }
-        msg << "a connected part of the domain (" << size << " nodes, one at ("
-            << nodes.row(i) << ")) holds no handle, so its weights are undetermined";
-        return msg.str();
+      }
+      else if (constrainedSlot[c] >= 0)
+      {
+        rhs.row(r) -= it.value() * values.row(constrainedSlot[c]);
       }
     }
+  }
+  SpMat kII(numFree, numFree);
+  kII.setFromTriplets(entries.begin(), entries.end());
+  Solver solver(kII);
+  ++report.Factorizations;
+  if (solver.info() != Eigen::Success)
+  {
+    return "the stiffness matrix could not be factorised (is the mesh degenerate?)";
+  }
+  const Eigen::MatrixXd x = solver.solve(rhs);
+  if (solver.info() != Eigen::Success || !x.allFinite())
+  {
+    return "the linear solve for the weights failed";
+  }
+  for (int f = 0; f < numFree; ++f)
+  {
+    full.row(freeNodes[f]) = x.row(f);
+  }
+  double diagScale = 0.0;
+  for (int f = 0; f < numFree; ++f)
+  {
+    diagScale = std::max(diagScale, kII.coeff(f, f));
+  }
+  const Eigen::MatrixXd residual = k * full;
+  for (int j = 0; j < m; ++j)
+  {
+    double worst = 0.0;
+    for (int f = 0; f < numFree; ++f)
+    {
+      worst = std::max(worst, std::abs(residual(freeNodes[f], j)));
+    }
+    report.Residual[j] = worst / (diagScale > 0.0 ? diagScale : 1.0);
+    report.Iterations[j] = 1;
+  }
+  return std::string();
+}
+
+// The free-free block a_II of a (aII: numFree x numFree, empty) and the linear terms
+// q = a_IC w_C of every handle (q: numFree x m, zero).
+void FreeBlock(const SpMat& a, const Eigen::MatrixXd& values, const NodeSlots& slots, SpMat& aII,
+  Eigen::MatrixXd& q)
+{
+  const std::vector<int>& freeSlot = slots.Free;
+  const std::vector<int>& constrainedSlot = slots.Constrained;
+  std::vector<Eigen::Triplet<double>> entries;
+  entries.reserve(static_cast<std::size_t>(a.nonZeros()));
+  for (int c = 0; c < a.outerSize(); ++c)
+  {
+    for (SpMat::InnerIterator it(a, c); it; ++it)
+    {
+      const int r = freeSlot[it.row()];
+      if (r < 0)
+      {
+        continue;
+      }
+      if (freeSlot[c] >= 0)
+      {
+        entries.emplace_back(r, freeSlot[c], it.value());
+      }
+      else if (constrainedSlot[c] >= 0)
+      {
+        q.row(r) += it.value() * values.row(constrainedSlot[c]);
+      }
+    }
+  }
+  aII.setFromTriplets(entries.begin(), entries.end());
+}
+
+// The bounded problem of every handle by the active set (SolveBounded), handles in
+// parallel on plain std::threads, from the unconstrained solution in the free rows of
+// `full` (overwritten with the solution): "", "aborted" or the message of the first handle
+// that failed.
+std::string SolveBoundedHandles(const SpMat& aII, const Eigen::MatrixXd& q, double diagScale,
+  const std::vector<int>& freeNodes, const SkinningWeightOptions& options,
+  const std::atomic<bool>& abort, const std::function<bool(double)>& progress,
+  Eigen::MatrixXd& full, SkinningWeightReport& report)
+{
+  const int m = static_cast<int>(q.cols());
+  const int numFree = static_cast<int>(freeNodes.size());
+  int numThreads = options.Threads > 0 ? options.Threads
+                                       : static_cast<int>(std::thread::hardware_concurrency());
+  numThreads = std::clamp(numThreads, 1, m);
+  std::atomic<int> next(0), done(0);
+  std::vector<HandleResult> results(m);
+  auto work = [&]()
+  {
+    for (int j = next++; j < m; j = next++)
+    {
+      try
+      {
+        // Handle j's problem over the free nodes, its prescribed values in q.
+        const Eigen::VectorXd qj = q.col(j);
+        BoundedProblem p = ExplicitProblem(aII, qj);
+        p.DiagScale = diagScale;
+        Eigen::VectorXd x(numFree);
+        for (int f = 0; f < numFree; ++f)
+        {
+          x[f] = full(freeNodes[f], j);
+        }
+        results[j] = SolveBounded(p, options, abort, x);
+        for (int f = 0; f < numFree; ++f)
+        {
+          full(freeNodes[f], j) = x[f];
+        }
+      }
+      catch (const std::exception& e)
+      {
+        results[j].Error = e.what();
+      }
+      ++done;
+    }
+  };
+  // With a progress callback the calling thread only reports (and forwards aborts),
+  // with one worker or several; otherwise it is one of the workers.
+  const bool poll = static_cast<bool>(options.Progress);
+  std::vector<std::thread> threads;
+  for (int t = poll ? 0 : 1; t < numThreads; ++t)
+  {
+    threads.emplace_back(work);
+  }
+  if (poll)
+  {
+    while (done.load() < m)
+    {
+      progress(0.3 + 0.65 * done.load() / m);
+      std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    }
+  }
+  else
+  {
+    work();
+  }
+  for (auto& t : threads)
+  {
+    t.join();
+  }
+  if (abort.load())
+  {
+    return "aborted"; // asked to stop, even if the last handles finished meanwhile
+  }
+  for (int j = 0; j < m; ++j)
+  {
+    if (!results[j].Error.empty())
+    {
+      return abort.load() ? std::string("aborted")
+                          : "handle " + std::to_string(j) + ": " + results[j].Error;
+    }
+    report.Iterations[j] = results[j].Iterations;
+    report.ViolatedBounds[j] = results[j].Violated;
+    report.Residual[j] = results[j].Residual;
+    report.Converged[j] = results[j].Converged;
+    report.Factorizations += results[j].Factorizations;
+  }
+  return std::string();
+}
+
+// Biharmonic and bounded biharmonic weights on the free nodes (there are some): the
+// unconstrained solution of every handle, then for the bounded weights the active set of
+// every handle. Fills the free rows of `full` and the report; "", "aborted" or the message.
+std::string SolveBiharmonic(const SpMat& k, const Eigen::VectorXd& mass,
+  const Eigen::MatrixXd& values, const NodeSlots& slots, const SkinningWeightOptions& options,
+  const std::atomic<bool>& abort, const std::function<bool(double)>& progress,
+  Eigen::MatrixXd& full, SkinningWeightReport& report)
+{
+  const int m = static_cast<int>(values.cols());
+  const int numFree = static_cast<int>(slots.FreeNodes.size());
+  const std::vector<int>& freeNodes = slots.FreeNodes;
+  // The Laplacian energy's matrix Q = K M^-1 K (lumped M), its free-free block a_II and
+  // the linear terms q = a_IC w_C of every handle.
+  const Eigen::VectorXd inverseMass =
+    mass.unaryExpr([](double v) { return v > 0.0 ? 1.0 / v : 0.0; });
+  const SpMat a = (k * inverseMass.asDiagonal() * k).pruned();
+  SpMat aII(numFree, numFree);
+  Eigen::MatrixXd q = Eigen::MatrixXd::Zero(numFree, m);
+  FreeBlock(a, values, slots, aII, q);
+  double diagScale = 0.0;
+  for (int f = 0; f < numFree; ++f)
+  {
+    diagScale = std::max(diagScale, aII.coeff(f, f));
+  }
+  if (!(diagScale > 0.0))
+  {
+    diagScale = 1.0;
+  }
+  // The unconstrained solution of every handle: one factorisation, m right-hand sides.
+  {
+    Solver solver(aII);
+    ++report.Factorizations;
+    if (solver.info() != Eigen::Success)
+    {
+      return "the biharmonic system could not be factorised (is the mesh degenerate?)";
+    }
+    const Eigen::MatrixXd x = solver.solve(Eigen::MatrixXd(-q));
+    if (solver.info() != Eigen::Success || !x.allFinite())
+    {
+      return "the linear solve for the weights failed";
+    }
+    for (int f = 0; f < numFree; ++f)
+    {
+      full.row(freeNodes[f]) = x.row(f);
+    }
+  }
+  if (!progress(0.3))
+  {
+    return "aborted";
+  }
+  auto gradient = [&](const Eigen::VectorXd& w)
+  {
+    const Eigen::VectorXd g = a * w;
+    Eigen::VectorXd gf(numFree);
+    for (int f = 0; f < numFree; ++f)
+    {
+      gf[f] = g[freeNodes[f]];
+    }
+    return gf;
+  };
+  if (options.Method == SkinningWeightMethod::Biharmonic)
+  {
+    for (int j = 0; j < m; ++j)
+    {
+      report.Residual[j] = gradient(full.col(j)).cwiseAbs().maxCoeff() / diagScale;
+      report.Iterations[j] = 1;
+    }
+    return std::string();
+  }
+  return SolveBoundedHandles(
+    aII, q, diagScale, freeNodes, options, abort, progress, full, report);
+}
+
+// Partition of unity: the largest |row sum - 1| of the used rows into the report and, for
+// the bounded weights, every used row clamped to [0, 1] and divided by its sum.
+void NormalizeWeights(const std::vector<char>& used, SkinningWeightMethod method,
+  Eigen::MatrixXd& weights, SkinningWeightReport& report)
+{
+  const int numNodes = static_cast<int>(used.size());
+  const int m = static_cast<int>(weights.cols());
+  for (int i = 0; i < numNodes; ++i)
+  {
+    if (!used[i])
+    {
+      continue;
+    }
+    report.PartitionError = std::max(report.PartitionError, std::abs(weights.row(i).sum() - 1.0));
+    if (method == SkinningWeightMethod::BoundedBiharmonic)
+    {
+      auto row = weights.row(i);
+      row = row.cwiseMax(0.0).cwiseMin(1.0);
+      const double sum = row.sum();
+      if (sum > 0.0)
+      {
+        row /= sum;
+      }
+      else
+      {
+        row.setConstant(1.0 / m);
+      }
+    }
+  }
+}
+} // namespace
+
+std::string SolveSkinningWeights(const Eigen::MatrixX3d& nodes, const Eigen::MatrixX4i& tets,
+  const std::vector<int>& constrained, const Eigen::MatrixXd& values,
+  const SkinningWeightOptions& options, Eigen::MatrixXd& weights, SkinningWeightReport& report)
+{
+  report = SkinningWeightReport();
+  const int numNodes = static_cast<int>(nodes.rows());
+  const int m = static_cast<int>(values.cols());
+  std::string error = CheckArguments(nodes, tets, constrained, values, options);
+  if (!error.empty())
+  {
+    return error;
+  }
+  std::vector<char> used(numNodes, 0);
+  std::vector<int> parent(numNodes);
+  ConnectNodes(tets, used, parent);
+  NodeSlots slots;
+  slots.Constrained.assign(numNodes, -1);
+  error = AssignConstrainedSlots(constrained, used, slots.Constrained);
+  if (!error.empty())
+  {
+    return error;
+  }
+  error = CheckEveryPartConstrained(nodes, constrained, used, parent);
+  if (!error.empty())
+  {
+    return error;
   }
   std::atomic<bool> abort(false);
   auto progress = [&](double f)
@@ -356,17 +712,16 @@ std::string SolveSkinningWeights(const Eigen::MatrixX3d& nodes, const Eigen::Mat
     return "aborted";
   }
   // Free nodes: used and not constrained.
-  std::vector<int> freeSlot(numNodes, -1);
-  std::vector<int> freeNodes;
+  slots.Free.assign(numNodes, -1);
   for (int i = 0; i < numNodes; ++i)
   {
-    if (used[i] && constrainedSlot[i] < 0)
+    if (used[i] && slots.Constrained[i] < 0)
     {
-      freeSlot[i] = static_cast<int>(freeNodes.size());
-      freeNodes.push_back(i);
+      slots.Free[i] = static_cast<int>(slots.FreeNodes.size());
+      slots.FreeNodes.push_back(i);
     }
   }
-  const int numFree = static_cast<int>(freeNodes.size());
+  const int numFree = static_cast<int>(slots.FreeNodes.size());
   report.Iterations.assign(m, 0);
   report.ViolatedBounds.assign(m, 0);
   report.Residual.assign(m, 0.0);
@@ -384,251 +739,24 @@ std::string SolveSkinningWeights(const Eigen::MatrixX3d& nodes, const Eigen::Mat
     // K_II w_I = -K_IC w_C: one factorisation, m right-hand sides.
     if (numFree > 0)
     {
-      std::vector<Eigen::Triplet<double>> entries;
-      entries.reserve(static_cast<std::size_t>(k.nonZeros()));
-      Eigen::MatrixXd rhs = Eigen::MatrixXd::Zero(numFree, m);
-      for (int c = 0; c < k.outerSize(); ++c)
+      error = SolveHarmonic(k, values, slots, full, report);
+      if (!error.empty())
       {
-        for (SpMat::InnerIterator it(k, c); it; ++it)
-        {
-          const int r = freeSlot[it.row()];
-          if (r < 0)
-          {
-            continue;
-          }
-          if (freeSlot[c] >= 0)
-          {
-            if (r >= freeSlot[c])
-            {
-              entries.emplace_back(r, freeSlot[c], it.value());
-            }
-          }
-          else if (constrainedSlot[c] >= 0)
-          {
-            rhs.row(r) -= it.value() * values.row(constrainedSlot[c]);
-          }
-        }
-      }
-      SpMat kII(numFree, numFree);
-      kII.setFromTriplets(entries.begin(), entries.end());
-      Solver solver(kII);
-      ++report.Factorizations;
-      if (solver.info() != Eigen::Success)
-      {
-        return "the stiffness matrix could not be factorised (is the mesh degenerate?)";
-      }
-      const Eigen::MatrixXd x = solver.solve(rhs);
-      if (solver.info() != Eigen::Success || !x.allFinite())
-      {
-        return "the linear solve for the weights failed";
-      }
-      for (int f = 0; f < numFree; ++f)
-      {
-        full.row(freeNodes[f]) = x.row(f);
-      }
-      double diagScale = 0.0;
-      for (int f = 0; f < numFree; ++f)
-      {
-        diagScale = std::max(diagScale, kII.coeff(f, f));
-      }
-      const Eigen::MatrixXd residual = k * full;
-      for (int j = 0; j < m; ++j)
-      {
-        double worst = 0.0;
-        for (int f = 0; f < numFree; ++f)
-        {
-          worst = std::max(worst, std::abs(residual(freeNodes[f], j)));
-        }
-        report.Residual[j] = worst / (diagScale > 0.0 ? diagScale : 1.0);
-        report.Iterations[j] = 1;
+        return error;
       }
     }
   }
   else if (numFree > 0)
   {
-    // The Laplacian energy's matrix Q = K M^-1 K (lumped M), its free-free block a_II and
-    // the linear terms q = a_IC w_C of every handle.
-    const Eigen::VectorXd inverseMass =
-      mass.unaryExpr([](double v) { return v > 0.0 ? 1.0 / v : 0.0; });
-    const SpMat a = (k * inverseMass.asDiagonal() * k).pruned();
-    SpMat aII(numFree, numFree);
-    Eigen::MatrixXd q = Eigen::MatrixXd::Zero(numFree, m);
+    error = SolveBiharmonic(k, mass, values, slots, options, abort, progress, full, report);
+    if (!error.empty())
     {
-      std::vector<Eigen::Triplet<double>> entries;
-      entries.reserve(static_cast<std::size_t>(a.nonZeros()));
-      for (int c = 0; c < a.outerSize(); ++c)
-      {
-        for (SpMat::InnerIterator it(a, c); it; ++it)
-        {
-          const int r = freeSlot[it.row()];
-          if (r < 0)
-          {
-            continue;
-          }
-          if (freeSlot[c] >= 0)
-          {
-            entries.emplace_back(r, freeSlot[c], it.value());
-          }
-          else if (constrainedSlot[c] >= 0)
-          {
-            q.row(r) += it.value() * values.row(constrainedSlot[c]);
-          }
-        }
-      }
-      aII.setFromTriplets(entries.begin(), entries.end());
-    }
-    double diagScale = 0.0;
-    for (int f = 0; f < numFree; ++f)
-    {
-      diagScale = std::max(diagScale, aII.coeff(f, f));
-    }
-    if (!(diagScale > 0.0))
-    {
-      diagScale = 1.0;
-    }
-    // The unconstrained solution of every handle: one factorisation, m right-hand sides.
-    {
-      Solver solver(aII);
-      ++report.Factorizations;
-      if (solver.info() != Eigen::Success)
-      {
-        return "the biharmonic system could not be factorised (is the mesh degenerate?)";
-      }
-      const Eigen::MatrixXd x = solver.solve(Eigen::MatrixXd(-q));
-      if (solver.info() != Eigen::Success || !x.allFinite())
-      {
-        return "the linear solve for the weights failed";
-      }
-      for (int f = 0; f < numFree; ++f)
-      {
-        full.row(freeNodes[f]) = x.row(f);
-      }
-    }
-    if (!progress(0.3))
-    {
-      return "aborted";
-    }
-    auto gradient = [&](const Eigen::VectorXd& w)
-    {
-      const Eigen::VectorXd g = a * w;
-      Eigen::VectorXd gf(numFree);
-      for (int f = 0; f < numFree; ++f)
-      {
-        gf[f] = g[freeNodes[f]];
-      }
-      return gf;
-    };
-    if (options.Method == SkinningWeightMethod::Biharmonic)
-    {
-      for (int j = 0; j < m; ++j)
-      {
-        report.Residual[j] = gradient(full.col(j)).cwiseAbs().maxCoeff() / diagScale;
-        report.Iterations[j] = 1;
-      }
-    }
-    else
-    {
-      int numThreads = options.Threads > 0 ? options.Threads
-                                           : static_cast<int>(std::thread::hardware_concurrency());
-      numThreads = std::clamp(numThreads, 1, m);
-      std::atomic<int> next(0), done(0);
-      std::vector<HandleResult> results(m);
-      auto work = [&]()
-      {
-        for (int j = next++; j < m; j = next++)
-        {
-          try
-          {
-            // Handle j's problem over the free nodes, its prescribed values in q.
-            const Eigen::VectorXd qj = q.col(j);
-            BoundedProblem p = ExplicitProblem(aII, qj);
-            p.DiagScale = diagScale;
-            Eigen::VectorXd x(numFree);
-            for (int f = 0; f < numFree; ++f)
-            {
-              x[f] = full(freeNodes[f], j);
-            }
-            results[j] = SolveBounded(p, options, abort, x);
-            for (int f = 0; f < numFree; ++f)
-            {
-              full(freeNodes[f], j) = x[f];
-            }
-          }
-          catch (const std::exception& e)
-          {
-            results[j].Error = e.what();
-          }
-          ++done;
-        }
-      };
-      // With a progress callback the calling thread only reports (and forwards aborts),
-      // with one worker or several; otherwise it is one of the workers.
-      const bool poll = static_cast<bool>(options.Progress);
-      std::vector<std::thread> threads;
-      for (int t = poll ? 0 : 1; t < numThreads; ++t)
-      {
-        threads.emplace_back(work);
-      }
-      if (poll)
-      {
-        while (done.load() < m)
-        {
-          progress(0.3 + 0.65 * done.load() / m);
-          std::this_thread::sleep_for(std::chrono::milliseconds(20));
-        }
-      }
-      else
-      {
-        work();
-      }
-      for (auto& t : threads)
-      {
-        t.join();
-      }
-      if (abort.load())
-      {
-        return "aborted"; // asked to stop, even if the last handles finished meanwhile
-      }
-      for (int j = 0; j < m; ++j)
-      {
-        if (!results[j].Error.empty())
-        {
-          return abort.load() ? std::string("aborted")
-                              : "handle " + std::to_string(j) + ": " + results[j].Error;
-        }
-        report.Iterations[j] = results[j].Iterations;
-        report.ViolatedBounds[j] = results[j].Violated;
-        report.Residual[j] = results[j].Residual;
-        report.Converged[j] = results[j].Converged;
-        report.Factorizations += results[j].Factorizations;
-      }
+      return error;
     }
   }
 
   weights = std::move(full);
-  // Partition of unity.
-  for (int i = 0; i < numNodes; ++i)
-  {
-    if (!used[i])
-    {
-      continue;
-    }
-    report.PartitionError = std::max(report.PartitionError, std::abs(weights.row(i).sum() - 1.0));
-    if (options.Method == SkinningWeightMethod::BoundedBiharmonic)
-    {
-      auto row = weights.row(i);
-      row = row.cwiseMax(0.0).cwiseMin(1.0);
-      const double sum = row.sum();
-      if (sum > 0.0)
-      {
-        row /= sum;
-      }
-      else
-      {
-        row.setConstant(1.0 / m);
-      }
-    }
-  }
+  NormalizeWeights(used, options.Method, weights, report);
   progress(1.0);
   return std::string();
 }

@@ -135,6 +135,195 @@ void ComputeTangents(const WireReference& wires, const Eigen::MatrixX3d& points,
     }
   }
 }
+
+// Whether there are wires and one positive, finite dropoff radius per wire: "" or what is wrong.
+std::string CheckWires(
+  const std::vector<std::vector<Eigen::Index>>& polylines, const std::vector<double>& radii)
+{
+  if (polylines.empty())
+  {
+    return "there are no wires: the reference curves need at least one polyline.";
+  }
+  if (radii.size() != polylines.size())
+  {
+    return "internal: one dropoff radius per wire is needed.";
+  }
+  for (std::size_t w = 0; w < radii.size(); ++w)
+  {
+    if (!(radii[w] > 0.0) || !std::isfinite(radii[w]))
+    {
+      std::ostringstream msg;
+      msg << "wire " << w << " has the dropoff radius " << radii[w]
+          << "; the radius must be positive and finite.";
+      return msg.str();
+    }
+  }
+  return std::string();
+}
+
+// The segments of each wire into `wires` (SegmentWire, SegmentPoints, WireSegments,
+// WireClosed), the zero-length ones dropped and counted in `dropped`: "" or what is wrong.
+std::string CollectSegments(WireReference& wires, const Eigen::MatrixX3d& points,
+  const std::vector<std::vector<Eigen::Index>>& polylines, Eigen::Index& dropped)
+{
+  wires.WireSegments.resize(polylines.size());
+  wires.WireClosed.resize(polylines.size(), false);
+  for (std::size_t w = 0; w < polylines.size(); ++w)
+  {
+    const auto& line = polylines[w];
+    for (std::size_t k = 0; k + 1 < line.size(); ++k)
+    {
+      const Eigen::Index a = line[k], b = line[k + 1];
+      if (a < 0 || b < 0 || a >= points.rows() || b >= points.rows())
+      {
+        return "internal: a wire point index is out of range.";
+      }
+      if ((points.row(a) - points.row(b)).cwiseAbs().maxCoeff() == 0.0)
+      {
+        ++dropped;
+        continue;
+      }
+      wires.WireSegments[w].push_back(static_cast<std::int32_t>(wires.SegmentWire.size()));
+      wires.SegmentWire.push_back(static_cast<std::int32_t>(w));
+      wires.SegmentPoints.push_back(a);
+      wires.SegmentPoints.push_back(b);
+    }
+    if (wires.WireSegments[w].empty())
+    {
+      std::ostringstream msg;
+      msg << "wire " << w << " has no segment of non-zero length; give it at least two "
+          << "distinct points.";
+      return msg.str();
+    }
+    // Closed: the last point is the first (by index, or by position: ParaView's closed
+    // Spline Source repeats the first point under a new id).
+    wires.WireClosed[w] = line.size() > 2 &&
+      (line.front() == line.back() || (points.row(line.front()) - points.row(line.back())).squaredNorm() == 0.0);
+  }
+  return std::string();
+}
+
+// The grid's cell size over the segments' boxes inflated by their wire's radius (their
+// union from `lo`, of size `extent`): a third of the median radius, coarsened until the
+// grid and its lists stay small.
+double GridCellSize(const WireReference& wires, const Eigen::MatrixX3d& points, Eigen::Vector3d& lo,
+  Eigen::Vector3d& extent)
+{
+  const Eigen::Index ns = wires.NumberOfSegments();
+  lo = Eigen::Vector3d::Constant(HUGE_VAL);
+  Eigen::Vector3d hi = -lo;
+  std::vector<double> radiiSorted;
+  radiiSorted.reserve(ns);
+  for (Eigen::Index s = 0; s < ns; ++s)
+  {
+    const double r = wires.Radii[wires.SegmentWire[s]];
+    for (int e = 0; e < 2; ++e)
+    {
+      const Eigen::Vector3d p = points.row(wires.SegmentPoints[2 * s + e]).transpose();
+      lo = lo.cwiseMin(p - Eigen::Vector3d::Constant(r));
+      hi = hi.cwiseMax(p + Eigen::Vector3d::Constant(r));
+    }
+    radiiSorted.push_back(r);
+  }
+  std::nth_element(radiiSorted.begin(), radiiSorted.begin() + ns / 2, radiiSorted.end());
+  extent = hi - lo;
+  // A cell of a third of the median radius (a query then tests the segments within about
+  // 1.2 r of its cell), coarsened until the grid and its lists stay small.
+  double h = radiiSorted[ns / 2] / 3.0;
+  // Every segment is in at least one cell, so the lists may need ns entries however coarse.
+  const double maxCells = 4.0e6, maxEntries = std::max(4.0e7, 2.0 * ns);
+  for (;;)
+  {
+    double cells = 1.0;
+    for (int d = 0; d < 3; ++d)
+    {
+      cells *= std::max(1.0, std::ceil(extent[d] / h));
+    }
+    double entries = 0.0;
+    if (cells <= maxCells)
+    {
+      for (Eigen::Index s = 0; s < ns && entries <= maxEntries; ++s)
+      {
+        const double r = wires.Radii[wires.SegmentWire[s]];
+        const Eigen::Vector3d a = points.row(wires.SegmentPoints[2 * s]).transpose();
+        const Eigen::Vector3d b = points.row(wires.SegmentPoints[2 * s + 1]).transpose();
+        double count = 1.0;
+        for (int d = 0; d < 3; ++d)
+        {
+          count *= std::floor((std::max(a[d], b[d]) + r - lo[d]) / h) -
+            std::floor((std::min(a[d], b[d]) - r - lo[d]) / h) + 1.0;
+        }
+        entries += count;
+      }
+    }
+    if (cells <= maxCells && entries <= maxEntries)
+    {
+      break;
+    }
+    h *= 1.5;
+  }
+  return h;
+}
+
+// The lists of the grid (origin `lo`, cell size `h`, `dims` cells): cell c lists the
+// segments whose inflated box meets it in cellSegments[cellStart[c] .. cellStart[c+1]).
+void FillGrid(const WireReference& wires, const Eigen::MatrixX3d& points, const Eigen::Vector3d& lo,
+  double h, const int dims[3], std::vector<std::int64_t>& cellStart,
+  std::vector<std::int32_t>& cellSegments)
+{
+  const Eigen::Index ns = wires.NumberOfSegments();
+  const std::int64_t ncells = static_cast<std::int64_t>(dims[0]) * dims[1] * dims[2];
+  auto cellRange = [&](Eigen::Index s, int range[6])
+  {
+    const double r = wires.Radii[wires.SegmentWire[s]];
+    const Eigen::Vector3d a = points.row(wires.SegmentPoints[2 * s]).transpose();
+    const Eigen::Vector3d b = points.row(wires.SegmentPoints[2 * s + 1]).transpose();
+    for (int d = 0; d < 3; ++d)
+    {
+      const auto clampIndex = [&](double v)
+      { return std::min(dims[d] - 1, std::max(0, static_cast<int>(std::floor((v - lo[d]) / h)))); };
+      range[2 * d] = clampIndex(std::min(a[d], b[d]) - r);
+      range[2 * d + 1] = clampIndex(std::max(a[d], b[d]) + r);
+    }
+  };
+  cellStart.assign(ncells + 1, 0);
+  for (int pass = 0; pass < 2; ++pass)
+  {
+    std::vector<std::int64_t> fill;
+    if (pass == 1)
+    {
+      for (std::int64_t c = 0; c < ncells; ++c)
+      {
+        cellStart[c + 1] += cellStart[c];
+      }
+      cellSegments.resize(cellStart[ncells]);
+      fill.assign(cellStart.begin(), cellStart.end() - 1);
+    }
+    for (Eigen::Index s = 0; s < ns; ++s) // ascending: each cell's list is in wire order
+    {
+      int range[6];
+      cellRange(s, range);
+      for (int k = range[4]; k <= range[5]; ++k)
+      {
+        for (int j = range[2]; j <= range[3]; ++j)
+        {
+          for (int i = range[0]; i <= range[1]; ++i)
+          {
+            const std::int64_t c = (static_cast<std::int64_t>(k) * dims[1] + j) * dims[0] + i;
+            if (pass == 0)
+            {
+              ++cellStart[c + 1];
+            }
+            else
+            {
+              cellSegments[fill[c]++] = static_cast<std::int32_t>(s);
+            }
+          }
+        }
+      }
+    }
+  }
+}
 } // namespace
 
 //------------------------------------------------------------------------------
@@ -171,173 +360,29 @@ std::string WireReference::Build(const Eigen::MatrixX3d& points,
   *this = WireReference();
   this->Falloff = falloff;
   this->Points = points;
-  if (polylines.empty())
+  std::string problem = CheckWires(polylines, radii);
+  if (!problem.empty())
   {
-    return "there are no wires: the reference curves need at least one polyline.";
-  }
-  if (radii.size() != polylines.size())
-  {
-    return "internal: one dropoff radius per wire is needed.";
-  }
-  for (std::size_t w = 0; w < radii.size(); ++w)
-  {
-    if (!(radii[w] > 0.0) || !std::isfinite(radii[w]))
-    {
-      std::ostringstream msg;
-      msg << "wire " << w << " has the dropoff radius " << radii[w]
-          << "; the radius must be positive and finite.";
-      return msg.str();
-    }
+    return problem;
   }
   this->Radii = radii;
-  this->WireSegments.resize(polylines.size());
-  this->WireClosed.resize(polylines.size(), false);
-  for (std::size_t w = 0; w < polylines.size(); ++w)
+  problem = CollectSegments(*this, points, polylines, this->Dropped);
+  if (!problem.empty())
   {
-    const auto& line = polylines[w];
-    for (std::size_t k = 0; k + 1 < line.size(); ++k)
-    {
-      const Eigen::Index a = line[k], b = line[k + 1];
-      if (a < 0 || b < 0 || a >= points.rows() || b >= points.rows())
-      {
-        return "internal: a wire point index is out of range.";
-      }
-      if ((points.row(a) - points.row(b)).cwiseAbs().maxCoeff() == 0.0)
-      {
-        ++this->Dropped;
-        continue;
-      }
-      this->WireSegments[w].push_back(static_cast<std::int32_t>(this->SegmentWire.size()));
-      this->SegmentWire.push_back(static_cast<std::int32_t>(w));
-      this->SegmentPoints.push_back(a);
-      this->SegmentPoints.push_back(b);
-    }
-    if (this->WireSegments[w].empty())
-    {
-      std::ostringstream msg;
-      msg << "wire " << w << " has no segment of non-zero length; give it at least two "
-          << "distinct points.";
-      return msg.str();
-    }
-    // Closed: the last point is the first (by index, or by position: ParaView's closed
-    // Spline Source repeats the first point under a new id).
-    this->WireClosed[w] = line.size() > 2 &&
-      (line.front() == line.back() || (points.row(line.front()) - points.row(line.back())).squaredNorm() == 0.0);
+    return problem;
   }
   ComputeTangents(*this, points, nullptr, nullptr, this->StartTangents, this->EndTangents);
 
   // The grid over the segments' boxes inflated by their wire's radius.
-  const Eigen::Index ns = this->NumberOfSegments();
-  Eigen::Vector3d lo = Eigen::Vector3d::Constant(HUGE_VAL), hi = -lo;
-  std::vector<double> radiiSorted;
-  radiiSorted.reserve(ns);
-  for (Eigen::Index s = 0; s < ns; ++s)
-  {
-    const double r = this->Radii[this->SegmentWire[s]];
-    for (int e = 0; e < 2; ++e)
-    {
-      const Eigen::Vector3d p = points.row(this->SegmentPoints[2 * s + e]).transpose();
-      lo = lo.cwiseMin(p - Eigen::Vector3d::Constant(r));
-      hi = hi.cwiseMax(p + Eigen::Vector3d::Constant(r));
-    }
-    radiiSorted.push_back(r);
-  }
-  std::nth_element(radiiSorted.begin(), radiiSorted.begin() + ns / 2, radiiSorted.end());
-  const Eigen::Vector3d extent = hi - lo;
-  // A cell of a third of the median radius (a query then tests the segments within about
-  // 1.2 r of its cell), coarsened until the grid and its lists stay small.
-  double h = radiiSorted[ns / 2] / 3.0;
-  // Every segment is in at least one cell, so the lists may need ns entries however coarse.
-  const double maxCells = 4.0e6, maxEntries = std::max(4.0e7, 2.0 * ns);
-  for (;;)
-  {
-    double cells = 1.0;
-    for (int d = 0; d < 3; ++d)
-    {
-      cells *= std::max(1.0, std::ceil(extent[d] / h));
-    }
-    double entries = 0.0;
-    if (cells <= maxCells)
-    {
-      for (Eigen::Index s = 0; s < ns && entries <= maxEntries; ++s)
-      {
-        const double r = this->Radii[this->SegmentWire[s]];
-        const Eigen::Vector3d a = points.row(this->SegmentPoints[2 * s]).transpose();
-        const Eigen::Vector3d b = points.row(this->SegmentPoints[2 * s + 1]).transpose();
-        double count = 1.0;
-        for (int d = 0; d < 3; ++d)
-        {
-          count *= std::floor((std::max(a[d], b[d]) + r - lo[d]) / h) -
-            std::floor((std::min(a[d], b[d]) - r - lo[d]) / h) + 1.0;
-        }
-        entries += count;
-      }
-    }
-    if (cells <= maxCells && entries <= maxEntries)
-    {
-      break;
-    }
-    h *= 1.5;
-  }
+  Eigen::Vector3d lo, extent;
+  const double h = GridCellSize(*this, points, lo, extent);
   this->GridOrigin = lo;
   this->CellSize = h;
   for (int d = 0; d < 3; ++d)
   {
     this->Dims[d] = std::max(1, static_cast<int>(std::ceil(extent[d] / h)));
   }
-  const std::int64_t ncells =
-    static_cast<std::int64_t>(this->Dims[0]) * this->Dims[1] * this->Dims[2];
-  auto cellRange = [&](Eigen::Index s, int range[6])
-  {
-    const double r = this->Radii[this->SegmentWire[s]];
-    const Eigen::Vector3d a = points.row(this->SegmentPoints[2 * s]).transpose();
-    const Eigen::Vector3d b = points.row(this->SegmentPoints[2 * s + 1]).transpose();
-    for (int d = 0; d < 3; ++d)
-    {
-      const auto clampIndex = [&](double v)
-      { return std::min(this->Dims[d] - 1, std::max(0, static_cast<int>(std::floor((v - lo[d]) / h)))); };
-      range[2 * d] = clampIndex(std::min(a[d], b[d]) - r);
-      range[2 * d + 1] = clampIndex(std::max(a[d], b[d]) + r);
-    }
-  };
-  this->CellStart.assign(ncells + 1, 0);
-  for (int pass = 0; pass < 2; ++pass)
-  {
-    std::vector<std::int64_t> fill;
-    if (pass == 1)
-    {
-      for (std::int64_t c = 0; c < ncells; ++c)
-      {
-        this->CellStart[c + 1] += this->CellStart[c];
-      }
-      this->CellSegments.resize(this->CellStart[ncells]);
-      fill.assign(this->CellStart.begin(), this->CellStart.end() - 1);
-    }
-    for (Eigen::Index s = 0; s < ns; ++s) // ascending: each cell's list is in wire order
-    {
-      int range[6];
-      cellRange(s, range);
-      for (int k = range[4]; k <= range[5]; ++k)
-      {
-        for (int j = range[2]; j <= range[3]; ++j)
-        {
-          for (int i = range[0]; i <= range[1]; ++i)
-          {
-            const std::int64_t c =
-              (static_cast<std::int64_t>(k) * this->Dims[1] + j) * this->Dims[0] + i;
-            if (pass == 0)
-            {
-              ++this->CellStart[c + 1];
-            }
-            else
-            {
-              this->CellSegments[fill[c]++] = static_cast<std::int32_t>(s);
-            }
-          }
-        }
-      }
-    }
-  }
+  FillGrid(*this, points, lo, h, this->Dims, this->CellStart, this->CellSegments);
   return std::string();
 }
 

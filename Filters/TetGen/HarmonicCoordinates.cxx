@@ -18,6 +18,7 @@
 #include <cmath>
 #include <cstdio>
 #include <exception>
+#include <functional>
 #include <limits>
 #include <new>
 #include <sstream>
@@ -169,29 +170,33 @@ std::string ValidateCage(const Eigen::MatrixX3d& vertices, const Eigen::MatrixX3
   }
   return std::string();
 }
-} // namespace
 
-std::string HarmonicCoordinates::Build(const Eigen::MatrixX3d& vertices,
-  const Eigen::MatrixX3i& triangles, const HarmonicCoordinatesOptions& options)
+// The cage reduced to the vertices its triangles use.
+struct CompactCage
 {
-  // Whatever happens, *this holds either the new result or nothing.
-  *this = HarmonicCoordinates();
-  // Between steps and between right-hand sides; false from the callback stops the build.
-  auto proceed = [&options](double fraction)
-  { return !options.Progress || options.Progress(fraction); };
-  double diagonal = 0.0;
-  std::string error = ValidateCage(vertices, triangles, options, diagonal);
-  if (!error.empty())
-  {
-    return error;
-  }
-  const Index k = vertices.rows();
+  std::vector<int> ToCage;    // compact vertex -> cage vertex
+  Eigen::MatrixX3d Points;    // the used vertices, in their order
+  Eigen::MatrixX3i Triangles; // the triangles, in compact vertex indices
+};
 
-  // Only the vertices the triangles use go to TetGen (an unused one has a zero coordinate),
-  // in their order, so that TetGen's first points, and so the first mesh nodes, are the cage
-  // vertices.
+// The mesh nodes split into interior and boundary ones.
+struct NodeSplit
+{
+  std::vector<char> OnBoundary;
+  std::vector<int> Slot; // index among the interior or among the boundary nodes
+  int NumInterior = 0;
+  int NumBoundary = 0;
+};
+
+// Only the vertices the triangles use go to TetGen (an unused one has a zero coordinate),
+// in their order, so that TetGen's first points, and so the first mesh nodes, are the cage
+// vertices.
+CompactCage MakeCompactCage(const Eigen::MatrixX3d& vertices, const Eigen::MatrixX3i& triangles)
+{
+  const Index k = vertices.rows();
+  CompactCage cage;
   std::vector<int> toCompact(k, -1);
-  std::vector<int> toCage;
+  std::vector<int>& toCage = cage.ToCage;
   for (Index t = 0; t < triangles.rows(); ++t)
   {
     for (int c = 0; c < 3; ++c)
@@ -207,12 +212,14 @@ std::string HarmonicCoordinates::Build(const Eigen::MatrixX3d& vertices,
       toCage.push_back(static_cast<int>(i));
     }
   }
-  Eigen::MatrixX3d cagePoints(static_cast<Index>(toCage.size()), 3);
+  Eigen::MatrixX3d& cagePoints = cage.Points;
+  cagePoints.resize(static_cast<Index>(toCage.size()), 3);
   for (std::size_t i = 0; i < toCage.size(); ++i)
   {
     cagePoints.row(static_cast<Index>(i)) = vertices.row(toCage[i]);
   }
-  Eigen::MatrixX3i cageTriangles(triangles.rows(), 3);
+  Eigen::MatrixX3i& cageTriangles = cage.Triangles;
+  cageTriangles.resize(triangles.rows(), 3);
   for (Index t = 0; t < triangles.rows(); ++t)
   {
     for (int c = 0; c < 3; ++c)
@@ -220,45 +227,46 @@ std::string HarmonicCoordinates::Build(const Eigen::MatrixX3d& vertices,
       cageTriangles(t, c) = toCompact[triangles(t, c)];
     }
   }
+  return cage;
+}
 
-  // 1. Self-intersections: TetGen's -d check lists the intersecting facets (and, unlike the
-  //    mesher, does not throw for them).
+// Step 1: TetGen's -d check lists the intersecting facets (and, unlike the mesher, does not
+// throw for them). Returns "" or the error.
+std::string CheckSelfIntersections(const CompactCage& cage)
+{
+  tetgenio in, out;
+  FillPLC(cage.Points, cage.Triangles, in);
+  std::string error = RunTetGen("pdzQ", in, out);
+  if (!error.empty())
   {
-    tetgenio in, out;
-    FillPLC(cagePoints, cageTriangles, in);
-    error = RunTetGen("pdzQ", in, out);
-    if (!error.empty())
-    {
-      return error;
-    }
-    if (out.numberoftrifaces > 0)
-    {
-      return "TetGen could not mesh the cage: it intersects itself (TetGen's -d check found " +
-        std::to_string(out.numberoftrifaces) +
-        " intersecting triangles; meshing would stop with TetGen error 3)";
-    }
+    return error;
   }
-
-  if (!proceed(0.05))
+  if (out.numberoftrifaces > 0)
   {
-    return "aborted";
+    return "TetGen could not mesh the cage: it intersects itself (TetGen's -d check found " +
+      std::to_string(out.numberoftrifaces) +
+      " intersecting triangles; meshing would stop with TetGen error 3)";
   }
+  return std::string();
+}
 
-  // 2. The quality mesh. -p: mesh the PLC; -q: radius-edge bound; -a: volume bound (that of
-  //    the regular tetrahedron of the target edge); -o/: the largest dihedral angle that
-  //    TetGen's final flips and smoothing aim for (165 degrees by default); -z: zero-based;
-  //    -M: keep the cage's coplanar triangles apart, so that every boundary face lies in one
-  //    cage triangle, where the boundary data is linear; -Q: quiet.
-  //    -Y (keep the surface) is not used: with it TetGen 1.5 cannot refine next to the cage's
-  //    large faces (the refinement points would encroach on them) and leaves the mesh as
-  //    coarse as the cage. So the surface gets Steiner points, which step 3 maps onto the cage.
-  //    Why -o/: the P1 solution obeys the discrete maximum principle (so the coordinates are
-  //    non-negative) when no off-diagonal stiffness is positive, that is without (badly)
-  //    obtuse dihedral angles; TetGen's quality bound alone leaves angles near 165 degrees.
-  //    Even so the principle is not guaranteed: next to cage corners where the cage's edges
-  //    meet at small angles (about 20 degrees) coordinates can dip to about -2e-3 (-2e-2
-  //    without -o/).
-  tetgenio out;
+// Step 2: the quality mesh of the cage into `out`; returns "" or the error.
+// -p: mesh the PLC; -q: radius-edge bound; -a: volume bound (that of the regular tetrahedron
+// of the target edge); -o/: the largest dihedral angle that TetGen's final flips and
+// smoothing aim for (165 degrees by default); -z: zero-based; -M: keep the cage's coplanar
+// triangles apart, so that every boundary face lies in one cage triangle, where the boundary
+// data is linear; -Q: quiet.
+// -Y (keep the surface) is not used: with it TetGen 1.5 cannot refine next to the cage's
+// large faces (the refinement points would encroach on them) and leaves the mesh as coarse
+// as the cage. So the surface gets Steiner points, which step 3 maps onto the cage.
+// Why -o/: the P1 solution obeys the discrete maximum principle (so the coordinates are
+// non-negative) when no off-diagonal stiffness is positive, that is without (badly) obtuse
+// dihedral angles; TetGen's quality bound alone leaves angles near 165 degrees. Even so the
+// principle is not guaranteed: next to cage corners where the cage's edges meet at small
+// angles (about 20 degrees) coordinates can dip to about -2e-3 (-2e-2 without -o/).
+std::string MeshCage(const CompactCage& cage, const HarmonicCoordinatesOptions& options,
+  double diagonal, const std::function<bool(double)>& proceed, tetgenio& out)
+{
   {
     const double l = options.EdgeLength * diagonal;
     const double maxVolume = l * l * l / (6.0 * std::sqrt(2.0));
@@ -266,12 +274,12 @@ std::string HarmonicCoordinates::Build(const Eigen::MatrixX3d& vertices,
     std::snprintf(switches, sizeof(switches), "pq%.17ga%.17go/%gzMQ", options.RadiusEdgeRatio,
       maxVolume, MaxDihedralAngle);
     tetgenio in;
-    FillPLC(cagePoints, cageTriangles, in);
+    FillPLC(cage.Points, cage.Triangles, in);
     // The refinement reports (creeping from 0.05 towards 0.35: its length is unknown, and
     // a repeated value raises no progress event, so the GUI would not look at its abort
     // button) and stops.
     int checks = 0;
-    error = RunTetGen(switches, in, out, "the cage", [&]() {
+    const std::string error = RunTetGen(switches, in, out, "the cage", [&]() {
       ++checks;
       return proceed(0.05 + 0.3 * checks / (checks + 20.0));
     });
@@ -285,8 +293,14 @@ std::string HarmonicCoordinates::Build(const Eigen::MatrixX3d& vertices,
   {
     return "TetGen produced no tetrahedra for the cage";
   }
+  return std::string();
+}
 
-  // The nodes: TetGen's points that tetrahedra use, in TetGen's order.
+// The nodes: TetGen's points that tetrahedra use, in TetGen's order; and the tetrahedra in
+// node indices. Returns "" or the error.
+std::string ExtractMesh(const tetgenio& out, Eigen::MatrixX3d& nodePositions,
+  Eigen::MatrixX4i& tets)
+{
   const Index numTets = out.numberoftetrahedra;
   std::vector<int> nodeId(out.numberofpoints, -1);
   for (Index t = 0; t < numTets; ++t)
@@ -309,39 +323,36 @@ std::string HarmonicCoordinates::Build(const Eigen::MatrixX3d& vertices,
       id = numNodes++;
     }
   }
-  HarmonicCoordinates result;
-  result.NodePositions.resize(numNodes, 3);
+  nodePositions.resize(numNodes, 3);
   for (int p = 0; p < out.numberofpoints; ++p)
   {
     if (nodeId[p] >= 0)
     {
       for (int d = 0; d < 3; ++d)
       {
-        result.NodePositions(nodeId[p], d) = out.pointlist[3 * p + d];
+        nodePositions(nodeId[p], d) = out.pointlist[3 * p + d];
       }
     }
   }
-  result.Tets.resize(numTets, 4);
+  tets.resize(numTets, 4);
   for (Index t = 0; t < numTets; ++t)
   {
     for (int c = 0; c < 4; ++c)
     {
-      result.Tets(t, c) = nodeId[out.tetrahedronlist[t * out.numberofcorners + c]];
+      tets(t, c) = nodeId[out.tetrahedronlist[t * out.numberofcorners + c]];
     }
   }
-  const Eigen::MatrixX3d& nodes = result.NodePositions;
-  const Eigen::MatrixX4i& tets = result.Tets;
+  return std::string();
+}
 
-  if (!proceed(0.35))
-  {
-    return "aborted";
-  }
-
-  // 3. Boundary nodes (on faces that belong to one tetrahedron) and their values: the
-  //    barycentric coordinates of the nearest point on the nearest cage triangle. With
-  //    TetGen's Steiner points on the surface, a node lies on (one or two, when on an edge)
-  //    cage triangles, and the piecewise linear boundary data is continuous.
-  std::vector<char> onBoundary(numNodes, 0);
+// Step 3a: the boundary nodes (on faces that belong to one tetrahedron), and each node's
+// index among the interior or among the boundary nodes.
+NodeSplit SplitNodes(const Eigen::MatrixX4i& tets, int numNodes)
+{
+  const Index numTets = tets.rows();
+  NodeSplit split;
+  std::vector<char>& onBoundary = split.OnBoundary;
+  onBoundary.assign(numNodes, 0);
   {
     std::vector<std::array<int, 4>> faces; // sorted corners, then the tet
     faces.reserve(4 * numTets);
@@ -382,142 +393,152 @@ std::string HarmonicCoordinates::Build(const Eigen::MatrixX3d& vertices,
       i = j;
     }
   }
-  std::vector<int> slot(numNodes); // index among the interior or among the boundary nodes
-  int numInterior = 0, numBoundary = 0;
+  split.Slot.resize(numNodes);
   for (int n = 0; n < numNodes; ++n)
   {
-    slot[n] = onBoundary[n] ? numBoundary++ : numInterior++;
+    split.Slot[n] = onBoundary[n] ? split.NumBoundary++ : split.NumInterior++;
   }
+  return split;
+}
 
-  Eigen::SparseMatrix<double> boundaryValues(numBoundary, k); // rows: boundary nodes
+// Step 3b: the boundary nodes' values (rows of `boundaryValues`, sized by the caller): the
+// barycentric coordinates of the nearest point on the nearest cage triangle. Returns "" or
+// the error.
+std::string ComputeBoundaryValues(const Eigen::MatrixX3d& nodes, const NodeSplit& split,
+  const CompactCage& cage, double diagonal, Eigen::SparseMatrix<double>& boundaryValues)
+{
+  const int numNodes = static_cast<int>(nodes.rows());
+  const std::vector<char>& onBoundary = split.OnBoundary;
+  const Eigen::MatrixX3d& cagePoints = cage.Points;
+  const Eigen::MatrixX3i& cageTriangles = cage.Triangles;
+  std::vector<Box> boxes(cageTriangles.rows());
+  Box cageBounds;
+  const double pad = CoincidentTolerance * diagonal;
+  for (Index t = 0; t < cageTriangles.rows(); ++t)
   {
-    std::vector<Box> boxes(cageTriangles.rows());
-    Box cageBounds;
-    const double pad = CoincidentTolerance * diagonal;
-    for (Index t = 0; t < cageTriangles.rows(); ++t)
+    for (int c = 0; c < 3; ++c)
     {
-      for (int c = 0; c < 3; ++c)
-      {
-        boxes[t].extend(cagePoints.row(cageTriangles(t, c)).transpose());
-      }
-      boxes[t].min().array() -= pad;
-      boxes[t].max().array() += pad;
-      cageBounds.extend(boxes[t]);
+      boxes[t].extend(cagePoints.row(cageTriangles(t, c)).transpose());
     }
-    const BoxGrid grid = BuildBoxGrid(boxes, cageBounds);
-    const double maxDistance2 = std::pow(OnCageTolerance * diagonal, 2);
-    std::vector<Eigen::Triplet<double>> entries;
-    entries.reserve(3 * numBoundary);
-    for (int n = 0; n < numNodes; ++n)
+    boxes[t].min().array() -= pad;
+    boxes[t].max().array() += pad;
+    cageBounds.extend(boxes[t]);
+  }
+  const BoxGrid grid = BuildBoxGrid(boxes, cageBounds);
+  const double maxDistance2 = std::pow(OnCageTolerance * diagonal, 2);
+  std::vector<Eigen::Triplet<double>> entries;
+  entries.reserve(3 * split.NumBoundary);
+  for (int n = 0; n < numNodes; ++n)
+  {
+    if (!onBoundary[n])
     {
-      if (!onBoundary[n])
+      continue;
+    }
+    const Vector3d x = nodes.row(n).transpose();
+    double best = std::numeric_limits<double>::infinity();
+    int bestTriangle = -1;
+    Vector3d bestBary = Vector3d::Zero();
+    auto test = [&](int t) {
+      Vector3d bary;
+      const double d2 = NearestOnTriangle(x, cagePoints.row(cageTriangles(t, 0)).transpose(),
+        cagePoints.row(cageTriangles(t, 1)).transpose(),
+        cagePoints.row(cageTriangles(t, 2)).transpose(), bary);
+      if (d2 < best)
+      {
+        best = d2;
+        bestTriangle = t;
+        bestBary = bary;
+      }
+    };
+    const int cell = CellIndex(grid.Origin, grid.Spacing, grid.Size, x);
+    if (cell >= 0)
+    {
+      for (int i = grid.Start[cell]; i < grid.Start[cell + 1]; ++i)
+      {
+        test(grid.Items[i]);
+      }
+    }
+    if (!(best <= maxDistance2))
+    {
+      for (Index t = 0; t < cageTriangles.rows(); ++t) // not expected: search them all
+      {
+        test(static_cast<int>(t));
+      }
+    }
+    if (!(best <= maxDistance2))
+    {
+      std::ostringstream msg;
+      msg << "TetGen's mesh has a boundary node at (" << x.transpose()
+          << ") that is not on the cage";
+      return msg.str();
+    }
+    for (int c = 0; c < 3; ++c)
+    {
+      if (bestBary[c] != 0.0)
+      {
+        entries.emplace_back(
+          split.Slot[n], cage.ToCage[cageTriangles(bestTriangle, c)], bestBary[c]);
+      }
+    }
+  }
+  boundaryValues.setFromTriplets(entries.begin(), entries.end());
+  return std::string();
+}
+
+// Step 4: assembles the interior-interior and interior-boundary stiffness blocks (sized by
+// the caller) and fills the valid tetrahedra's inverse Jacobians and flags.
+void AssembleStiffness(const Eigen::MatrixX3d& nodes, const Eigen::MatrixX4i& tets,
+  const NodeSplit& split, std::vector<Eigen::Matrix3d>& inverseJacobians,
+  std::vector<char>& validTet, Eigen::SparseMatrix<double>& kII, Eigen::SparseMatrix<double>& kIB)
+{
+  const Index numTets = tets.rows();
+  const std::vector<char>& onBoundary = split.OnBoundary;
+  std::vector<Eigen::Triplet<double>> ii, ib;
+  ii.reserve(16 * numTets);
+  ib.reserve(8 * numTets);
+  for (Index t = 0; t < numTets; ++t)
+  {
+    Eigen::Matrix4d local;
+    Eigen::Matrix3d inverse;
+    if (TetrahedronStiffness(nodes.row(tets(t, 0)).transpose(), nodes.row(tets(t, 1)).transpose(),
+          nodes.row(tets(t, 2)).transpose(), nodes.row(tets(t, 3)).transpose(), local,
+          &inverse) == 0.0)
+    {
+      continue; // a flat tetrahedron (TetGen's quality meshes have none): skip it
+    }
+    validTet[t] = 1;
+    inverseJacobians[t] = inverse;
+    for (int a = 0; a < 4; ++a)
+    {
+      const int na = tets(t, a);
+      if (onBoundary[na])
       {
         continue;
       }
-      const Vector3d x = nodes.row(n).transpose();
-      double best = std::numeric_limits<double>::infinity();
-      int bestTriangle = -1;
-      Vector3d bestBary = Vector3d::Zero();
-      auto test = [&](int t) {
-        Vector3d bary;
-        const double d2 = NearestOnTriangle(x, cagePoints.row(cageTriangles(t, 0)).transpose(),
-          cagePoints.row(cageTriangles(t, 1)).transpose(),
-          cagePoints.row(cageTriangles(t, 2)).transpose(), bary);
-        if (d2 < best)
-        {
-          best = d2;
-          bestTriangle = t;
-          bestBary = bary;
-        }
-      };
-      const int cell = CellIndex(grid.Origin, grid.Spacing, grid.Size, x);
-      if (cell >= 0)
+      for (int b = 0; b < 4; ++b)
       {
-        for (int i = grid.Start[cell]; i < grid.Start[cell + 1]; ++i)
-        {
-          test(grid.Items[i]);
-        }
-      }
-      if (!(best <= maxDistance2))
-      {
-        for (Index t = 0; t < cageTriangles.rows(); ++t) // not expected: search them all
-        {
-          test(static_cast<int>(t));
-        }
-      }
-      if (!(best <= maxDistance2))
-      {
-        std::ostringstream msg;
-        msg << "TetGen's mesh has a boundary node at (" << x.transpose()
-            << ") that is not on the cage";
-        return msg.str();
-      }
-      for (int c = 0; c < 3; ++c)
-      {
-        if (bestBary[c] != 0.0)
-        {
-          entries.emplace_back(slot[n], toCage[cageTriangles(bestTriangle, c)], bestBary[c]);
-        }
+        const int nb = tets(t, b);
+        (onBoundary[nb] ? ib : ii).emplace_back(split.Slot[na], split.Slot[nb], local(a, b));
       }
     }
-    boundaryValues.setFromTriplets(entries.begin(), entries.end());
   }
+  kII.setFromTriplets(ii.begin(), ii.end());
+  kIB.setFromTriplets(ib.begin(), ib.end());
+}
 
-  if (!proceed(0.4))
-  {
-    return "aborted";
-  }
-
-  // 4. P1 stiffness matrix, K_ab = vol * grad(lambda_a) . grad(lambda_b), split into its
-  //    interior-interior and interior-boundary blocks; and the tetrahedra's inverse
-  //    Jacobians (lambda_1..3 = J^-1 (x - p_0)) for point location.
-  result.InverseJacobians.assign(numTets, Eigen::Matrix3d::Zero());
-  std::vector<char> validTet(numTets, 0);
-  Eigen::SparseMatrix<double> kII(numInterior, numInterior), kIB(numInterior, numBoundary);
-  {
-    std::vector<Eigen::Triplet<double>> ii, ib;
-    ii.reserve(16 * numTets);
-    ib.reserve(8 * numTets);
-    for (Index t = 0; t < numTets; ++t)
-    {
-      Eigen::Matrix4d local;
-      Eigen::Matrix3d inverse;
-      if (TetrahedronStiffness(nodes.row(tets(t, 0)).transpose(), nodes.row(tets(t, 1)).transpose(),
-            nodes.row(tets(t, 2)).transpose(), nodes.row(tets(t, 3)).transpose(), local,
-            &inverse) == 0.0)
-      {
-        continue; // a flat tetrahedron (TetGen's quality meshes have none): skip it
-      }
-      validTet[t] = 1;
-      result.InverseJacobians[t] = inverse;
-      for (int a = 0; a < 4; ++a)
-      {
-        const int na = tets(t, a);
-        if (onBoundary[na])
-        {
-          continue;
-        }
-        for (int b = 0; b < 4; ++b)
-        {
-          const int nb = tets(t, b);
-          (onBoundary[nb] ? ib : ii).emplace_back(slot[na], slot[nb], local(a, b));
-        }
-      }
-    }
-    kII.setFromTriplets(ii.begin(), ii.end());
-    kIB.setFromTriplets(ib.begin(), ib.end());
-  }
-
-  if (!proceed(0.45))
-  {
-    return "aborted";
-  }
-
-  // 5. Solve K_II H_I = -K_IB H_B, one factorisation for all k right-hand sides.
-  result.NodeValues.setZero(numNodes, k);
+// Step 5: solves K_II H_I = -K_IB H_B, one factorisation for all k right-hand sides, into
+// the numNodes x k `nodeValues`. Returns "" or the error ("aborted" when stopped).
+std::string SolveNodeValues(const Eigen::SparseMatrix<double>& kII,
+  const Eigen::SparseMatrix<double>& kIB, const Eigen::SparseMatrix<double>& boundaryValues,
+  const NodeSplit& split, int numNodes, Index k, const std::function<bool(double)>& proceed,
+  Eigen::MatrixXd& nodeValues)
+{
+  const std::vector<char>& onBoundary = split.OnBoundary;
+  const std::vector<int>& slot = split.Slot;
+  nodeValues.setZero(numNodes, k);
   const Eigen::MatrixXd boundaryDense(boundaryValues);
   Eigen::MatrixXd interiorValues;
-  if (numInterior > 0)
+  if (split.NumInterior > 0)
   {
     Eigen::SimplicialLLT<Eigen::SparseMatrix<double>> solver(kII);
     if (solver.info() != Eigen::Success)
@@ -550,12 +571,137 @@ std::string HarmonicCoordinates::Build(const Eigen::MatrixX3d& vertices,
   {
     if (onBoundary[n])
     {
-      result.NodeValues.row(n) = boundaryDense.row(slot[n]);
+      nodeValues.row(n) = boundaryDense.row(slot[n]);
     }
     else
     {
-      result.NodeValues.row(n) = interiorValues.row(slot[n]);
+      nodeValues.row(n) = interiorValues.row(slot[n]);
     }
+  }
+  return std::string();
+}
+
+// Step 6: the locator grid over the (valid) tetrahedra's boxes, padded by the tolerance.
+BoxGrid BuildLocatorGrid(
+  const Eigen::MatrixX3d& nodes, const Eigen::MatrixX4i& tets, const std::vector<char>& validTet)
+{
+  const Index numTets = tets.rows();
+  std::vector<Box> boxes(numTets);
+  Box bounds;
+  for (Index t = 0; t < numTets; ++t)
+  {
+    for (int c = 0; c < 4; ++c)
+    {
+      boxes[t].extend(nodes.row(tets(t, c)).transpose());
+    }
+    bounds.extend(boxes[t]);
+    if (!validTet[t])
+    {
+      boxes[t].setEmpty();
+      continue;
+    }
+    const double pad = 1e-9 * boxes[t].diagonal().norm();
+    boxes[t].min().array() -= pad;
+    boxes[t].max().array() += pad;
+  }
+  return BuildBoxGrid(boxes, bounds);
+}
+} // namespace
+
+std::string HarmonicCoordinates::Build(const Eigen::MatrixX3d& vertices,
+  const Eigen::MatrixX3i& triangles, const HarmonicCoordinatesOptions& options)
+{
+  // Whatever happens, *this holds either the new result or nothing.
+  *this = HarmonicCoordinates();
+  // Between steps and between right-hand sides; false from the callback stops the build.
+  auto proceed = [&options](double fraction)
+  { return !options.Progress || options.Progress(fraction); };
+  double diagonal = 0.0;
+  std::string error = ValidateCage(vertices, triangles, options, diagonal);
+  if (!error.empty())
+  {
+    return error;
+  }
+  const Index k = vertices.rows();
+
+  // Only the vertices the triangles use go to TetGen (see MakeCompactCage).
+  const CompactCage cage = MakeCompactCage(vertices, triangles);
+
+  // 1. Self-intersections: TetGen's -d check lists the intersecting facets (and, unlike the
+  //    mesher, does not throw for them).
+  error = CheckSelfIntersections(cage);
+  if (!error.empty())
+  {
+    return error;
+  }
+
+  if (!proceed(0.05))
+  {
+    return "aborted";
+  }
+
+  // 2. The quality mesh (see MeshCage for TetGen's switches).
+  tetgenio out;
+  error = MeshCage(cage, options, diagonal, proceed, out);
+  if (!error.empty())
+  {
+    return error;
+  }
+
+  // The nodes: TetGen's points that tetrahedra use, in TetGen's order.
+  HarmonicCoordinates result;
+  error = ExtractMesh(out, result.NodePositions, result.Tets);
+  if (!error.empty())
+  {
+    return error;
+  }
+  const Eigen::MatrixX3d& nodes = result.NodePositions;
+  const Eigen::MatrixX4i& tets = result.Tets;
+  const Index numTets = tets.rows();
+  const int numNodes = static_cast<int>(nodes.rows());
+
+  if (!proceed(0.35))
+  {
+    return "aborted";
+  }
+
+  // 3. Boundary nodes (on faces that belong to one tetrahedron) and their values: the
+  //    barycentric coordinates of the nearest point on the nearest cage triangle. With
+  //    TetGen's Steiner points on the surface, a node lies on (one or two, when on an edge)
+  //    cage triangles, and the piecewise linear boundary data is continuous.
+  const NodeSplit split = SplitNodes(tets, numNodes);
+  Eigen::SparseMatrix<double> boundaryValues(split.NumBoundary, k); // rows: boundary nodes
+  error = ComputeBoundaryValues(nodes, split, cage, diagonal, boundaryValues);
+  if (!error.empty())
+  {
+    return error;
+  }
+
+  if (!proceed(0.4))
+  {
+    return "aborted";
+  }
+
+  // 4. P1 stiffness matrix, K_ab = vol * grad(lambda_a) . grad(lambda_b), split into its
+  //    interior-interior and interior-boundary blocks; and the tetrahedra's inverse
+  //    Jacobians (lambda_1..3 = J^-1 (x - p_0)) for point location.
+  result.InverseJacobians.assign(numTets, Eigen::Matrix3d::Zero());
+  std::vector<char> validTet(numTets, 0);
+  Eigen::SparseMatrix<double> kII(split.NumInterior, split.NumInterior),
+    kIB(split.NumInterior, split.NumBoundary);
+  AssembleStiffness(nodes, tets, split, result.InverseJacobians, validTet, kII, kIB);
+
+  if (!proceed(0.45))
+  {
+    return "aborted";
+  }
+
+  // 5. Solve K_II H_I = -K_IB H_B, one factorisation for all k right-hand sides.
+  error =
+    SolveNodeValues(kII, kIB, boundaryValues, split, numNodes, k, proceed, result.NodeValues);
+  if (!error.empty())
+  {
+    return error;
   }
 
   if (!proceed(0.95))
@@ -565,25 +711,7 @@ std::string HarmonicCoordinates::Build(const Eigen::MatrixX3d& vertices,
 
   // 6. The locator grid over the (valid) tetrahedra's boxes, padded by the tolerance.
   {
-    std::vector<Box> boxes(numTets);
-    Box bounds;
-    for (Index t = 0; t < numTets; ++t)
-    {
-      for (int c = 0; c < 4; ++c)
-      {
-        boxes[t].extend(nodes.row(tets(t, c)).transpose());
-      }
-      bounds.extend(boxes[t]);
-      if (!validTet[t])
-      {
-        boxes[t].setEmpty();
-        continue;
-      }
-      const double pad = 1e-9 * boxes[t].diagonal().norm();
-      boxes[t].min().array() -= pad;
-      boxes[t].max().array() += pad;
-    }
-    BoxGrid grid = BuildBoxGrid(boxes, bounds);
+    BoxGrid grid = BuildLocatorGrid(nodes, tets, validTet);
     result.GridOrigin = grid.Origin;
     result.GridSpacing = grid.Spacing;
     std::copy(grid.Size, grid.Size + 3, result.GridSize);

@@ -11,7 +11,7 @@ add_executable(TestDeformFilters
   TestLatticeBuilder.cxx
   TestLatticeDeformationFilter.cxx
   TestDeformationFilterControl.cxx
-  TestMeanValueCoordinates.cxx
+  TestMeanValueCage.cxx
   TestRBFDeformationFilter.cxx
   TestRBFMorphingFilter.cxx
   TestWireDeformationFilter.cxx

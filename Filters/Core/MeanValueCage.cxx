@@ -1,4 +1,4 @@
-#include "MeanValueCoordinates.h"
+#include "MeanValueCage.h"
 
 #include "VectorMath.h"
 

@@ -1,7 +1,7 @@
 // deform::MeanValueCoordinates against VTK's own vtkMeanValueCoordinatesInterpolator, and
 // the invariants of generalised barycentric coordinates, on a non-convex closed cage.
 #include "DeformTestUtilities.h"
-#include "MeanValueCoordinates.h"
+#include "MeanValueCage.h"
 
 #include "vtkCellArray.h"
 #include "vtkMeanValueCoordinatesInterpolator.h"

@@ -13,8 +13,8 @@
 // it is computed once per edge (one atan2); the sines of the half-angle sums the paper's
 // c_i need come from the half-angles' sines l/2 and cosines by the addition formulas,
 // without further trigonometric calls.
-#ifndef deform_MeanValueCoordinates_h
-#define deform_MeanValueCoordinates_h
+#ifndef deform_MeanValueCage_h
+#define deform_MeanValueCage_h
 
 #include <Eigen/Core>
 
