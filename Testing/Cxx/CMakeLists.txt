@@ -6,17 +6,20 @@ add_executable(TestDeformFilters
   TestCageDeformationFilter.cxx
   TestCellQualityFilter.cxx
   TestCompositeBinding.cxx
+  TestDeformationFilter.cxx
+  TestDeformationFilterControl.cxx
   TestGlobalDeformationFilter.cxx
   TestHarmonicCageFilter.cxx
-  TestLatticeBuilder.cxx
+  TestLatticeBuilderFilter.cxx
   TestLatticeDeformationFilter.cxx
-  TestDeformationFilterControl.cxx
+  TestLatticeDirectManipulationFilter.cxx
   TestMeanValueCage.cxx
   TestRBFDeformationFilter.cxx
   TestRBFMorphingFilter.cxx
-  TestWireDeformationFilter.cxx
+  TestSkeletonPoseFilter.cxx
   TestSkinningDeformationFilter.cxx
   TestSkinningWeightsFilter.cxx
+  TestWireDeformationFilter.cxx
   vtkTestControlTranslation.cxx)
 target_link_libraries(TestDeformFilters PRIVATE
   Deform::Filters Deform::Core GTest::gtest_main

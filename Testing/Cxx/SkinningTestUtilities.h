@@ -1,5 +1,6 @@
-// Helpers shared by the skinning filter tests and the benchmark: a closed cylinder along z,
-// a two-bone skeleton along its axis, and smooth weights across the joint.
+// Helpers shared by the skinning filter tests and the benchmark: a deep copy of a polydata,
+// a closed cylinder along z, a two-bone skeleton along its axis, and smooth weights across
+// the joint.
 #ifndef SkinningTestUtilities_h
 #define SkinningTestUtilities_h
 
@@ -17,6 +18,14 @@
 
 namespace deformtest
 {
+/** A deep copy of `p`. */
+inline vtkSmartPointer<vtkPolyData> Copy(vtkPolyData* p)
+{
+  auto c = vtkSmartPointer<vtkPolyData>::New();
+  c->DeepCopy(p);
+  return c;
+}
+
 /**
  * A closed, outward-oriented triangulated cylinder of radius `radius` along z from 0 to
  * `length`: `rings` rings of `sectors` points, and one centre point on each cap.
