@@ -54,13 +54,13 @@ FaceTable TableOf(int type)
 
 enum class Shape
 {
-  None,      // no measure (vertices, empty cells, unknown types)
-  Solid,     // a linear 3D cell (its first Corners points, faces of Linear)
+  None,  // no measure (vertices, empty cells, unknown types)
+  Solid, // a linear 3D cell (its first Corners points, faces of Linear)
   Polyhedron,
-  Polygon,   // the first Corners points in cyclic order
+  Polygon, // the first Corners points in cyclic order
   Pixel,
   Strip,
-  Curve      // a polyline through the first Corners points (0: all)
+  Curve // a polyline through the first Corners points (0: all)
 };
 
 struct Kind
@@ -221,8 +221,8 @@ bool MeasurePolyhedron(vtkUnstructuredGrid* grid, vtkIdType c, vtkIdType npts, c
   }
   if (measured)
   {
-    m = PolyhedronMeasure(r.data(), d.data(), static_cast<std::size_t>(npts),
-      faceSizes.size(), faceSizes.data(), faceCorners.data());
+    m = PolyhedronMeasure(r.data(), d.data(), static_cast<std::size_t>(npts), faceSizes.size(),
+      faceSizes.data(), faceCorners.data());
   }
   return measured;
 }
@@ -276,8 +276,8 @@ bool MeasureCell(const Kind& kind, const FaceTables& tables, vtkUnstructuredGrid
         {
           corners[i] = i;
         }
-        m = TriangleStripMeasure(
-          r.data(), d.data(), static_cast<std::size_t>(npts), corners.data());
+        m =
+          TriangleStripMeasure(r.data(), d.data(), static_cast<std::size_t>(npts), corners.data());
       }
       break;
     case Shape::Curve:
@@ -332,38 +332,40 @@ CellQuality MeasureCellQuality(vtkPointSet* rest, vtkPointSet* deformed, bool ar
   };
   vtkSMPThreadLocal<Local> locals;
   vtkSMPThreadLocalObject<vtkIdList> lists;
-  vtkSMPTools::For(0, nc, 1024, [&](vtkIdType begin, vtkIdType end) {
-    Local& local = locals.Local();
-    vtkIdList* list = lists.Local();
-    CellScratch scratch;
-    for (vtkIdType c = begin; c < end; ++c)
+  vtkSMPTools::For(0, nc, 1024,
+    [&](vtkIdType begin, vtkIdType end)
     {
-      const int type = rest->GetCellType(c);
-      const Kind kind = KindOf(type);
-      vtkIdType npts = 0;
-      const vtkIdType* pts = nullptr;
-      rest->GetCellPoints(c, npts, pts, list);
-      vtkIdType used = kind.Corners > 0 ? std::min<vtkIdType>(kind.Corners, npts)
-        : kind.Corners == -2            ? npts / 2
-                                        : npts;
-      GatherCellPoints(type, npts, pts, used, restPoints, movedPoints, scratch);
-      CellMeasure m;
-      const bool measured = MeasureCell(kind, tables, grid, c, npts, pts, used, scratch, m);
-      const double ratio = measured ? m.Ratio() : 1.0;
-      const bool folded = measured && m.Folded;
-      if (measured)
+      Local& local = locals.Local();
+      vtkIdList* list = lists.Local();
+      CellScratch scratch;
+      for (vtkIdType c = begin; c < end; ++c)
       {
-        ++local.Measured;
-        local.MinimumRatio = std::min(local.MinimumRatio, ratio);
-        local.Inverted += folded ? 1 : 0;
+        const int type = rest->GetCellType(c);
+        const Kind kind = KindOf(type);
+        vtkIdType npts = 0;
+        const vtkIdType* pts = nullptr;
+        rest->GetCellPoints(c, npts, pts, list);
+        vtkIdType used = kind.Corners > 0 ? std::min<vtkIdType>(kind.Corners, npts)
+          : kind.Corners == -2            ? npts / 2
+                                          : npts;
+        GatherCellPoints(type, npts, pts, used, restPoints, movedPoints, scratch);
+        CellMeasure m;
+        const bool measured = MeasureCell(kind, tables, grid, c, npts, pts, used, scratch, m);
+        const double ratio = measured ? m.Ratio() : 1.0;
+        const bool folded = measured && m.Folded;
+        if (measured)
+        {
+          ++local.Measured;
+          local.MinimumRatio = std::min(local.MinimumRatio, ratio);
+          local.Inverted += folded ? 1 : 0;
+        }
+        if (arrays)
+        {
+          q.Ratio->SetValue(c, ratio);
+          q.Folded->SetValue(c, folded ? 1 : 0);
+        }
       }
-      if (arrays)
-      {
-        q.Ratio->SetValue(c, ratio);
-        q.Folded->SetValue(c, folded ? 1 : 0);
-      }
-    }
-  });
+    });
   for (const Local& local : locals)
   {
     q.Inverted += local.Inverted;

@@ -20,11 +20,11 @@ namespace deform
 {
 struct CellQuality
 {
-  vtkIdType Inverted = 0;  // cells that folded
-  vtkIdType Measured = 0;  // cells with a measure (not vertices, not empty cells)
+  vtkIdType Inverted = 0; // cells that folded
+  vtkIdType Measured = 0; // cells with a measure (not vertices, not empty cells)
   double MinimumRatio = std::numeric_limits<double>::infinity(); // over the measured cells
-  vtkSmartPointer<vtkDoubleArray> Ratio;          // "CellVolumeRatio" (1 where not measured)
-  vtkSmartPointer<vtkUnsignedCharArray> Folded;   // "CellInverted" (0 or 1)
+  vtkSmartPointer<vtkDoubleArray> Ratio;        // "CellVolumeRatio" (1 where not measured)
+  vtkSmartPointer<vtkUnsignedCharArray> Folded; // "CellInverted" (0 or 1)
 };
 
 /**

@@ -26,7 +26,8 @@ static_assert(vtkLatticeDeformation::BERNSTEIN == static_cast<int>(LatticeBasis:
 static_assert(vtkLatticeDeformation::UNCHANGED == static_cast<int>(LatticeOutside::Unchanged) &&
     vtkLatticeDeformation::CONTINUED == static_cast<int>(LatticeOutside::Continued),
   "lattice outside-policy constants");
-static_assert(vtkLatticeDeformation::EXTRAPOLATED == static_cast<int>(LatticeBorder::Extrapolated) &&
+static_assert(
+  vtkLatticeDeformation::EXTRAPOLATED == static_cast<int>(LatticeBorder::Extrapolated) &&
     vtkLatticeDeformation::ZERO == static_cast<int>(LatticeBorder::Zero),
   "lattice B-spline border constants");
 

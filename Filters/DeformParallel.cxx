@@ -69,8 +69,7 @@ vtkMultiProcessController* ParallelControllerFor(
   const int pieces = outInfo && outInfo->Has(SDDP::UPDATE_NUMBER_OF_PIECES())
     ? outInfo->Get(SDDP::UPDATE_NUMBER_OF_PIECES())
     : 1;
-  return pieces > 1 && controller && controller->GetNumberOfProcesses() > 1 ? controller
-                                                                              : nullptr;
+  return pieces > 1 && controller && controller->GetNumberOfProcesses() > 1 ? controller : nullptr;
 }
 
 vtkSmartPointer<vtkDataObject> ShareControl(
@@ -121,7 +120,8 @@ void GlobalBounds(vtkMultiProcessController* controller, vtkDataObject* input, d
   const double inf = std::numeric_limits<double>::infinity();
   double lo[3] = { inf, inf, inf };
   double hi[3] = { -inf, -inf, -inf };
-  auto add = [&](vtkDataSet* ds) {
+  auto add = [&](vtkDataSet* ds)
+  {
     if (!ds || ds->GetNumberOfPoints() == 0)
     {
       return;
@@ -169,8 +169,8 @@ void SumOverRanks(vtkMultiProcessController* controller, std::vector<double>& va
     return;
   }
   std::vector<double> sums(values.size());
-  controller->AllReduce(values.data(), sums.data(), static_cast<vtkIdType>(values.size()),
-    vtkCommunicator::SUM_OP);
+  controller->AllReduce(
+    values.data(), sums.data(), static_cast<vtkIdType>(values.size()), vtkCommunicator::SUM_OP);
   values.swap(sums);
 }
 
@@ -283,7 +283,8 @@ CanonicalMesh GatherCanonicalMesh(vtkMultiProcessController* controller,
   CanonicalMesh mesh = Canonicalize(allPoints, allCells);
   if (localRows)
   {
-    localRows->assign(mesh.PointMap.begin() + offsets[rank], mesh.PointMap.begin() + offsets[rank + 1]);
+    localRows->assign(
+      mesh.PointMap.begin() + offsets[rank], mesh.PointMap.begin() + offsets[rank + 1]);
   }
   return mesh;
 }

@@ -67,8 +67,8 @@ struct SkinningHandles
 
   int Count(SkinningHandleKind kind) const
   {
-    return static_cast<int>(std::count_if(Handles.begin(), Handles.end(),
-      [kind](const SkinningHandle& h) { return h.Kind == kind; }));
+    return static_cast<int>(std::count_if(
+      Handles.begin(), Handles.end(), [kind](const SkinningHandle& h) { return h.Kind == kind; }));
   }
 };
 
@@ -91,9 +91,10 @@ inline std::string ExtractCagePolygons(
     {
       cagePoints.insert(ids->GetId(k));
     }
-    deform::FanTriangles(n, ids->GetPointer(0), [&out](vtkIdType a, vtkIdType b, vtkIdType c) {
-      out.CageTriangles.push_back({ a, b, c });
-    });
+    deform::FanTriangles(n, ids->GetPointer(0),
+      [&out](vtkIdType a, vtkIdType b, vtkIdType c) {
+        out.CageTriangles.push_back({ a, b, c });
+      });
   }
   return std::string();
 }

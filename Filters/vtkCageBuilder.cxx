@@ -70,10 +70,12 @@ namespace
 Eigen::MatrixX3i InputTriangles(vtkPointSet* input)
 {
   std::vector<int> t;
-  auto fan = [&t](vtkIdType n, const vtkIdType* ids) {
-    deform::FanTriangles(n, ids, [&t](vtkIdType a, vtkIdType b, vtkIdType c) {
-      t.insert(t.end(), { int(a), int(b), int(c) });
-    });
+  auto fan = [&t](vtkIdType n, const vtkIdType* ids)
+  {
+    deform::FanTriangles(n, ids,
+      [&t](vtkIdType a, vtkIdType b, vtkIdType c) {
+        t.insert(t.end(), { int(a), int(b), int(c) });
+      });
   };
   if (auto* poly = vtkPolyData::SafeDownCast(input))
   {
@@ -252,7 +254,8 @@ int vtkCageBuilder::RequestData(
   if (builds)
   {
     r = deform::BuildCage(whole.Points, Eigen::MatrixX3i(whole.Cells), options,
-      [this](double fraction) {
+      [this](double fraction)
+      {
         this->UpdateProgress(fraction);
         return this->CheckAbort();
       });
@@ -288,7 +291,8 @@ int vtkCageBuilder::RequestData(
   if (!builds)
   {
     parallel->Broadcast(output, 0);
-    auto value = [output](const char* name) {
+    auto value = [output](const char* name)
+    {
       vtkDataArray* a = output->GetFieldData()->GetArray(name);
       return a && a->GetNumberOfTuples() > 0 ? a->GetComponent(0, 0) : 0.0;
     };

@@ -7,9 +7,9 @@
 #include "HarmonicCoordinates.h"
 #endif
 
-#include "vtkCellArray.h"
 #include "DeformCellUtilities.h"
 #include "DeformEigenAdapters.h"
+#include "vtkCellArray.h"
 #include "vtkFloatArray.h"
 #include "vtkIdList.h"
 #include "vtkNew.h"
@@ -22,8 +22,8 @@
 #include <Eigen/Geometry>
 
 #include <algorithm>
-#include <cmath>
 #include <atomic>
+#include <cmath>
 #include <limits>
 #include <map>
 #include <memory>
@@ -39,16 +39,16 @@ namespace
 // budget), or for harmonic coordinates its tetrahedron; and the diagnostics.
 struct CageBinding : vtkDeformationFilter::Binding
 {
-  bool Cached = false;        // coefficients stored (false: recomputed at every evaluation)
-  bool Double = false;        // coefficients stored in double
+  bool Cached = false;         // coefficients stored (false: recomputed at every evaluation)
+  bool Double = false;         // coefficients stored in double
   std::vector<float> WeightsF; // n x Stride, row-major, when cached
   std::vector<double> WeightsD;
 
   // Harmonic: each point's tetrahedron (>= 0), or -1 - its row in the outside table of
   // mean value coordinates; and its barycentric coordinates.
   std::vector<int> Tet;
-  std::vector<float> Barycentric;    // 4 per point (float storage)
-  std::vector<double> BarycentricD;  // or double
+  std::vector<float> Barycentric;   // 4 per point (float storage)
+  std::vector<double> BarycentricD; // or double
   bool OutsideCached = false;
 
   // Diagnostics, per bound point.
@@ -83,7 +83,7 @@ const double* CageBinding::Row<double>(vtkIdType i, std::size_t stride) const
 struct vtkCageDeformation::Internals
 {
   // The rest cage, prepared (the same for every block of a composite input).
-  int Type = MEAN_VALUE;      // the coordinates bound
+  int Type = MEAN_VALUE; // the coordinates bound
   // The coordinates are computed in a scale-free frame (the rest cage's bounding box
   // centred and divided by its diagonal), so that they do not depend on the units: world
   // x is (x - Centre) / Scale there. Mean value, harmonic and Green phi coefficients are
@@ -91,13 +91,13 @@ struct vtkCageDeformation::Internals
   // scaled normals they multiply are scaled by Scale.
   Eigen::RowVector3d Centre = Eigen::RowVector3d::Zero();
   double Scale = 1.0;
-  Eigen::MatrixX3d RestWorld; // k x 3 rest cage vertices, world units
-  Eigen::MatrixX3d Rest;      // k x 3 rest cage vertices in the scale-free frame
-  Eigen::MatrixX3i Triangles; // the cage triangulated, oriented outward
-  Eigen::MatrixX3d RestNormals; // m x 3 unit face normals (Green)
+  Eigen::MatrixX3d RestWorld;      // k x 3 rest cage vertices, world units
+  Eigen::MatrixX3d Rest;           // k x 3 rest cage vertices in the scale-free frame
+  Eigen::MatrixX3i Triangles;      // the cage triangulated, oriented outward
+  Eigen::MatrixX3d RestNormals;    // m x 3 unit face normals (Green)
   deform::MeanValueCage MeanValue; // the cage prepared for mean value coordinates
-  double Tolerance = 0.0;            // on the cage: 1e-6 of its size
-  std::size_t Stride = 0;     // coefficients per point: k, or k + m for Green
+  double Tolerance = 0.0;          // on the cage: 1e-6 of its size
+  std::size_t Stride = 0;          // coefficients per point: k, or k + m for Green
 #ifdef DEFORM_HAS_TETGEN
   std::unique_ptr<deform::HarmonicCoordinates> Harmonic;
   Eigen::MatrixX3d HarmonicCage; // what Harmonic was built for, to reuse it
@@ -314,16 +314,17 @@ std::string vtkCageDeformation::ValidateControl(vtkDataObject* rest, vtkDataObje
   {
     msg << this->GetClassName() << ": the cage (port 1) must be a closed, manifold surface, "
         << "but it has " << open.Boundary << " boundary edges and " << open.NonManifold
-        << " edges shared by more than two faces (the first: points " << open.FirstU
-        << " and " << open.FirstV << ", in " << open.FirstCount << " faces); close it "
+        << " edges shared by more than two faces (the first: points " << open.FirstU << " and "
+        << open.FirstV << ", in " << open.FirstCount << " faces); close it "
         << "(for example with Fill Holes) or build a cage around the shape.";
     return msg.str();
   }
   const Eigen::Index inconsistent = deform::CountInconsistentEdges(F);
   if (inconsistent > 0)
   {
-    msg << this->GetClassName() << ": the cage (port 1) is not consistently oriented: "
-        << inconsistent << " edges are traversed in the same direction by both of their "
+    msg << this->GetClassName()
+        << ": the cage (port 1) is not consistently oriented: " << inconsistent
+        << " edges are traversed in the same direction by both of their "
         << "faces; orient its polygons consistently (for example with Generate Surface "
         << "Normals, Consistency on).";
     return msg.str();
@@ -357,8 +358,8 @@ std::string vtkCageDeformation::ValidateControl(vtkDataObject* rest, vtkDataObje
   }
   if (deform::FirstSelfIntersection(V, F, 1e-9, i, j))
   {
-    msg << this->GetClassName() << ": the cage (port 1) intersects itself (its triangles "
-        << i << " and " << j << " cross), so it has no inside: points would be carried far "
+    msg << this->GetClassName() << ": the cage (port 1) intersects itself (its triangles " << i
+        << " and " << j << " cross), so it has no inside: points would be carried far "
         << "beyond the cage. Untangle it, or make a cage with Cage Builder.";
     return msg.str();
   }
@@ -382,7 +383,8 @@ std::string vtkCageDeformation::BindRestCage(vtkPointSet* input, vtkDataObject* 
   I.RestWorld = deform::PointsToEigen(cage);
   // Rounded (to 2^-40) only for the harmonic mesh, which must not change with the units;
   // mean value and Green coordinates keep every bit.
-  I.Rest = deform::NormalizedVertices(I.RestWorld, I.Centre, I.Scale, this->Coordinates == HARMONIC);
+  I.Rest =
+    deform::NormalizedVertices(I.RestWorld, I.Centre, I.Scale, this->Coordinates == HARMONIC);
   I.Triangles = Triangulate(cage);
   if (deform::SignedVolume(I.Rest, I.Triangles) < 0)
   {
@@ -397,8 +399,9 @@ std::string vtkCageDeformation::BindRestCage(vtkPointSet* input, vtkDataObject* 
     double b[6];
     input->GetBounds(b);
     const double far = std::max({ std::abs(b[0] - I.Centre[0]), std::abs(b[1] - I.Centre[0]),
-      std::abs(b[2] - I.Centre[1]), std::abs(b[3] - I.Centre[1]), std::abs(b[4] - I.Centre[2]),
-      std::abs(b[5] - I.Centre[2]) }) / I.Scale;
+                         std::abs(b[2] - I.Centre[1]), std::abs(b[3] - I.Centre[1]),
+                         std::abs(b[4] - I.Centre[2]), std::abs(b[5] - I.Centre[2]) }) /
+      I.Scale;
     if (input->GetNumberOfPoints() > 0 && !(far <= 1e100))
     {
       std::ostringstream msg;
@@ -438,8 +441,7 @@ std::string vtkCageDeformation::BuildHarmonic()
     if (!problem.empty())
     {
       return std::string(this->GetClassName()) + ": harmonic coordinates: " + problem +
-        (problem.find("too small") != std::string::npos ? "; raise Harmonic Edge Length."
-                                                        : "");
+        (problem.find("too small") != std::string::npos ? "; raise Harmonic Edge Length." : "");
     }
     I.Harmonic = std::move(harmonic);
     I.HarmonicCage = I.Rest;
@@ -454,22 +456,24 @@ void vtkCageDeformation::BindHarmonicDiagnostics(vtkPointSet* input)
   Internals& I = *this->Internal;
   CageBinding& B = *I.Bound;
   const vtkIdType n = input->GetNumberOfPoints();
-  vtkSMPTools::For(0, n, 256, [&](vtkIdType b, vtkIdType e) {
-    Eigen::VectorXd w;
-    for (vtkIdType i = b; i < e; ++i)
+  vtkSMPTools::For(0, n, 256,
+    [&](vtkIdType b, vtkIdType e)
     {
-      double x[3];
-      input->GetPoint(i, x);
-      const Eigen::Vector3d p = I.Local(Eigen::Vector3d(x[0], x[1], x[2]));
-      if (B.Tet[i] < 0 || !I.Harmonic->Evaluate(p, w))
+      Eigen::VectorXd w;
+      for (vtkIdType i = b; i < e; ++i)
       {
-        I.MeanValue.Coordinates(p, w);
+        double x[3];
+        input->GetPoint(i, x);
+        const Eigen::Vector3d p = I.Local(Eigen::Vector3d(x[0], x[1], x[2]));
+        if (B.Tet[i] < 0 || !I.Harmonic->Evaluate(p, w))
+        {
+          I.MeanValue.Coordinates(p, w);
+        }
+        B.WeightSum[i] = static_cast<float>(w.sum());
+        B.MinimumWeight[i] = static_cast<float>(w.minCoeff());
+        B.Inside[i] = B.Tet[i] >= 0 ? 1 : 0;
       }
-      B.WeightSum[i] = static_cast<float>(w.sum());
-      B.MinimumWeight[i] = static_cast<float>(w.minCoeff());
-      B.Inside[i] = B.Tet[i] >= 0 ? 1 : 0;
-    }
-  });
+    });
 }
 
 std::string vtkCageDeformation::BindHarmonic(vtkPointSet* input, double scalar, double budget)
@@ -489,27 +493,29 @@ std::string vtkCageDeformation::BindHarmonic(vtkPointSet* input, double scalar, 
   B.Tet.resize(n);
   (B.Double ? B.BarycentricD.resize(4 * static_cast<std::size_t>(n))
             : B.Barycentric.resize(4 * static_cast<std::size_t>(n)));
-  vtkSMPTools::For(0, n, 1024, [&](vtkIdType b, vtkIdType e) {
-    Eigen::Vector4d bary;
-    vtkIdType missed = 0;
-    for (vtkIdType i = b; i < e; ++i)
+  vtkSMPTools::For(0, n, 1024,
+    [&](vtkIdType b, vtkIdType e)
     {
-      double x[3];
-      input->GetPoint(i, x);
-      const int t = I.Harmonic->Locate(I.Local(Eigen::Vector3d(x[0], x[1], x[2])), bary);
-      B.Tet[i] = t;
-      for (int c = 0; c < 4; ++c)
+      Eigen::Vector4d bary;
+      vtkIdType missed = 0;
+      for (vtkIdType i = b; i < e; ++i)
       {
-        const double value = t >= 0 ? bary[c] : 0.0;
-        if (B.Double)
-          B.BarycentricD[4 * i + c] = value;
-        else
-          B.Barycentric[4 * i + c] = static_cast<float>(value);
+        double x[3];
+        input->GetPoint(i, x);
+        const int t = I.Harmonic->Locate(I.Local(Eigen::Vector3d(x[0], x[1], x[2])), bary);
+        B.Tet[i] = t;
+        for (int c = 0; c < 4; ++c)
+        {
+          const double value = t >= 0 ? bary[c] : 0.0;
+          if (B.Double)
+            B.BarycentricD[4 * i + c] = value;
+          else
+            B.Barycentric[4 * i + c] = static_cast<float>(value);
+        }
+        missed += t < 0 ? 1 : 0;
       }
-      missed += t < 0 ? 1 : 0;
-    }
-    outside += missed;
-  });
+      outside += missed;
+    });
   // Outside points: a table of mean value coordinates, one row each, in point order.
   const vtkIdType rows = outside;
   B.OutsideCached = static_cast<double>(rows) * k * scalar <= budget;
@@ -527,21 +533,23 @@ std::string vtkCageDeformation::BindHarmonic(vtkPointSet* input, double scalar, 
   {
     (B.Double ? B.WeightsD.resize(static_cast<std::size_t>(rows) * k)
               : B.WeightsF.resize(static_cast<std::size_t>(rows) * k));
-    vtkSMPTools::For(0, rows, 64, [&](vtkIdType b, vtkIdType e) {
-      Eigen::VectorXd w;
-      for (vtkIdType r = b; r < e; ++r)
+    vtkSMPTools::For(0, rows, 64,
+      [&](vtkIdType b, vtkIdType e)
       {
-        double x[3];
-        input->GetPoint(outsidePoints[r], x);
-        I.MeanValue.Coordinates(I.Local(Eigen::Vector3d(x[0], x[1], x[2])), w);
-        const std::size_t offset = static_cast<std::size_t>(r) * k;
-        if (B.Double)
-          std::copy(w.data(), w.data() + k, B.WeightsD.data() + offset);
-        else
-          std::transform(w.data(), w.data() + k, B.WeightsF.data() + offset,
-            [](double v) { return static_cast<float>(v); });
-      }
-    });
+        Eigen::VectorXd w;
+        for (vtkIdType r = b; r < e; ++r)
+        {
+          double x[3];
+          input->GetPoint(outsidePoints[r], x);
+          I.MeanValue.Coordinates(I.Local(Eigen::Vector3d(x[0], x[1], x[2])), w);
+          const std::size_t offset = static_cast<std::size_t>(r) * k;
+          if (B.Double)
+            std::copy(w.data(), w.data() + k, B.WeightsD.data() + offset);
+          else
+            std::transform(w.data(), w.data() + k, B.WeightsF.data() + offset,
+              [](double v) { return static_cast<float>(v); });
+        }
+      });
   }
   B.Cached = B.OutsideCached;
   this->CoordinatesCached = B.Cached;
@@ -601,36 +609,38 @@ std::string vtkCageDeformation::BindCoefficients(vtkPointSet* input, double scal
   for (vtkIdType begin = 0; begin < n; begin += chunk)
   {
     const vtkIdType end = std::min(n, begin + chunk);
-    vtkSMPTools::For(begin, end, 64, [&](vtkIdType b, vtkIdType e) {
-      Eigen::VectorXd w;
-      vtkIdType missed = 0;
-      for (vtkIdType i = b; i < e; ++i)
+    vtkSMPTools::For(begin, end, 64,
+      [&](vtkIdType b, vtkIdType e)
       {
-        double x[3];
-        input->GetPoint(i, x);
-        const bool inside = I.Coefficients(Eigen::Vector3d(x[0], x[1], x[2]), w, needInside);
-        missed += inside ? 0 : 1;
-        const std::size_t offset = static_cast<std::size_t>(i) * I.Stride;
-        // Not cached: only counting the points outside (and diagnostics).
-        if (B.Cached && B.Double)
+        Eigen::VectorXd w;
+        vtkIdType missed = 0;
+        for (vtkIdType i = b; i < e; ++i)
         {
-          std::copy(w.data(), w.data() + I.Stride, B.WeightsD.data() + offset);
+          double x[3];
+          input->GetPoint(i, x);
+          const bool inside = I.Coefficients(Eigen::Vector3d(x[0], x[1], x[2]), w, needInside);
+          missed += inside ? 0 : 1;
+          const std::size_t offset = static_cast<std::size_t>(i) * I.Stride;
+          // Not cached: only counting the points outside (and diagnostics).
+          if (B.Cached && B.Double)
+          {
+            std::copy(w.data(), w.data() + I.Stride, B.WeightsD.data() + offset);
+          }
+          else if (B.Cached)
+          {
+            std::transform(w.data(), w.data() + I.Stride, B.WeightsF.data() + offset,
+              [](double v) { return static_cast<float>(v); });
+          }
+          if (diagnostics)
+          {
+            const auto vertexWeights = w.head(static_cast<Eigen::Index>(k));
+            B.WeightSum[i] = static_cast<float>(vertexWeights.sum());
+            B.MinimumWeight[i] = static_cast<float>(vertexWeights.minCoeff());
+            B.Inside[i] = inside ? 1 : 0;
+          }
         }
-        else if (B.Cached)
-        {
-          std::transform(w.data(), w.data() + I.Stride, B.WeightsF.data() + offset,
-            [](double v) { return static_cast<float>(v); });
-        }
-        if (diagnostics)
-        {
-          const auto vertexWeights = w.head(static_cast<Eigen::Index>(k));
-          B.WeightSum[i] = static_cast<float>(vertexWeights.sum());
-          B.MinimumWeight[i] = static_cast<float>(vertexWeights.minCoeff());
-          B.Inside[i] = inside ? 1 : 0;
-        }
-      }
-      outside += missed;
-    });
+        outside += missed;
+      });
     this->UpdateBindProgress(static_cast<double>(end) / n);
   }
   this->NumberOfPointsOutside = needInside ? static_cast<vtkIdType>(outside) : -1;
@@ -744,9 +754,9 @@ std::string vtkCageDeformation::PrepareEvaluation(vtkDataObject*, vtkDataObject*
     D.col(1) = Eigen::Map<const Eigen::VectorXd>(I.DY.data(), k);
     D.col(2) = Eigen::Map<const Eigen::VectorXd>(I.DZ.data(), k);
     I.NodeDisplacement.resize(H.rows(), 3);
-    vtkSMPTools::For(0, H.rows(), 1024, [&](vtkIdType b, vtkIdType e) {
-      I.NodeDisplacement.middleRows(b, e - b).noalias() = H.middleRows(b, e - b) * D;
-    });
+    vtkSMPTools::For(0, H.rows(), 1024,
+      [&](vtkIdType b, vtkIdType e)
+      { I.NodeDisplacement.middleRows(b, e - b).noalias() = H.middleRows(b, e - b) * D; });
   }
 #endif
   return std::string();
@@ -794,11 +804,11 @@ void vtkCageDeformation::EvaluateBoundPoints(
       {
         const std::size_t offset = static_cast<std::size_t>(-1 - t) * k;
         if (B.Double)
-          deform::WeightedSums(B.WeightsD.data() + offset, 1, k, k, I.DX.data(), I.DY.data(),
-            I.DZ.data(), y);
+          deform::WeightedSums(
+            B.WeightsD.data() + offset, 1, k, k, I.DX.data(), I.DY.data(), I.DZ.data(), y);
         else
-          deform::WeightedSums(B.WeightsF.data() + offset, 1, k, k, I.DX.data(), I.DY.data(),
-            I.DZ.data(), y);
+          deform::WeightedSums(
+            B.WeightsF.data() + offset, 1, k, k, I.DX.data(), I.DY.data(), I.DZ.data(), y);
       }
       else
       {
@@ -819,13 +829,13 @@ void vtkCageDeformation::EvaluateBoundPoints(
   }
   if (B.Double)
   {
-    deform::WeightedSums(B.Row<double>(first, I.Stride), static_cast<std::size_t>(n), I.Stride, I.Stride,
-      I.DX.data(), I.DY.data(), I.DZ.data(), out);
+    deform::WeightedSums(B.Row<double>(first, I.Stride), static_cast<std::size_t>(n), I.Stride,
+      I.Stride, I.DX.data(), I.DY.data(), I.DZ.data(), out);
   }
   else
   {
-    deform::WeightedSums(B.Row<float>(first, I.Stride), static_cast<std::size_t>(n), I.Stride, I.Stride,
-      I.DX.data(), I.DY.data(), I.DZ.data(), out);
+    deform::WeightedSums(B.Row<float>(first, I.Stride), static_cast<std::size_t>(n), I.Stride,
+      I.Stride, I.DX.data(), I.DY.data(), I.DZ.data(), out);
   }
   for (vtkIdType i = 0; i < 3 * n; ++i)
   {

@@ -134,8 +134,8 @@ protected:
   std::string PrepareEvaluation(vtkDataObject* rest, vtkDataObject* deformed) override;
   void EvaluatePositions(
     vtkIdType n, const double* in, double* out, double* jacobians) const override;
-  void EvaluateBoundPoints(vtkIdType first, vtkIdType n, const double* in, double* out,
-    double* jacobians) const override;
+  void EvaluateBoundPoints(
+    vtkIdType first, vtkIdType n, const double* in, double* out, double* jacobians) const override;
   void AddOutputPointArrays(vtkPointSet* output) override;
 
   int Coordinates = MEAN_VALUE;

@@ -90,12 +90,14 @@ vtkSmartPointer<vtkPointSet> AsPointSet(vtkDataSet* input)
   points->SetDataTypeToDouble();
   points->SetNumberOfPoints(input->GetNumberOfPoints());
   auto* xyz = vtkDoubleArray::SafeDownCast(points->GetData())->GetPointer(0);
-  vtkSMPTools::For(0, input->GetNumberOfPoints(), [&](vtkIdType b, vtkIdType e) {
-    for (vtkIdType i = b; i < e; ++i)
+  vtkSMPTools::For(0, input->GetNumberOfPoints(),
+    [&](vtkIdType b, vtkIdType e)
     {
-      input->GetPoint(i, xyz + 3 * i);
-    }
-  });
+      for (vtkIdType i = b; i < e; ++i)
+      {
+        input->GetPoint(i, xyz + 3 * i);
+      }
+    });
   auto grid = vtkSmartPointer<vtkStructuredGrid>::New();
   grid->SetExtent(extent);
   grid->SetPoints(points);
@@ -426,7 +428,6 @@ void vtkDeformationFilter::Fail(vtkPointSet* output, const std::string& message)
   }
 }
 
-
 //------------------------------------------------------------------------------
 namespace
 {
@@ -658,10 +659,9 @@ int vtkDeformationFilter::ExecuteData(
   return 1;
 }
 
-
 //------------------------------------------------------------------------------
-bool vtkDeformationFilter::DeformBlock(const Block& block, vtkDataObject* rest,
-  vtkDataObject* deformed, bool identity, bool& prepared)
+bool vtkDeformationFilter::DeformBlock(
+  const Block& block, vtkDataObject* rest, vtkDataObject* deformed, bool identity, bool& prepared)
 {
   vtkSmartPointer<vtkPointSet> input = block.Input ? AsPointSet(block.Input) : nullptr;
   vtkPointSet* output = block.Output;
@@ -669,7 +669,8 @@ bool vtkDeformationFilter::DeformBlock(const Block& block, vtkDataObject* rest,
   {
     if (output)
     {
-      this->Fail(output, std::string(this->GetClassName()) +
+      this->Fail(output,
+        std::string(this->GetClassName()) +
           " needs a vtkPointSet, vtkImageData or vtkRectilinearGrid input on port 0.");
     }
     return false;
@@ -728,8 +729,7 @@ bool vtkDeformationFilter::DeformBlock(const Block& block, vtkDataObject* rest,
 //------------------------------------------------------------------------------
 void vtkDeformationFilter::MeasureCells(vtkPointSet* input, vtkPointSet* output)
 {
-  const deform::CellQuality q =
-    deform::MeasureCellQuality(input, output, this->ComputeCellQuality);
+  const deform::CellQuality q = deform::MeasureCellQuality(input, output, this->ComputeCellQuality);
   this->NumberOfInvertedCells += q.Inverted;
   if (q.Measured > 0)
   {

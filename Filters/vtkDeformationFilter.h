@@ -21,8 +21,8 @@
  *   All point, cell and field arrays are passed. Geometric arrays are transformed, not
  *   copied: the active normals (and the arrays named with AddGeometricNormalArray) by
  *   J^-T, renormalised (precisely by the cofactor matrix det(J) J^-T, so that where the map
- *   inverts space, det J < 0, they follow the deformed faces' winding); the active vectors (and those named with
- *   AddGeometricVectorArray) by J. Cell arrays use J at the cell centre. Without an
+ *   inverts space, det J < 0, they follow the deformed faces' winding); the active vectors (and
+ * those named with AddGeometricVectorArray) by J. Cell arrays use J at the cell centre. Without an
  *   analytic Jacobian, J comes from central finite differences of the map with a step of
  *   FiniteDifferenceStep times the input's bounding-box diagonal. Optional output arrays:
  *   `Displacement` and `JacobianDeterminant`; inverted points (det J <= 0) are counted and
@@ -69,9 +69,9 @@
 #include "vtkSmartPointer.h" // for members
 
 #include <cstddef> // for std::size_t
-#include <memory> // for the subclass API (bindings)
-#include <string> // for the subclass API
-#include <vector> // for members
+#include <memory>  // for the subclass API (bindings)
+#include <string>  // for the subclass API
+#include <vector>  // for members
 
 class vtkDataArray;
 class vtkMultiProcessController;
@@ -108,10 +108,10 @@ public:
   /**
    * Cell quality (mesh morphing): add the cell arrays `CellVolumeRatio` (deformed over
    * rest signed volume for 3D cells, polyhedra included; area for 2D cells, negative
-   * where the cell's normal turned against its rest direction; length for 1D cells; 1 for vertices and for cells of zero rest
-   * measure) and `CellInverted` (1 where the cell folded: its ratio is at most 0, or one
-   * of its pieces, the tetrahedra cell centre / face centre / edge or the triangles
-   * centre / edge, turned over), and the field data `NumberOfInvertedCells` and
+   * where the cell's normal turned against its rest direction; length for 1D cells; 1 for vertices
+   * and for cells of zero rest measure) and `CellInverted` (1 where the cell folded: its ratio is
+   * at most 0, or one of its pieces, the tetrahedra cell centre / face centre / edge or the
+   * triangles centre / edge, turned over), and the field data `NumberOfInvertedCells` and
    * `MinimumCellVolumeRatio`; warn when cells invert. Default off.
    */
   vtkSetMacro(ComputeCellQuality, bool);
@@ -312,8 +312,8 @@ protected:
    * call: every rank calls it, whatever its piece holds). Return "" or a message.
    * Default: nothing changes.
    */
-  virtual std::string ControlFromInput(vtkDataObject* input,
-    vtkMultiProcessController* controller, vtkSmartPointer<vtkDataObject>& rest);
+  virtual std::string ControlFromInput(vtkDataObject* input, vtkMultiProcessController* controller,
+    vtkSmartPointer<vtkDataObject>& rest);
 
   /**
    * During RequestData: the controller to communicate with, or null when this execution
@@ -412,8 +412,8 @@ private:
 
   // Steps of RequestData.
   std::string CheckControl(vtkDataObject* rest, vtkDataObject* deformed);
-  bool DeformBlock(const Block& block, vtkDataObject* rest, vtkDataObject* deformed,
-    bool identity, bool& prepared);
+  bool DeformBlock(const Block& block, vtkDataObject* rest, vtkDataObject* deformed, bool identity,
+    bool& prepared);
   bool BindBlock(const Block& block, vtkPointSet* input, vtkDataObject* rest);
   bool MapPoints(vtkPointSet* input, vtkPointSet* output, bool identity);
   void MapCellArrays(vtkPointSet* input, vtkPointSet* output);

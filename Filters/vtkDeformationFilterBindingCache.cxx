@@ -77,10 +77,10 @@ bool vtkDeformationFilter::BindBlock(const Block& block, vtkPointSet* input, vtk
   const bool perInput = this->BindDependsOnInput();
   const long long index = perInput ? block.Index : -1;
   const vtkMTimeType parameters = this->BindingParametersTime.GetMTime();
-  auto sameControl = [&](const BindingSlot& slot) {
-    return slot.RestContent == I.RestContent && slot.ParametersTime == parameters;
-  };
-  auto use = [&](BindingSlot& slot) {
+  auto sameControl = [&](const BindingSlot& slot)
+  { return slot.RestContent == I.RestContent && slot.ParametersTime == parameters; };
+  auto use = [&](BindingSlot& slot)
+  {
     slot.Used = true;
     if (slot.Data)
     {
@@ -94,8 +94,7 @@ bool vtkDeformationFilter::BindBlock(const Block& block, vtkPointSet* input, vtk
   auto found = I.Slots.find(index);
   if (found != I.Slots.end() && sameControl(found->second) &&
     (!perInput ||
-      (found->second.Input == block.Input &&
-        found->second.InputMTime == block.Input->GetMTime())))
+      (found->second.Input == block.Input && found->second.InputMTime == block.Input->GetMTime())))
   {
     return use(found->second);
   }
@@ -136,8 +135,9 @@ bool vtkDeformationFilter::BindBlock(const Block& block, vtkPointSet* input, vtk
   if (!deform::detail::AllFinite(input))
   {
     I.Slots.clear();
-    this->Fail(block.Output, "The input has non-finite (NaN or infinite) point coordinates; "
-                             "remove or fix those points before deforming.");
+    this->Fail(block.Output,
+      "The input has non-finite (NaN or infinite) point coordinates; "
+      "remove or fix those points before deforming.");
     return false;
   }
   I.Binding = index;

@@ -24,7 +24,7 @@ std::string vtkDeformationFilter::Internals::ShareControls(vtkDeformationFilter*
   vtkMultiProcessController* controller = self->ParallelController;
   rest = deform::ShareControl(controller,
     inputVector[1]->GetNumberOfInformationObjects() > 0 ? vtkDataObject::GetData(inputVector[1], 0)
-                                                         : nullptr);
+                                                        : nullptr);
   deformed = inputVector[2]->GetNumberOfInformationObjects() > 0
     ? deform::ShareControl(controller, vtkDataObject::GetData(inputVector[2], 0))
     : nullptr;

@@ -169,7 +169,8 @@ void WriteTuples(vtkDataArray* array, vtkIdType first, vtkIdType n, const double
   }
   else
   {
-    std::copy(values, values + c * n, vtkArrayDownCast<vtkDoubleArray>(array)->GetPointer(c * first));
+    std::copy(
+      values, values + c * n, vtkArrayDownCast<vtkDoubleArray>(array)->GetPointer(c * first));
   }
 }
 
@@ -195,46 +196,48 @@ struct MapPointsWorker
   template <typename InArray, typename OutArray>
   void operator()(InArray* inArray, OutArray* outArray)
   {
-    vtkSMPTools::For(this->Begin, this->End, 4 * BlockSize, [&](vtkIdType b, vtkIdType e) {
-      const auto in = vtk::DataArrayTupleRange<3>(inArray, b, e);
-      auto out = vtk::DataArrayTupleRange<3>(outArray, b, e);
-      double bufIn[3 * BlockSize];
-      double bufOut[3 * BlockSize];
-      bool finite = true;
-      bool finiteOut = true;
-      for (vtkIdType s = b; s < e; s += BlockSize)
+    vtkSMPTools::For(this->Begin, this->End, 4 * BlockSize,
+      [&](vtkIdType b, vtkIdType e)
       {
-        const vtkIdType n = std::min(BlockSize, e - s);
-        for (vtkIdType i = 0; i < n; ++i)
+        const auto in = vtk::DataArrayTupleRange<3>(inArray, b, e);
+        auto out = vtk::DataArrayTupleRange<3>(outArray, b, e);
+        double bufIn[3 * BlockSize];
+        double bufOut[3 * BlockSize];
+        bool finite = true;
+        bool finiteOut = true;
+        for (vtkIdType s = b; s < e; s += BlockSize)
         {
-          const auto p = in[s - b + i];
-          bufIn[3 * i] = static_cast<double>(p[0]);
-          bufIn[3 * i + 1] = static_cast<double>(p[1]);
-          bufIn[3 * i + 2] = static_cast<double>(p[2]);
-          finite &= std::isfinite(bufIn[3 * i]) && std::isfinite(bufIn[3 * i + 1]) &&
-            std::isfinite(bufIn[3 * i + 2]);
+          const vtkIdType n = std::min(BlockSize, e - s);
+          for (vtkIdType i = 0; i < n; ++i)
+          {
+            const auto p = in[s - b + i];
+            bufIn[3 * i] = static_cast<double>(p[0]);
+            bufIn[3 * i + 1] = static_cast<double>(p[1]);
+            bufIn[3 * i + 2] = static_cast<double>(p[2]);
+            finite &= std::isfinite(bufIn[3 * i]) && std::isfinite(bufIn[3 * i + 1]) &&
+              std::isfinite(bufIn[3 * i + 2]);
+          }
+          this->Run(s, n, bufIn, bufOut);
+          using OutValue = vtk::GetAPIType<OutArray>;
+          for (vtkIdType i = 0; i < n; ++i)
+          {
+            auto q = out[s - b + i];
+            q[0] = static_cast<OutValue>(bufOut[3 * i]);
+            q[1] = static_cast<OutValue>(bufOut[3 * i + 1]);
+            q[2] = static_cast<OutValue>(bufOut[3 * i + 2]);
+            finiteOut &= std::isfinite(static_cast<double>(q[0])) &&
+              std::isfinite(static_cast<double>(q[1])) && std::isfinite(static_cast<double>(q[2]));
+          }
         }
-        this->Run(s, n, bufIn, bufOut);
-        using OutValue = vtk::GetAPIType<OutArray>;
-        for (vtkIdType i = 0; i < n; ++i)
+        if (!finite)
         {
-          auto q = out[s - b + i];
-          q[0] = static_cast<OutValue>(bufOut[3 * i]);
-          q[1] = static_cast<OutValue>(bufOut[3 * i + 1]);
-          q[2] = static_cast<OutValue>(bufOut[3 * i + 2]);
-          finiteOut &= std::isfinite(static_cast<double>(q[0])) &&
-            std::isfinite(static_cast<double>(q[1])) && std::isfinite(static_cast<double>(q[2]));
+          this->NonFinite = true;
         }
-      }
-      if (!finite)
-      {
-        this->NonFinite = true;
-      }
-      if (!finiteOut)
-      {
-        this->NonFiniteOutput = true;
-      }
-    });
+        if (!finiteOut)
+        {
+          this->NonFiniteOutput = true;
+        }
+      });
   }
 };
 
@@ -262,7 +265,8 @@ std::vector<GeometricArray> vtkDeformationFilter::CollectGeometricArrays(
   vtkDataSetAttributes* attributes, vtkIdType expectedTuples)
 {
   std::vector<GeometricArray> arrays;
-  auto add = [&](vtkDataArray* array, bool isNormal) {
+  auto add = [&](vtkDataArray* array, bool isNormal)
+  {
     if (!array)
     {
       return;
@@ -276,8 +280,8 @@ std::vector<GeometricArray> vtkDeformationFilter::CollectGeometricArrays(
     }
     if (array->GetNumberOfComponents() != 3)
     {
-      vtkWarningMacro(<< "Array '" << (array->GetName() ? array->GetName() : "")
-                      << "' has " << array->GetNumberOfComponents()
+      vtkWarningMacro(<< "Array '" << (array->GetName() ? array->GetName() : "") << "' has "
+                      << array->GetNumberOfComponents()
                       << " components, not 3; it is passed through untransformed.");
       return;
     }
@@ -393,11 +397,13 @@ bool vtkDeformationFilter::MapPoints(vtkPointSet* input, vtkPointSet* output, bo
   }
 
   // What each block produces besides its points.
-  const std::vector<GeometricArray> arrays =
-    identity ? std::vector<GeometricArray>() : this->CollectGeometricArrays(input->GetPointData(), n);
+  const std::vector<GeometricArray> arrays = identity
+    ? std::vector<GeometricArray>()
+    : this->CollectGeometricArrays(input->GetPointData(), n);
   const int type = inPoints->GetDataType();
   const int outType = type == VTK_FLOAT || type == VTK_DOUBLE ? type : VTK_DOUBLE;
-  auto newArray = [&](const char* name, int components) {
+  auto newArray = [&](const char* name, int components)
+  {
     auto a = vtkSmartPointer<vtkDataArray>::Take(vtkDataArray::CreateDataArray(outType));
     a->SetName(name);
     a->SetNumberOfComponents(components);
@@ -423,7 +429,8 @@ bool vtkDeformationFilter::MapPoints(vtkPointSet* input, vtkPointSet* output, bo
   const bool analytic = this->HasAnalyticJacobian();
   const double step = this->FiniteDifferenceStep * this->FiniteDifferenceLength;
   std::atomic<vtkIdType> inverted{ 0 };
-  auto process = [&](vtkIdType first, vtkIdType m, const double* in, double* out) {
+  auto process = [&](vtkIdType first, vtkIdType m, const double* in, double* out)
+  {
     double J[9 * BlockSize];
     this->EvaluateBoundPoints(first, m, in, out, needJacobian && analytic ? J : nullptr);
     if (displacement)
@@ -488,17 +495,19 @@ bool vtkDeformationFilter::MapPoints(vtkPointSet* input, vtkPointSet* output, bo
   }
   if (nonFinite)
   {
-    this->Fail(output, "The input has non-finite (NaN or infinite) point coordinates; remove "
-                       "or fix those points before deforming.");
+    this->Fail(output,
+      "The input has non-finite (NaN or infinite) point coordinates; remove "
+      "or fix those points before deforming.");
     return false;
   }
   if (nonFiniteOutput)
   {
     // A safety net: no method should get here, but a non-finite result is never passed on.
-    this->Fail(output, "The deformation came out non-finite (NaN or infinite) at some "
-                       "points: the input's coordinates or the control's values are too "
-                       "large for this method (or for the output's float points, beyond "
-                       "3.4e38); rescale the data and the control.");
+    this->Fail(output,
+      "The deformation came out non-finite (NaN or infinite) at some "
+      "points: the input's coordinates or the control's values are too "
+      "large for this method (or for the output's float points, beyond "
+      "3.4e38); rescale the data and the control.");
     return false;
   }
 
@@ -553,14 +562,16 @@ void vtkDeformationFilter::MapCellArrays(vtkPointSet* input, vtkPointSet* output
     }
   }
   const double step = this->FiniteDifferenceStep * this->FiniteDifferenceLength;
-  vtkSMPTools::For(0, nc, BlockSize, [&](vtkIdType b, vtkIdType e) {
-    double J[9 * BlockSize];
-    for (vtkIdType s = b; s < e; s += BlockSize)
+  vtkSMPTools::For(0, nc, BlockSize,
+    [&](vtkIdType b, vtkIdType e)
     {
-      const vtkIdType m = std::min(BlockSize, e - s);
-      this->JacobiansOfPositions(m, centres.data() + 3 * s, J, step);
-      TransformBlock(arrays, s, m, J);
-    }
-  });
+      double J[9 * BlockSize];
+      for (vtkIdType s = b; s < e; s += BlockSize)
+      {
+        const vtkIdType m = std::min(BlockSize, e - s);
+        this->JacobiansOfPositions(m, centres.data() + 3 * s, J, step);
+        TransformBlock(arrays, s, m, J);
+      }
+    });
   this->InstallGeometricArrays(arrays, output->GetCellData());
 }

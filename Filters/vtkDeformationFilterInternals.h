@@ -47,11 +47,11 @@ struct BindingSlot
 // A leaf of the input (or the input itself) and its output.
 struct vtkDeformationFilter::Block
 {
-  long long Index = 0;          // flat index in a composite input, 0 otherwise
-  vtkDataSet* Input = nullptr;  // as given
+  long long Index = 0;         // flat index in a composite input, 0 otherwise
+  vtkDataSet* Input = nullptr; // as given
   vtkPointSet* Output = nullptr;
-  std::string Label;            // "block 3 ('wing'): " in a composite input, else ""
-  double ProgressBase = 0.0;    // its share of the progress range
+  std::string Label;         // "block 3 ('wing'): " in a composite input, else ""
+  double ProgressBase = 0.0; // its share of the progress range
   double ProgressSpan = 1.0;
 };
 
@@ -59,7 +59,7 @@ struct vtkDeformationFilter::Internals
 {
   // By flat index; -1 is the one binding of a method whose bind ignores the input.
   std::map<long long, deform::detail::BindingSlot> Slots;
-  long long Binding = 0;        // the slot being bound
+  long long Binding = 0;         // the slot being bound
   std::uint64_t RestContent = 0; // this execution's rest control
 
   // The binding cache (vtkDeformationFilterBindingCache.cxx).
@@ -76,8 +76,8 @@ struct vtkDeformationFilter::Internals
    * The control objects of ports 1 and 2, whole on every rank, or the rest control made
    * from the whole input (ControlFromInput). Returns a problem to report, or "".
    */
-  static std::string ShareControls(vtkDeformationFilter* self,
-    vtkInformationVector** inputVector, vtkDataObject* input, vtkSmartPointer<vtkDataObject>& rest,
+  static std::string ShareControls(vtkDeformationFilter* self, vtkInformationVector** inputVector,
+    vtkDataObject* input, vtkSmartPointer<vtkDataObject>& rest,
     vtkSmartPointer<vtkDataObject>& deformed);
   /**
    * The whole input's extent over every rank: sets FiniteDifferenceLength to its bounding

@@ -60,8 +60,8 @@ const char* vtkGlobalDeformation::GetModeAsString() const
 
 std::string vtkGlobalDeformation::ValidateParameters()
 {
-  std::string problem = deform::GlobalDeformation::Validate(MakeParameters(this->Mode,
-    this->Origin, this->Axis, this->BendDirection, this->Rate, this->LimitRange, this->Range));
+  std::string problem = deform::GlobalDeformation::Validate(MakeParameters(this->Mode, this->Origin,
+    this->Axis, this->BendDirection, this->Rate, this->LimitRange, this->Range));
   return problem.empty() ? problem : std::string(this->GetClassName()) + ": " + problem;
 }
 

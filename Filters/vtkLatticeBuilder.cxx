@@ -86,7 +86,8 @@ double PadExtents(double lo[3], double hi[3], double padding)
   for (int a = 0; a < 3; ++a)
   {
     const double extent = hi[a] - lo[a];
-    const double pad = extent < FlatTolerance * diagonal ? FlatPadding * diagonal : padding * extent;
+    const double pad =
+      extent < FlatTolerance * diagonal ? FlatPadding * diagonal : padding * extent;
     lo[a] -= pad;
     hi[a] += pad;
   }
@@ -154,33 +155,35 @@ std::string ParameterProblem(const int r[3], double padding, const double positi
 // Pass 1: number of points, their sum and bounds; the bounds of the datasets (what a
 // ParaView widget calls the input's bounds). Reduced over the ranks and checked unless the
 // box is the unit box. Returns why the input cannot make a lattice, or "".
-std::string GatherPointStatistics(vtkDataObject* input, vtkMultiProcessController* parallel,
-  bool unitBox, PointStatistics& s)
+std::string GatherPointStatistics(
+  vtkDataObject* input, vtkMultiProcessController* parallel, bool unitBox, PointStatistics& s)
 {
   double* stats = s.Stats;
   double* lo = s.Lo;
   double* hi = s.Hi;
   bool finite = true;
-  ForEachDataSet(input, [&](vtkDataSet* ds) {
-    const vtkIdType n = ds->GetNumberOfPoints();
-    for (vtkIdType i = 0; i < n; ++i)
+  ForEachDataSet(input,
+    [&](vtkDataSet* ds)
     {
-      double x[3];
-      ds->GetPoint(i, x);
-      if (!std::isfinite(x[0]) || !std::isfinite(x[1]) || !std::isfinite(x[2]))
+      const vtkIdType n = ds->GetNumberOfPoints();
+      for (vtkIdType i = 0; i < n; ++i)
       {
-        finite = false;
-        continue;
+        double x[3];
+        ds->GetPoint(i, x);
+        if (!std::isfinite(x[0]) || !std::isfinite(x[1]) || !std::isfinite(x[2]))
+        {
+          finite = false;
+          continue;
+        }
+        stats[0] += 1;
+        for (int a = 0; a < 3; ++a)
+        {
+          stats[1 + a] += x[a];
+          lo[a] = std::min(lo[a], x[a]);
+          hi[a] = std::max(hi[a], x[a]);
+        }
       }
-      stats[0] += 1;
-      for (int a = 0; a < 3; ++a)
-      {
-        stats[1 + a] += x[a];
-        lo[a] = std::min(lo[a], x[a]);
-        hi[a] = std::max(hi[a], x[a]);
-      }
-    }
-  });
+    });
   double notFinite = finite ? 0 : 1;
   if (!unitBox)
   {
@@ -212,9 +215,8 @@ std::string OnePlaceProblem(double count)
 
 // The lattice of the box: the unit box, or the bounding box of the points (relativeToInput),
 // scaled, rotated and placed. Returns why it cannot be made, or "".
-std::string BoxLattice(const double position[3], const double rotation[3],
-  const double boxScale[3], bool relativeToInput, const PointStatistics& s,
-  deform::LatticeOptions& p)
+std::string BoxLattice(const double position[3], const double rotation[3], const double boxScale[3],
+  bool relativeToInput, const PointStatistics& s, deform::LatticeOptions& p)
 {
   const double* lo = s.Lo;
   const double* hi = s.Hi;
@@ -239,8 +241,8 @@ std::string BoxLattice(const double position[3], const double rotation[3],
   const Eigen::Matrix3d R = BoxRotationMatrix(rotation);
   const Eigen::Vector3d scale(boxScale[0], boxScale[1], boxScale[2]);
   const Eigen::Vector3d corner(reference[0], reference[2], reference[4]);
-  p.Origin = Eigen::Vector3d(position[0], position[1], position[2]) +
-    R * scale.cwiseProduct(corner);
+  p.Origin =
+    Eigen::Vector3d(position[0], position[1], position[2]) + R * scale.cwiseProduct(corner);
   for (int a = 0; a < 3; ++a)
   {
     p.Axes.col(a) = R.col(a) * (scale[a] * (reference[2 * a + 1] - reference[2 * a]));
@@ -270,15 +272,17 @@ std::string AxisAlignedLattice(PointStatistics& s, double padding, deform::Latti
 Eigen::MatrixX3d GatherUniquePoints(vtkDataObject* input, vtkMultiProcessController* parallel)
 {
   std::vector<Eigen::Vector3d> local;
-  ForEachDataSet(input, [&](vtkDataSet* ds) {
-    const vtkIdType n = ds->GetNumberOfPoints();
-    for (vtkIdType i = 0; i < n; ++i)
+  ForEachDataSet(input,
+    [&](vtkDataSet* ds)
     {
-      double x[3];
-      ds->GetPoint(i, x);
-      local.emplace_back(x[0], x[1], x[2]);
-    }
-  });
+      const vtkIdType n = ds->GetNumberOfPoints();
+      for (vtkIdType i = 0; i < n; ++i)
+      {
+        double x[3];
+        ds->GetPoint(i, x);
+        local.emplace_back(x[0], x[1], x[2]);
+      }
+    });
   Eigen::MatrixX3d localPoints(static_cast<Eigen::Index>(local.size()), 3);
   for (std::size_t i = 0; i < local.size(); ++i)
   {
@@ -368,8 +372,9 @@ void WriteLattice(vtkStructuredGrid* output, const int r[3], const deform::Latti
       for (int i = 0; i < r[0]; ++i)
       {
         const Eigen::Vector3d x = p.Origin +
-          p.Axes * Eigen::Vector3d(static_cast<double>(i) / (r[0] - 1),
-                     static_cast<double>(j) / (r[1] - 1), static_cast<double>(k) / (r[2] - 1));
+          p.Axes *
+            Eigen::Vector3d(static_cast<double>(i) / (r[0] - 1),
+              static_cast<double>(j) / (r[1] - 1), static_cast<double>(k) / (r[2] - 1));
         points->SetPoint(id++, x[0], x[1], x[2]);
       }
     }
@@ -488,8 +493,8 @@ int vtkLatticeBuilder::RequestData(
   p.Dimensions = { { this->Resolution[0], this->Resolution[1], this->Resolution[2] } };
   if (this->UseBox)
   {
-    problem = BoxLattice(this->BoxPosition, this->BoxRotation, this->BoxScale,
-      this->BoxRelativeToInput, stats, p);
+    problem = BoxLattice(
+      this->BoxPosition, this->BoxRotation, this->BoxScale, this->BoxRelativeToInput, stats, p);
   }
   else if (this->Frame == AXIS_ALIGNED)
   {
@@ -526,10 +531,10 @@ void vtkLatticeBuilder::PrintSelf(ostream& os, vtkIndent indent)
   os << indent << "Padding: " << this->Padding << "\n";
   os << indent << "Frame: " << this->GetFrameAsString() << "\n";
   os << indent << "UseBox: " << (this->UseBox ? "On" : "Off") << "\n";
-  os << indent << "BoxPosition: (" << this->BoxPosition[0] << ", " << this->BoxPosition[1]
-     << ", " << this->BoxPosition[2] << ")\n";
-  os << indent << "BoxRotation: (" << this->BoxRotation[0] << ", " << this->BoxRotation[1]
-     << ", " << this->BoxRotation[2] << ")\n";
+  os << indent << "BoxPosition: (" << this->BoxPosition[0] << ", " << this->BoxPosition[1] << ", "
+     << this->BoxPosition[2] << ")\n";
+  os << indent << "BoxRotation: (" << this->BoxRotation[0] << ", " << this->BoxRotation[1] << ", "
+     << this->BoxRotation[2] << ")\n";
   os << indent << "BoxScale: (" << this->BoxScale[0] << ", " << this->BoxScale[1] << ", "
      << this->BoxScale[2] << ")\n";
   os << indent << "BoxRelativeToInput: " << (this->BoxRelativeToInput ? "On" : "Off") << "\n";

@@ -18,7 +18,7 @@ vtkStandardNewMacro(vtkLatticeDeformation);
 struct vtkLatticeDeformation::Internals
 {
   std::unique_ptr<deform::LatticeDeformation> Lattice;
-  deform::LatticeOptions Frame; // the rest lattice's, read by ValidateControl
+  deform::LatticeOptions Frame;  // the rest lattice's, read by ValidateControl
   Eigen::MatrixX3d Displacement; // N x 3, P' - P
 };
 
@@ -144,8 +144,8 @@ void vtkLatticeDeformation::PrintSelf(ostream& os, vtkIndent indent)
   this->Superclass::PrintSelf(os, indent);
   os << indent << "Basis: " << this->Basis[0] << " " << this->Basis[1] << " " << this->Basis[2]
      << "\n";
-  os << indent << "Degree: " << this->Degree[0] << " " << this->Degree[1] << " "
-     << this->Degree[2] << "\n";
+  os << indent << "Degree: " << this->Degree[0] << " " << this->Degree[1] << " " << this->Degree[2]
+     << "\n";
   os << indent << "OutsidePolicy: " << this->OutsidePolicy << "\n";
   os << indent << "BSplineBorder: " << this->BSplineBorder << "\n";
 }

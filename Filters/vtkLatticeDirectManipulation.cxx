@@ -168,9 +168,9 @@ int vtkLatticeDirectManipulation::RequestData(
   vtkNew<vtkIntArray> settings;
   settings->SetName("LatticeBasisSettings");
   settings->SetNumberOfComponents(8);
-  settings->InsertNextTypedTuple(
-    deform::LatticeSettingsTuple(this->Basis, this->Degree, this->BSplineBorder, this->OutsidePolicy)
-      .data());
+  settings->InsertNextTypedTuple(deform::LatticeSettingsTuple(
+    this->Basis, this->Degree, this->BSplineBorder, this->OutsidePolicy)
+                                   .data());
   fd->AddArray(settings);
   return 1;
 }
@@ -179,11 +179,11 @@ int vtkLatticeDirectManipulation::RequestData(
 void vtkLatticeDirectManipulation::PrintSelf(ostream& os, vtkIndent indent)
 {
   this->Superclass::PrintSelf(os, indent);
-  os << indent << "Basis: (" << this->Basis[0] << ", " << this->Basis[1] << ", "
-     << this->Basis[2] << ")\n";
+  os << indent << "Basis: (" << this->Basis[0] << ", " << this->Basis[1] << ", " << this->Basis[2]
+     << ")\n";
   os << indent << "Degree: (" << this->Degree[0] << ", " << this->Degree[1] << ", "
      << this->Degree[2] << ")\n";
   os << indent << "BSplineBorder: " << this->BSplineBorder << "\n";
-  os << indent << "OutsidePolicy: " << (this->OutsidePolicy == CONTINUED ? "Continued" : "Unchanged")
-     << "\n";
+  os << indent
+     << "OutsidePolicy: " << (this->OutsidePolicy == CONTINUED ? "Continued" : "Unchanged") << "\n";
 }

@@ -43,7 +43,7 @@
 #ifndef vtkLatticeDirectManipulation_h
 #define vtkLatticeDirectManipulation_h
 
-#include "DeformFiltersModule.h" // for export macro
+#include "DeformFiltersModule.h"   // for export macro
 #include "vtkLatticeDeformation.h" // for the basis, border and outside constants
 #include "vtkStructuredGridAlgorithm.h"
 

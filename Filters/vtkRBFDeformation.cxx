@@ -19,15 +19,15 @@
 #include "vtkDoubleArray.h"
 #include "vtkFieldData.h"
 #include "vtkIdTypeArray.h"
-#include "vtkSMPTools.h"
-#include "vtkNew.h"
-#include "vtkPoints.h"
-#include "vtkPolyData.h"
-#include "vtkUnsignedCharArray.h"
 #include "vtkMath.h"
+#include "vtkNew.h"
 #include "vtkObjectFactory.h"
 #include "vtkPointData.h"
 #include "vtkPointSet.h"
+#include "vtkPoints.h"
+#include "vtkPolyData.h"
+#include "vtkSMPTools.h"
+#include "vtkUnsignedCharArray.h"
 
 #include <algorithm>
 #include <array>
@@ -48,7 +48,7 @@ struct vtkRBFDeformation::Internals
   // its range (no r^3 overflow at 1e200) change.
   deform::GreedyRBFInterpolant Morph;
   deform::InverseDistanceInterpolant Idw; // INVERSE_DISTANCE's, in the same frame
-  Eigen::MatrixX3d Rest; // the constraints, world units
+  Eigen::MatrixX3d Rest;                  // the constraints, world units
   Eigen::RowVector3d Centre = Eigen::RowVector3d::Zero();
   double Scale = 1.0;
   std::vector<bool> IsHandle; // with ConstraintArray: which constraints are handle points
@@ -190,11 +190,11 @@ void vtkRBFDeformation::SetHandleTransform(const double m[16])
 }
 
 void vtkRBFDeformation::SetHandleTransform(double m00, double m01, double m02, double m03,
-  double m10, double m11, double m12, double m13, double m20, double m21, double m22,
-  double m23, double m30, double m31, double m32, double m33)
+  double m10, double m11, double m12, double m13, double m20, double m21, double m22, double m23,
+  double m30, double m31, double m32, double m33)
 {
-  const double m[16] = { m00, m01, m02, m03, m10, m11, m12, m13, m20, m21, m22, m23, m30, m31,
-    m32, m33 };
+  const double m[16] = { m00, m01, m02, m03, m10, m11, m12, m13, m20, m21, m22, m23, m30, m31, m32,
+    m33 };
   this->SetHandleTransform(m);
 }
 
@@ -270,8 +270,7 @@ std::string vtkRBFDeformation::ValidateParameters()
               "constraints' size; default 1e-4).";
   }
   const double a = this->InverseDistanceExponents[0], b = this->InverseDistanceExponents[1];
-  if (problem.empty() && this->Method == INVERSE_DISTANCE &&
-    !(a > 0 && b >= a && b <= 12))
+  if (problem.empty() && this->Method == INVERSE_DISTANCE && !(a > 0 && b >= a && b <= 12))
   {
     std::ostringstream msg;
     msg << "Inverse Distance Exponents must be 0 < far <= near <= 12 (Witteveen & Bijl's 3 5); "
@@ -286,9 +285,8 @@ std::string vtkRBFDeformation::ValidateControl(vtkDataObject* rest, vtkDataObjec
 {
   if (!this->ConstraintArray.empty())
   {
-    auto finite = [](const double* v, int n) {
-      return std::all_of(v, v + n, [](double x) { return std::isfinite(x); });
-    };
+    auto finite = [](const double* v, int n)
+    { return std::all_of(v, v + n, [](double x) { return std::isfinite(x); }); };
     std::ostringstream msg;
     const double* t = this->HandleTranslation;
     if (!finite(t, 3))
@@ -349,8 +347,8 @@ std::string vtkRBFDeformation::ValidateControl(vtkDataObject* rest, vtkDataObjec
     }
     if (!std::isfinite(o[1]) || !std::isfinite(o[2]) || !std::isfinite(o[3]))
     {
-      msg << this->GetClassName() << ": the target override of centre " << o[0] << " is ("
-          << o[1] << ", " << o[2] << ", " << o[3] << "); give a finite position.";
+      msg << this->GetClassName() << ": the target override of centre " << o[0] << " is (" << o[1]
+          << ", " << o[2] << ", " << o[3] << "); give a finite position.";
       return msg.str();
     }
   }
@@ -391,8 +389,7 @@ bool vtkRBFDeformation::IsIdentityMotion(vtkDataObject*, vtkDataObject* deformed
     static const double identity[16] = { 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1 };
     return this->ConstraintDisplacementArray.empty() && this->HandleTranslation[0] == 0 &&
       this->HandleTranslation[1] == 0 && this->HandleTranslation[2] == 0 &&
-      this->HandleRotationAngle == 0 &&
-      std::equal(identity, identity + 16, this->HandleTransform);
+      this->HandleRotationAngle == 0 && std::equal(identity, identity + 16, this->HandleTransform);
   }
   return !deformed && this->DisplacementArray.empty() && this->TargetOverrides.empty() &&
     this->HandleIndex < 0;
@@ -428,7 +425,8 @@ MarkedPoints CollectMarkedPoints(
   long long& noDisplacement = m.NoDisplacement;
   long long& infinite = m.Infinite;
   long long& badDisplacement = m.BadDisplacement;
-  auto collect = [&](vtkDataSet* ds) {
+  auto collect = [&](vtkDataSet* ds)
+  {
     if (!ds || ds->GetNumberOfPoints() == 0)
     {
       return;
@@ -442,7 +440,8 @@ MarkedPoints CollectMarkedPoints(
     }
     vtkDataArray* moves =
       displaced ? ds->GetPointData()->GetArray(displacementName.c_str()) : nullptr;
-    if (displaced && (!moves || moves->GetNumberOfComponents() != 3 || moves->GetNumberOfTuples() < n))
+    if (displaced &&
+      (!moves || moves->GetNumberOfComponents() != 3 || moves->GetNumberOfTuples() < n))
     {
       noDisplacement = 1;
       return;
@@ -580,13 +579,15 @@ std::string vtkRBFDeformation::ControlFromInput(
   if (missing)
   {
     return std::string(this->GetClassName()) + ": the input has no 1-component point array '" +
-      this->ConstraintArray + "' (Constraint Array) with a value for every point in every "
+      this->ConstraintArray +
+      "' (Constraint Array) with a value for every point in every "
       "non-empty block; name an array whose value is 1 on pinned points and 2 on handle points.";
   }
   if (noDisplacement)
   {
     return std::string(this->GetClassName()) + ": the input has no 3-component point array '" +
-      this->ConstraintDisplacementArray + "' (Constraint Displacement Array) with a value for "
+      this->ConstraintDisplacementArray +
+      "' (Constraint Displacement Array) with a value for "
       "every point in every non-empty block; name the array of the boundary displacements, "
       "or None to move the handle points by the handle transform.";
   }
@@ -605,8 +606,10 @@ std::string vtkRBFDeformation::ControlFromInput(
   const std::vector<std::array<double, 7>> unique = UniqueMarkedPoints(all, width);
   if (unique.empty())
   {
-    return std::string(this->GetClassName()) + ": no point of the input is marked 1 (pinned) "
-      "or 2 (handle) in '" + this->ConstraintArray + "' (Constraint Array); mark some.";
+    return std::string(this->GetClassName()) +
+      ": no point of the input is marked 1 (pinned) "
+      "or 2 (handle) in '" +
+      this->ConstraintArray + "' (Constraint Array); mark some.";
   }
   rest = ConstraintCentres(unique, displaced);
   return std::string();
@@ -655,14 +658,14 @@ std::string vtkRBFDeformation::FitInFrame()
     return I.Idw.SetNodes(frame, options);
   }
   deform::GreedyRBFOptions options;
-  options.Greedy = this->Method == GREEDY ||
-    (this->Method == AUTOMATIC && frame.rows() > AutomaticDenseLimit);
+  options.Greedy =
+    this->Method == GREEDY || (this->Method == AUTOMATIC && frame.rows() > AutomaticDenseLimit);
   options.MaximumCentres = static_cast<std::size_t>(this->MaximumNumberOfCentres);
-  options.ParallelFor = [](std::size_t n,
-                          const std::function<void(std::size_t, std::size_t)>& body) {
-    vtkSMPTools::For(0, static_cast<vtkIdType>(n), 1024, [&](vtkIdType b, vtkIdType e) {
-      body(static_cast<std::size_t>(b), static_cast<std::size_t>(e));
-    });
+  options.ParallelFor = [](std::size_t n, const std::function<void(std::size_t, std::size_t)>& body)
+  {
+    vtkSMPTools::For(0, static_cast<vtkIdType>(n), 1024,
+      [&](vtkIdType b, vtkIdType e)
+      { body(static_cast<std::size_t>(b), static_cast<std::size_t>(e)); });
   };
   return I.Morph.SetNodes(frame,
     FrameParameters(
@@ -862,14 +865,16 @@ std::string vtkRBFDeformation::PrepareEvaluation(vtkDataObject* rest, vtkDataObj
   if (!this->ConstraintArray.empty())
   {
     context = ": ";
-    vtkDataArray* moves = vtkPointSet::SafeDownCast(rest)->GetPointData()->GetArray(ConstraintDisplacements);
+    vtkDataArray* moves =
+      vtkPointSet::SafeDownCast(rest)->GetPointData()->GetArray(ConstraintDisplacements);
     rotationsGiven = moves == nullptr;
     // The handle motion: the matrix, the rotation about its centre, the translation.
     const HandleMotion motion = MakeHandleMotion(this->HandleTransform, this->HandleRotationAngle,
       this->HandleRotationAxis, this->HandleRotationCentre, this->HandleTranslation);
     if (!MoveHandles(motion, c, I.IsHandle, moves, targets, linear))
     {
-      return std::string(this->GetClassName()) + ": HandleTransform maps a handle point to "
+      return std::string(this->GetClassName()) +
+        ": HandleTransform maps a handle point to "
         "infinity (its last row gives w = 0); give an affine matrix (last row 0 0 0 1).";
     }
   }
@@ -957,7 +962,8 @@ std::string vtkRBFDeformation::PrepareEvaluation(vtkDataObject* rest, vtkDataObj
 
 void vtkRBFDeformation::AddOutputPointArrays(vtkPointSet* output)
 {
-  auto add = [output](const char* name, double value) {
+  auto add = [output](const char* name, double value)
+  {
     vtkNew<vtkDoubleArray> a;
     a->SetName(name);
     a->InsertNextValue(value);

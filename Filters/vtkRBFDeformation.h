@@ -44,8 +44,8 @@
  * rotation estimated from its neighbours), so rotations are blended apart from
  * translations and a rigid motion of every constraint is reproduced exactly. The sum
  * is made over a tree of the constraints, whose far clusters count as one each
- * (InverseDistanceOpeningRatio; its error bound is in the core class). Whatever the method, the largest
- * distance between a constraint's target and where it lands is reported in the output's
+ * (InverseDistanceOpeningRatio; its error bound is in the core class). Whatever the method, the
+ * largest distance between a constraint's target and where it lands is reported in the output's
  * field data (RBFBoundaryError, world units, beside RBFBoundaryTolerance and
  * RBFNumberOfCentres); a warning says when the tolerance was not met because of
  * MaximumNumberOfCentres (with Smoothing > 0 the fit misses on purpose, without one).
@@ -269,9 +269,9 @@ public:
    */
   void SetHandleTransform(const double m[16]);
   // (The 16-argument form: ParaView's 16-element property calls this one.)
-  void SetHandleTransform(double m00, double m01, double m02, double m03, double m10,
-    double m11, double m12, double m13, double m20, double m21, double m22, double m23,
-    double m30, double m31, double m32, double m33);
+  void SetHandleTransform(double m00, double m01, double m02, double m03, double m10, double m11,
+    double m12, double m13, double m20, double m21, double m22, double m23, double m30, double m31,
+    double m32, double m33);
   vtkGetVectorMacro(HandleTransform, double, 16);
   vtkSetMacro(HandleRotationAngle, double);
   vtkGetMacro(HandleRotationAngle, double);

@@ -125,8 +125,8 @@ std::string RotationsFromCellArray(vtkPolyData* input, const std::string& arrayN
   if (!a || a->GetNumberOfComponents() != need)
   {
     std::ostringstream msg;
-    msg << "vtkSkeletonPose: the skeleton has no " << need << "-component cell array '"
-        << arrayName << "' ("
+    msg << "vtkSkeletonPose: the skeleton has no " << need << "-component cell array '" << arrayName
+        << "' ("
         << (need == 4 ? "axis x, y, z, angle in degrees" : "Euler angles x, y, z in degrees")
         << ").";
     return msg.str();
@@ -139,8 +139,8 @@ std::string RotationsFromCellArray(vtkPolyData* input, const std::string& arrayN
     if (!problem.empty())
     {
       std::ostringstream msg;
-      msg << "vtkSkeletonPose: the rotation of bone " << k << " in the cell array '"
-          << arrayName << "' " << problem << ".";
+      msg << "vtkSkeletonPose: the rotation of bone " << k << " in the cell array '" << arrayName
+          << "' " << problem << ".";
       return msg.str();
     }
     local[k] = Rotation(mode, v[0], v[1], v[2], v[3]);
@@ -157,8 +157,8 @@ std::string SetBoneRotation(int mode, double bone, double a, double b, double c,
   if (!(bone >= 0 && bone < static_cast<double>(nb)) || bone != std::floor(bone))
   {
     std::ostringstream msg;
-    msg << "vtkSkeletonPose: " << where << " names bone " << bone << " but the skeleton has "
-        << nb << " bones (whole numbers 0 to " << nb - 1 << ").";
+    msg << "vtkSkeletonPose: " << where << " names bone " << bone << " but the skeleton has " << nb
+        << " bones (whole numbers 0 to " << nb - 1 << ").";
     return msg.str();
   }
   const long k = std::lround(bone);
@@ -420,7 +420,8 @@ int vtkSkeletonPose::RequestData(
     ? vtkTable::GetData(inputVector[1], 0)
     : nullptr;
   vtkPolyData* output = vtkPolyData::GetData(outputVector, 0);
-  auto fail = [&](const std::string& message) {
+  auto fail = [&](const std::string& message)
+  {
     output->Initialize();
     vtkErrorMacro(<< message);
     return 1;
@@ -448,8 +449,8 @@ int vtkSkeletonPose::RequestData(
   if (this->RootJoint < 0 || this->RootJoint >= nPoints)
   {
     std::ostringstream msg;
-    msg << "vtkSkeletonPose: Root Joint " << this->RootJoint << " is not a point of the skeleton (0 to "
-        << nPoints - 1 << ").";
+    msg << "vtkSkeletonPose: Root Joint " << this->RootJoint
+        << " is not a point of the skeleton (0 to " << nPoints - 1 << ").";
     return fail(msg.str());
   }
 
@@ -492,8 +493,7 @@ int vtkSkeletonPose::RequestData(
 
   // 4. Forward kinematics, parents first.
   vtkNew<vtkPoints> points;
-  const std::vector<Eigen::Affine3d> global =
-    ForwardKinematics(input, bones, local, tree, points);
+  const std::vector<Eigen::Affine3d> global = ForwardKinematics(input, bones, local, tree, points);
   WritePose(input, output, points, global, nVerts);
   return 1;
 }

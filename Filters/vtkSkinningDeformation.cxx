@@ -35,9 +35,9 @@ namespace
 // points themselves for the nearest-point look-up of arbitrary positions (cell centres).
 struct SkinningBinding : vtkDeformationFilter::Binding
 {
-  int Handles = 0;                        // handle count at the bind
-  deform::SparseSkinningWeights Weights;  // per bound point
-  std::vector<double> Alpha;              // Blended with an array: per bound point
+  int Handles = 0;                       // handle count at the bind
+  deform::SparseSkinningWeights Weights; // per bound point
+  std::vector<double> Alpha;             // Blended with an array: per bound point
   vtkSmartPointer<vtkPolyData> Points;
   vtkSmartPointer<vtkStaticPointLocator> Locator; // built on first use
   std::once_flag LocatorOnce;
@@ -55,11 +55,12 @@ struct SkinningBinding : vtkDeformationFilter::Binding
 
 struct vtkSkinningDeformation::Internals
 {
-  deform::SkinningHandles Handles;        // read from the rest handles (every execution)
-  deform::SkinningTransforms Transforms;  // per execution
+  deform::SkinningHandles Handles;       // read from the rest handles (every execution)
+  deform::SkinningTransforms Transforms; // per execution
   deform::SkinningMethod Method = deform::SkinningMethod::Linear;
   double DefaultAlpha = 0.5;
-  std::shared_ptr<SkinningBinding> Bound = std::make_shared<SkinningBinding>(); // the block evaluated
+  std::shared_ptr<SkinningBinding> Bound =
+    std::make_shared<SkinningBinding>(); // the block evaluated
 };
 
 namespace
@@ -144,8 +145,10 @@ void CageOneRings(const deform::SkinningHandles& handles, vtkPolyData* R, vtkPol
       auto it = normals.find(t[k]);
       if (it == normals.end())
       {
-        it = normals.emplace(t[k], std::make_pair(Eigen::Vector3d::Zero().eval(),
-                                      Eigen::Vector3d::Zero().eval())).first;
+        it = normals
+               .emplace(t[k],
+                 std::make_pair(Eigen::Vector3d::Zero().eval(), Eigen::Vector3d::Zero().eval()))
+               .first;
       }
       auto& nn = it->second;
       nn.first += n;
@@ -244,8 +247,7 @@ bool RegionHandleMap(
   if (k == 0)
   {
     msg << "region " << h.Region << " has no samples in the handles (points with "
-        << deform::RegionIdArrayName << " = " << h.Region
-        << "); its transform cannot be fitted.";
+        << deform::RegionIdArrayName << " = " << h.Region << "); its transform cannot be fitted.";
     return false;
   }
   Eigen::MatrixX3d X(k, 3), Y(k, 3);
@@ -374,7 +376,8 @@ void vtkSkinningDeformation::SetCurrentBinding(const std::shared_ptr<Binding>& b
 std::string vtkSkinningDeformation::ValidateControl(vtkDataObject* rest, vtkDataObject* deformed)
 {
   auto* restHandles = vtkPolyData::SafeDownCast(rest);
-  std::string problem = deform::ExtractSkinningHandles(restHandles, nullptr, this->Internal->Handles);
+  std::string problem =
+    deform::ExtractSkinningHandles(restHandles, nullptr, this->Internal->Handles);
   if (!problem.empty())
   {
     return std::string(this->GetClassName()) + ": the rest handles (port 1): " + problem;
@@ -514,8 +517,8 @@ std::string vtkSkinningDeformation::Bind(vtkPointSet* input, vtkDataObject*)
   if (weightless > 0)
   {
     vtkWarningMacro(<< weightless << " of " << n << " points have no weight above Weight "
-                    << "Threshold (" << this->WeightThreshold << ") in '"
-                    << this->WeightsArrayName << "'; they stay at their rest positions.");
+                    << "Threshold (" << this->WeightThreshold << ") in '" << this->WeightsArrayName
+                    << "'; they stay at their rest positions.");
   }
   B.Handles = m;
 
@@ -624,11 +627,13 @@ void vtkSkinningDeformation::EvaluatePositions(
 {
   const Internals& I = *this->Internal;
   SkinningBinding& B = *I.Bound;
-  std::call_once(B.LocatorOnce, [&B] {
-    B.Locator = vtkSmartPointer<vtkStaticPointLocator>::New();
-    B.Locator->SetDataSet(B.Points);
-    B.Locator->BuildLocator();
-  });
+  std::call_once(B.LocatorOnce,
+    [&B]
+    {
+      B.Locator = vtkSmartPointer<vtkStaticPointLocator>::New();
+      B.Locator->SetDataSet(B.Points);
+      B.Locator->BuildLocator();
+    });
   const auto& W = B.Weights;
   for (vtkIdType i = 0; i < n; ++i)
   {

@@ -6,8 +6,8 @@
 #include "CageGeometry.h"
 #include "DeformEigenAdapters.h"
 #include "DeformParallel.h"
-#include "DeformThreads.h"
 #include "DeformSkinningHandles.h"
+#include "DeformThreads.h"
 #include "SkinningWeights.h"
 #include "TetrahedralFEM.h"
 
@@ -20,12 +20,9 @@
 
 #include "vtkCell.h"
 #include "vtkCellArray.h"
-#include "vtkSMPTools.h"
+#include "vtkCellData.h"
 #include "vtkCompositeDataIterator.h"
 #include "vtkCompositeDataSet.h"
-#include "vtkMultiProcessController.h"
-#include "vtkStreamingDemandDrivenPipeline.h"
-#include "vtkCellData.h"
 #include "vtkDoubleArray.h"
 #include "vtkFieldData.h"
 #include "vtkGenericCell.h"
@@ -33,14 +30,17 @@
 #include "vtkInformation.h"
 #include "vtkInformationVector.h"
 #include "vtkIntArray.h"
+#include "vtkMultiProcessController.h"
 #include "vtkNew.h"
 #include "vtkObjectFactory.h"
 #include "vtkPointData.h"
 #include "vtkPointSet.h"
 #include "vtkPoints.h"
 #include "vtkPolyData.h"
+#include "vtkSMPTools.h"
 #include "vtkSmartPointer.h"
 #include "vtkStaticCellLocator.h"
+#include "vtkStreamingDemandDrivenPipeline.h"
 #include "vtkUnstructuredGrid.h"
 
 #include <algorithm>
@@ -156,8 +156,8 @@ std::vector<Sample> SampleHandles(
         samples.push_back({ (1 - s) * p[u] + s * p[v], { { h[u], 1 - s }, { h[v], s } } });
       }
     }
-    const double longest = std::max({ (p[1] - p[0]).norm(), (p[2] - p[1]).norm(),
-      (p[0] - p[2]).norm() });
+    const double longest =
+      std::max({ (p[1] - p[0]).norm(), (p[2] - p[1]).norm(), (p[0] - p[2]).norm() });
     const int n = std::max(1, static_cast<int>(std::ceil(longest / spacing)));
     for (int a = 1; a < n; ++a)
     {
@@ -165,8 +165,8 @@ std::vector<Sample> SampleHandles(
       {
         const double la = static_cast<double>(a) / n, lb = static_cast<double>(b) / n;
         const double lc = 1.0 - la - lb;
-        samples.push_back({ la * p[0] + lb * p[1] + lc * p[2],
-          { { h[0], la }, { h[1], lb }, { h[2], lc } } });
+        samples.push_back(
+          { la * p[0] + lb * p[1] + lc * p[2], { { h[0], la }, { h[1], lb }, { h[2], lc } } });
       }
     }
   }
@@ -330,8 +330,8 @@ LocalBlocks CollectLocalBlocks(
     }
     for (Eigen::Index t = 0; t < leafTriangles.rows(); ++t)
     {
-      local.Triangles.push_back(
-        { offset + leafTriangles(t, 0), offset + leafTriangles(t, 1), offset + leafTriangles(t, 2) });
+      local.Triangles.push_back({ offset + leafTriangles(t, 0), offset + leafTriangles(t, 1),
+        offset + leafTriangles(t, 2) });
     }
     if (regionName.empty())
     {
@@ -385,7 +385,8 @@ vtkSmartPointer<vtkPointSet> CanonicalPointSet(const deform::CanonicalMesh& mesh
     grid->Allocate(mesh.Cells.rows());
     for (Eigen::Index c = 0; c < mesh.Cells.rows(); ++c)
     {
-      const vtkIdType ids[4] = { mesh.Cells(c, 0), mesh.Cells(c, 1), mesh.Cells(c, 2), mesh.Cells(c, 3) };
+      const vtkIdType ids[4] = { mesh.Cells(c, 0), mesh.Cells(c, 1), mesh.Cells(c, 2),
+        mesh.Cells(c, 3) };
       grid->InsertNextCell(VTK_TETRA, 4, ids);
     }
     whole = grid;
@@ -478,7 +479,8 @@ vtkSmartPointer<vtkPointSet> WholeInput(vtkMultiProcessController* parallel,
     }
     cellRegionValues = &local.TriangleRegions;
   }
-  const deform::CanonicalMesh mesh = deform::GatherCanonicalMesh(parallel, localPoints, cells, &rows);
+  const deform::CanonicalMesh mesh =
+    deform::GatherCanonicalMesh(parallel, localPoints, cells, &rows);
   vtkSmartPointer<vtkPointSet> whole = CanonicalPointSet(mesh, k);
 
   // The region ids, gathered in the order of the points (or cells), then put in place.
@@ -572,7 +574,8 @@ std::string ToScaleFreeFrame(vtkPointSet* input, vtkPolyData* handles, WeightsCo
   }
   const Eigen::MatrixX3d local = deform::NormalizedVertices(world, ctx.Centre, ctx.Scale);
   const Eigen::MatrixX3d handleLocal = (handleWorld.rowwise() - ctx.Centre) / ctx.Scale;
-  if (handleLocal.rows() > 0 && (!handleLocal.allFinite() || handleLocal.cwiseAbs().maxCoeff() > 1e6))
+  if (handleLocal.rows() > 0 &&
+    (!handleLocal.allFinite() || handleLocal.cwiseAbs().maxCoeff() > 1e6))
   {
     return "The handles (port 1) are more than a million times the input's size away "
            "from it; place them in (or near) the shape.";
@@ -600,8 +603,8 @@ std::string ReadRegionIds(
   vtkDataArray* regionArray = ctx.RegionArray;
   if (!regionArray)
   {
-    return "The input has no " + std::string(cellRegions ? "cell" : "point") + " array \"" +
-      name + "\" (RegionArrayName).";
+    return "The input has no " + std::string(cellRegions ? "cell" : "point") + " array \"" + name +
+      "\" (RegionArrayName).";
   }
   std::set<int> ids;
   for (vtkIdType i = 0; i < regionArray->GetNumberOfTuples(); ++i)
@@ -640,8 +643,8 @@ std::string CheckDistinctPointHandles(vtkPolyData* handles, const deform::Skinni
       at.emplace_back(Eigen::Vector3d(x[0], x[1], x[2]), j);
     }
   }
-  std::sort(at.begin(), at.end(),
-    [](const auto& p, const auto& q) { return p.first[0] < q.first[0]; });
+  std::sort(
+    at.begin(), at.end(), [](const auto& p, const auto& q) { return p.first[0] < q.first[0]; });
   for (std::size_t p = 0; p < at.size(); ++p)
   {
     for (std::size_t q = p + 1; q < at.size() && at[q].first[0] - at[p].first[0] <= 1e-9; ++q)
@@ -820,8 +823,8 @@ std::string TetrahedralizeEnvelope(const WeightsContext& ctx, const Eigen::Matri
 // The input's bounding box padded by 5% of its diagonal, tetrahedralised as the convex hull
 // of the points and the box's corners (dropped again from the point-to-node map): "",
 // "aborted" or the message. Sets the options' edge length relative to the box's diagonal.
-std::string TetrahedralizeBox(const WeightsContext& ctx,
-  deform::TetrahedralDomainOptions& options, deform::TetrahedralDomain& domain)
+std::string TetrahedralizeBox(const WeightsContext& ctx, deform::TetrahedralDomainOptions& options,
+  deform::TetrahedralDomain& domain)
 {
   const vtkIdType numPoints = ctx.NumPoints;
   const Eigen::MatrixX3d& points = ctx.Points;
@@ -839,15 +842,14 @@ std::string TetrahedralizeBox(const WeightsContext& ctx,
   // Relative to the box's diagonal, the edge keeps its length.
   options.EdgeLength =
     ctx.Edge / (withBox.colwise().maxCoeff() - withBox.colwise().minCoeff()).norm();
-  std::string error =
-    deform::TetrahedralizeConvexHull(withBox, ctx.SamplePoints, options, domain);
+  std::string error = deform::TetrahedralizeConvexHull(withBox, ctx.SamplePoints, options, domain);
   if (error.empty())
   {
     // Drop the corners from the point-to-node map.
-    domain.PointNodes.erase(domain.PointNodes.begin() + numPoints,
-      domain.PointNodes.begin() + numPoints + 8);
-    domain.OutsideDistance.erase(domain.OutsideDistance.begin() + numPoints,
-      domain.OutsideDistance.begin() + numPoints + 8);
+    domain.PointNodes.erase(
+      domain.PointNodes.begin() + numPoints, domain.PointNodes.begin() + numPoints + 8);
+    domain.OutsideDistance.erase(
+      domain.OutsideDistance.begin() + numPoints, domain.OutsideDistance.begin() + numPoints + 8);
   }
   return error;
 }
@@ -864,8 +866,7 @@ std::string TetrahedralizeInput(
   deform::TetrahedralDomain domain;
   std::string error;
   vtkPolyData* surface = vtkPolyData::SafeDownCast(ctx.Input);
-  const Eigen::MatrixX3i triangles =
-    surface ? SurfaceTriangles(surface) : Eigen::MatrixX3i(0, 3);
+  const Eigen::MatrixX3i triangles = surface ? SurfaceTriangles(surface) : Eigen::MatrixX3i(0, 3);
   if (triangles.rows() > 0 && deform::IsClosedManifold(triangles))
   {
     ctx.DomainName = "the inside of the closed input surface";
@@ -1104,8 +1105,8 @@ std::string CheckSolveWork(const WeightsContext& ctx, double edgeLength)
 }
 
 // The warning for the handles whose QP did not converge within `maximumIterations`.
-std::string ConvergenceWarning(const WeightsContext& ctx,
-  const deform::SkinningWeightReport& report, int maximumIterations)
+std::string ConvergenceWarning(
+  const WeightsContext& ctx, const deform::SkinningWeightReport& report, int maximumIterations)
 {
   std::ostringstream msg;
   msg << "The bounded biharmonic QP did not converge within " << maximumIterations
@@ -1325,7 +1326,7 @@ int vtkSkinningWeights::ExecuteData(
     deform::ParallelControllerFor(this->Controller, outputVector->GetInformationObject(0));
   vtkSmartPointer<vtkDataObject> handleObject = deform::ShareControl(parallel,
     inputVector[1]->GetNumberOfInformationObjects() > 0 ? vtkDataObject::GetData(inputVector[1], 0)
-                                                         : nullptr);
+                                                        : nullptr);
   auto* handles = vtkPolyData::SafeDownCast(handleObject);
   this->UpdateProgress(0.0);
 
@@ -1439,8 +1440,7 @@ std::string vtkSkinningWeights::ComputeWeights(
   }
   this->UpdateProgress(0.0);
 
-  std::string error =
-    CheckFiniteSettings(this->EdgeLength, this->RadiusEdgeRatio, this->Tolerance);
+  std::string error = CheckFiniteSettings(this->EdgeLength, this->RadiusEdgeRatio, this->Tolerance);
   if (!error.empty())
   {
     return fail(error);
@@ -1529,8 +1529,7 @@ std::string vtkSkinningWeights::ComputeWeights(
   }
   if (!solveError.empty())
   {
-    return fail(
-      "The weights could not be solved on " + ctx.DomainName + ": " + solveError + ".");
+    return fail("The weights could not be solved on " + ctx.DomainName + ": " + solveError + ".");
   }
   if (!report.AllConverged())
   {

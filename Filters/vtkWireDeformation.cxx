@@ -21,8 +21,8 @@
 
 #include <algorithm>
 #include <atomic>
-#include <memory>
 #include <cmath>
+#include <memory>
 #include <sstream>
 #include <vector>
 
@@ -65,7 +65,8 @@ struct WireBinding : vtkDeformationFilter::Binding
   {
     const auto& block = this->Blocks[i / BlockSize];
     const std::size_t begin = this->Start[i];
-    const bool last = (i + 1) % BlockSize == 0 || i + 1 == static_cast<vtkIdType>(this->Start.size());
+    const bool last =
+      (i + 1) % BlockSize == 0 || i + 1 == static_cast<vtkIdType>(this->Start.size());
     const std::size_t end = last ? block.size() : this->Start[i + 1];
     return { block.data() + begin, end - begin };
   }
@@ -250,13 +251,13 @@ std::string vtkWireDeformation::Bind(vtkPointSet* input, vtkDataObject* rest)
     }
   }
   const auto falloff = static_cast<deform::WireFalloff>(this->Falloff);
-  std::string problem =
-    I.Reference.Build(deform::PointsToEigen(curves), polylines, radii, falloff);
+  std::string problem = I.Reference.Build(deform::PointsToEigen(curves), polylines, radii, falloff);
   if (!problem.empty())
   {
-    return problem + (curves->GetCellData()->GetArray(RadiusArray)
-                         ? " (the radii come from the curves' DropoffRadius cell array)"
-                         : "");
+    return problem +
+      (curves->GetCellData()->GetArray(RadiusArray)
+          ? " (the radii come from the curves' DropoffRadius cell array)"
+          : "");
   }
   this->NumberOfDroppedSegments = I.Reference.DroppedSegments();
   if (this->NumberOfDroppedSegments > 0)
@@ -277,23 +278,25 @@ std::string vtkWireDeformation::Bind(vtkPointSet* input, vtkDataObject* rest)
   for (vtkIdType begin = 0; begin < blocks; begin += stride)
   {
     const vtkIdType end = std::min(blocks, begin + stride);
-    vtkSMPTools::For(begin, end, 1, [&](vtkIdType b0, vtkIdType b1) {
-      vtkIdType reached = 0;
-      for (vtkIdType b = b0; b < b1; ++b)
+    vtkSMPTools::For(begin, end, 1,
+      [&](vtkIdType b0, vtkIdType b1)
       {
-        auto& found = B.Blocks[b];
-        for (vtkIdType i = b * block, last = std::min(n, (b + 1) * block); i < last; ++i)
+        vtkIdType reached = 0;
+        for (vtkIdType b = b0; b < b1; ++b)
         {
-          double x[3];
-          input->GetPoint(i, x);
-          B.Start[i] = static_cast<std::uint32_t>(found.size());
-          I.Reference.Query(x, found);
-          reached += found.size() > B.Start[i] ? 1 : 0;
+          auto& found = B.Blocks[b];
+          for (vtkIdType i = b * block, last = std::min(n, (b + 1) * block); i < last; ++i)
+          {
+            double x[3];
+            input->GetPoint(i, x);
+            B.Start[i] = static_cast<std::uint32_t>(found.size());
+            I.Reference.Query(x, found);
+            reached += found.size() > B.Start[i] ? 1 : 0;
+          }
+          found.shrink_to_fit();
         }
-        found.shrink_to_fit();
-      }
-      influenced += reached;
-    });
+        influenced += reached;
+      });
     this->UpdateBindProgress(static_cast<double>(end) / blocks);
     if (this->CheckAbort())
     {
@@ -342,8 +345,8 @@ std::string vtkWireDeformation::PrepareEvaluation(vtkDataObject* rest, vtkDataOb
   {
     parameters[c].Scale =
       LineValue(wires, ScaleArray, c, LineValue(curves, ScaleArray, c, this->Scale));
-    parameters[c].RotationAmount = LineValue(
-      wires, RotationArray, c, LineValue(curves, RotationArray, c, this->RotationAmount));
+    parameters[c].RotationAmount =
+      LineValue(wires, RotationArray, c, LineValue(curves, RotationArray, c, this->RotationAmount));
   }
   std::vector<double> twist;
   if (deformed && !this->TwistArrayName.empty())

@@ -32,11 +32,12 @@
  *
  * Bind finds, for every input point, the closest point of each wire within reach through a
  * uniform grid of the segments (no scan of every segment), and stores its segment,
- * parameter and falloff (24 bytes per point and wire in reach, plus 4 bytes per point). Evaluation then only reads the deformed wires, threaded. Normals and vectors use
- * the base class's finite-difference Jacobian (the closest-point parameter's derivative
- * has no simple closed form). With ComputeDiagnostics the output gets `WireInfluenceCount`
- * (how many wires reach each point) and `WireFalloff` (the largest F). The math lives in
- * deform::WireReference and deform::WireShape (Deform::Core).
+ * parameter and falloff (24 bytes per point and wire in reach, plus 4 bytes per point). Evaluation
+ * then only reads the deformed wires, threaded. Normals and vectors use the base class's
+ * finite-difference Jacobian (the closest-point parameter's derivative has no simple closed form).
+ * With ComputeDiagnostics the output gets `WireInfluenceCount` (how many wires reach each point)
+ * and `WireFalloff` (the largest F). The math lives in deform::WireReference and deform::WireShape
+ * (Deform::Core).
  */
 #ifndef vtkWireDeformation_h
 #define vtkWireDeformation_h
@@ -140,9 +141,10 @@ protected:
   void SetCurrentBinding(const std::shared_ptr<Binding>& binding) override;
   bool IsIdentity(vtkDataObject* rest, vtkDataObject* deformed) override;
   std::string PrepareEvaluation(vtkDataObject* rest, vtkDataObject* deformed) override;
-  void EvaluatePositions(vtkIdType n, const double* in, double* out, double* jacobians) const override;
-  void EvaluateBoundPoints(vtkIdType first, vtkIdType n, const double* in, double* out,
-    double* jacobians) const override;
+  void EvaluatePositions(
+    vtkIdType n, const double* in, double* out, double* jacobians) const override;
+  void EvaluateBoundPoints(
+    vtkIdType first, vtkIdType n, const double* in, double* out, double* jacobians) const override;
   void AddOutputPointArrays(vtkPointSet* output) override;
 
   double DropoffRadius = 1.0;

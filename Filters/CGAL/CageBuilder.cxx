@@ -10,9 +10,9 @@
 #include <CGAL/Polygon_mesh_processing/self_intersections.h>
 #include <CGAL/Side_of_triangle_mesh.h>
 #include <CGAL/Surface_mesh.h>
+#include <CGAL/Surface_mesh_simplification/Edge_collapse_visitor_base.h>
 #include <CGAL/Surface_mesh_simplification/Policies/Edge_collapse/LindstromTurk_cost.h>
 #include <CGAL/Surface_mesh_simplification/Policies/Edge_collapse/LindstromTurk_placement.h>
-#include <CGAL/Surface_mesh_simplification/Edge_collapse_visitor_base.h>
 #include <CGAL/Surface_mesh_simplification/edge_collapse.h>
 #include <CGAL/alpha_wrap_3.h>
 
@@ -107,7 +107,8 @@ public:
       this->Size[a] = std::max(1, std::min(128, static_cast<int>(std::ceil(extent[a] / h))));
       this->Spacing[a] = extent[a] / this->Size[a];
     }
-    const std::size_t cells = static_cast<std::size_t>(this->Size[0]) * this->Size[1] * this->Size[2];
+    const std::size_t cells =
+      static_cast<std::size_t>(this->Size[0]) * this->Size[1] * this->Size[2];
     this->Start.assign(cells + 1, 0);
     std::vector<std::size_t> cellOf(this->Reps.size());
     for (std::size_t i = 0; i < this->Reps.size(); ++i)
@@ -144,7 +145,8 @@ public:
       {
         for (int x = a[0]; x <= b[0]; ++x)
         {
-          const std::size_t c = (static_cast<std::size_t>(z) * this->Size[1] + y) * this->Size[0] + x;
+          const std::size_t c =
+            (static_cast<std::size_t>(z) * this->Size[1] + y) * this->Size[0] + x;
           for (std::size_t j = this->Start[c]; j < this->Start[c + 1]; ++j)
           {
             const Vec& p = this->Reps[this->Items[j]];
@@ -238,34 +240,36 @@ struct MoveChecker
     }
     const double c2 = this->Clearance * this->Clearance;
     const Vec pad = Vec::Constant(this->Clearance);
-    return this->Grid->ForEachIn(lo - pad, hi + pad, [&](const Vec& x) {
-      for (const Triangle& t : newStar)
+    return this->Grid->ForEachIn(lo - pad, hi + pad,
+      [&](const Vec& x)
       {
-        if (deform::PointTriangleDistance2(x, t[0], t[1], t[2]) < c2)
-        {
-          return false;
-        }
-      }
-      // The swept region (old star and reversed new star, a closed surface) lies within the
-      // stars' bounding box; a point inside it would change side of the cage.
-      if ((x.array() >= lo.array()).all() && (x.array() <= hi.array()).all())
-      {
-        double omega = 0.0;
-        for (const Triangle& t : oldStar)
-        {
-          omega += SolidAngle(t[0] - x, t[1] - x, t[2] - x);
-        }
         for (const Triangle& t : newStar)
         {
-          omega -= SolidAngle(t[0] - x, t[1] - x, t[2] - x);
+          if (deform::PointTriangleDistance2(x, t[0], t[1], t[2]) < c2)
+          {
+            return false;
+          }
         }
-        if (std::abs(omega) > 2.0 * M_PI) // winding number beyond 1/2
+        // The swept region (old star and reversed new star, a closed surface) lies within the
+        // stars' bounding box; a point inside it would change side of the cage.
+        if ((x.array() >= lo.array()).all() && (x.array() <= hi.array()).all())
         {
-          return false;
+          double omega = 0.0;
+          for (const Triangle& t : oldStar)
+          {
+            omega += SolidAngle(t[0] - x, t[1] - x, t[2] - x);
+          }
+          for (const Triangle& t : newStar)
+          {
+            omega -= SolidAngle(t[0] - x, t[1] - x, t[2] - x);
+          }
+          if (std::abs(omega) > 2.0 * M_PI) // winding number beyond 1/2
+          {
+            return false;
+          }
         }
-      }
-      return true;
-    });
+        return true;
+      });
   }
 };
 
@@ -283,8 +287,8 @@ Triangle FaceTriangle(const Mesh& mesh, FaceIndex f, VertexIndex moved, const Ve
 
 using FaceIds = std::array<VertexIndex, 3>;
 
-FaceIds FaceVertices(const Mesh& mesh, FaceIndex f, VertexIndex from = VertexIndex(),
-  VertexIndex to = VertexIndex())
+FaceIds FaceVertices(
+  const Mesh& mesh, FaceIndex f, VertexIndex from = VertexIndex(), VertexIndex to = VertexIndex())
 {
   FaceIds ids;
   int k = 0;
@@ -386,17 +390,19 @@ public:
   {
     ++this->Visit;
     bool go = true;
-    this->ForEachCell(lo, hi, [&](std::vector<FaceIndex>& cell) {
-      for (FaceIndex g : cell)
+    this->ForEachCell(lo, hi,
+      [&](std::vector<FaceIndex>& cell)
       {
-        if (!go || this->Surface.is_removed(g) || this->Stamp[g.idx()] == this->Visit)
+        for (FaceIndex g : cell)
         {
-          continue;
+          if (!go || this->Surface.is_removed(g) || this->Stamp[g.idx()] == this->Visit)
+          {
+            continue;
+          }
+          this->Stamp[g.idx()] = this->Visit;
+          go = f(g);
         }
-        this->Stamp[g.idx()] = this->Visit;
-        go = f(g);
-      }
-    });
+      });
     return go;
   }
 
@@ -454,13 +460,16 @@ bool CreatesIntersection(FaceGrid& grid, const Mesh& mesh, const std::vector<Fac
   {
     Vec lo, hi;
     FaceGrid::Bounds(tris[i], lo, hi);
-    const bool clear = grid.ForEachNear(lo, hi, [&](FaceIndex g) {
-      if (std::find(replaced.begin(), replaced.end(), g) != replaced.end())
+    const bool clear = grid.ForEachNear(lo, hi,
+      [&](FaceIndex g)
       {
-        return true;
-      }
-      return !Intersect(ids[i], tris[i], FaceVertices(mesh, g), FaceTriangle(mesh, g, VertexIndex(), nullptr));
-    });
+        if (std::find(replaced.begin(), replaced.end(), g) != replaced.end())
+        {
+          return true;
+        }
+        return !Intersect(
+          ids[i], tris[i], FaceVertices(mesh, g), FaceTriangle(mesh, g, VertexIndex(), nullptr));
+      });
     if (!clear)
     {
       return true;
@@ -516,9 +525,8 @@ struct Simplification
         pairs.push_back(static_cast<int>(oldStar.size() - 1));
       }
     }
-    return this->Checker->Accept(oldStar, newStar, pairs, [&]() {
-      return !CreatesIntersection(*this->Faces, m, faces, newIds, newStar);
-    });
+    return this->Checker->Accept(oldStar, newStar, pairs,
+      [&]() { return !CreatesIntersection(*this->Faces, m, faces, newIds, newStar); });
   }
 };
 
@@ -566,7 +574,8 @@ struct VertexCountStop
   template <typename F, typename Profile>
   bool operator()(const F&, const Profile&, std::size_t, std::size_t) const
   {
-    return this->State->Aborted || this->State->Surface->number_of_vertices() <= this->State->Target;
+    return this->State->Aborted ||
+      this->State->Surface->number_of_vertices() <= this->State->Target;
   }
 };
 
@@ -683,7 +692,8 @@ void Smooth(Mesh& mesh, const MoveChecker& checker, int iterations)
 }
 
 // Checks the cage and fills the result's arrays and flags.
-void Verify(Mesh& mesh, const Eigen::MatrixX3d& points, double required, deform::CageBuilderResult& r)
+void Verify(
+  Mesh& mesh, const Eigen::MatrixX3d& points, double required, deform::CageBuilderResult& r)
 {
   mesh.collect_garbage();
   r.Vertices.resize(static_cast<Eigen::Index>(mesh.number_of_vertices()), 3);
@@ -803,8 +813,8 @@ constexpr double MaximumWrapTriangles = 2.5e5;
 // area is at most that of the bounding box grown by the offset; and at most the area of
 // the triangles plus the offset spheres of the points no triangle uses, grown by the
 // offset as a convex body of diameter 1 grows (Steiner: 2 pi offset + 4 pi offset^2).
-double EstimatedWrapTriangles(const Eigen::MatrixX3d& points, const Eigen::MatrixX3i& triangles,
-  double alpha, double offset)
+double EstimatedWrapTriangles(
+  const Eigen::MatrixX3d& points, const Eigen::MatrixX3i& triangles, double alpha, double offset)
 {
   const Eigen::RowVector3d e =
     (points.colwise().maxCoeff() - points.colwise().minCoeff()).array() + 2.0 * offset;
@@ -932,7 +942,8 @@ bool CheckInputShape(const Eigen::MatrixX3d& points, const Eigen::MatrixX3i& tri
     return false;
   }
   {
-    const double estimate = EstimatedWrapTriangles(points, triangles, options.Alpha, options.Offset);
+    const double estimate =
+      EstimatedWrapTriangles(points, triangles, options.Alpha, options.Offset);
     if (estimate > MaximumWrapTriangles)
     {
       // The Alpha at which the estimate meets the limit.
@@ -1075,8 +1086,8 @@ bool SimplifyWrap(const CageJob& job, const Mesh& wrap, std::size_t target,
 // Wraps the input with ball size Alpha and offset `offset` and simplifies the wrap within
 // the clearance, wrapping again with half Alpha while no valid cage is found. `target` gets
 // the last wrap's vertex target. Returns false (with r.Error) on an error or an abort.
-bool WrapAndSimplify(const CageJob& job, const WrapInput& input, double offset,
-  std::size_t& target, std::vector<std::string>& backoff, deform::CageBuilderResult& r)
+bool WrapAndSimplify(const CageJob& job, const WrapInput& input, double offset, std::size_t& target,
+  std::vector<std::string>& backoff, deform::CageBuilderResult& r)
 {
   const Eigen::MatrixX3d& points = job.Points;
   const Eigen::MatrixX3i& triangles = job.Triangles;
@@ -1088,11 +1099,13 @@ bool WrapAndSimplify(const CageJob& job, const WrapInput& input, double offset,
   {
     const double alpha = options.Alpha * r.Diagonal * std::pow(0.5, wrapping);
     if (wrapping > 0 &&
-      EstimatedWrapTriangles(points, triangles, alpha / r.Diagonal, options.Offset) > MaximumWrapTriangles)
+      EstimatedWrapTriangles(points, triangles, alpha / r.Diagonal, options.Offset) >
+        MaximumWrapTriangles)
     {
       std::ostringstream s;
       s << "A wrap with Alpha " << alpha / r.Diagonal << " (half the last) would have about "
-        << std::llround(EstimatedWrapTriangles(points, triangles, alpha / r.Diagonal, options.Offset) / 1000.0)
+        << std::llround(
+             EstimatedWrapTriangles(points, triangles, alpha / r.Diagonal, options.Offset) / 1000.0)
         << " thousand triangles, more than the " << std::llround(MaximumWrapTriangles / 1000.0)
         << " thousand this filter builds, so it was not tried; a larger Offset gives the "
         << "cage more room.";
@@ -1139,8 +1152,8 @@ bool WrapAndSimplify(const CageJob& job, const WrapInput& input, double offset,
 }
 
 // The warnings about the result: the back-offs, a target too small, an invalid cage.
-void AddResultWarnings(const std::vector<std::string>& backoff, std::size_t target,
-  double unit, deform::CageBuilderResult& r)
+void AddResultWarnings(const std::vector<std::string>& backoff, std::size_t target, double unit,
+  deform::CageBuilderResult& r)
 {
   const Eigen::Index k = r.Vertices.rows();
   if (!backoff.empty())
@@ -1219,9 +1232,9 @@ deform::CageBuilderResult BuildCageInFrame(const Eigen::MatrixX3d& points,
 
 namespace deform
 {
-std::string BuildEnclosingDomain(const Eigen::MatrixX3d& points,
-  const Eigen::MatrixX3i& triangles, const CageBuilderOptions& options,
-  Eigen::MatrixX3d& domainVertices, Eigen::MatrixX3i& domainTriangles)
+std::string BuildEnclosingDomain(const Eigen::MatrixX3d& points, const Eigen::MatrixX3i& triangles,
+  const CageBuilderOptions& options, Eigen::MatrixX3d& domainVertices,
+  Eigen::MatrixX3i& domainTriangles)
 {
   CageBuilderResult r = BuildCage(points, triangles, options);
   if (!r.Error.empty())

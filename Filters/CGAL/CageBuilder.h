@@ -63,22 +63,23 @@ struct CageBuilderOptions
 
 struct CageBuilderResult
 {
-  Eigen::MatrixX3d Vertices;   ///< k x 3 cage vertex positions
-  Eigen::MatrixX3i Triangles;  ///< f x 3 vertex indices, outward (counter-clockwise seen from outside)
-  Eigen::Index WrapVertices = 0; ///< vertices of the alpha wrap before simplification
+  Eigen::MatrixX3d Vertices; ///< k x 3 cage vertex positions
+  Eigen::MatrixX3i
+    Triangles; ///< f x 3 vertex indices, outward (counter-clockwise seen from outside)
+  Eigen::Index WrapVertices = 0;   ///< vertices of the alpha wrap before simplification
   Eigen::Index TargetVertices = 0; ///< the vertex count aimed at
-  double Diagonal = 0.0;       ///< the input's bounding-box diagonal
-  double RequiredClearance = 0.0; ///< ClearanceFraction x Offset x Diagonal (absolute)
+  double Diagonal = 0.0;           ///< the input's bounding-box diagonal
+  double RequiredClearance = 0.0;  ///< ClearanceFraction x Offset x Diagonal (absolute)
   /// Smallest distance from an input point to the cage (absolute; negative: the largest
   /// distance of a point outside).
   double MinimumClearance = 0.0;
   bool Closed = false;
   bool Manifold = false;
-  bool Outward = false;        ///< positive signed volume and consistently oriented
+  bool Outward = false; ///< positive signed volume and consistently oriented
   bool SelfIntersecting = true;
-  bool EnclosesInput = false;  ///< every input point strictly inside with the required clearance
-  bool Valid = false;          ///< all of the above (not self-intersecting)
-  std::string Error;           ///< non-empty: no cage was built, and why
+  bool EnclosesInput = false; ///< every input point strictly inside with the required clearance
+  bool Valid = false;         ///< all of the above (not self-intersecting)
+  std::string Error;          ///< non-empty: no cage was built, and why
   std::vector<std::string> Warnings;
 };
 
@@ -108,9 +109,9 @@ CageBuilderResult BuildCage(const Eigen::MatrixX3d& points, const Eigen::MatrixX
  * mesher needs (for example for skinning weights): BuildCage with `options`, returning
  * only the cage when it is valid. Returns an empty string on success, otherwise the reason.
  */
-std::string BuildEnclosingDomain(const Eigen::MatrixX3d& points,
-  const Eigen::MatrixX3i& triangles, const CageBuilderOptions& options,
-  Eigen::MatrixX3d& domainVertices, Eigen::MatrixX3i& domainTriangles);
+std::string BuildEnclosingDomain(const Eigen::MatrixX3d& points, const Eigen::MatrixX3i& triangles,
+  const CageBuilderOptions& options, Eigen::MatrixX3d& domainVertices,
+  Eigen::MatrixX3i& domainTriangles);
 } // namespace deform
 
 #endif

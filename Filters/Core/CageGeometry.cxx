@@ -17,8 +17,8 @@
 
 namespace deform
 {
-Eigen::MatrixX3d NormalizedVertices(const Eigen::MatrixX3d& vertices, Eigen::RowVector3d& centre,
-  double& scale, bool round)
+Eigen::MatrixX3d NormalizedVertices(
+  const Eigen::MatrixX3d& vertices, Eigen::RowVector3d& centre, double& scale, bool round)
 {
   centre.setZero();
   scale = 1.0;
@@ -142,8 +142,10 @@ bool FirstSelfIntersection(const Eigen::MatrixX3d& vertices, const Eigen::Matrix
   {
     order[static_cast<std::size_t>(t)] = t;
   }
-  std::sort(order.begin(), order.end(), [&](Eigen::Index p, Eigen::Index q) { return lo(p, 0) < lo(q, 0); });
-  auto cross = [&](Eigen::Index s, Eigen::Index t) {
+  std::sort(order.begin(), order.end(),
+    [&](Eigen::Index p, Eigen::Index q) { return lo(p, 0) < lo(q, 0); });
+  auto cross = [&](Eigen::Index s, Eigen::Index t)
+  {
     for (int e = 0; e < 3; ++e)
     {
       const Eigen::Vector3d p = vertices.row(triangles(s, e));
@@ -276,8 +278,8 @@ bool InsideClosedMesh(const Eigen::MatrixX3d& vertices, const Eigen::MatrixX3i& 
   return distance2 <= tolerance * tolerance || WindingNumber(vertices, triangles, x) >= 0.5;
 }
 
-Eigen::Index NearestTriangle(const Eigen::MatrixX3d& vertices,
-  const Eigen::MatrixX3i& triangles, const Eigen::Vector3d& x, double& distance2)
+Eigen::Index NearestTriangle(const Eigen::MatrixX3d& vertices, const Eigen::MatrixX3i& triangles,
+  const Eigen::Vector3d& x, double& distance2)
 {
   Eigen::Index best = -1;
   distance2 = std::numeric_limits<double>::infinity();
@@ -294,17 +296,18 @@ Eigen::Index NearestTriangle(const Eigen::MatrixX3d& vertices,
   return best;
 }
 
-Eigen::MatrixX3d TriangleNormals(const Eigen::MatrixX3d& vertices, const Eigen::MatrixX3i& triangles)
+Eigen::MatrixX3d TriangleNormals(
+  const Eigen::MatrixX3d& vertices, const Eigen::MatrixX3i& triangles)
 {
   Eigen::MatrixX3d normals(triangles.rows(), 3);
   for (Eigen::Index t = 0; t < triangles.rows(); ++t)
   {
     const Eigen::Vector3d a = vertices.row(triangles(t, 0));
-    const Eigen::Vector3d n =
-      (vertices.row(triangles(t, 1)).transpose() - a).cross(vertices.row(triangles(t, 2)).transpose() - a);
+    const Eigen::Vector3d n = (vertices.row(triangles(t, 1)).transpose() - a)
+                                .cross(vertices.row(triangles(t, 2)).transpose() - a);
     const double length = n.norm();
-    normals.row(t) = length > 0 ? Eigen::RowVector3d(n.transpose() / length)
-                                : Eigen::RowVector3d::Zero();
+    normals.row(t) =
+      length > 0 ? Eigen::RowVector3d(n.transpose() / length) : Eigen::RowVector3d::Zero();
   }
   return normals;
 }

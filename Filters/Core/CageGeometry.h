@@ -65,13 +65,14 @@ bool InsideClosedMesh(const Eigen::MatrixX3d& vertices, const Eigen::MatrixX3i& 
 /**
  * The triangle nearest to x, and the squared distance to it in `distance2`.
  */
-Eigen::Index NearestTriangle(const Eigen::MatrixX3d& vertices,
-  const Eigen::MatrixX3i& triangles, const Eigen::Vector3d& x, double& distance2);
+Eigen::Index NearestTriangle(const Eigen::MatrixX3d& vertices, const Eigen::MatrixX3i& triangles,
+  const Eigen::Vector3d& x, double& distance2);
 
 /**
  * Unit normals (m x 3) of the triangles, (p1 - p0) x (p2 - p0) normalised.
  */
-Eigen::MatrixX3d TriangleNormals(const Eigen::MatrixX3d& vertices, const Eigen::MatrixX3i& triangles);
+Eigen::MatrixX3d TriangleNormals(
+  const Eigen::MatrixX3d& vertices, const Eigen::MatrixX3i& triangles);
 
 /**
  * The vertices in a scale-free frame: translated by the centre of their bounding box and
@@ -83,8 +84,8 @@ Eigen::MatrixX3d TriangleNormals(const Eigen::MatrixX3d& vertices, const Eigen::
  * vertices: n x 3. Sets `centre` and `scale` (the diagonal; 1 when it is 0 or not finite),
  * so that vertices = normalized * scale + centre.
  */
-Eigen::MatrixX3d NormalizedVertices(const Eigen::MatrixX3d& vertices, Eigen::RowVector3d& centre,
-  double& scale, bool round = true);
+Eigen::MatrixX3d NormalizedVertices(
+  const Eigen::MatrixX3d& vertices, Eigen::RowVector3d& centre, double& scale, bool round = true);
 
 /**
  * The first two distinct vertices used by `triangles` (m x 3) that lie within `tolerance`

@@ -10,10 +10,9 @@ namespace deform
 namespace
 {
 // The even permutations of 4 elements (rotations that keep a tetrahedron's orientation).
-constexpr std::array<std::array<int, 4>, 12> EvenPermutations = { { { 0, 1, 2, 3 },
-  { 0, 2, 3, 1 }, { 0, 3, 1, 2 }, { 1, 0, 3, 2 }, { 1, 2, 0, 3 }, { 1, 3, 2, 0 },
-  { 2, 0, 1, 3 }, { 2, 1, 3, 0 }, { 2, 3, 0, 1 }, { 3, 0, 2, 1 }, { 3, 1, 0, 2 },
-  { 3, 2, 1, 0 } } };
+constexpr std::array<std::array<int, 4>, 12> EvenPermutations = { { { 0, 1, 2, 3 }, { 0, 2, 3, 1 },
+  { 0, 3, 1, 2 }, { 1, 0, 3, 2 }, { 1, 2, 0, 3 }, { 1, 3, 2, 0 }, { 2, 0, 1, 3 }, { 2, 1, 3, 0 },
+  { 2, 3, 0, 1 }, { 3, 0, 2, 1 }, { 3, 1, 0, 2 }, { 3, 2, 1, 0 } } };
 
 // The cell turned so that it starts at its smallest index, orientation kept; the
 // lexicographically smallest such order.
@@ -50,7 +49,8 @@ CanonicalMesh Canonicalize(const Eigen::MatrixX3d& points, const Eigen::MatrixXi
   const Eigen::Index n = points.rows();
   std::vector<Eigen::Index> order(static_cast<std::size_t>(n));
   std::iota(order.begin(), order.end(), Eigen::Index(0));
-  auto less = [&points](Eigen::Index a, Eigen::Index b) {
+  auto less = [&points](Eigen::Index a, Eigen::Index b)
+  {
     for (int d = 0; d < 3; ++d)
     {
       if (points(a, d) != points(b, d))
@@ -69,7 +69,8 @@ CanonicalMesh Canonicalize(const Eigen::MatrixX3d& points, const Eigen::MatrixXi
     {
       unique.push_back(order[s]);
     }
-    mesh.PointMap[static_cast<std::size_t>(order[s])] = static_cast<Eigen::Index>(unique.size()) - 1;
+    mesh.PointMap[static_cast<std::size_t>(order[s])] =
+      static_cast<Eigen::Index>(unique.size()) - 1;
   }
   mesh.Points.resize(static_cast<Eigen::Index>(unique.size()), 3);
   for (std::size_t u = 0; u < unique.size(); ++u)
@@ -92,7 +93,8 @@ CanonicalMesh Canonicalize(const Eigen::MatrixX3d& points, const Eigen::MatrixXi
   }
   // Sorted by their sorted points, so that a cell repeated in another orientation is
   // recognised; the first (in the canonical order) is kept.
-  auto key = [](std::vector<int> cell) {
+  auto key = [](std::vector<int> cell)
+  {
     std::sort(cell.begin(), cell.end());
     return cell;
   };

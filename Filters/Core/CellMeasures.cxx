@@ -101,8 +101,9 @@ double CellMeasure::Ratio() const
 
 namespace
 {
-CellMeasure NormalizedPolyhedronMeasure(const double* rest, const double* deformed, std::size_t nPoints,
-  std::size_t nFaces, const std::size_t* faceSizes, const long long* faceCorners)
+CellMeasure NormalizedPolyhedronMeasure(const double* rest, const double* deformed,
+  std::size_t nPoints, std::size_t nFaces, const std::size_t* faceSizes,
+  const long long* faceCorners)
 {
   CellMeasure m;
   if (nPoints == 0 || nFaces == 0)
@@ -132,8 +133,7 @@ CellMeasure NormalizedPolyhedronMeasure(const double* rest, const double* deform
           largest = std::fmax(largest, std::fabs(vr));
           continue;
         }
-        const double vd =
-          Dot(gd, Cross(Sub(At(deformed, a), cd), Sub(At(deformed, b), cd))) / 6.0;
+        const double vd = Dot(gd, Cross(Sub(At(deformed, a), cd), Sub(At(deformed, b), cd))) / 6.0;
         m.Rest += vr;
         m.Deformed += vd;
         if (std::fabs(vr) > Degenerate * largest && !(vr * vd > 0))
@@ -210,7 +210,8 @@ CellMeasure PolyhedronMeasure(const double* rest, const double* deformed, std::s
   std::vector<double> r, d;
   const double Lr = Normalize(rest, nPoints, nullptr, r);
   const double Ld = Normalize(deformed, nPoints, nullptr, d);
-  CellMeasure m = NormalizedPolyhedronMeasure(r.data(), d.data(), nPoints, nFaces, faceSizes, faceCorners);
+  CellMeasure m =
+    NormalizedPolyhedronMeasure(r.data(), d.data(), nPoints, nFaces, faceSizes, faceCorners);
   Rescale(m, Lr, Ld, 3);
   return m;
 }
@@ -249,7 +250,8 @@ CellMeasure TriangleStripMeasure(
   for (std::size_t i = 0; i + 2 < n; ++i)
   {
     const long long tri[3] = { static_cast<long long>(i),
-      static_cast<long long>(i % 2 ? i + 2 : i + 1), static_cast<long long>(i % 2 ? i + 1 : i + 2) };
+      static_cast<long long>(i % 2 ? i + 2 : i + 1),
+      static_cast<long long>(i % 2 ? i + 1 : i + 2) };
     const CellMeasure t = NormalizedPolygonMeasure(r.data(), d.data(), 3, tri);
     m.Rest += t.Rest;
     m.Deformed += t.Deformed;

@@ -10,9 +10,9 @@
 // negative when that vector turned against its rest direction, so a flipped polygon of a
 // planar 2D mesh (the mesh-morphing case) has a negative ratio. A cell of a surface in 3D
 // that turns by more than 90 degrees reads as flipped too (a single polygon in space has
-// no orientation of its own to keep); a fold inside a polygon is found at any rotation. The cell folded when the ratio is at
-// most 0, or when any piece that is not degenerate at rest has changed orientation: a
-// hexahedron with one corner pushed through the opposite face folds with a positive
+// no orientation of its own to keep); a fold inside a polygon is found at any rotation. The cell
+// folded when the ratio is at most 0, or when any piece that is not degenerate at rest has changed
+// orientation: a hexahedron with one corner pushed through the opposite face folds with a positive
 // total volume.
 #ifndef deform_CellMeasures_h
 #define deform_CellMeasures_h

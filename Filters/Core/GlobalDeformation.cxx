@@ -213,9 +213,9 @@ void GlobalDeformation::Kernel(
       else
       {
         const double sinch = Sinc(h);
-        const double sincTheta = ch * sinch;    // sin(theta)/theta
-        const double versTheta = sh * sinch;    // (1 - cos(theta))/theta
-        const double dt = t - tc;               // distance beyond the range (0 inside)
+        const double sincTheta = ch * sinch; // sin(theta)/theta
+        const double versTheta = sh * sinch; // (1 - cos(theta))/theta
+        const double dt = t - tc;            // distance beyond the range (0 inside)
         dT = tc * (sincTheta - 1.0) - S * u + Cm1 * dt;
         dU = Cm1 * u + tc * versTheta + S * dt;
         if constexpr (WithJacobian)
@@ -292,9 +292,15 @@ void GlobalDeformation::MapPoints(
       for (std::size_t i = 0; i < n; ++i)
       {
         double* J = jacobians + 9 * i;
-        J[0] = 1.0; J[1] = 0.0; J[2] = 0.0;
-        J[3] = 0.0; J[4] = 1.0; J[5] = 0.0;
-        J[6] = 0.0; J[7] = 0.0; J[8] = 1.0;
+        J[0] = 1.0;
+        J[1] = 0.0;
+        J[2] = 0.0;
+        J[3] = 0.0;
+        J[4] = 1.0;
+        J[5] = 0.0;
+        J[6] = 0.0;
+        J[7] = 0.0;
+        J[8] = 1.0;
       }
     }
     return;

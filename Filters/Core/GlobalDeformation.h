@@ -137,10 +137,10 @@ private:
   GlobalDeformationOptions Parameters;
 
   // Precomputed constants.
-  Eigen::Vector3d O; // Origin
-  Eigen::Vector3d A; // unit axis
-  Eigen::Vector3d B; // unit, orthogonal to A (bend direction)
-  Eigen::Vector3d C; // A x B
+  Eigen::Vector3d O;  // Origin
+  Eigen::Vector3d A;  // unit axis
+  Eigen::Vector3d B;  // unit, orthogonal to A (bend direction)
+  Eigen::Vector3d C;  // A x B
   double K = 0.0;     // twist/bend: radians per unit length; taper: Rate
   double HalfK = 0.0; // K / 2 (twist/bend)
   double TMin = 0.0;

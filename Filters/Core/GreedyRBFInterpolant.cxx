@@ -68,7 +68,8 @@ Eigen::VectorXd GreedyRBFInterpolant::NodeErrors(const Eigen::MatrixX3d& D) cons
 {
   const std::size_t k = this->GetNumberOfNodes();
   Eigen::VectorXd errors(static_cast<Eigen::Index>(k));
-  auto body = [&](std::size_t begin, std::size_t end) {
+  auto body = [&](std::size_t begin, std::size_t end)
+  {
     constexpr std::size_t Chunk = 256;
     double in[3 * Chunk], out[3 * Chunk];
     for (std::size_t s = begin; s < end; s += Chunk)

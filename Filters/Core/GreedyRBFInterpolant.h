@@ -33,11 +33,11 @@ namespace deform
 {
 struct GreedyRBFOptions
 {
-  bool Greedy = true;            // false: one fit on MaximumCentres nodes (all if k is less)
-  double Tolerance = 1e-4;       // the largest allowed error |d(x_i) - D_i|, in the nodes' units
+  bool Greedy = true;              // false: one fit on MaximumCentres nodes (all if k is less)
+  double Tolerance = 1e-4;         // the largest allowed error |d(x_i) - D_i|, in the nodes' units
   std::size_t InitialCentres = 64; // a farthest-point sample to start from
   std::size_t MaximumCentres = 5000; // at most RBFInterpolant::MaximumCentres
-  double Growth = 0.5;           // a round adds up to Growth x m centres
+  double Growth = 0.5;               // a round adds up to Growth x m centres
   // Runs body(begin, end) over [0, n) in chunks, possibly in parallel; empty: serial.
   std::function<void(std::size_t n, const std::function<void(std::size_t, std::size_t)>& body)>
     ParallelFor;

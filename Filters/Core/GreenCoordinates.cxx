@@ -28,8 +28,8 @@ struct Integral
 };
 
 Integral PrepareIntegral(const Eigen::Vector3d& p, const Eigen::Vector3d& v1,
-  const Eigen::Vector3d& v2, const Eigen::Vector3d& eta, double tiny2, double& betaY,
-  double& betaX, double* atanArguments, double& logArgument)
+  const Eigen::Vector3d& v2, const Eigen::Vector3d& eta, double tiny2, double& betaY, double& betaX,
+  double* atanArguments, double& logArgument)
 {
   Integral r;
   betaY = 0.0;
@@ -78,7 +78,8 @@ Integral PrepareIntegral(const Eigen::Vector3d& p, const Eigen::Vector3d& v1,
     const double oneMinusCos = cosT[k] <= 0 ? 1.0 - cosT[k] : S * S / (1.0 + cosT[k]);
     const double R = std::sqrt(lambda * lambda + lambda * c * S * S);
     atanArguments[k] = r.SqrtC * C / std::sqrt(lambda + S * S * c);
-    L[k] = oneMinusCos / onePlusCos * (c * onePlusCos + lambda + R) / (c * oneMinusCos + lambda + R);
+    L[k] =
+      oneMinusCos / onePlusCos * (c * onePlusCos + lambda + R) / (c * oneMinusCos + lambda + R);
   }
   logArgument = L[0] / L[1]; // the factor 2 sqrt(lambda) of L cancels
   return r;
@@ -99,10 +100,7 @@ double FinishIntegral(const Integral& r, double beta, const double* atans, doubl
 class FaceBatch
 {
 public:
-  void Clear()
-  {
-    this->Faces.clear();
-  }
+  void Clear() { this->Faces.clear(); }
 
   void Add(const Eigen::Vector3d (&corner)[3], const Eigen::Vector3d& n, const Eigen::Vector3d& eta,
     const int (&ids)[3], double tiny2)
@@ -344,8 +342,8 @@ bool GreenCoordinates(const Eigen::MatrixX3d& vertices, const Eigen::MatrixX3i& 
   return false;
 }
 
-Eigen::MatrixX3d GreenScaledNormals(const Eigen::MatrixX3d& rest, const Eigen::MatrixX3d& deformed,
-  const Eigen::MatrixX3i& triangles)
+Eigen::MatrixX3d GreenScaledNormals(
+  const Eigen::MatrixX3d& rest, const Eigen::MatrixX3d& deformed, const Eigen::MatrixX3i& triangles)
 {
   const Eigen::MatrixX3d normals = TriangleNormals(deformed, triangles);
   Eigen::MatrixX3d scaled(triangles.rows(), 3);

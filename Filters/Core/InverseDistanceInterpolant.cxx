@@ -8,9 +8,9 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstdint>
 #include <numeric>
 #include <sstream>
-#include <cstdint>
 #include <utility>
 
 namespace deform
@@ -20,8 +20,7 @@ std::string InverseDistanceInterpolant::SetNodes(
 {
   const InverseDistanceOptions& o = options;
   if (!(o.FarExponent > 0) || !(o.NearExponent >= o.FarExponent) || !(o.NearExponent <= 12) ||
-    !(o.InfluenceFactor >= 0) ||
-    !(o.OpeningRatio >= 0 && o.OpeningRatio < 1) || o.LeafSize < 1)
+    !(o.InfluenceFactor >= 0) || !(o.OpeningRatio >= 0 && o.OpeningRatio < 1) || o.LeafSize < 1)
   {
     std::ostringstream msg;
     msg << "the IDW options need 0 < far exponent (" << o.FarExponent << ") <= near exponent ("
@@ -43,8 +42,8 @@ std::string InverseDistanceInterpolant::SetNodes(
   auto row = [&nodes](Eigen::Index i) {
     return std::array<double, 3>{ nodes(i, 0), nodes(i, 1), nodes(i, 2) };
   };
-  std::sort(sorted.begin(), sorted.end(),
-    [&](Eigen::Index i, Eigen::Index j) { return row(i) < row(j); });
+  std::sort(
+    sorted.begin(), sorted.end(), [&](Eigen::Index i, Eigen::Index j) { return row(i) < row(j); });
   for (std::size_t j = 1; j < sorted.size(); ++j)
   {
     if (row(sorted[j]) == row(sorted[j - 1]))
@@ -121,9 +120,9 @@ int InverseDistanceInterpolant::Build(Eigen::Index begin, Eigen::Index end)
   (hi - lo).maxCoeff(&axis);
   const Eigen::Index mid = begin + (end - begin) / 2;
   std::nth_element(this->Order.begin() + begin, this->Order.begin() + mid,
-    this->Order.begin() + end, [this, axis](Eigen::Index i, Eigen::Index j) {
-      return this->Nodes(i, axis) < this->Nodes(j, axis);
-    });
+    this->Order.begin() + end,
+    [this, axis](Eigen::Index i, Eigen::Index j)
+    { return this->Nodes(i, axis) < this->Nodes(j, axis); });
   const int left = this->Build(begin, mid);
   const int right = this->Build(mid, end);
   this->Clusters[static_cast<std::size_t>(id)].Left = left;
@@ -206,7 +205,8 @@ std::string InverseDistanceInterpolant::Solve(
     {
       this->Length = length;
     }
-    this->Influence = this->Options.InfluenceFactor * meanDisplacement / static_cast<double>(moving);
+    this->Influence =
+      this->Options.InfluenceFactor * meanDisplacement / static_cast<double>(moving);
   }
   this->Sum(0);
   return std::string();
@@ -220,8 +220,9 @@ void InverseDistanceInterpolant::Sum(int id)
   std::fill(c.Moment, c.Moment + 27, 0.0);
   std::fill(c.ConstantMoment, c.ConstantMoment + 9, 0.0);
   // Adds a part (a node, or a child) with sums G, g and moments H, h about `centre`.
-  auto add = [&c](const double* G, const double* g, const double* H, const double* h,
-               const double* centre) {
+  auto add =
+    [&c](const double* G, const double* g, const double* H, const double* h, const double* centre)
+  {
     for (int k = 0; k < 3; ++k)
     {
       const double shift = centre[k] - c.Centre[k];
@@ -244,7 +245,8 @@ void InverseDistanceInterpolant::Sum(int id)
     }
   };
   // Whether two nodes propose the same motion (to rounding: 1e-12 of its size).
-  auto same = [this](Eigen::Index i, Eigen::Index j) {
+  auto same = [this](Eigen::Index i, Eigen::Index j)
+  {
     const auto a = this->Motion.row(i), b = this->Motion.row(j);
     return (a - b).cwiseAbs().maxCoeff() <= 1e-12 * std::max(a.cwiseAbs().maxCoeff(), 1e-300);
   };
@@ -272,9 +274,9 @@ void InverseDistanceInterpolant::Sum(int id)
   }
   const Cluster& l = this->Clusters[static_cast<std::size_t>(c.Left)];
   const Cluster& r = this->Clusters[static_cast<std::size_t>(c.Right)];
-  c.Kind = l.Kind == 1 && r.Kind == 1 ? 1
+  c.Kind = l.Kind == 1 && r.Kind == 1                                        ? 1
     : l.Kind == 2 && r.Kind == 2 && same(l.Representative, r.Representative) ? 2
-                                                                                : 0;
+                                                                             : 0;
 }
 
 namespace
@@ -372,8 +374,8 @@ struct GroupSums
 // lane l. on[l] is 0 or 1.
 template <bool Jac, int Mode, bool Linear>
 DEFORM_IDW_INLINE void AddTerm(const Tree& T, const double* X, const double* Y, const double* Z,
-  const double* on, double yx, double yy, double yz, double count, const double* G,
-  const double* g, GroupSums& S)
+  const double* on, double yx, double yy, double yz, double count, const double* G, const double* g,
+  GroupSums& S)
 {
   // (Everything the lanes share in locals, and no inner loops: so that the lanes vectorise.)
   const double g0 = g[0], g1 = g[1], g2 = g[2];
@@ -500,7 +502,8 @@ DEFORM_IDW_INLINE void AddClusterTerm(const Tree& T, const double* X, const doub
           P[k][r] = h[3 * k + r];
           if constexpr (Linear)
           {
-            P[k][r] += H[9 * k + 3 * r] * x0 + H[9 * k + 3 * r + 1] * x1 + H[9 * k + 3 * r + 2] * x2;
+            P[k][r] +=
+              H[9 * k + 3 * r] * x0 + H[9 * k + 3 * r + 1] * x1 + H[9 * k + 3 * r + 2] * x2;
           }
         }
       }
@@ -546,9 +549,12 @@ DEFORM_IDW_INLINE void AddClusterTerm(const Tree& T, const double* X, const doub
       const double k = 0.5 * invR2 * invR2 / count;
       const double along = (-(A3 + 4 * A2) * eQe * invR2 + (A1p + 2 * A1) * trQ);
       const double out = 1.0 - inRange;
-      const double d0 = inRange * (radial * e0 + k * (2 * A2 * Qe0 + along * e0)) + out * factor * radial * e0;
-      const double d1 = inRange * (radial * e1 + k * (2 * A2 * Qe1 + along * e1)) + out * factor * radial * e1;
-      const double d2 = inRange * (radial * e2 + k * (2 * A2 * Qe2 + along * e2)) + out * factor * radial * e2;
+      const double d0 =
+        inRange * (radial * e0 + k * (2 * A2 * Qe0 + along * e0)) + out * factor * radial * e0;
+      const double d1 =
+        inRange * (radial * e1 + k * (2 * A2 * Qe1 + along * e1)) + out * factor * radial * e1;
+      const double d2 =
+        inRange * (radial * e2 + k * (2 * A2 * Qe2 + along * e2)) + out * factor * radial * e2;
       const double q0 = d0 * on[l], q1 = d1 * on[l], q2 = d2 * on[l];
       S.dW[0][l] += count * q0;
       S.dW[1][l] += count * q1;
@@ -574,8 +580,8 @@ DEFORM_IDW_INLINE void AddClusterTerm(const Tree& T, const double* X, const doub
 // does not depend on its group), opened for the others. Leaves are summed node by node;
 // a lane closer than Hit2 to a node records it (hit[l]) and takes its proposal after.
 template <bool Jac, int Mode, bool Linear>
-DEFORM_IDW_INLINE void SumGroup(const Tree& T, const double* X, const double* Y, const double* Z, GroupSums& S,
-  long long* hit)
+DEFORM_IDW_INLINE void SumGroup(
+  const Tree& T, const double* X, const double* Y, const double* Z, GroupSums& S, long long* hit)
 {
   std::fill(&S.W[0], &S.W[0] + Lanes, 0.0);
   std::fill(&S.N[0][0], &S.N[0][0] + 3 * Lanes, 0.0);
@@ -690,11 +696,11 @@ DEFORM_IDW_INLINE void SumGroup(const Tree& T, const double* X, const double* Y,
 #else
 #define DEFORM_IDW_CLONES
 #endif
-#define DEFORM_IDW_GROUP(NAME, JAC, MODE, LINEAR)                                               \
-  DEFORM_IDW_CLONES void NAME(const Tree& T, const double* X, const double* Y, const double* Z, \
-    GroupSums& S, long long* hit)                                                               \
-  {                                                                                             \
-    SumGroup<JAC, MODE, LINEAR>(T, X, Y, Z, S, hit);                                            \
+#define DEFORM_IDW_GROUP(NAME, JAC, MODE, LINEAR)                                                  \
+  DEFORM_IDW_CLONES void NAME(const Tree& T, const double* X, const double* Y, const double* Z,    \
+    GroupSums& S, long long* hit)                                                                  \
+  {                                                                                                \
+    SumGroup<JAC, MODE, LINEAR>(T, X, Y, Z, S, hit);                                               \
   }
 DEFORM_IDW_GROUP(Group000, false, Generic, false)
 DEFORM_IDW_GROUP(Group001, false, Generic, true)
@@ -722,7 +728,8 @@ constexpr GroupFunction Groups[2][3][2] = { { { Group000, Group001 }, { Group010
 // 30-bit Morton code of a point in [0, 1)^3 (10 bits per axis).
 std::uint32_t Morton(double x, double y, double z)
 {
-  auto spread = [](double v) {
+  auto spread = [](double v)
+  {
     std::uint32_t b = static_cast<std::uint32_t>(std::min(std::max(v, 0.0), 0.999999) * 1024.0);
     b = (b | (b << 16)) & 0x030000FFu;
     b = (b | (b << 8)) & 0x0300F00Fu;
@@ -760,7 +767,8 @@ Eigen::MatrixXd InverseDistanceInterpolant::EstimateRotations(
   {
     return R;
   }
-  const std::size_t K = static_cast<std::size_t>(std::max(3, std::min<int>(neighbours, static_cast<int>(k))));
+  const std::size_t K =
+    static_cast<std::size_t>(std::max(3, std::min<int>(neighbours, static_cast<int>(k))));
   std::vector<std::pair<double, Eigen::Index>> heap; // the K nearest so far (a max-heap)
   std::vector<int> stack;
   for (Eigen::Index j = 0; j < k; ++j) // (tree order)
@@ -772,7 +780,8 @@ Eigen::MatrixXd InverseDistanceInterpolant::EstimateRotations(
     {
       const Cluster& c = this->Clusters[static_cast<std::size_t>(stack.back())];
       stack.pop_back();
-      const double gap = (x - Eigen::RowVector3d(c.Centre[0], c.Centre[1], c.Centre[2])).norm() - c.Radius;
+      const double gap =
+        (x - Eigen::RowVector3d(c.Centre[0], c.Centre[1], c.Centre[2])).norm() - c.Radius;
       if (heap.size() == K && gap > 0 && gap * gap >= heap.front().first)
       {
         continue; // (nothing in it is nearer than the K-th so far)
@@ -819,8 +828,8 @@ Eigen::MatrixXd InverseDistanceInterpolant::EstimateRotations(
     for (const auto& h : heap)
     {
       const Eigen::Index i = this->Order[static_cast<std::size_t>(h.second)];
-      H += (this->Nodes.row(h.second) - p0).transpose() *
-        (this->Nodes.row(h.second) + D.row(i) - q0);
+      H +=
+        (this->Nodes.row(h.second) - p0).transpose() * (this->Nodes.row(h.second) + D.row(i) - q0);
     }
     Eigen::JacobiSVD<Eigen::Matrix3d> svd(H, Eigen::ComputeFullU | Eigen::ComputeFullV);
     const Eigen::Vector3d s = svd.singularValues();

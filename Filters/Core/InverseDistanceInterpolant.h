@@ -100,7 +100,8 @@ public:
    * neighbours are not collinear (there, and where nothing moves, the identity). Call
    * after SetNodes.
    */
-  Eigen::MatrixXd EstimateRotations(const Eigen::MatrixX3d& displacements, int neighbours = 12) const;
+  Eigen::MatrixXd EstimateRotations(
+    const Eigen::MatrixX3d& displacements, int neighbours = 12) const;
 
   /** L and E of the last Solve (the nodes' units). */
   double GetLength() const { return this->Length; }
@@ -112,10 +113,10 @@ public:
   struct Cluster
   {
     Eigen::Index Begin = 0, End = 0; // rows of Nodes (tree order)
-    int Left = -1, Right = -1;     // children (-1: a leaf)
-    double Centre[3] = { 0, 0, 0 }; // the centroid of its nodes
-    double Radius = 0.0;            // the largest distance of one from it
-    double Second[6] = {};          // sum of (x_i - Centre)(x_i - Centre)^T: xx yy zz xy xz yz
+    int Left = -1, Right = -1;       // children (-1: a leaf)
+    double Centre[3] = { 0, 0, 0 };  // the centroid of its nodes
+    double Radius = 0.0;             // the largest distance of one from it
+    double Second[6] = {};           // sum of (x_i - Centre)(x_i - Centre)^T: xx yy zz xy xz yz
     // Sums over its nodes i of G_i = L_i - I and g_i = D_i - G_i x_i.
     double Linear[9] = {};
     double Constant[3] = {};
@@ -134,10 +135,10 @@ private:
   void Sum(int c);
 
   InverseDistanceOptions Options;
-  Eigen::MatrixX3d Nodes;            // in tree order
+  Eigen::MatrixX3d Nodes;                  // in tree order
   std::vector<double> NodeX, NodeY, NodeZ; // the same, by coordinate (the sums' lanes)
-  std::vector<Eigen::Index> Order;   // Nodes row j is input node Order[j]
-  std::vector<Cluster> Clusters;     // [0]: the root
+  std::vector<Eigen::Index> Order;         // Nodes row j is input node Order[j]
+  std::vector<Cluster> Clusters;           // [0]: the root
   Eigen::Matrix<double, Eigen::Dynamic, 12, Eigen::RowMajor> Motion; // per node: L - I, constant
   double Length = 1.0;
   double Influence = 0.0;

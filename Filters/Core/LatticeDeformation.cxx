@@ -193,8 +193,7 @@ std::string LatticeDeformation::Validate(const LatticeOptions& p)
   {
     std::ostringstream os;
     const LatticeBasis b = p.Basis[a];
-    if (b != LatticeBasis::Bernstein && b != LatticeBasis::BSpline &&
-      b != LatticeBasis::Trilinear)
+    if (b != LatticeBasis::Bernstein && b != LatticeBasis::BSpline && b != LatticeBasis::Trilinear)
     {
       os << "Basis along " << AxisName[a]
          << " is not Bernstein (0), BSpline (1) or Trilinear (2); choose one of these.";
@@ -216,8 +215,8 @@ std::string LatticeDeformation::Validate(const LatticeOptions& p)
     }
     if (b == LatticeBasis::BSpline && (p.Degree[a] < 1 || p.Degree[a] > MaxDegree))
     {
-      os << "B-spline degree " << p.Degree[a] << " along " << AxisName[a]
-         << " is not in 1.." << MaxDegree << "; 3 (cubic) is the usual choice.";
+      os << "B-spline degree " << p.Degree[a] << " along " << AxisName[a] << " is not in 1.."
+         << MaxDegree << "; 3 (cubic) is the usual choice.";
       return os.str();
     }
   }
@@ -237,7 +236,8 @@ LatticeDeformation::LatticeDeformation(const LatticeOptions& p)
   // Inverted at unit size (the determinant of a 1e200 frame overflows, of a 1e-200 one
   // underflows): inv(A) = inv(A / L) / L.
   const double size = p.Axes.cwiseAbs().maxCoeff();
-  this->InverseAxes = size > 0 ? Eigen::Matrix3d((p.Axes / size).inverse() / size) : p.Axes.inverse();
+  this->InverseAxes =
+    size > 0 ? Eigen::Matrix3d((p.Axes / size).inverse() / size) : p.Axes.inverse();
   this->InverseAxesTranspose = this->InverseAxes.transpose();
 }
 
@@ -267,9 +267,8 @@ Eigen::MatrixX3d LatticeDeformation::GetRestControlPoints() const
     {
       for (int i = 0; i < d[0]; ++i)
       {
-        const Eigen::Vector3d local(
-          static_cast<double>(i) / (d[0] - 1), static_cast<double>(j) / (d[1] - 1),
-          static_cast<double>(k) / (d[2] - 1));
+        const Eigen::Vector3d local(static_cast<double>(i) / (d[0] - 1),
+          static_cast<double>(j) / (d[1] - 1), static_cast<double>(k) / (d[2] - 1));
         P.row(this->FlatIndex(i, j, k)) = (this->Parameters.Origin + A * local).transpose();
       }
     }
@@ -313,9 +312,8 @@ void LatticeDeformation::EvaluateAxis(int axis, double s, bool clamped, AxisWeig
     double dw[MaxDegree + 1];
     // On the far face (s = 1, a knot for odd degrees) take the span inside the lattice, so
     // that derivatives there are one-sided from inside as on the near face.
-    const int first = (degree % 2 == 1 && s >= 1.0)
-      ? CardinalSpan(degree, l - 1, 1.0, w, dw)
-      : CardinalBSplineBasis(degree, l * s, w, dw);
+    const int first = (degree % 2 == 1 && s >= 1.0) ? CardinalSpan(degree, l - 1, 1.0, w, dw)
+                                                    : CardinalBSplineBasis(degree, l * s, w, dw);
     // Keep the nodes that exist (0..l). The missing ones have zero displacement (Border
     // Zero) or continue the boundary's linearly (Extrapolated): node q < 0 has
     // D_q = (1 - q) D_0 + q D_1, node q > l has D_q = (1 + q - l) D_l - (q - l) D_(l-1), so
@@ -340,9 +338,9 @@ void LatticeDeformation::EvaluateAxis(int axis, double s, bool clamped, AxisWeig
         {
           continue;
         }
-        const int near = q < 0 ? 0 : l;                 // boundary node
-        const int next = q < 0 ? 1 : l - 1;             // its neighbour inside
-        const double t = q < 0 ? -q : q - l;            // node spacings beyond
+        const int near = q < 0 ? 0 : l;      // boundary node
+        const int next = q < 0 ? 1 : l - 1;  // its neighbour inside
+        const double t = q < 0 ? -q : q - l; // node spacings beyond
         const double wq = w[r], dwq = l * dw[r];
         a.W[near - lo] += (1.0 + t) * wq;
         a.W[next - lo] -= t * wq;
@@ -399,8 +397,8 @@ int LatticeDeformation::Support(
         weights[e] = ax[0].W[i] * wjk;
         if (gradients)
         {
-          const Eigen::Vector3d local(ax[0].DW[i] * wjk, ax[0].W[i] * ax[1].DW[j] * wk,
-            ax[0].W[i] * wj * ax[2].DW[k]);
+          const Eigen::Vector3d local(
+            ax[0].DW[i] * wjk, ax[0].W[i] * ax[1].DW[j] * wk, ax[0].W[i] * wj * ax[2].DW[k]);
           Eigen::Map<Eigen::Vector3d>(gradients + 3 * e) = this->InverseAxesTranspose * local;
         }
       }
@@ -449,8 +447,8 @@ Eigen::Vector3d LatticeDeformation::Map(
 }
 
 //------------------------------------------------------------------------------
-void LatticeDeformation::MapPoints(const Eigen::MatrixX3d& D, std::size_t n, const double* in,
-  double* out, double* jacobians) const
+void LatticeDeformation::MapPoints(
+  const Eigen::MatrixX3d& D, std::size_t n, const double* in, double* out, double* jacobians) const
 {
   assert(D.rows() == this->GetNumberOfControlPoints());
   const int capacity = this->GetMaximumSupportSize();
@@ -460,8 +458,7 @@ void LatticeDeformation::MapPoints(const Eigen::MatrixX3d& D, std::size_t n, con
   for (std::size_t p = 0; p < n; ++p)
   {
     const Eigen::Vector3d x(in[3 * p], in[3 * p + 1], in[3 * p + 2]);
-    const int count =
-      this->Support(x, idx.data(), w.data(), jacobians ? g.data() : nullptr);
+    const int count = this->Support(x, idx.data(), w.data(), jacobians ? g.data() : nullptr);
     Eigen::Vector3d disp = Eigen::Vector3d::Zero();
     Eigen::Matrix3d G = Eigen::Matrix3d::Zero();
     for (int e = 0; e < count; ++e)
@@ -497,8 +494,7 @@ LatticeBinding LatticeDeformation::Bind(
   for (std::size_t p = 0; p < n; ++p)
   {
     const Eigen::Vector3d x(points[3 * p], points[3 * p + 1], points[3 * p + 2]);
-    const int count =
-      this->Support(x, idx.data(), w.data(), withGradients ? g.data() : nullptr);
+    const int count = this->Support(x, idx.data(), w.data(), withGradients ? g.data() : nullptr);
     b.Indices.insert(b.Indices.end(), idx.begin(), idx.begin() + count);
     b.Weights.insert(b.Weights.end(), w.begin(), w.begin() + count);
     if (withGradients)
@@ -536,8 +532,8 @@ Eigen::SparseMatrix<double, Eigen::RowMajor> LatticeDeformation::WeightMatrix(
 }
 
 //------------------------------------------------------------------------------
-bool ApplyLatticeBinding(const LatticeBinding& binding, const Eigen::MatrixX3d& D,
-  std::size_t n, const double* in, double* out, double* jacobians)
+bool ApplyLatticeBinding(const LatticeBinding& binding, const Eigen::MatrixX3d& D, std::size_t n,
+  const double* in, double* out, double* jacobians)
 {
   const std::size_t entries = binding.Indices.size();
   if (binding.Offsets.size() != n + 1 || D.rows() != binding.NumberOfControlPoints ||
@@ -635,7 +631,8 @@ std::string ValidateLatticeFrame(const Eigen::MatrixX3d& points,
        << " (U) are coplanar or one is zero; the lattice must span a volume.";
     return os.str();
   }
-  const double size = std::hypot(A.col(0).stableNorm(), A.col(1).stableNorm(), A.col(2).stableNorm());
+  const double size =
+    std::hypot(A.col(0).stableNorm(), A.col(1).stableNorm(), A.col(2).stableNorm());
   const double tolerance = RegularityTolerance * size;
   double worst = 0.0;
   Eigen::Index worstIndex = -1;
@@ -647,8 +644,8 @@ std::string ValidateLatticeFrame(const Eigen::MatrixX3d& points,
     {
       for (int i = 0; i <= l; ++i)
       {
-        const Eigen::Vector3d local(static_cast<double>(i) / l, static_cast<double>(j) / m,
-          static_cast<double>(k) / n);
+        const Eigen::Vector3d local(
+          static_cast<double>(i) / l, static_cast<double>(j) / m, static_cast<double>(k) / n);
         const Eigen::Index r = flat(i, j, k);
         const double dev = (points.row(r).transpose() - (o + A * local)).norm();
         if (dev > tolerance)
@@ -708,8 +705,8 @@ LatticeManipulationResult LatticeDirectManipulation(const LatticeDeformation& la
   }
   if (current && current->rows() != nc)
   {
-    os << "The current displacements have " << current->rows() << " rows; the lattice has "
-       << nc << " control points.";
+    os << "The current displacements have " << current->rows() << " rows; the lattice has " << nc
+       << " control points.";
     result.Message = os.str();
     return result;
   }
@@ -720,7 +717,8 @@ LatticeManipulationResult LatticeDirectManipulation(const LatticeDeformation& la
   }
   // The solve is dense: Q x N doubles and O(Q N min(Q, N)) work. Refuse what would not fit
   // rather than exhaust the memory (64 M entries: 512 MiB).
-  const double entries = static_cast<double>(q) * static_cast<double>(lattice.GetNumberOfControlPoints());
+  const double entries =
+    static_cast<double>(q) * static_cast<double>(lattice.GetNumberOfControlPoints());
   if (entries > 64.0 * 1024 * 1024)
   {
     std::ostringstream os;

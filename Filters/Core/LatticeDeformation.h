@@ -63,8 +63,8 @@ enum class LatticeBasis
   /// Nodes beyond 0..l (reached within (d-1)/2 node spacings of a face) follow
   /// LatticeOptions::Border: by default their displacement continues the boundary's
   /// linearly (partition of unity and linear precision everywhere); with Border Zero they
-  /// have none, and the weights sum to 1 only for l s in [(d-1)/2, l - (d-1)/2]. C^(d-1); knots at the nodes (odd d) or
-  /// halfway between them (even d); d+1 nodes per axis influence a point.
+  /// have none, and the weights sum to 1 only for l s in [(d-1)/2, l - (d-1)/2]. C^(d-1); knots at
+  /// the nodes (odd d) or halfway between them (even d); d+1 nodes per axis influence a point.
   /// Cubic with Border Zero = vtkBSplineTransform's kernel with BorderMode Zero (see
   /// LatticeDeformation).
   BSpline = 1,
@@ -224,8 +224,8 @@ public:
   ///   otherwise prod over the axes of the nodes that exist in the point's span:
   ///   (d+1)^3 for a cubic point whose four nodes per axis all exist. Entries may have
   ///   weight 0 (e.g. on a knot). x' = x + sum_e weights[e] D.row(indices[e]).
-  int Support(const Eigen::Vector3d& x, Eigen::Index* indices, double* weights,
-    double* gradients) const;
+  int Support(
+    const Eigen::Vector3d& x, Eigen::Index* indices, double* weights, double* gradients) const;
 
   /// The displacement sum_ijk w_ijk D_ijk at x, and optionally its gradient.
   ///
@@ -235,12 +235,12 @@ public:
   /// Outputs:
   ///   gradient  nullptr, or the 3x3 displacement gradient G(r, c) = d disp_r / d x_c
   ///             (J = I + G); zero outside under Unchanged
-  Eigen::Vector3d Displacement(const Eigen::Vector3d& x, const Eigen::MatrixX3d& D,
-    Eigen::Matrix3d* gradient = nullptr) const;
+  Eigen::Vector3d Displacement(
+    const Eigen::Vector3d& x, const Eigen::MatrixX3d& D, Eigen::Matrix3d* gradient = nullptr) const;
 
   /// Maps one point: x + Displacement(x, D), and optionally J (3x3, J(r,c) = d x'_r / d x_c).
-  Eigen::Vector3d Map(const Eigen::Vector3d& x, const Eigen::MatrixX3d& D,
-    Eigen::Matrix3d* J = nullptr) const;
+  Eigen::Vector3d Map(
+    const Eigen::Vector3d& x, const Eigen::MatrixX3d& D, Eigen::Matrix3d* J = nullptr) const;
 
   /// Maps many points.
   ///
@@ -289,8 +289,8 @@ private:
 /// Returns:
 ///   false if the binding does not match n or D (nothing written), or jacobians were
 ///   asked for without gradients; true otherwise.
-bool ApplyLatticeBinding(const LatticeBinding& binding, const Eigen::MatrixX3d& D,
-  std::size_t n, const double* in, double* out, double* jacobians);
+bool ApplyLatticeBinding(const LatticeBinding& binding, const Eigen::MatrixX3d& D, std::size_t n,
+  const double* in, double* out, double* jacobians);
 
 /// Checks that rest control points form a regular parallelepiped lattice and recovers
 /// its frame.

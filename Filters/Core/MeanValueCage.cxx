@@ -40,7 +40,8 @@ MeanValueCage::MeanValueCage(const Eigen::MatrixX3d& vertices, const Eigen::Matr
   }
 }
 
-void MeanValueCage::Coordinates(const Eigen::Vector3d& x, Eigen::VectorXd& weights, double epsilon) const
+void MeanValueCage::Coordinates(
+  const Eigen::Vector3d& x, Eigen::VectorXd& weights, double epsilon) const
 {
   const Eigen::Index n = this->Vertices.rows();
   weights.setZero(n);
@@ -123,8 +124,8 @@ void MeanValueCage::Coordinates(const Eigen::Vector3d& x, Eigen::VectorXd& weigh
       return;
     }
     // sin(h) and sin(h - theta_i), h = sum of the half-angles, by the addition formulas.
-    const double sinH = sa[0] * ca[1] * ca[2] + ca[0] * sa[1] * ca[2] + ca[0] * ca[1] * sa[2] -
-      sa[0] * sa[1] * sa[2];
+    const double sinH =
+      sa[0] * ca[1] * ca[2] + ca[0] * sa[1] * ca[2] + ca[0] * ca[1] * sa[2] - sa[0] * sa[1] * sa[2];
     // sign(det[u1, u2, u3]): which side of the triangle x is on.
     const double* a = u + 3 * v[0];
     const double* b = u + 3 * v[1];
@@ -141,7 +142,8 @@ void MeanValueCage::Coordinates(const Eigen::Vector3d& x, Eigen::VectorXd& weigh
     for (int i = 0; i < 3; ++i)
     {
       const int j = (i + 1) % 3, k = (i + 2) % 3;
-      const double sinRest = (sa[j] * ca[k] + ca[j] * sa[k]) * ca[i] - (ca[j] * ca[k] - sa[j] * sa[k]) * sa[i];
+      const double sinRest =
+        (sa[j] * ca[k] + ca[j] * sa[k]) * ca[i] - (ca[j] * ca[k] - sa[j] * sa[k]) * sa[i];
       c[i] = 2.0 * sinH * sinRest / (sinTheta[j] * sinTheta[k]) - 1.0;
       s[i] = sign * std::sqrt(std::max(0.0, 1.0 - c[i] * c[i]));
       coplanar |= std::abs(s[i]) <= epsilon;
@@ -154,8 +156,8 @@ void MeanValueCage::Coordinates(const Eigen::Vector3d& x, Eigen::VectorXd& weigh
     {
       const int next = (i + 1) % 3;
       const int prev = (i + 2) % 3;
-      const double w = (th[i] - c[next] * th[prev] - c[prev] * th[next]) /
-        (d[v[i]] * sinTheta[next] * s[prev]);
+      const double w =
+        (th[i] - c[next] * th[prev] - c[prev] * th[next]) / (d[v[i]] * sinTheta[next] * s[prev]);
       weights[v[i]] += w;
       total += w;
     }

@@ -40,7 +40,8 @@ public:
    * epsilon: the distance (relative to the cage's size, see the paper's eps) under which x
    *          is taken to be on a vertex or on a face.
    */
-  void Coordinates(const Eigen::Vector3d& x, Eigen::VectorXd& weights, double epsilon = 1e-10) const;
+  void Coordinates(
+    const Eigen::Vector3d& x, Eigen::VectorXd& weights, double epsilon = 1e-10) const;
 
   Eigen::Index NumberOfVertices() const { return this->Vertices.rows(); }
 

@@ -2,9 +2,9 @@
 
 #include "DeformSIMD.h"
 
+#include <Eigen/LU>
 #include <Eigen/QR>
 #include <Eigen/Sparse>
-#include <Eigen/LU>
 #include <Eigen/SparseCholesky>
 
 #include <algorithm>
@@ -25,8 +25,8 @@ extern "C"
   void dpotrf_(const char* uplo, const int* n, double* a, const int* lda, int* info, std::size_t);
   void dpotrs_(const char* uplo, const int* n, const int* nrhs, const double* a, const int* lda,
     double* b, const int* ldb, int* info, std::size_t);
-  void dsytrf_(const char* uplo, const int* n, double* a, const int* lda, int* ipiv,
-    double* work, const int* lwork, int* info, std::size_t);
+  void dsytrf_(const char* uplo, const int* n, double* a, const int* lda, int* ipiv, double* work,
+    const int* lwork, int* info, std::size_t);
   void dsytrs_(const char* uplo, const int* n, const int* nrhs, const double* a, const int* lda,
     const int* ipiv, double* b, const int* ldb, int* info, std::size_t);
 }
@@ -209,7 +209,8 @@ struct CentreGrid
     this->Cells.clear();
     for (int j = 0; j < c.rows(); ++j)
     {
-      this->Cells[Key(this->Index(c(j, 0)), this->Index(c(j, 1)), this->Index(c(j, 2)))].push_back(j);
+      this->Cells[Key(this->Index(c(j, 0)), this->Index(c(j, 1)), this->Index(c(j, 2)))].push_back(
+        j);
     }
   }
 
@@ -257,9 +258,9 @@ struct RBFInterpolant::Internals
   // Wendland: A is sparse and positive definite; the polynomial goes through the 4 x 4
   // Schur complement S = P^T A^-1 P.
   Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> Sparse;
-  Eigen::MatrixXd AinvP;                 // A^-1 P (k x 4)
+  Eigen::MatrixXd AinvP;                   // A^-1 P (k x 4)
   Eigen::FullPivLU<Eigen::Matrix4d> Schur; // of S
-  Eigen::MatrixXd Basis;                 // P (k x 4)
+  Eigen::MatrixXd Basis;                   // P (k x 4)
   CentreGrid Grid;
 
   // Solution.
@@ -378,14 +379,15 @@ std::string RBFInterpolant::CheckCentres(const Eigen::MatrixX3d& centres, double
       [&](Eigen::Index a, Eigen::Index b) { return centres(a, 0) < centres(b, 0); });
     for (Eigen::Index a = 0; a < k; ++a)
     {
-      for (Eigen::Index b = a + 1; b < k && centres(order[b], 0) - centres(order[a], 0) <= tolerance; ++b)
+      for (Eigen::Index b = a + 1;
+           b < k && centres(order[b], 0) - centres(order[a], 0) <= tolerance; ++b)
       {
         if ((centres.row(order[a]) - centres.row(order[b])).norm() <= tolerance)
         {
           std::ostringstream msg;
           const Eigen::Index i = std::min(order[a], order[b]), j = std::max(order[a], order[b]);
-          msg << "Centres " << i << " and " << j << " coincide (within "
-              << duplicateTolerance << " of the centres' extent); remove one of them, or "
+          msg << "Centres " << i << " and " << j << " coincide (within " << duplicateTolerance
+              << " of the centres' extent); remove one of them, or "
               << "give each position one target.";
           return msg.str();
         }
@@ -448,14 +450,16 @@ Eigen::SparseMatrix<double> SparseKernelMatrix(
   for (Eigen::Index i = 0; i < k; ++i)
   {
     const double x[3] = { centres(i, 0), centres(i, 1), centres(i, 2) };
-    grid.ForNeighbours(x, [&](int j) {
-      const double r = (centres.row(i) - centres.row(j)).norm();
-      const double v = kernel.Phi(r) + (i == j ? sign * p.Smoothing : 0.0);
-      if (v != 0.0)
+    grid.ForNeighbours(x,
+      [&](int j)
       {
-        entries.emplace_back(static_cast<int>(i), j, v);
-      }
-    });
+        const double r = (centres.row(i) - centres.row(j)).norm();
+        const double v = kernel.Phi(r) + (i == j ? sign * p.Smoothing : 0.0);
+        if (v != 0.0)
+        {
+          entries.emplace_back(static_cast<int>(i), j, v);
+        }
+      });
   }
   Eigen::SparseMatrix<double> system(k, k);
   system.setFromTriplets(entries.begin(), entries.end());
@@ -471,29 +475,31 @@ void ProjectKernelMatrix(const Eigen::MatrixX3d& centres, const RBFOptions& p, d
 {
   const Eigen::Index k = centres.rows();
   A.resize(k, k);
-  WithKernel(p, [&](auto kernel) {
-    // Whole columns (each entry twice, contiguous, vectorised) rather than one
-    // triangle and a strided transpose.
-    for (Eigen::Index j = 0; j < k; ++j)
+  WithKernel(p,
+    [&](auto kernel)
     {
-      const double xj = centres(j, 0), yj = centres(j, 1), zj = centres(j, 2);
-      const double* cx = centres.col(0).data();
-      const double* cy = centres.col(1).data();
-      const double* cz = centres.col(2).data();
-      double* column = A.col(j).data();
-      double nearest = std::numeric_limits<double>::infinity();
-#pragma omp simd reduction(min : nearest)
-      for (Eigen::Index i = 0; i < k; ++i)
+      // Whole columns (each entry twice, contiguous, vectorised) rather than one
+      // triangle and a strided transpose.
+      for (Eigen::Index j = 0; j < k; ++j)
       {
-        const double dx = cx[i] - xj, dy = cy[i] - yj, dz = cz[i] - zj;
-        const double r2 = dx * dx + dy * dy + dz * dz;
-        column[i] = kernel.Phi(std::sqrt(r2));
-        nearest = std::min(nearest, i == j ? std::numeric_limits<double>::infinity() : r2);
+        const double xj = centres(j, 0), yj = centres(j, 1), zj = centres(j, 2);
+        const double* cx = centres.col(0).data();
+        const double* cy = centres.col(1).data();
+        const double* cz = centres.col(2).data();
+        double* column = A.col(j).data();
+        double nearest = std::numeric_limits<double>::infinity();
+#pragma omp simd reduction(min : nearest)
+        for (Eigen::Index i = 0; i < k; ++i)
+        {
+          const double dx = cx[i] - xj, dy = cy[i] - yj, dz = cz[i] - zj;
+          const double r2 = dx * dx + dy * dy + dz * dz;
+          column[i] = kernel.Phi(std::sqrt(r2));
+          nearest = std::min(nearest, i == j ? std::numeric_limits<double>::infinity() : r2);
+        }
+        separation = std::min(separation, nearest);
       }
-      separation = std::min(separation, nearest);
-    }
-    return 0;
-  });
+      return 0;
+    });
   A.diagonal().array() += sign * p.Smoothing;
   // Q = H0 H1 H2 H3 = I - V T V^T (the compact WY form of the 4 reflections), so
   // Q^T A Q is A minus two rank-4 products: three passes over A at GEMM speed.
@@ -511,9 +517,9 @@ void ProjectKernelMatrix(const Eigen::MatrixX3d& centres, const RBFOptions& p, d
       T.col(c).head(c) = -tau * (T.topLeftCorner(c, c) * w);
     }
   }
-  const Eigen::MatrixXd Y = V.transpose() * A;      // V^T A (4 x k)
-  const Eigen::MatrixXd TY = T.transpose() * Y;     // Q^T A = A - V TY
-  top = A.topRows(4) - V.topRows(4) * TY;           // Q1^T A
+  const Eigen::MatrixXd Y = V.transpose() * A;            // V^T A (4 x k)
+  const Eigen::MatrixXd TY = T.transpose() * Y;           // Q^T A = A - V TY
+  top = A.topRows(4) - V.topRows(4) * TY;                 // Q1^T A
   const Eigen::MatrixXd M = Y.transpose() - V * (TY * V); // (Q^T A) V (k x 4)
   A.noalias() -= V * TY;
   A.noalias() -= M * (T * V.transpose());
@@ -551,10 +557,11 @@ bool TryCholesky(Eigen::MatrixXd& A, RBFKernel kernel, double separation, double
 }
 } // namespace
 
-std::string RBFInterpolant::Fit(const Eigen::MatrixX3d& centres, const RBFOptions& p,
-  const std::function<void(double)>& progress)
+std::string RBFInterpolant::Fit(
+  const Eigen::MatrixX3d& centres, const RBFOptions& p, const std::function<void(double)>& progress)
 {
-  auto report = [&progress](double f) {
+  auto report = [&progress](double f)
+  {
     if (progress)
     {
       progress(f);
@@ -686,15 +693,14 @@ std::string RBFInterpolant::Solve(const Eigen::MatrixX3d& D)
       }
       else
       {
-        IndefiniteSolveInPlace(I.A.data() + 4 * k + 4, k - 4, k, I.Pivots.data(), g.data() + 4, k, 3);
+        IndefiniteSolveInPlace(
+          I.A.data() + 4 * k + 4, k - 4, k, I.Pivots.data(), g.data() + 4, k, 3);
       }
     }
     I.QR.householderQ().applyThisOnTheLeft(g);
     I.W = g;
-    scaled = I.QR.matrixQR()
-               .topLeftCorner(4, 4)
-               .triangularView<Eigen::Upper>()
-               .solve(rhs.topRows(4) - I.Top * I.W);
+    scaled = I.QR.matrixQR().topLeftCorner(4, 4).triangularView<Eigen::Upper>().solve(
+      rhs.topRows(4) - I.Top * I.W);
   }
   // Back to d(x) = a + G x:  G^T = B / Scale,  a = a_s - Mean G^T.
   I.Poly.bottomRows(3) = scaled.bottomRows(3) / I.Scale;
@@ -735,10 +741,10 @@ constexpr int Lanes = 8; // query points evaluated together, so the centre loop 
 
 // Sums the kernel terms for a block of `Lanes` points over all centres (dense kernels).
 template <bool WithJacobian, typename Kernel>
-DEFORM_ALWAYS_INLINE void SumKernelTerms(const Kernel& kernel, std::size_t k,
-  const double* cx, const double* cy, const double* cz, const double* wx, const double* wy,
-  const double* wz, const double* __restrict X, const double* __restrict Y,
-  const double* __restrict Z, double* __restrict acc)
+DEFORM_ALWAYS_INLINE void SumKernelTerms(const Kernel& kernel, std::size_t k, const double* cx,
+  const double* cy, const double* cz, const double* wx, const double* wy, const double* wz,
+  const double* __restrict X, const double* __restrict Y, const double* __restrict Z,
+  double* __restrict acc)
 {
   // acc: 3 x Lanes displacement sums, then 9 x Lanes gradient sums (row-major J entries).
   for (std::size_t j = 0; j < k; ++j)
@@ -772,13 +778,12 @@ DEFORM_ALWAYS_INLINE void SumKernelTerms(const Kernel& kernel, std::size_t k,
   }
 }
 
-#define DEFORM_RBF_SUM(NAME, KERNEL, JAC)                                                        \
-  DEFORM_CLONES_AVX2 void NAME(const KERNEL& kernel,                                             \
-    std::size_t k, const double* cx, const double* cy, const double* cz, const double* wx,     \
-    const double* wy, const double* wz, const double* X, const double* Y, const double* Z,      \
-    double* acc)                                                                                \
-  {                                                                                             \
-    SumKernelTerms<JAC>(kernel, k, cx, cy, cz, wx, wy, wz, X, Y, Z, acc);                       \
+#define DEFORM_RBF_SUM(NAME, KERNEL, JAC)                                                          \
+  DEFORM_CLONES_AVX2 void NAME(const KERNEL& kernel, std::size_t k, const double* cx,              \
+    const double* cy, const double* cz, const double* wx, const double* wy, const double* wz,      \
+    const double* X, const double* Y, const double* Z, double* acc)                                \
+  {                                                                                                \
+    SumKernelTerms<JAC>(kernel, k, cx, cy, cz, wx, wy, wz, X, Y, Z, acc);                          \
   }
 DEFORM_RBF_SUM(SumTriharmonic, Triharmonic, false)
 DEFORM_RBF_SUM(SumTriharmonicJ, Triharmonic, true)
@@ -797,16 +802,16 @@ void Sum(const Kernel& kernel, bool jac, std::size_t k, const double* cx, const 
   const double* cz, const double* wx, const double* wy, const double* wz, const double* X,
   const double* Y, const double* Z, double* acc);
 
-#define DEFORM_RBF_DISPATCH(KERNEL)                                                             \
-  template <>                                                                                   \
-  void Sum<KERNEL>(const KERNEL& kernel, bool jac, std::size_t k, const double* cx,            \
-    const double* cy, const double* cz, const double* wx, const double* wy, const double* wz,   \
-    const double* X, const double* Y, const double* Z, double* acc)                             \
-  {                                                                                             \
-    if (jac)                                                                                    \
-      Sum##KERNEL##J(kernel, k, cx, cy, cz, wx, wy, wz, X, Y, Z, acc);                          \
-    else                                                                                        \
-      Sum##KERNEL(kernel, k, cx, cy, cz, wx, wy, wz, X, Y, Z, acc);                             \
+#define DEFORM_RBF_DISPATCH(KERNEL)                                                                \
+  template <>                                                                                      \
+  void Sum<KERNEL>(const KERNEL& kernel, bool jac, std::size_t k, const double* cx,                \
+    const double* cy, const double* cz, const double* wx, const double* wy, const double* wz,      \
+    const double* X, const double* Y, const double* Z, double* acc)                                \
+  {                                                                                                \
+    if (jac)                                                                                       \
+      Sum##KERNEL##J(kernel, k, cx, cy, cz, wx, wy, wz, X, Y, Z, acc);                             \
+    else                                                                                           \
+      Sum##KERNEL(kernel, k, cx, cy, cz, wx, wy, wz, X, Y, Z, acc);                                \
   }
 DEFORM_RBF_DISPATCH(Triharmonic)
 DEFORM_RBF_DISPATCH(Biharmonic)
@@ -817,86 +822,92 @@ DEFORM_RBF_DISPATCH(InverseMultiquadric)
 
 } // namespace
 
-void RBFInterpolant::MapPoints(std::size_t n, const double* in, double* out, double* jacobians) const
+void RBFInterpolant::MapPoints(
+  std::size_t n, const double* in, double* out, double* jacobians) const
 {
   const Internals& I = *this->Internal;
   const Eigen::Matrix<double, 4, 3>& poly = I.Poly;
   const std::size_t k = I.Cx.size();
   const bool jac = jacobians != nullptr;
 
-  WithKernel(I.P, [&](auto kernel) {
-    using Kernel = decltype(kernel);
-    for (std::size_t s = 0; s < n; s += Lanes)
+  WithKernel(I.P,
+    [&](auto kernel)
     {
-      const std::size_t m = std::min<std::size_t>(Lanes, n - s);
-      alignas(64) double X[Lanes], Y[Lanes], Z[Lanes];
-      alignas(64) double acc[12 * Lanes] = {};
-      for (int l = 0; l < Lanes; ++l)
+      using Kernel = decltype(kernel);
+      for (std::size_t s = 0; s < n; s += Lanes)
       {
-        const std::size_t i = s + std::min<std::size_t>(l, m - 1); // pad with the last point
-        X[l] = in[3 * i];
-        Y[l] = in[3 * i + 1];
-        Z[l] = in[3 * i + 2];
-      }
-      if constexpr (std::is_same<Kernel, Wendland>::value)
-      {
+        const std::size_t m = std::min<std::size_t>(Lanes, n - s);
+        alignas(64) double X[Lanes], Y[Lanes], Z[Lanes];
+        alignas(64) double acc[12 * Lanes] = {};
+        for (int l = 0; l < Lanes; ++l)
+        {
+          const std::size_t i = s + std::min<std::size_t>(l, m - 1); // pad with the last point
+          X[l] = in[3 * i];
+          Y[l] = in[3 * i + 1];
+          Z[l] = in[3 * i + 2];
+        }
+        if constexpr (std::is_same<Kernel, Wendland>::value)
+        {
+          for (std::size_t l = 0; l < m; ++l)
+          {
+            const double x[3] = { X[l], Y[l], Z[l] };
+            I.Grid.ForNeighbours(x,
+              [&](int j)
+              {
+                const double dx = x[0] - I.Cx[j], dy = x[1] - I.Cy[j], dz = x[2] - I.Cz[j];
+                const double r = std::sqrt(dx * dx + dy * dy + dz * dz);
+                const double f = kernel.Phi(r);
+                if (f == 0.0)
+                {
+                  return;
+                }
+                const double w[3] = { I.Wx[j], I.Wy[j], I.Wz[j] };
+                const double g = kernel.DOverR(r);
+                const double d[3] = { g * dx, g * dy, g * dz };
+                for (int a = 0; a < 3; ++a)
+                {
+                  acc[a * Lanes + l] += w[a] * f;
+                  if (jac)
+                  {
+                    for (int b = 0; b < 3; ++b)
+                    {
+                      acc[(3 + 3 * a + b) * Lanes + l] += w[a] * d[b];
+                    }
+                  }
+                }
+              });
+          }
+        }
+        else
+        {
+          Sum(kernel, jac, k, I.Cx.data(), I.Cy.data(), I.Cz.data(), I.Wx.data(), I.Wy.data(),
+            I.Wz.data(), X, Y, Z, acc);
+        }
         for (std::size_t l = 0; l < m; ++l)
         {
+          const std::size_t i = s + l;
           const double x[3] = { X[l], Y[l], Z[l] };
-          I.Grid.ForNeighbours(x, [&](int j) {
-            const double dx = x[0] - I.Cx[j], dy = x[1] - I.Cy[j], dz = x[2] - I.Cz[j];
-            const double r = std::sqrt(dx * dx + dy * dy + dz * dz);
-            const double f = kernel.Phi(r);
-            if (f == 0.0)
-            {
-              return;
-            }
-            const double w[3] = { I.Wx[j], I.Wy[j], I.Wz[j] };
-            const double g = kernel.DOverR(r);
-            const double d[3] = { g * dx, g * dy, g * dz };
-            for (int a = 0; a < 3; ++a)
-            {
-              acc[a * Lanes + l] += w[a] * f;
-              if (jac)
-              {
-                for (int b = 0; b < 3; ++b)
-                {
-                  acc[(3 + 3 * a + b) * Lanes + l] += w[a] * d[b];
-                }
-              }
-            }
-          });
-        }
-      }
-      else
-      {
-        Sum(kernel, jac, k, I.Cx.data(), I.Cy.data(), I.Cz.data(), I.Wx.data(), I.Wy.data(),
-          I.Wz.data(), X, Y, Z, acc);
-      }
-      for (std::size_t l = 0; l < m; ++l)
-      {
-        const std::size_t i = s + l;
-        const double x[3] = { X[l], Y[l], Z[l] };
-        for (int a = 0; a < 3; ++a)
-        {
-          out[3 * i + a] = x[a] + acc[a * Lanes + l] + poly(0, a) + x[0] * poly(1, a) +
-            x[1] * poly(2, a) + x[2] * poly(3, a);
-        }
-        if (jac)
-        {
-          double* J = jacobians + 9 * i;
           for (int a = 0; a < 3; ++a)
           {
-            for (int b = 0; b < 3; ++b)
+            out[3 * i + a] = x[a] + acc[a * Lanes + l] + poly(0, a) + x[0] * poly(1, a) +
+              x[1] * poly(2, a) + x[2] * poly(3, a);
+          }
+          if (jac)
+          {
+            double* J = jacobians + 9 * i;
+            for (int a = 0; a < 3; ++a)
             {
-              J[3 * a + b] = (a == b ? 1.0 : 0.0) + acc[(3 + 3 * a + b) * Lanes + l] + poly(1 + b, a);
+              for (int b = 0; b < 3; ++b)
+              {
+                J[3 * a + b] =
+                  (a == b ? 1.0 : 0.0) + acc[(3 + 3 * a + b) * Lanes + l] + poly(1 + b, a);
+              }
             }
           }
         }
       }
-    }
-    return 0;
-  });
+      return 0;
+    });
 }
 
 Eigen::Vector3d RBFInterpolant::Displacement(const Eigen::Vector3d& x) const

@@ -37,12 +37,12 @@ namespace deform
 {
 enum class RBFKernel
 {
-  Triharmonic = 0,        // phi(r) = r^3 (Botsch & Kobbelt's choice)
-  Biharmonic = 1,         // phi(r) = r
-  ThinPlate = 2,          // phi(r) = r^2 log r
-  Gaussian = 3,           // phi(r) = exp(-(e r)^2), e = ShapeParameter
+  Triharmonic = 0,         // phi(r) = r^3 (Botsch & Kobbelt's choice)
+  Biharmonic = 1,          // phi(r) = r
+  ThinPlate = 2,           // phi(r) = r^2 log r
+  Gaussian = 3,            // phi(r) = exp(-(e r)^2), e = ShapeParameter
   InverseMultiquadric = 4, // phi(r) = 1 / sqrt(1 + (e r)^2)
-  Wendland = 5            // phi(r) = (1 - r/R)_+^4 (4 r/R + 1), R = SupportRadius (C^2)
+  Wendland = 5             // phi(r) = (1 - r/R)_+^4 (4 r/R + 1), R = SupportRadius (C^2)
 };
 
 struct RBFOptions
@@ -58,7 +58,8 @@ struct RBFOptions
 /** phi(r) of `kernel`. */
 double RBFValue(const RBFOptions& p, double r);
 
-/** phi'(r) / r of `kernel` (the gradient of phi(|x - c|) is this times (x - c)); finite at r = 0. */
+/** phi'(r) / r of `kernel` (the gradient of phi(|x - c|) is this times (x - c)); finite at r = 0.
+ */
 double RBFDerivativeOverR(const RBFOptions& p, double r);
 
 /**

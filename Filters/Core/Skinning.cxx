@@ -65,7 +65,7 @@ Eigen::Matrix3d RotationFromQuaternion(const Eigen::Vector4d& q)
   const double w = q(0), x = q(1), y = q(2), z = q(3);
   Eigen::Matrix3d R;
   R << 1 - 2 * (y * y + z * z), 2 * (x * y - w * z), 2 * (x * z + w * y), //
-    2 * (x * y + w * z), 1 - 2 * (x * x + z * z), 2 * (y * z - w * x),   //
+    2 * (x * y + w * z), 1 - 2 * (x * x + z * z), 2 * (y * z - w * x),    //
     2 * (x * z - w * y), 2 * (y * z + w * x), 1 - 2 * (x * x + y * y);
   return R;
 }
@@ -126,8 +126,9 @@ std::string SkinningTransforms::Set(const std::vector<AffineMap>& maps)
     PolarDecomposition(map.A, R, S);
     if (!(map.A.determinant() > 1e-12) && warning.tellp() == 0)
     {
-      warning << "handle " << j << "'s transform " << (map.A.determinant() < 0 ? "reflects" : "is singular")
-              << " (det " << map.A.determinant()
+      warning << "handle " << j << "'s transform "
+              << (map.A.determinant() < 0 ? "reflects" : "is singular") << " (det "
+              << map.A.determinant()
               << "); dual-quaternion skinning blends its nearest rotation and keeps the rest in a "
                  "linearly blended stretch.";
     }
@@ -167,7 +168,8 @@ inline void LinearBlend(const double* __restrict T, int count, const std::int32_
   const double* __restrict weight, const double* x, double* out, double* J)
 {
   // No influence: the identity (the point stays where it is).
-  double M[12] = { count ? 0.0 : 1.0, 0, 0, 0, 0, count ? 0.0 : 1.0, 0, 0, 0, 0, count ? 0.0 : 1.0, 0 };
+  double M[12] = { count ? 0.0 : 1.0, 0, 0, 0, 0, count ? 0.0 : 1.0, 0, 0, 0, 0, count ? 0.0 : 1.0,
+    0 };
   for (int k = 0; k < count; ++k)
   {
     const double w = weight[k];
@@ -194,9 +196,9 @@ inline void LinearBlend(const double* __restrict T, int count, const std::int32_
 
 // DQS (Kavan et al. 2007, DLB with the antipodality fix), after the linear blend of the
 // stretches S_j when some handle is not rigid.
-inline void DualQuaternionBlend(const double* __restrict D, const double* __restrict St,
-  bool rigid, int count, const std::int32_t* __restrict index, const double* __restrict weight,
-  const double* x, double* out, double* J)
+inline void DualQuaternionBlend(const double* __restrict D, const double* __restrict St, bool rigid,
+  int count, const std::int32_t* __restrict index, const double* __restrict weight, const double* x,
+  double* out, double* J)
 {
   if (count == 0)
   {
@@ -261,9 +263,10 @@ inline void DualQuaternionBlend(const double* __restrict D, const double* __rest
   const double t0 = 2 * (w0 * xe - we * x0 + y0 * ze - z0 * ye);
   const double t1 = 2 * (w0 * ye - we * y0 + z0 * xe - x0 * ze);
   const double t2 = 2 * (w0 * ze - we * z0 + x0 * ye - y0 * xe);
-  const double R[9] = { 1 - 2 * (y0 * y0 + z0 * z0), 2 * (x0 * y0 - w0 * z0), 2 * (x0 * z0 + w0 * y0),
-    2 * (x0 * y0 + w0 * z0), 1 - 2 * (x0 * x0 + z0 * z0), 2 * (y0 * z0 - w0 * x0),
-    2 * (x0 * z0 - w0 * y0), 2 * (y0 * z0 + w0 * x0), 1 - 2 * (x0 * x0 + y0 * y0) };
+  const double R[9] = { 1 - 2 * (y0 * y0 + z0 * z0), 2 * (x0 * y0 - w0 * z0),
+    2 * (x0 * z0 + w0 * y0), 2 * (x0 * y0 + w0 * z0), 1 - 2 * (x0 * x0 + z0 * z0),
+    2 * (y0 * z0 - w0 * x0), 2 * (x0 * z0 - w0 * y0), 2 * (y0 * z0 + w0 * x0),
+    1 - 2 * (x0 * x0 + y0 * y0) };
   double y[3] = { x[0], x[1], x[2] };
   if (!rigid)
   {
@@ -304,7 +307,8 @@ inline void SkinOne(const SkinningTransforms& T, SkinningMethod method, double a
       LinearBlend(T.Linear.data(), count, index, weight, x, out, J);
       return;
     case SkinningMethod::DualQuaternion:
-      DualQuaternionBlend(T.Dual.data(), T.Stretch.data(), T.AllRigid, count, index, weight, x, out, J);
+      DualQuaternionBlend(
+        T.Dual.data(), T.Stretch.data(), T.AllRigid, count, index, weight, x, out, J);
       return;
     case SkinningMethod::Blended:
     default:
@@ -312,8 +316,8 @@ inline void SkinOne(const SkinningTransforms& T, SkinningMethod method, double a
       alpha = alpha < 0 ? 0 : (alpha > 1 ? 1 : alpha);
       double lbs[3], dqs[3], Jl[9], Jd[9];
       LinearBlend(T.Linear.data(), count, index, weight, x, lbs, J ? Jl : nullptr);
-      DualQuaternionBlend(T.Dual.data(), T.Stretch.data(), T.AllRigid, count, index, weight, x,
-        dqs, J ? Jd : nullptr);
+      DualQuaternionBlend(T.Dual.data(), T.Stretch.data(), T.AllRigid, count, index, weight, x, dqs,
+        J ? Jd : nullptr);
       for (int r = 0; r < 3; ++r)
       {
         out[r] = (1 - alpha) * lbs[r] + alpha * dqs[r];
@@ -388,8 +392,8 @@ void SkinPoints(const SkinningTransforms& transforms, const SparseSkinningWeight
 }
 
 //------------------------------------------------------------------------------
-AffineMap BoneMotion(const Eigen::Vector3d& a, const Eigen::Vector3d& b,
-  const Eigen::Vector3d& pa, const Eigen::Vector3d& pb, double roll)
+AffineMap BoneMotion(const Eigen::Vector3d& a, const Eigen::Vector3d& b, const Eigen::Vector3d& pa,
+  const Eigen::Vector3d& pb, double roll)
 {
   const Eigen::Vector3d axis = (pb - pa).normalized();
   Eigen::Matrix3d R = MinimalRotation(b - a, pb - pa);
@@ -451,7 +455,8 @@ AffineMap FitOneRing(const Eigen::Vector3d& v, const Eigen::Vector3d& pv,
   const Eigen::Index k = ring.rows();
   const bool haveNormal = normal.norm() > 0 && pnormal.norm() > 0;
   // The edges, and optionally the normal pair (scaled to the mean edge length).
-  auto rows = [&](bool withNormal, Eigen::MatrixX3d& E, Eigen::MatrixX3d& F) {
+  auto rows = [&](bool withNormal, Eigen::MatrixX3d& E, Eigen::MatrixX3d& F)
+  {
     E.resize(k + (withNormal ? 1 : 0), 3);
     F.resize(E.rows(), 3);
     double mean = 0, pmean = 0;
@@ -468,7 +473,8 @@ AffineMap FitOneRing(const Eigen::Vector3d& v, const Eigen::Vector3d& pv,
       F.row(k) = pnormal.normalized().transpose() * (pmean > 0 ? pmean : 1.0);
     }
   };
-  auto fullRank = [](const Eigen::MatrixX3d& E) {
+  auto fullRank = [](const Eigen::MatrixX3d& E)
+  {
     if (E.rows() < 3)
     {
       return false;

@@ -96,9 +96,9 @@ public:
   /** Whether every S_j is the identity (to 1e-12): DQS then skips the stretch blend. */
   bool Rigid() const { return this->AllRigid; }
 
-  std::vector<double> Linear;    // 12 per handle: row-major 3x4 [A | t]
-  std::vector<double> Dual;      // 8 per handle: q0 (w, x, y, z), qe (w, x, y, z)
-  std::vector<double> Stretch;   // 9 per handle: row-major S_j
+  std::vector<double> Linear;  // 12 per handle: row-major 3x4 [A | t]
+  std::vector<double> Dual;    // 8 per handle: q0 (w, x, y, z), qe (w, x, y, z)
+  std::vector<double> Stretch; // 9 per handle: row-major S_j
   bool AllRigid = true;
 };
 
@@ -146,8 +146,8 @@ void PolarDecomposition(const Eigen::Matrix3d& A, Eigen::Matrix3d& R, Eigen::Mat
  * x' = Rroll Rmin (x - a) + a'. The bone's length change is ignored (the motion is rigid).
  * `a`, `b`: rest joints; `pa`, `pb`: posed joints (distinct points are the caller's job).
  */
-AffineMap BoneMotion(const Eigen::Vector3d& a, const Eigen::Vector3d& b,
-  const Eigen::Vector3d& pa, const Eigen::Vector3d& pb, double roll = 0.0);
+AffineMap BoneMotion(const Eigen::Vector3d& a, const Eigen::Vector3d& b, const Eigen::Vector3d& pa,
+  const Eigen::Vector3d& pb, double roll = 0.0);
 
 /**
  * Best rigid motion (Kabsch, with the reflection fix) taking the rows of `rest` (k x 3) to

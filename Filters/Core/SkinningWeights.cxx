@@ -356,8 +356,8 @@ std::string CheckEveryPartConstrained(const Eigen::MatrixX3d& nodes,
       {
         size += used[k] && FindRoot(parent, k) == root;
       }
-      msg << "a connected part of the domain (" << size << " nodes, one at ("
-          << nodes.row(i) << ")) holds no handle, so its weights are undetermined";
+      msg << "a connected part of the domain (" << size << " nodes, one at (" << nodes.row(i)
+          << ")) holds no handle, so its weights are undetermined";
       return msg.str();
     }
   }
@@ -486,8 +486,8 @@ std::string SolveBoundedHandles(const SpMat& aII, const Eigen::MatrixXd& q, doub
 {
   const int m = static_cast<int>(q.cols());
   const int numFree = static_cast<int>(freeNodes.size());
-  int numThreads = options.Threads > 0 ? options.Threads
-                                       : static_cast<int>(std::thread::hardware_concurrency());
+  int numThreads =
+    options.Threads > 0 ? options.Threads : static_cast<int>(std::thread::hardware_concurrency());
   numThreads = std::clamp(numThreads, 1, m);
   std::atomic<int> next(0), done(0);
   std::vector<HandleResult> results(m);
@@ -632,8 +632,7 @@ std::string SolveBiharmonic(const SpMat& k, const Eigen::VectorXd& mass,
     }
     return std::string();
   }
-  return SolveBoundedHandles(
-    aII, q, diagScale, freeNodes, options, abort, progress, full, report);
+  return SolveBoundedHandles(aII, q, diagScale, freeNodes, options, abort, progress, full, report);
 }
 
 // Partition of unity: the largest |row sum - 1| of the used rows into the report and, for

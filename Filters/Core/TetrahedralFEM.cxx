@@ -17,9 +17,9 @@ double TetrahedronStiffness(const Eigen::Vector3d& p0, const Eigen::Vector3d& p1
   jacobian.col(0) = p1 - p0;
   jacobian.col(1) = p2 - p0;
   jacobian.col(2) = p3 - p0;
-  const double maxEdge2 = std::max({ jacobian.col(0).squaredNorm(),
-    jacobian.col(1).squaredNorm(), jacobian.col(2).squaredNorm(), (p2 - p1).squaredNorm(),
-    (p3 - p1).squaredNorm(), (p3 - p2).squaredNorm() });
+  const double maxEdge2 = std::max(
+    { jacobian.col(0).squaredNorm(), jacobian.col(1).squaredNorm(), jacobian.col(2).squaredNorm(),
+      (p2 - p1).squaredNorm(), (p3 - p1).squaredNorm(), (p3 - p2).squaredNorm() });
   const double det = jacobian.determinant();
   local.setZero();
   if (inverseJacobian)

@@ -10,8 +10,7 @@ namespace deform
 {
 namespace vectormath
 {
-DEFORM_CLONES_AVX2 void Atan2(
-  const double* y, const double* x, double* out, std::size_t n)
+DEFORM_CLONES_AVX2 void Atan2(const double* y, const double* x, double* out, std::size_t n)
 {
 #pragma omp simd
   for (std::size_t i = 0; i < n; ++i)

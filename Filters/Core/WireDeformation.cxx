@@ -84,7 +84,8 @@ void ComputeTangents(const WireReference& wires, const Eigen::MatrixX3d& points,
   std::vector<Eigen::Vector3d> direction(ns);
   for (Eigen::Index s = 0; s < ns; ++s)
   {
-    Eigen::Vector3d d = points.row(wires.SegmentPoints[2 * s + 1]) - points.row(wires.SegmentPoints[2 * s]);
+    Eigen::Vector3d d =
+      points.row(wires.SegmentPoints[2 * s + 1]) - points.row(wires.SegmentPoints[2 * s]);
     const double length = d.norm();
     if (length > 0.0)
     {
@@ -198,7 +199,8 @@ std::string CollectSegments(WireReference& wires, const Eigen::MatrixX3d& points
     // Closed: the last point is the first (by index, or by position: ParaView's closed
     // Spline Source repeats the first point under a new id).
     wires.WireClosed[w] = line.size() > 2 &&
-      (line.front() == line.back() || (points.row(line.front()) - points.row(line.back())).squaredNorm() == 0.0);
+      (line.front() == line.back() ||
+        (points.row(line.front()) - points.row(line.back())).squaredNorm() == 0.0);
   }
   return std::string();
 }
@@ -539,8 +541,7 @@ std::string WireShape::Prepare(const WireReference& reference, const Eigen::Matr
       {
         // Rotation-minimising frames do not close up (holonomy): spread the angle between
         // the last frame and the first along the arc length, so that the seam matches.
-        const double angle =
-          std::atan2(r[n - 1].cross(r[0]).dot(t[0]), r[n - 1].dot(r[0]));
+        const double angle = std::atan2(r[n - 1].cross(r[0]).dot(t[0]), r[n - 1].dot(r[0]));
         for (std::size_t j = 1; j < n; ++j)
         {
           r[j] = Eigen::AngleAxisd(angle * arc[j] / arc[n - 1], t[j]) * r[j];
@@ -669,7 +670,8 @@ Eigen::Vector3d WireShape::Deform(const WireReference& reference, const WireInfl
   for (std::size_t i = 0; i < count; ++i)
   {
     const double ratio = dp[i].squaredNorm() / largest;
-    const double weight = m == 1.0 ? std::sqrt(ratio) : (m == 2.0 ? ratio : std::pow(ratio, 0.5 * m));
+    const double weight =
+      m == 1.0 ? std::sqrt(ratio) : (m == 2.0 ? ratio : std::pow(ratio, 0.5 * m));
     sum += weight * dp[i];
     weights += weight;
   }

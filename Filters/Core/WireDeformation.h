@@ -96,7 +96,10 @@ public:
   void Query(const double x[3], std::vector<WireInfluence>& out) const;
 
   Eigen::Index NumberOfWires() const { return static_cast<Eigen::Index>(this->Radii.size()); }
-  Eigen::Index NumberOfSegments() const { return static_cast<Eigen::Index>(this->SegmentWire.size()); }
+  Eigen::Index NumberOfSegments() const
+  {
+    return static_cast<Eigen::Index>(this->SegmentWire.size());
+  }
   Eigen::Index DroppedSegments() const { return this->Dropped; }
 
   // Per segment: its wire, its two point indices (into the points given to Build) and the
@@ -142,8 +145,8 @@ public:
     WireRotation rotation);
 
   /** The displacement of wire `influence` at p (dp of the paper), added to nothing. */
-  Eigen::Vector3d Displacement(const WireReference& reference, const WireInfluence& influence,
-    const Eigen::Vector3d& p) const;
+  Eigen::Vector3d Displacement(
+    const WireReference& reference, const WireInfluence& influence, const Eigen::Vector3d& p) const;
 
   /**
    * The deformed position of p from its influences (all wires within reach), blended with

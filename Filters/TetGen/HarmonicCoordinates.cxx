@@ -80,8 +80,8 @@ std::string ValidateCage(const Eigen::MatrixX3d& vertices, const Eigen::MatrixX3
     {
       if (triangles(t, c) < 0 || triangles(t, c) >= k)
       {
-        msg << "Triangle " << t << " refers to vertex " << triangles(t, c)
-            << ", but the cage has " << k << " vertices";
+        msg << "Triangle " << t << " refers to vertex " << triangles(t, c) << ", but the cage has "
+            << k << " vertices";
         return msg.str();
       }
     }
@@ -130,8 +130,8 @@ std::string ValidateCage(const Eigen::MatrixX3d& vertices, const Eigen::MatrixX3
       order.push_back(static_cast<int>(i));
     }
   }
-  std::sort(order.begin(), order.end(),
-    [&](int a, int b) { return vertices(a, 0) < vertices(b, 0); });
+  std::sort(
+    order.begin(), order.end(), [&](int a, int b) { return vertices(a, 0) < vertices(b, 0); });
   const double tol = CoincidentTolerance * diagonal;
   for (std::size_t i = 0; i < order.size(); ++i)
   {
@@ -279,10 +279,12 @@ std::string MeshCage(const CompactCage& cage, const HarmonicCoordinatesOptions& 
     // a repeated value raises no progress event, so the GUI would not look at its abort
     // button) and stops.
     int checks = 0;
-    const std::string error = RunTetGen(switches, in, out, "the cage", [&]() {
-      ++checks;
-      return proceed(0.05 + 0.3 * checks / (checks + 20.0));
-    });
+    const std::string error = RunTetGen(switches, in, out, "the cage",
+      [&]()
+      {
+        ++checks;
+        return proceed(0.05 + 0.3 * checks / (checks + 20.0));
+      });
     if (!error.empty())
     {
       return error;
@@ -298,8 +300,8 @@ std::string MeshCage(const CompactCage& cage, const HarmonicCoordinatesOptions& 
 
 // The nodes: TetGen's points that tetrahedra use, in TetGen's order; and the tetrahedra in
 // node indices. Returns "" or the error.
-std::string ExtractMesh(const tetgenio& out, Eigen::MatrixX3d& nodePositions,
-  Eigen::MatrixX4i& tets)
+std::string ExtractMesh(
+  const tetgenio& out, Eigen::MatrixX3d& nodePositions, Eigen::MatrixX4i& tets)
 {
   const Index numTets = out.numberoftetrahedra;
   std::vector<int> nodeId(out.numberofpoints, -1);
@@ -378,8 +380,8 @@ NodeSplit SplitNodes(const Eigen::MatrixX4i& tets, int numNodes)
     for (std::size_t i = 0; i < faces.size();)
     {
       std::size_t j = i + 1;
-      while (j < faces.size() && std::equal(faces[j].begin(), faces[j].begin() + 3,
-                                   faces[i].begin()))
+      while (
+        j < faces.size() && std::equal(faces[j].begin(), faces[j].begin() + 3, faces[i].begin()))
       {
         ++j;
       }
@@ -438,7 +440,8 @@ std::string ComputeBoundaryValues(const Eigen::MatrixX3d& nodes, const NodeSplit
     double best = std::numeric_limits<double>::infinity();
     int bestTriangle = -1;
     Vector3d bestBary = Vector3d::Zero();
-    auto test = [&](int t) {
+    auto test = [&](int t)
+    {
       Vector3d bary;
       const double d2 = NearestOnTriangle(x, cagePoints.row(cageTriangles(t, 0)).transpose(),
         cagePoints.row(cageTriangles(t, 1)).transpose(),
@@ -697,8 +700,7 @@ std::string HarmonicCoordinates::Build(const Eigen::MatrixX3d& vertices,
   }
 
   // 5. Solve K_II H_I = -K_IB H_B, one factorisation for all k right-hand sides.
-  error =
-    SolveNodeValues(kII, kIB, boundaryValues, split, numNodes, k, proceed, result.NodeValues);
+  error = SolveNodeValues(kII, kIB, boundaryValues, split, numNodes, k, proceed, result.NodeValues);
   if (!error.empty())
   {
     return error;

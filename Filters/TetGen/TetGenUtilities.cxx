@@ -25,8 +25,6 @@ constexpr double MaxGridCells = 1 << 22;
 constexpr double ItemsPerCell = 1.5;
 } // namespace
 
-
-
 // The cell range [lo, hi] (per axis, clamped to the grid) that box b covers.
 void CellRange(const BoxGrid& grid, const Box& b, int lo[3], int hi[3])
 {
@@ -40,8 +38,7 @@ void CellRange(const BoxGrid& grid, const Box& b, int lo[3], int hi[3])
 }
 
 // The index of the cell holding x, or -1 when x is outside the grid.
-int CellIndex(const Vector3d& origin, const Vector3d& spacing, const int size[3],
-  const Vector3d& x)
+int CellIndex(const Vector3d& origin, const Vector3d& spacing, const int size[3], const Vector3d& x)
 {
   int ijk[3];
   for (int d = 0; d < 3; ++d)

@@ -65,8 +65,8 @@ std::string TetGenErrorText(int code);
  * their input (validation, and TetGen's own -d intersection check) so that TetGen is never
  * handed input it would reject; the catch clauses still serve later TetGen versions.
  */
-std::string RunTetGen(const std::string& switches, tetgenio& in, tetgenio& out,
-  const std::string& what = "the cage");
+std::string RunTetGen(
+  const std::string& switches, tetgenio& in, tetgenio& out, const std::string& what = "the cage");
 
 /**
  * The same, calling `keepGoing` during TetGen's Delaunay refinement (after its first 1024

@@ -12,9 +12,9 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
-#include <math.h>
 #include <cstdio>
 #include <limits>
+#include <math.h>
 #include <sstream>
 #include <utility>
 
@@ -22,9 +22,9 @@ namespace deform
 {
 namespace
 {
+using detail::Box;
 using Eigen::Index;
 using Eigen::Vector3d;
-using detail::Box;
 
 // Refuse meshes larger than this (TetGen and the solvers would take far too long).
 constexpr double MaxTetrahedra = 2.0e7;
@@ -56,8 +56,8 @@ std::string CheckOptions(const TetrahedralDomainOptions& options)
 
 // Distances of the extra points to the surface triangles (brute force for the far ones, the
 // grid for the near test): near[i] is set when extra point i is within `near` of it.
-std::vector<char> NearSurfacePoints(const Eigen::MatrixX3d& points, const Eigen::MatrixX3i& triangles,
-  const Eigen::MatrixX3d& extra, double near)
+std::vector<char> NearSurfacePoints(const Eigen::MatrixX3d& points,
+  const Eigen::MatrixX3i& triangles, const Eigen::MatrixX3d& extra, double near)
 {
   std::vector<char> result(extra.rows(), 0);
   if (extra.rows() == 0 || triangles.rows() == 0)
@@ -101,24 +101,24 @@ std::vector<char> NearSurfacePoints(const Eigen::MatrixX3d& points, const Eigen:
   return result;
 }
 
-double DistanceToSurface(const Eigen::MatrixX3d& points, const Eigen::MatrixX3i& triangles,
-  const Vector3d& x)
+double DistanceToSurface(
+  const Eigen::MatrixX3d& points, const Eigen::MatrixX3i& triangles, const Vector3d& x)
 {
   double best = std::numeric_limits<double>::infinity();
   for (Index t = 0; t < triangles.rows(); ++t)
   {
     Vector3d bary;
-    best = std::min(best, detail::NearestOnTriangle(x, points.row(triangles(t, 0)).transpose(),
-                            points.row(triangles(t, 1)).transpose(),
-                            points.row(triangles(t, 2)).transpose(), bary));
+    best = std::min(best,
+      detail::NearestOnTriangle(x, points.row(triangles(t, 0)).transpose(),
+        points.row(triangles(t, 1)).transpose(), points.row(triangles(t, 2)).transpose(), bary));
   }
   return std::sqrt(best);
 }
 
 // The generalised winding number of the closed surface at x (van Oosterom and Strackee's
 // solid angle per triangle, summed and divided by 4 pi): about +-1 inside, 0 outside.
-double WindingNumber(const Eigen::MatrixX3d& points, const Eigen::MatrixX3i& triangles,
-  const Vector3d& x)
+double WindingNumber(
+  const Eigen::MatrixX3d& points, const Eigen::MatrixX3i& triangles, const Vector3d& x)
 {
   double total = 0.0;
   for (Index t = 0; t < triangles.rows(); ++t)
@@ -392,8 +392,8 @@ Eigen::MatrixX3i Oriented(const Eigen::MatrixX3d& points, Eigen::MatrixX3i trian
     double volume = 0.0;
     for (int t : part)
     {
-      volume += points.row(triangles(t, 0)).dot(
-        points.row(triangles(t, 1)).cross(points.row(triangles(t, 2))));
+      volume += points.row(triangles(t, 0))
+                  .dot(points.row(triangles(t, 1)).cross(points.row(triangles(t, 2))));
     }
     if (volume < 0.0)
     {
@@ -406,8 +406,8 @@ Eigen::MatrixX3i Oriented(const Eigen::MatrixX3d& points, Eigen::MatrixX3i trian
   return triangles;
 }
 
-std::string CheckSize(const Eigen::MatrixX3d& points, const TetrahedralDomainOptions& options,
-  double diagonal)
+std::string CheckSize(
+  const Eigen::MatrixX3d& points, const TetrahedralDomainOptions& options, double diagonal)
 {
   const Vector3d extent = (points.colwise().maxCoeff() - points.colwise().minCoeff()).transpose();
   const double l = options.EdgeLength * diagonal;
@@ -504,7 +504,8 @@ std::string TetrahedralizeClosedSurface(const Eigen::MatrixX3d& points,
         std::to_string(out.numberoftrifaces) + " intersecting triangles)";
     }
   }
-  return MeshPLC(points, Oriented(points, triangles), extra, options, diagonal, "the surface", domain);
+  return MeshPLC(
+    points, Oriented(points, triangles), extra, options, diagonal, "the surface", domain);
 }
 
 std::string TetrahedralizeConvexHull(const Eigen::MatrixX3d& points, const Eigen::MatrixX3d& extra,
@@ -529,7 +530,8 @@ std::string TetrahedralizeConvexHull(const Eigen::MatrixX3d& points, const Eigen
   {
     const Eigen::RowVector3d mean = points.colwise().mean();
     const Eigen::MatrixX3d centred = points.rowwise() - mean;
-    Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(centred.transpose() * centred / points.rows());
+    Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(
+      centred.transpose() * centred / points.rows());
     if (!(diagonal > 0.0) || !(std::sqrt(std::max(0.0, eig.eigenvalues()[0])) > 1e-6 * diagonal))
     {
       return "the points are (nearly) coplanar or collinear: their convex hull has no volume";
@@ -601,7 +603,8 @@ std::string TetrahedralizeConvexHull(const Eigen::MatrixX3d& points, const Eigen
     for (std::size_t i = 0; i < faces.size();)
     {
       std::size_t j = i + 1;
-      while (j < faces.size() && std::equal(faces[j].begin(), faces[j].begin() + 3, faces[i].begin()))
+      while (
+        j < faces.size() && std::equal(faces[j].begin(), faces[j].begin() + 3, faces[i].begin()))
       {
         ++j;
       }

@@ -21,7 +21,8 @@ class pqDeformArraySelectorWidget : public pqPropertyWidget
   typedef pqPropertyWidget Superclass;
 
 public:
-  pqDeformArraySelectorWidget(vtkSMProxy* proxy, vtkSMProperty* property, QWidget* parent = nullptr);
+  pqDeformArraySelectorWidget(
+    vtkSMProxy* proxy, vtkSMProperty* property, QWidget* parent = nullptr);
   ~pqDeformArraySelectorWidget() override;
 
   QString arrayName() const;

@@ -125,10 +125,12 @@ void ShowControls(pqPipelineSource* source, pqView* view)
     const char* name = item->GetName();
     if (std::strcmp(name, "HideInput") == 0)
     {
-      ForEachInput(proxy, item->GetAttribute("property"), [&](vtkSMSourceProxy* producer, int port) {
-        controller->Hide(producer, port, viewProxy);
-        hidden.insert({ producer, port });
-      });
+      ForEachInput(proxy, item->GetAttribute("property"),
+        [&](vtkSMSourceProxy* producer, int port)
+        {
+          controller->Hide(producer, port, viewProxy);
+          hidden.insert({ producer, port });
+        });
     }
     else if (std::strcmp(name, "Control") == 0)
     {
@@ -139,14 +141,17 @@ void ShowControls(pqPipelineSource* source, pqView* view)
       if (useMoved)
       {
         ForEachInput(proxy, rest,
-          [&](vtkSMSourceProxy* producer, int port) { controller->Hide(producer, port, viewProxy); });
+          [&](vtkSMSourceProxy* producer, int port)
+          { controller->Hide(producer, port, viewProxy); });
       }
-      ForEachInput(proxy, useMoved ? moved : rest, [&](vtkSMSourceProxy* producer, int port) {
-        if (hidden.count({ producer, port }) == 0)
+      ForEachInput(proxy, useMoved ? moved : rest,
+        [&](vtkSMSourceProxy* producer, int port)
         {
-          ApplyStyle(controller->Show(producer, port, viewProxy), style);
-        }
-      });
+          if (hidden.count({ producer, port }) == 0)
+          {
+            ApplyStyle(controller->Show(producer, port, viewProxy), style);
+          }
+        });
     }
     else if (std::strcmp(name, "Output") == 0)
     {
@@ -170,8 +175,8 @@ pqDeformControlsBehavior::~pqDeformControlsBehavior() = default;
 void pqDeformControlsBehavior::startup()
 {
   pqServerManagerModel* model = pqApplicationCore::instance()->getServerManagerModel();
-  QObject::connect(model, &pqServerManagerModel::sourceAdded, this,
-    &pqDeformControlsBehavior::onSourceAdded);
+  QObject::connect(
+    model, &pqServerManagerModel::sourceAdded, this, &pqDeformControlsBehavior::onSourceAdded);
 }
 
 void pqDeformControlsBehavior::shutdown() {}
@@ -206,13 +211,15 @@ void pqDeformControlsBehavior::onModifiedStateChanged(pqServerManagerModelItem* 
   source->setProperty(PendingKey, false);
   // After Apply has finished showing the output (and hiding inputs as the hint says).
   QPointer<pqPipelineSource> guarded(source);
-  QTimer::singleShot(0, this, [guarded]() {
-    if (guarded)
+  QTimer::singleShot(0, this,
+    [guarded]()
     {
-      for (pqView* view : guarded->getViews())
+      if (guarded)
       {
-        ShowControls(guarded, view);
+        for (pqView* view : guarded->getViews())
+        {
+          ShowControls(guarded, view);
+        }
       }
-    }
-  });
+    });
 }

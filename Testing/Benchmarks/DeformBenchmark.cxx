@@ -50,42 +50,39 @@
 //   wire         bind+1st 1x; deform W+B3; the VTK query 1x on every 10th point, x10
 //   multiblock   bind 1x; per frame, the mean of 19 updates
 //   cagebuilder, bbw   every step 1x
-#include "vtkCageBuilder.h"
 #include "RadialBasisFunctions.h"
+#include "vtkCageBuilder.h"
 #include "vtkSkinningWeights.h"
 #ifdef DEFORM_HAS_TETGEN
 #include "TetrahedralDomain.h"
 #endif
+#include "vtkCageDeformation.h"
 #include "vtkCellArray.h"
+#include "vtkDeformationFilter.h"
 #include "vtkDelaunay3D.h"
-#include "vtkQuadricDecimation.h"
 #include "vtkFieldData.h"
 #include "vtkGenericCell.h"
+#include "vtkGlobalDeformation.h"
+#include "vtkLatticeDeformation.h"
+#include "vtkQuadricDecimation.h"
+#include "vtkRBFDeformation.h"
+#include "vtkSkinningDeformation.h"
 #include "vtkStaticCellLocator.h"
 #include "vtkUnstructuredGrid.h"
-#include <fstream>
-#include "vtkCageDeformation.h"
-#include "vtkLatticeDeformation.h"
-#include "vtkDeformationFilter.h"
-#include "vtkGlobalDeformation.h"
-#include "vtkRBFDeformation.h"
 #include "vtkWireDeformation.h"
-#include "vtkCellArray.h"
-#include "vtkGenericCell.h"
-#include "vtkStaticCellLocator.h"
-#include "vtkSkinningDeformation.h"
+#include <fstream>
 
 #include "vtkBSplineTransform.h"
-#include "vtkFieldData.h"
-#include "vtkHull.h"
-#include "vtkIdList.h"
+#include "vtkCellArray.h"
 #include "vtkDeformPointSet.h"
 #include "vtkDoubleArray.h"
-#include "vtkImageData.h"
-#include "vtkStructuredGrid.h"
+#include "vtkFieldData.h"
 #include "vtkFloatArray.h"
+#include "vtkHull.h"
+#include "vtkIdList.h"
+#include "vtkImageData.h"
 #include "vtkMath.h"
-#include "vtkSphereSource.h"
+#include "vtkMatrix4x4.h"
 #include "vtkMinimalStandardRandomSequence.h"
 #include "vtkMultiBlockDataSet.h"
 #include "vtkNew.h"
@@ -93,15 +90,15 @@
 #include "vtkPoints.h"
 #include "vtkPolyData.h"
 #include "vtkSMPTools.h"
+#include "vtkSphereSource.h"
+#include "vtkStructuredGrid.h"
 #include "vtkThinPlateSplineTransform.h"
 #include "vtkTransform.h"
 #include "vtkTransformFilter.h"
-#include "vtkUnsignedShortArray.h"
-#include "vtkCellArray.h"
-#include "vtkMatrix4x4.h"
-#include "vtkWeightedTransformFilter.h"
 #include "vtkTrivialProducer.h"
+#include "vtkUnsignedShortArray.h"
 #include "vtkWarpVector.h"
+#include "vtkWeightedTransformFilter.h"
 #include "vtkXMLPolyDataReader.h"
 
 #include <sys/resource.h>
@@ -110,13 +107,13 @@
 
 #include <algorithm>
 #include <array>
-#include <random>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
-#include <limits>
 #include <functional>
+#include <limits>
+#include <random>
 #include <string>
 #include <thread>
 #include <vector>
@@ -141,22 +138,25 @@ struct Timing
 Timing Measure(int threads, const std::function<void()>& run, int repeats = 3)
 {
   Timing best;
-  vtkSMPTools::LocalScope(vtkSMPTools::Config{ threads }, [&] {
-    run();
-    for (int r = 0; r < repeats; ++r)
+  vtkSMPTools::LocalScope(vtkSMPTools::Config{ threads },
+    [&]
     {
-      const double cpu0 = CpuSeconds();
-      const auto t0 = std::chrono::steady_clock::now();
       run();
-      const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-      const double cpu = CpuSeconds() - cpu0;
-      if (wall < best.Wall)
+      for (int r = 0; r < repeats; ++r)
       {
-        best.Wall = wall;
-        best.CpuPerWall = cpu / wall;
+        const double cpu0 = CpuSeconds();
+        const auto t0 = std::chrono::steady_clock::now();
+        run();
+        const double wall =
+          std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+        const double cpu = CpuSeconds() - cpu0;
+        if (wall < best.Wall)
+        {
+          best.Wall = wall;
+          best.CpuPerWall = cpu / wall;
+        }
       }
-    }
-  });
+    });
   return best;
 }
 
@@ -173,7 +173,8 @@ DeformTimings TimeDeformation(vtkAlgorithm* filter, vtkDataObject* moved, int co
   const auto t0 = std::chrono::steady_clock::now();
   filter->Update();
   t.Bind = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  auto redeform = [&] {
+  auto redeform = [&]
+  {
     moved->Modified();
     filter->Update();
   };
@@ -266,8 +267,10 @@ void BenchmarkBarr(const std::vector<vtkIdType>& sizes, int cores)
   {
     auto cloud = MakeCloud(n);
     std::vector<Row> rows;
-    auto time = [&](const std::string& name, vtkAlgorithm* filter) {
-      auto run = [filter] {
+    auto time = [&](const std::string& name, vtkAlgorithm* filter)
+    {
+      auto run = [filter]
+      {
         filter->Modified();
         filter->Update();
       };
@@ -307,9 +310,10 @@ void BenchmarkRBF(vtkPolyData* cloud, const std::string& what, int cores, bool v
   double bounds[6];
   cloud->GetBounds(bounds);
   const double diagonal = std::sqrt((bounds[1] - bounds[0]) * (bounds[1] - bounds[0]) +
-    (bounds[3] - bounds[2]) * (bounds[3] - bounds[2]) + (bounds[5] - bounds[4]) * (bounds[5] - bounds[4]));
-  std::printf("\nRBF handle deformation on %s, %lld points, %d cores, backend %s\n",
-    what.c_str(), static_cast<long long>(n), cores, vtkSMPTools::GetBackend());
+    (bounds[3] - bounds[2]) * (bounds[3] - bounds[2]) +
+    (bounds[5] - bounds[4]) * (bounds[5] - bounds[4]));
+  std::printf("\nRBF handle deformation on %s, %lld points, %d cores, backend %s\n", what.c_str(),
+    static_cast<long long>(n), cores, vtkSMPTools::GetBackend());
   std::printf("%-30s %8s %8s %10s %10s %10s %12s %12s %10s %8s\n", "centres / kernel", "fit",
     "solve", "bind+eval", "re-deform", "1 thread", "VTK TPS", "VTK / ours", "vs VTK", "Mpts/s");
   struct Case
@@ -353,10 +357,12 @@ void BenchmarkRBF(vtkPolyData* cloud, const std::string& what, int cores, bool v
     targets->SetOutput(moved2);
     const double again = Seconds([&] { rbf->Update(); });
     double single = 0;
-    vtkSMPTools::LocalScope(vtkSMPTools::Config{ 1 }, [&] {
-      targets->SetOutput(moved);
-      single = Seconds([&] { rbf->Update(); });
-    });
+    vtkSMPTools::LocalScope(vtkSMPTools::Config{ 1 },
+      [&]
+      {
+        targets->SetOutput(moved);
+        single = Seconds([&] { rbf->Update(); });
+      });
     double vtk = 0, agreement = 0;
     if (c.CompareWithVTK)
     {
@@ -369,7 +375,8 @@ void BenchmarkRBF(vtkPolyData* cloud, const std::string& what, int cores, bool v
       apply->SetTransform(tps);
       vtk = Seconds([&] { apply->Update(); });
       // The last update above was for the same targets (`moved`).
-      agreement = MaxDistance(vtkPointSet::SafeDownCast(rbf->GetOutputDataObject(0)), apply->GetOutput());
+      agreement =
+        MaxDistance(vtkPointSet::SafeDownCast(rbf->GetOutputDataObject(0)), apply->GetOutput());
     }
     // The core alone: factorisation (fit) and one back-substitution (solve).
     Eigen::MatrixX3d centres(c.Centres, 3);
@@ -393,8 +400,8 @@ void BenchmarkRBF(vtkPolyData* cloud, const std::string& what, int cores, bool v
     std::snprintf(label, sizeof(label), "%5d %s", c.Centres, c.Name);
     if (vtk > 0)
     {
-      std::printf("%-30s %7.3fs %7.4fs %9.3fs %9.3fs %9.3fs %11.3fs %11.1fx %10.1e %8.2f\n",
-        label, fit, solve, first, again, single, vtk, vtk / first, agreement, n / again / 1e6);
+      std::printf("%-30s %7.3fs %7.4fs %9.3fs %9.3fs %9.3fs %11.3fs %11.1fx %10.1e %8.2f\n", label,
+        fit, solve, first, again, single, vtk, vtk / first, agreement, n / again / 1e6);
     }
     else
     {
@@ -435,9 +442,9 @@ void MakeCage(const double bounds[6], vtkPolyData* rest, vtkPolyData* moved)
     const double angle = 0.4 * z;
     const double x = p[0] - centre[0], y = p[1] - centre[1];
     const double bulge = 1.0 + 0.15 * (1.0 - z * z);
-    moved->GetPoints()->SetPoint(i,
-      centre[0] + bulge * (std::cos(angle) * x - std::sin(angle) * y),
-      centre[1] + bulge * (std::sin(angle) * x + std::cos(angle) * y), p[2] + 0.1 * halfDiagonal * z);
+    moved->GetPoints()->SetPoint(i, centre[0] + bulge * (std::cos(angle) * x - std::sin(angle) * y),
+      centre[1] + bulge * (std::sin(angle) * x + std::cos(angle) * y),
+      p[2] + 0.1 * halfDiagonal * z);
   }
 }
 
@@ -485,11 +492,13 @@ double CopySeconds(std::size_t bytes)
   double best = 1e300;
   for (int r = 0; r < 4; ++r)
   {
-    const double t = Seconds([&] {
-      vtkSMPTools::For(0, static_cast<vtkIdType>(n), 1 << 16, [&](vtkIdType b, vtkIdType e) {
-        std::copy(from.data() + b, from.data() + e, to.data() + b);
+    const double t = Seconds(
+      [&]
+      {
+        vtkSMPTools::For(0, static_cast<vtkIdType>(n), 1 << 16,
+          [&](vtkIdType b, vtkIdType e)
+          { std::copy(from.data() + b, from.data() + e, to.data() + b); });
       });
-    });
     best = r > 0 ? std::min(best, t) : best; // the first run pays the page faults
   }
   return best;
@@ -543,8 +552,8 @@ void BenchmarkCage(vtkPointSet* input, const std::string& label, int cores, bool
     vtkResult = vtk->GetOutput();
   }
 
-  std::printf("%-22s %9s %10s %10s %10s %9s %9s %8s %9s %11s\n", "coordinates", "bind",
-    "re-deform", "1 thread", "bytes/pt", "GB/s", "x copy", "x VTK b", "x VTK re", "vs VTK");
+  std::printf("%-22s %9s %10s %10s %10s %9s %9s %8s %9s %11s\n", "coordinates", "bind", "re-deform",
+    "1 thread", "bytes/pt", "GB/s", "x copy", "x VTK b", "x VTK re", "vs VTK");
   const char* names[] = { "mean value (float)", "mean value (double)", "green (float)",
     "harmonic (float)" };
   const int types[] = { vtkCageDeformation::MEAN_VALUE, vtkCageDeformation::MEAN_VALUE,
@@ -567,7 +576,8 @@ void BenchmarkCage(vtkPointSet* input, const std::string& label, int cores, bool
     // Re-deform as vtkDeformPointSet's is timed: one warm-up, then the best of 3, the cage
     // alternating between two poses so that every update re-evaluates.
     int pose = 0;
-    auto redeformOnce = [&] {
+    auto redeformOnce = [&]
+    {
       filter->SetInputData(2, pose++ % 2 ? moved : movedAgain);
       filter->Update();
     };
@@ -588,14 +598,14 @@ void BenchmarkCage(vtkPointSet* input, const std::string& label, int cores, bool
     }
     if (withVTK && types[row] == vtkCageDeformation::MEAN_VALUE)
     {
-      std::printf("%-22s %8.3fs %9.4fs %9.4fs %10.0f %9.2f %9.2f %7.1fx %8.1fx %11s\n",
-        names[row], bind, redeform, single, bytesPerPoint, gbs, copy / redeform,
-        vtkBind / bind, vtkRedeform / redeform, vsVTK);
+      std::printf("%-22s %8.3fs %9.4fs %9.4fs %10.0f %9.2f %9.2f %7.1fx %8.1fx %11s\n", names[row],
+        bind, redeform, single, bytesPerPoint, gbs, copy / redeform, vtkBind / bind,
+        vtkRedeform / redeform, vsVTK);
     }
     else
     {
-      std::printf("%-22s %8.3fs %9.4fs %9.4fs %10.0f %9.2f %9.2f %8s %9s %11s\n", names[row],
-        bind, redeform, single, bytesPerPoint, gbs, copy / redeform, "-", "-", vsVTK);
+      std::printf("%-22s %8.3fs %9.4fs %9.4fs %10.0f %9.2f %9.2f %8s %9s %11s\n", names[row], bind,
+        redeform, single, bytesPerPoint, gbs, copy / redeform, "-", "-", vsVTK);
     }
   }
   if (withVTK)
@@ -603,11 +613,12 @@ void BenchmarkCage(vtkPointSet* input, const std::string& label, int cores, bool
     std::printf("%-22s %8.3fs %9.4fs %10s %10.0f (nominal: k doubles)\n", "vtkDeformPointSet",
       vtkBind, vtkRedeform, "(serial)", 8.0 * k);
   }
-  std::printf("bind: first update (coordinates of every point); re-deform: update after the\n"
-              "cage moves (one warm-up, best of 3); GB/s: bytes moved (stored coordinates, input and output\n"
-              "points) per second of re-deform; x copy: the re-deform's share of the bandwidth\n"
-              "of a threaded copy of as many bytes (1.00 = as fast as a copy); x VTK: VTK's\n"
-              "time over ours; vs VTK: largest distance from vtkDeformPointSet's points.\n");
+  std::printf(
+    "bind: first update (coordinates of every point); re-deform: update after the\n"
+    "cage moves (one warm-up, best of 3); GB/s: bytes moved (stored coordinates, input and output\n"
+    "points) per second of re-deform; x copy: the re-deform's share of the bandwidth\n"
+    "of a threaded copy of as many bytes (1.00 = as fast as a copy); x VTK: VTK's\n"
+    "time over ours; vs VTK: largest distance from vtkDeformPointSet's points.\n");
 }
 // A composite input over an animated cage: the 1M-point ball as one block and split into
 // `blocks` blocks (contiguous index ranges), deformed by a 322-vertex cage over `frames`
@@ -656,7 +667,8 @@ void BenchmarkMultiblock(vtkIdType n, int blocks, int frames, int cores)
               "cage (mean value coordinates) animated over %d frames, %d cores, backend %s\n",
     static_cast<long long>(n), blocks, static_cast<long long>(rest->GetNumberOfPoints()), frames,
     cores, vtkSMPTools::GetBackend());
-  std::printf("%-12s %10s %12s %14s %8s\n", "input", "bind", "per frame", "binds in all", "x 1 block");
+  std::printf(
+    "%-12s %10s %12s %14s %8s\n", "input", "bind", "per frame", "binds in all", "x 1 block");
   double oneBlockFrame = 0;
   vtkSmartPointer<vtkPointSet> oneBlockResult;
   vtkSmartPointer<vtkMultiBlockDataSet> splitResult;
@@ -668,13 +680,15 @@ void BenchmarkMultiblock(vtkIdType n, int blocks, int frames, int cores)
     filter->SetInputData(1, rest);
     filter->SetInputData(2, cages.front());
     const double bind = Seconds([&] { filter->Update(); });
-    const double all = Seconds([&] {
-      for (int f = 1; f < frames; ++f)
+    const double all = Seconds(
+      [&]
       {
-        filter->SetInputData(2, cages[f]);
-        filter->Update();
-      }
-    });
+        for (int f = 1; f < frames; ++f)
+        {
+          filter->SetInputData(2, cages[f]);
+          filter->Update();
+        }
+      });
     const double frame = all / (frames - 1);
     if (pass == 0)
     {
@@ -726,7 +740,8 @@ void MakeLattice(const double bounds[6], int r, vtkStructuredGrid* rest, vtkStru
   for (int k = 0; k < r; ++k)
     for (int j = 0; j < r; ++j)
       for (int i = 0; i < r; ++i)
-        points->InsertNextPoint(o[0] + i * spacing[0], o[1] + j * spacing[1], o[2] + k * spacing[2]);
+        points->InsertNextPoint(
+          o[0] + i * spacing[0], o[1] + j * spacing[1], o[2] + k * spacing[2]);
   rest->SetDimensions(r, r, r);
   rest->SetPoints(points);
   moved->DeepCopy(rest);
@@ -775,10 +790,12 @@ void BenchmarkLattice(vtkPointSet* input, const std::string& label, int cores)
     vtkNew<vtkTransformFilter> vtk;
     vtk->SetInputData(input);
     vtk->SetTransform(spline);
-    const Timing vtkTime = Measure(1, [&] {
-      spline->Modified();
-      vtk->Update();
-    });
+    const Timing vtkTime = Measure(1,
+      [&]
+      {
+        spline->Modified();
+        vtk->Update();
+      });
 
     const char* names[] = { "B-spline cubic", "trilinear", "Bernstein" };
     const int bases[] = { vtkLatticeDeformation::BSPLINE, vtkLatticeDeformation::TRILINEAR,
@@ -805,8 +822,8 @@ void BenchmarkLattice(vtkPointSet* input, const std::string& label, int cores)
       std::snprintf(lattice, sizeof lattice, "%d^3", r);
       if (bases[b] == vtkLatticeDeformation::BSPLINE) // VTK's peer is the cubic B-spline only
       {
-        std::printf("%-10s %-16s %8.3fs %9.4fs %9.4fs %10.1f %11.4fs %8.1fx %8.1fx %11s\n",
-          lattice, names[b], bind, all.Wall, one.Wall, n / all.Wall / 1e6, vtkTime.Wall,
+        std::printf("%-10s %-16s %8.3fs %9.4fs %9.4fs %10.1f %11.4fs %8.1fx %8.1fx %11s\n", lattice,
+          names[b], bind, all.Wall, one.Wall, n / all.Wall / 1e6, vtkTime.Wall,
           vtkTime.Wall / all.Wall, vtkTime.Wall / one.Wall, versus);
       }
       else
@@ -845,8 +862,8 @@ void MakeWires(int wires, int segments, vtkPolyData* rest, vtkPolyData* moved)
     for (int k = 0; k <= segments; ++k)
     {
       lines->InsertCellPoint(points->InsertNextPoint(x));
-      movedPoints->InsertNextPoint(x[0] + 0.05 * std::sin(3 * x[1]), x[1] + 0.05 * std::cos(2 * x[2]),
-        x[2] + 0.05 * std::sin(2 * x[0]));
+      movedPoints->InsertNextPoint(x[0] + 0.05 * std::sin(3 * x[1]),
+        x[1] + 0.05 * std::cos(2 * x[2]), x[2] + 0.05 * std::sin(2 * x[0]));
       for (int c = 0; c < 3; ++c) // a smooth random walk, kept in the box
       {
         d[c] += random->GetNextRangeValue(-0.3, 0.3);
@@ -873,10 +890,12 @@ void BenchmarkWire(vtkPolyData* cloud, int cores)
     "bind+1st", "deform", "1 thread", "cpu/wall", "B/point", "VTK query ref", "warp floor");
   vtkNew<vtkWarpVector> warp;
   warp->SetInputData(cloud);
-  const Timing warpTime = Measure(cores, [&] {
-    warp->Modified();
-    warp->Update();
-  });
+  const Timing warpTime = Measure(cores,
+    [&]
+    {
+      warp->Modified();
+      warp->Update();
+    });
   struct Case
   {
     int Wires, Segments;
@@ -901,60 +920,72 @@ void BenchmarkWire(vtkPolyData* cloud, int cores)
     // every wire in reach).
     // It is slow: measured on every 10th point, and scaled to all of them.
     vtkNew<vtkStaticCellLocator> locator;
-    const double vtkBuild = Seconds([&] {
-      locator->SetDataSet(rest);
-      locator->BuildLocator();
-    });
-    const double vtkBind = vtkBuild + 10.0 * Seconds([&] {
-      vtkNew<vtkGenericCell> cell;
-      vtkIdType found = 0;
-      for (vtkIdType i = 0; i < n; i += 10)
+    const double vtkBuild = Seconds(
+      [&]
       {
-        double x[3], closest[3], d2;
-        vtkIdType cellId;
-        int subId;
-        cloud->GetPoint(i, x);
-        found += locator->FindClosestPointWithinRadius(x, c.Radius, closest, cell, cellId, subId, d2);
-      }
-      if (found < 0)
-      {
-        std::printf("unreachable\n");
-      }
-    });
+        locator->SetDataSet(rest);
+        locator->BuildLocator();
+      });
+    const double vtkBind = vtkBuild +
+      10.0 *
+        Seconds(
+          [&]
+          {
+            vtkNew<vtkGenericCell> cell;
+            vtkIdType found = 0;
+            for (vtkIdType i = 0; i < n; i += 10)
+            {
+              double x[3], closest[3], d2;
+              vtkIdType cellId;
+              int subId;
+              cloud->GetPoint(i, x);
+              found += locator->FindClosestPointWithinRadius(
+                x, c.Radius, closest, cell, cellId, subId, d2);
+            }
+            if (found < 0)
+            {
+              std::printf("unreachable\n");
+            }
+          });
     char label[32];
     std::snprintf(label, sizeof label, "%d x %d segments", c.Wires, c.Segments);
-    std::printf("%-22s %7.2f %8.1f%% %8.3fs %9.4fs %8.4fs %8.2f %10.1f %12.3fs %10.1fx\n",
-      label, c.Radius, 100.0 * filter->GetNumberOfInfluencedPoints() / n, bind, all.Wall,
-      one.Wall, all.CpuPerWall, filter->GetBytesPerPoint(), vtkBind, all.Wall / warpTime.Wall);
+    std::printf("%-22s %7.2f %8.1f%% %8.3fs %9.4fs %8.4fs %8.2f %10.1f %12.3fs %10.1fx\n", label,
+      c.Radius, 100.0 * filter->GetNumberOfInfluencedPoints() / n, bind, all.Wall, one.Wall,
+      all.CpuPerWall, filter->GetBytesPerPoint(), vtkBind, all.Wall / warpTime.Wall);
   }
-  std::printf("bind+1st: first update (the closest points of every wire in reach, threaded,\n"
-              "then the first deformation); deform:\n"
-              "update after the wires move (best of 3, all cores; then one thread); B/point:\n"
-              "bytes stored per input point; VTK query ref: vtkStaticCellLocator built on the\n"
-              "segments plus one FindClosestPointWithinRadius per point (serial, the queries timed\n"
-              "on every 10th point and scaled by 10), a reference only: VTK has no wire deformer,\n"
-              "and that query finds one closest segment where our bind finds every wire in reach\n"
-              "and deforms, so no ratio is printed; warp floor: our deform time over\n"
-              "vtkWarpVector's on the same points (all cores; a different map, the cost of\n"
-              "touching every point once).\n");
+  std::printf(
+    "bind+1st: first update (the closest points of every wire in reach, threaded,\n"
+    "then the first deformation); deform:\n"
+    "update after the wires move (best of 3, all cores; then one thread); B/point:\n"
+    "bytes stored per input point; VTK query ref: vtkStaticCellLocator built on the\n"
+    "segments plus one FindClosestPointWithinRadius per point (serial, the queries timed\n"
+    "on every 10th point and scaled by 10), a reference only: VTK has no wire deformer,\n"
+    "and that query finds one closest segment where our bind finds every wire in reach\n"
+    "and deforms, so no ratio is printed; warp floor: our deform time over\n"
+    "vtkWarpVector's on the same points (all cores; a different map, the cost of\n"
+    "touching every point once).\n");
 }
 
 // The cage builder on `input` at each target, and vtkHull around the same points.
-void BenchmarkCageBuilder(vtkPointSet* input, const std::string& label, const std::vector<int>& targets)
+void BenchmarkCageBuilder(
+  vtkPointSet* input, const std::string& label, const std::vector<int>& targets)
 {
   std::printf("\nCage Builder on %s (%lld points, %lld cells); one cold run each (seconds to\n"
               "minutes would make 3 runs long); vtkHull s is a reference, not a peer (a convex\n"
-              "polytope, not a fitted cage), so no ratio is printed\n", label.c_str(),
-    static_cast<long long>(input->GetNumberOfPoints()), static_cast<long long>(input->GetNumberOfCells()));
+              "polytope, not a fitted cage), so no ratio is printed\n",
+    label.c_str(), static_cast<long long>(input->GetNumberOfPoints()),
+    static_cast<long long>(input->GetNumberOfCells()));
   std::printf("%8s %10s %9s %8s %8s %10s %12s %6s %10s\n", "target", "seconds", "cpu/wall",
     "vertices", "faces", "wrap verts", "clearance", "valid", "vtkHull s");
   vtkNew<vtkHull> hull;
   hull->SetInputData(input);
   hull->AddRecursiveSpherePlanes(4);
-  const double hullSeconds = Seconds([&]() {
-    hull->Modified();
-    hull->Update();
-  });
+  const double hullSeconds = Seconds(
+    [&]()
+    {
+      hull->Modified();
+      hull->Update();
+    });
   for (int target : targets)
   {
     vtkNew<vtkCageBuilder> builder;
@@ -964,7 +995,8 @@ void BenchmarkCageBuilder(vtkPointSet* input, const std::string& label, const st
     const double seconds = Seconds([&]() { builder->Update(); });
     const double cpuPerWall = (CpuSeconds() - cpu0) / seconds;
     vtkPolyData* cage = builder->GetOutput();
-    auto value = [cage](const char* name) {
+    auto value = [cage](const char* name)
+    {
       vtkDataArray* a = cage->GetFieldData()->GetArray(name);
       return a ? a->GetTuple1(0) : -1.0;
     };
@@ -974,7 +1006,8 @@ void BenchmarkCageBuilder(vtkPointSet* input, const std::string& label, const st
       value("CageMinimumClearance"), value("CageIsValid") == 1 ? "yes" : "NO", hullSeconds);
   }
   std::printf("vtkHull: %lld faces (a convex polytope; the cage follows the shape)\n",
-    static_cast<long long>(vtkPolyData::SafeDownCast(hull->GetOutputDataObject(0))->GetNumberOfPolys()));
+    static_cast<long long>(
+      vtkPolyData::SafeDownCast(hull->GetOutputDataObject(0))->GetNumberOfPolys()));
 }
 
 // n points sampled uniformly on the triangles of `surface`, each moved off it by up to 0.2%
@@ -1009,7 +1042,8 @@ vtkSmartPointer<vtkPolyData> SampleSurface(vtkPolyData* surface, vtkIdType n)
   points->SetNumberOfPoints(n);
   for (vtkIdType i = 0; i < n; ++i)
   {
-    const std::size_t t = std::lower_bound(area.begin(), area.end(), u01(rng) * total) - area.begin();
+    const std::size_t t =
+      std::lower_bound(area.begin(), area.end(), u01(rng) * total) - area.begin();
     const auto& tri = tris[std::min(t, tris.size() - 1)];
     double a[3], b[3], d[3];
     surface->GetPoint(tri[0], a);
@@ -1044,9 +1078,9 @@ void BenchmarkSkin(vtkIdType n, int cores)
   std::printf("\nSkinning, %lld points (float), %d point handles with random rigid 4x4s, %d "
               "cores, backend %s\n",
     static_cast<long long>(n), handles, cores, vtkSMPTools::GetBackend());
-  std::printf("%-12s %-6s %8s %9s %9s %8s %8s %10s %9s %10s %9s %9s %10s\n", "influences",
-    "method", "bind", "deform", "1 thread", "CPU/wall", "Mpts/s", "VTK", "VTK/1st", "VTK/ours",
-    "VTK/1T", "nnz/pt", "vs VTK");
+  std::printf("%-12s %-6s %8s %9s %9s %8s %8s %10s %9s %10s %9s %9s %10s\n", "influences", "method",
+    "bind", "deform", "1 thread", "CPU/wall", "Mpts/s", "VTK", "VTK/1st", "VTK/ours", "VTK/1T",
+    "nnz/pt", "vs VTK");
   // Handles: 20 vertex points, posed with a 16-component PointMatrix.
   vtkNew<vtkPolyData> rest;
   vtkNew<vtkPoints> hp;
@@ -1141,10 +1175,12 @@ void BenchmarkSkin(vtkIdType n, int cores)
     {
       vtk->SetWeightArray("SkinningWeights");
     }
-    const Timing vtkTime = Measure(1, [&] {
-      vtk->Modified();
-      vtk->Update();
-    });
+    const Timing vtkTime = Measure(1,
+      [&]
+      {
+        vtk->Modified();
+        vtk->Update();
+      });
 
     for (int method : { vtkSkinningDeformation::LINEAR, vtkSkinningDeformation::DUAL_QUATERNION })
     {
@@ -1166,29 +1202,30 @@ void BenchmarkSkin(vtkIdType n, int cores)
       }
       if (method == vtkSkinningDeformation::LINEAR) // VTK's peer blends linearly only
       {
-        std::printf("%-12d %-6s %7.3fs %8.4fs %8.4fs %8.2f %8.1f %9.4fs %8.1fx %9.1fx %8.1fx %9.1f %10s\n",
-          k, "LBS", bind, all.Wall, one.Wall, all.CpuPerWall, n / all.Wall / 1e6, vtkTime.Wall,
+        std::printf(
+          "%-12d %-6s %7.3fs %8.4fs %8.4fs %8.2f %8.1f %9.4fs %8.1fx %9.1fx %8.1fx %9.1f %10s\n", k,
+          "LBS", bind, all.Wall, one.Wall, all.CpuPerWall, n / all.Wall / 1e6, vtkTime.Wall,
           vtkTime.Wall / bind, vtkTime.Wall / all.Wall, vtkTime.Wall / one.Wall,
           static_cast<double>(skin->GetNumberOfNonZeroWeights()) / n, versus);
       }
       else
       {
-        std::printf("%-12d %-6s %7.3fs %8.4fs %8.4fs %8.2f %8.1f %10s %9s %10s %9s %9.1f %10s\n",
-          k, "DQS", bind, all.Wall, one.Wall, all.CpuPerWall, n / all.Wall / 1e6, "-", "-", "-",
-          "-", static_cast<double>(skin->GetNumberOfNonZeroWeights()) / n, versus);
+        std::printf("%-12d %-6s %7.3fs %8.4fs %8.4fs %8.2f %8.1f %10s %9s %10s %9s %9.1f %10s\n", k,
+          "DQS", bind, all.Wall, one.Wall, all.CpuPerWall, n / all.Wall / 1e6, "-", "-", "-", "-",
+          static_cast<double>(skin->GetNumberOfNonZeroWeights()) / n, versus);
       }
     }
   }
-  std::printf("bind: first update (reads the dense weights, keeps the non-zeros); deform: update\n"
-              "after the posed handles change (best of 3, all cores; then one thread); CPU/wall of\n"
-              "the all-core run; VTK: vtkWeightedTransformFilter, serial (float output);\n"
-              "VTK has no bind: each of its runs reads the dense weights and skins every point.\n"
-              "VTK/1st: its run over our bind (first update: bind + first skin), the cost from\n"
-              "scratch; VTK/ours: its run over our re-pose on all cores (VTK/1T: on one thread),\n"
-              "the cost of posing again, where VTK must redo all of its work; vs VTK: largest\n"
-              "distance between its points and our LBS's. DQS has no VTK peer.\n");
+  std::printf(
+    "bind: first update (reads the dense weights, keeps the non-zeros); deform: update\n"
+    "after the posed handles change (best of 3, all cores; then one thread); CPU/wall of\n"
+    "the all-core run; VTK: vtkWeightedTransformFilter, serial (float output);\n"
+    "VTK has no bind: each of its runs reads the dense weights and skins every point.\n"
+    "VTK/1st: its run over our bind (first update: bind + first skin), the cost from\n"
+    "scratch; VTK/ours: its run over our re-pose on all cores (VTK/1T: on one thread),\n"
+    "the cost of posing again, where VTK must redo all of its work; vs VTK: largest\n"
+    "distance between its points and our LBS's. DQS has no VTK peer.\n");
 }
-
 
 // Peak resident memory (VmHWM, kB) after resetting it to the current resident size.
 long ReadStatusKB(const char* key)
@@ -1226,8 +1263,8 @@ void BenchmarkBBW(vtkPolyData* original, const std::string& name, int cores)
     std::printf("\n%s decimated by vtkQuadricDecimation (TargetReduction 0.8)\n", name.c_str());
   }
   const double radiusEdge = 2.0;
-  std::printf("\nBounded biharmonic weights on %s (%lld points, %lld cells), %d cores\n", name.c_str(),
-    static_cast<long long>(surface->GetNumberOfPoints()),
+  std::printf("\nBounded biharmonic weights on %s (%lld points, %lld cells), %d cores\n",
+    name.c_str(), static_cast<long long>(surface->GetNumberOfPoints()),
     static_cast<long long>(surface->GetNumberOfCells()), cores);
   const double edgeLength = 0.05;
   // The domain alone (what the filter meshes), for its size and its interior nodes.
@@ -1257,9 +1294,12 @@ void BenchmarkBBW(vtkPolyData* original, const std::string& name, int cores)
   options.EdgeLength = edgeLength;
   options.RadiusEdgeRatio = radiusEdge;
   std::string error;
-  const double meshTime = Seconds([&] {
-    error = deform::TetrahedralizeClosedSurface(points, triangles, Eigen::MatrixX3d(0, 3), options, domain);
-  });
+  const double meshTime = Seconds(
+    [&]
+    {
+      error = deform::TetrahedralizeClosedSurface(
+        points, triangles, Eigen::MatrixX3d(0, 3), options, domain);
+    });
   if (!error.empty())
   {
     std::printf("TetGen failed: %s\n", error.c_str());
@@ -1268,10 +1308,13 @@ void BenchmarkBBW(vtkPolyData* original, const std::string& name, int cores)
   vtkNew<vtkDelaunay3D> delaunay;
   delaunay->SetInputData(surface);
   const double delaunayTime = Seconds([&] { delaunay->Update(); });
-  std::printf("TetGen (EdgeLength %.3g of the diagonal, RadiusEdgeRatio %.2g): %lld tetrahedra, %lld nodes in %.2f s; "
-              "vtkDelaunay3D of the surface points (no quality, no constraints): %lld cells in %.2f s\n",
-    edgeLength, radiusEdge, static_cast<long long>(domain.Tets.rows()), static_cast<long long>(domain.Nodes.rows()),
-    meshTime, static_cast<long long>(delaunay->GetOutput()->GetNumberOfCells()), delaunayTime);
+  std::printf(
+    "TetGen (EdgeLength %.3g of the diagonal, RadiusEdgeRatio %.2g): %lld tetrahedra, %lld nodes "
+    "in %.2f s; "
+    "vtkDelaunay3D of the surface points (no quality, no constraints): %lld cells in %.2f s\n",
+    edgeLength, radiusEdge, static_cast<long long>(domain.Tets.rows()),
+    static_cast<long long>(domain.Nodes.rows()), meshTime,
+    static_cast<long long>(delaunay->GetOutput()->GetNumberOfCells()), delaunayTime);
 
   // Interior nodes (on no boundary face), and a locator to test segments for insideness.
   const Eigen::Index numNodes = domain.Nodes.rows();
@@ -1362,7 +1405,8 @@ void BenchmarkBBW(vtkPolyData* original, const std::string& name, int cores)
     grid->Allocate(domain.Tets.rows());
     for (Eigen::Index t = 0; t < domain.Tets.rows(); ++t)
     {
-      const vtkIdType c[4] = { domain.Tets(t, 0), domain.Tets(t, 1), domain.Tets(t, 2), domain.Tets(t, 3) };
+      const vtkIdType c[4] = { domain.Tets(t, 0), domain.Tets(t, 1), domain.Tets(t, 2),
+        domain.Tets(t, 3) };
       grid->InsertNextCell(VTK_TETRA, 4, c);
     }
   }
@@ -1410,10 +1454,11 @@ void BenchmarkBBW(vtkPolyData* original, const std::string& name, int cores)
       }
       return v;
     };
-    std::printf("%-22s %8.0f tets %9.2f s (%6.1f CPU s) %6.0f MiB peak %5.2f CPU/wall   active-set iterations "
+    std::printf("%-22s %8.0f tets %9.2f s (%6.1f CPU s) %6.0f MiB peak %5.2f CPU/wall   active-set "
+                "iterations "
                 "%4.0f (max %2.0f per handle), violated bounds %3.0f, max residual %.1e\n",
-      label, sum("SkinningWeightsTetrahedra", true), wall, cpu, (peak - before) / 1024.0, cpu / wall,
-      sum("SkinningWeightsIterations", false), sum("SkinningWeightsIterations", true),
+      label, sum("SkinningWeightsTetrahedra", true), wall, cpu, (peak - before) / 1024.0,
+      cpu / wall, sum("SkinningWeightsIterations", false), sum("SkinningWeightsIterations", true),
       sum("SkinningWeightsViolatedBounds", false), sum("SkinningWeightsResidual", true));
   };
 
@@ -1425,7 +1470,8 @@ void BenchmarkBBW(vtkPolyData* original, const std::string& name, int cores)
     vtkNew<vtkCellArray> verts;
     for (int n : nodes)
     {
-      const vtkIdType id = hp->InsertNextPoint(domain.Nodes(n, 0), domain.Nodes(n, 1), domain.Nodes(n, 2));
+      const vtkIdType id =
+        hp->InsertNextPoint(domain.Nodes(n, 0), domain.Nodes(n, 1), domain.Nodes(n, 2));
       verts->InsertNextCell(1, &id);
     }
     handles->SetPoints(hp);
@@ -1612,7 +1658,8 @@ int main(int argc, char* argv[])
       }
       const vtkIdType n = sizes.empty() ? 1000000 : sizes.front();
       BenchmarkCageBuilder(SampleSurface(surface, n),
-        "a point cloud sampled on " + (mesh.empty() ? std::string("a sphere") : mesh), { 200, 1000 });
+        "a point cloud sampled on " + (mesh.empty() ? std::string("a sphere") : mesh),
+        { 200, 1000 });
     }
   }
   if (which == "skin" || which == "all")

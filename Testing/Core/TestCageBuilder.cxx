@@ -36,7 +36,8 @@ Mesh Sphere(int levels, double radius = 1.0, Eigen::Vector3d centre = Eigen::Vec
   for (int l = 0; l < levels; ++l)
   {
     std::map<std::pair<int, int>, int> mid;
-    auto m = [&](int a, int b) {
+    auto m = [&](int a, int b)
+    {
       const auto key = std::minmax(a, b);
       auto it = mid.find(key);
       if (it != mid.end())
@@ -158,7 +159,8 @@ TEST(CageBuilder, PolygonSoupWithNonManifoldEdgesAndManyComponents)
   const Mesh a = Sphere(2, 1.0), b = Sphere(2, 0.6, Eigen::Vector3d(1.9, 0.2, 0));
   std::vector<Eigen::Vector3d> pts;
   std::vector<std::array<int, 3>> tris;
-  auto add = [&](const Eigen::Vector3d& p, const Eigen::Vector3d& q, const Eigen::Vector3d& r) {
+  auto add = [&](const Eigen::Vector3d& p, const Eigen::Vector3d& q, const Eigen::Vector3d& r)
+  {
     const int i = static_cast<int>(pts.size());
     pts.insert(pts.end(), { p, q, r });
     tris.push_back({ i, i + 1, i + 2 });
@@ -167,7 +169,8 @@ TEST(CageBuilder, PolygonSoupWithNonManifoldEdgesAndManyComponents)
   for (const Mesh* m : { &a, &b })
     for (Eigen::Index t = 0; t < m->F.rows(); ++t)
     {
-      const Eigen::Vector3d p = m->V.row(m->F(t, 0)), q = m->V.row(m->F(t, 1)), r = m->V.row(m->F(t, 2));
+      const Eigen::Vector3d p = m->V.row(m->F(t, 0)), q = m->V.row(m->F(t, 1)),
+                            r = m->V.row(m->F(t, 2));
       add(p, q, r);
       if (rng() % 3 == 0)
         add(p, r, q);
@@ -198,7 +201,8 @@ TEST(CageBuilder, PointCloud)
   {
     Eigen::Vector3d d(g(rng), g(rng), g(rng));
     // An ellipsoid's surface, a little noisy.
-    P.row(i) = (d.normalized().cwiseProduct(Eigen::Vector3d(2, 1, 0.7)) * (1 + 0.02 * g(rng))).transpose();
+    P.row(i) =
+      (d.normalized().cwiseProduct(Eigen::Vector3d(2, 1, 0.7)) * (1 + 0.02 * g(rng))).transpose();
   }
   const auto r = deform::BuildCage(P, Eigen::MatrixX3i(0, 3), Options(100));
   CheckCage(r, P);
@@ -312,10 +316,12 @@ TEST(CageBuilder, AbortThroughProgress)
 {
   const Mesh s = Sphere(2);
   std::vector<double> seen;
-  const auto r = deform::BuildCage(s.V, s.F, Options(30), [&](double f) {
-    seen.push_back(f);
-    return f >= 0.4;
-  });
+  const auto r = deform::BuildCage(s.V, s.F, Options(30),
+    [&](double f)
+    {
+      seen.push_back(f);
+      return f >= 0.4;
+    });
   EXPECT_EQ(r.Error, "Aborted.");
   ASSERT_FALSE(seen.empty());
   EXPECT_EQ(seen.front(), 0.0);

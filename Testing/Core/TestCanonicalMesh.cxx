@@ -82,7 +82,8 @@ TEST(CanonicalMesh, EveryNumberingAndEveryCutGiveOneMesh)
     for (Eigen::Index c = 0; c < tets.rows(); ++c)
     {
       const double x = (points(tets(c, 0), 0) + points(tets(c, 1), 0) + points(tets(c, 2), 0) +
-                         points(tets(c, 3), 0)) / 4;
+                         points(tets(c, 3), 0)) /
+        4;
       const bool mine = piece == 0 ? x < 1.7 : x > 1.3; // an overlap: repeated cells
       if (!mine)
         continue;
@@ -112,7 +113,8 @@ TEST(CanonicalMesh, EveryNumberingAndEveryCutGiveOneMesh)
   std::shuffle(cutCells.begin(), cutCells.end(), random);
   Eigen::MatrixXi cut(static_cast<Eigen::Index>(cutCells.size()), 4);
   for (std::size_t c = 0; c < cutCells.size(); ++c)
-    cut.row(static_cast<Eigen::Index>(c)) << cutCells[c][0], cutCells[c][1], cutCells[c][2], cutCells[c][3];
+    cut.row(static_cast<Eigen::Index>(c)) << cutCells[c][0], cutCells[c][1], cutCells[c][2],
+      cutCells[c][3];
   ASSERT_GT(cutPoints.rows(), points.rows()) << "shared points are duplicated";
   ASSERT_GT(cut.rows(), tets.rows()) << "some cells are repeated";
 

@@ -17,8 +17,8 @@ namespace
 using deform::CellMeasure;
 
 const std::size_t HexFaceSizes[6] = { 4, 4, 4, 4, 4, 4 };
-const long long HexFaces[24] = { 0, 4, 7, 3, 1, 2, 6, 5, 0, 1, 5, 4, 3, 7, 6, 2, 0, 3, 2, 1,
-  4, 5, 6, 7 };
+const long long HexFaces[24] = { 0, 4, 7, 3, 1, 2, 6, 5, 0, 1, 5, 4, 3, 7, 6, 2, 0, 3, 2, 1, 4, 5,
+  6, 7 };
 
 std::vector<double> UnitCube()
 {
@@ -30,8 +30,8 @@ std::vector<double> Affine(const std::vector<double>& p, const Eigen::Matrix3d& 
   std::vector<double> q(p.size());
   for (std::size_t i = 0; i < p.size(); i += 3)
   {
-    const Eigen::Vector3d y = A * Eigen::Vector3d(p[i], p[i + 1], p[i + 2]) +
-      Eigen::Vector3d(0.3, -2.0, 1.5);
+    const Eigen::Vector3d y =
+      A * Eigen::Vector3d(p[i], p[i + 1], p[i + 2]) + Eigen::Vector3d(0.3, -2.0, 1.5);
     q[i] = y[0];
     q[i + 1] = y[1];
     q[i + 2] = y[2];
@@ -92,7 +92,8 @@ TEST(CellMeasures, FaceOrientationDoesNotChangeTheRatio)
   Eigen::Matrix3d A;
   A << 2.0, 0.1, 0.0, 0.0, 0.5, 0.0, 0.0, 0.3, 1.0;
   const auto moved = Affine(rest, A);
-  const CellMeasure m = deform::PolyhedronMeasure(rest.data(), moved.data(), 8, 6, HexFaceSizes, inward);
+  const CellMeasure m =
+    deform::PolyhedronMeasure(rest.data(), moved.data(), 8, 6, HexFaceSizes, inward);
   EXPECT_NEAR(m.Rest, -1.0, 1e-14);
   EXPECT_NEAR(m.Ratio(), A.determinant(), 1e-13);
   EXPECT_FALSE(m.Folded);
@@ -104,9 +105,10 @@ TEST(CellMeasures, TetrahedronMatchesTheTripleProduct)
   const std::size_t sizes[4] = { 3, 3, 3, 3 };
   const long long faces[12] = { 0, 1, 3, 1, 2, 3, 2, 0, 3, 0, 2, 1 };
   auto moved = rest;
-  moved[9] = 0.5; // move the apex
+  moved[9] = 0.5;   // move the apex
   moved[11] = -1.0; // through the base: inverted
-  auto volume = [](const std::vector<double>& p) {
+  auto volume = [](const std::vector<double>& p)
+  {
     const Eigen::Vector3d a(p[0], p[1], p[2]), b(p[3], p[4], p[5]), c(p[6], p[7], p[8]),
       d(p[9], p[10], p[11]);
     return (b - a).cross(c - a).dot(d - a) / 6.0;
@@ -131,7 +133,8 @@ TEST(CellMeasures, PolygonAreaIsSignedByItsNormalsSide)
   EXPECT_NEAR(m.Ratio(), det2, 1e-13);
   EXPECT_FALSE(m.Folded);
   const Eigen::Matrix3d mirror = Eigen::Vector3d(-1, 1, 1).asDiagonal();
-  const CellMeasure f = deform::PolygonMeasure(rest.data(), Affine(rest, mirror).data(), 6, corners);
+  const CellMeasure f =
+    deform::PolygonMeasure(rest.data(), Affine(rest, mirror).data(), 6, corners);
   EXPECT_NEAR(f.Ratio(), -1.0, 1e-14);
   EXPECT_TRUE(f.Folded);
 }
@@ -207,7 +210,8 @@ TEST(CellMeasures, TheRatioDoesNotDependOnTheUnitsAndStaysFinite)
   {
     v *= 1e300;
   }
-  const CellMeasure m = deform::PolyhedronMeasure(rest.data(), huge.data(), 8, 6, HexFaceSizes, HexFaces);
+  const CellMeasure m =
+    deform::PolyhedronMeasure(rest.data(), huge.data(), 8, 6, HexFaceSizes, HexFaces);
   EXPECT_EQ(m.Ratio(), std::numeric_limits<double>::max());
 }
 } // namespace

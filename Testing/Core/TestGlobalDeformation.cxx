@@ -62,31 +62,38 @@ Frame MakeFrame(const Vector3d& axis, const Vector3d& bendDir)
   return f;
 }
 
-#define EXPECT_VEC_NEAR(expected, actual, tol)                                                   \
-  do                                                                                             \
-  {                                                                                              \
-    const Vector3d e_ = (expected);                                                              \
-    const Vector3d a_ = (actual);                                                                \
-    EXPECT_LE((e_ - a_).norm(), (tol)) << "expected " << e_.transpose() << "\n  actual "       \
-                                       << a_.transpose();                                        \
+#define EXPECT_VEC_NEAR(expected, actual, tol)                                                     \
+  do                                                                                               \
+  {                                                                                                \
+    const Vector3d e_ = (expected);                                                                \
+    const Vector3d a_ = (actual);                                                                  \
+    EXPECT_LE((e_ - a_).norm(), (tol))                                                             \
+      << "expected " << e_.transpose() << "\n  actual " << a_.transpose();                         \
   } while (0)
 
-#define EXPECT_MAT_NEAR(expected, actual, tol)                                                   \
-  do                                                                                             \
-  {                                                                                              \
-    const Matrix3d e_ = (expected);                                                              \
-    const Matrix3d a_ = (actual);                                                                \
-    EXPECT_LE((e_ - a_).cwiseAbs().maxCoeff(), (tol)) << "expected\n"                          \
-                                                      << e_ << "\nactual\n"                      \
-                                                      << a_;                                     \
+#define EXPECT_MAT_NEAR(expected, actual, tol)                                                     \
+  do                                                                                               \
+  {                                                                                                \
+    const Matrix3d e_ = (expected);                                                                \
+    const Matrix3d a_ = (actual);                                                                  \
+    EXPECT_LE((e_ - a_).cwiseAbs().maxCoeff(), (tol)) << "expected\n" << e_ << "\nactual\n" << a_; \
   } while (0)
 
 class Rng
 {
 public:
-  explicit Rng(unsigned seed) : Gen(seed) {}
-  double Uniform(double lo, double hi) { return std::uniform_real_distribution<double>(lo, hi)(Gen); }
-  Vector3d Vec(double lo, double hi) { return Vector3d(Uniform(lo, hi), Uniform(lo, hi), Uniform(lo, hi)); }
+  explicit Rng(unsigned seed)
+    : Gen(seed)
+  {
+  }
+  double Uniform(double lo, double hi)
+  {
+    return std::uniform_real_distribution<double>(lo, hi)(Gen);
+  }
+  Vector3d Vec(double lo, double hi)
+  {
+    return Vector3d(Uniform(lo, hi), Uniform(lo, hi), Uniform(lo, hi));
+  }
   Vector3d UnitVec()
   {
     Vector3d v;
@@ -183,8 +190,8 @@ TEST(GlobalDeformationTwist, OffsetOriginAndSkewAxisHandComputed)
 
   // A right-handed 120 degree rotation about (1,1,1) cycles x -> y -> z -> x.
   // (1,0,0) and (0,1,0) are at t = 1/sqrt(3), so Rate = 120*sqrt(3) deg/unit.
-  const GlobalDeformation g2 = Make(
-    MakeParams(GlobalDeformationMode::Twist, 120.0 * std::sqrt(3.0), Vector3d::Zero(), Vector3d(1, 1, 1)));
+  const GlobalDeformation g2 = Make(MakeParams(
+    GlobalDeformationMode::Twist, 120.0 * std::sqrt(3.0), Vector3d::Zero(), Vector3d(1, 1, 1)));
   EXPECT_VEC_NEAR(Vector3d(0, 1, 0), g2.Map(Vector3d(1, 0, 0)), 1e-13);
   EXPECT_VEC_NEAR(Vector3d(0, 0, 1), g2.Map(Vector3d(0, 1, 0)), 1e-13);
   EXPECT_VEC_NEAR(Vector3d(1, 0, 0), g2.Map(Vector3d(0, 0, 1)), 1e-13);
@@ -212,8 +219,8 @@ TEST(GlobalDeformationTwist, IndependentOfBendDirection)
   const GlobalDeformation g2 = Make(MakeParams(GlobalDeformationMode::Twist, 40.0,
     Vector3d(0.1, 0.2, 0.3), axis, Vector3d(0.3, 0.9, -0.1), -1.0, 2.0));
   // Degenerate bend directions are allowed for twist.
-  const GlobalDeformation g3 = Make(MakeParams(GlobalDeformationMode::Twist, 40.0,
-    Vector3d(0.1, 0.2, 0.3), axis, 2.0 * axis, -1.0, 2.0));
+  const GlobalDeformation g3 = Make(MakeParams(
+    GlobalDeformationMode::Twist, 40.0, Vector3d(0.1, 0.2, 0.3), axis, 2.0 * axis, -1.0, 2.0));
   const GlobalDeformation g4 = Make(MakeParams(GlobalDeformationMode::Twist, 40.0,
     Vector3d(0.1, 0.2, 0.3), axis, Vector3d::Zero(), -1.0, 2.0));
   Rng rng(7);
@@ -230,8 +237,8 @@ TEST(GlobalDeformationTwist, PreservesAxialCoordinateAndDistanceToAxis)
 {
   const Vector3d origin(0.5, -1.0, 2.0);
   const Vector3d axis = Vector3d(1, 2, -2) / 3.0;
-  const GlobalDeformation g =
-    Make(MakeParams(GlobalDeformationMode::Twist, 73.0, origin, axis, Vector3d::UnitX(), -0.5, 1.0));
+  const GlobalDeformation g = Make(
+    MakeParams(GlobalDeformationMode::Twist, 73.0, origin, axis, Vector3d::UnitX(), -0.5, 1.0));
   Rng rng(11);
   for (int i = 0; i < 100; ++i)
   {
@@ -326,9 +333,9 @@ TEST(GlobalDeformationTaper, ConstantScaleOutsideRange)
 {
   const GlobalDeformation g = Make(MakeParams(GlobalDeformationMode::Taper, 0.5, Vector3d::Zero(),
     Vector3d::UnitZ(), Vector3d::UnitX(), 0.0, 1.0));
-  EXPECT_VEC_NEAR(Vector3d(1.5, 0, 2), g.Map(Vector3d(1, 0, 2)), 1e-14);   // s(1) = 1.5
-  EXPECT_VEC_NEAR(Vector3d(0, 3, 7), g.Map(Vector3d(0, 2, 7)), 1e-14);     // s(1) = 1.5
-  EXPECT_VEC_NEAR(Vector3d(1, 1, -3), g.Map(Vector3d(1, 1, -3)), 1e-14);   // s(0) = 1
+  EXPECT_VEC_NEAR(Vector3d(1.5, 0, 2), g.Map(Vector3d(1, 0, 2)), 1e-14);      // s(1) = 1.5
+  EXPECT_VEC_NEAR(Vector3d(0, 3, 7), g.Map(Vector3d(0, 2, 7)), 1e-14);        // s(1) = 1.5
+  EXPECT_VEC_NEAR(Vector3d(1, 1, -3), g.Map(Vector3d(1, 1, -3)), 1e-14);      // s(0) = 1
   EXPECT_VEC_NEAR(Vector3d(1.25, 0, 0.5), g.Map(Vector3d(1, 0, 0.5)), 1e-14); // s = 1.25
 }
 
@@ -337,8 +344,8 @@ TEST(GlobalDeformationTaper, DeterminantIsScaleSquared)
   const Vector3d origin(0.3, 0.2, -0.1);
   const Vector3d axis = Vector3d(2, -1, 2) / 3.0;
   const double rate = 0.4, rmin = -1.0, rmax = 1.5;
-  const GlobalDeformation g =
-    Make(MakeParams(GlobalDeformationMode::Taper, rate, origin, axis, Vector3d::UnitX(), rmin, rmax));
+  const GlobalDeformation g = Make(
+    MakeParams(GlobalDeformationMode::Taper, rate, origin, axis, Vector3d::UnitX(), rmin, rmax));
   Rng rng(13);
   for (int i = 0; i < 200; ++i)
   {
@@ -375,8 +382,8 @@ TEST(GlobalDeformationBend, QuarterAndHalfCircleHandComputed)
   // k = 90 deg/unit = pi/2 per unit, radius R = 2/pi, centre Origin + R b.
   // Axis z (not unit), bend direction x (given with an axial component).
   const Vector3d origin(1, 2, 3);
-  const GlobalDeformation g = Make(MakeParams(
-    GlobalDeformationMode::Bend, 90.0, origin, Vector3d(0, 0, 2), Vector3d(1, 0, 0.5)));
+  const GlobalDeformation g = Make(
+    MakeParams(GlobalDeformationMode::Bend, 90.0, origin, Vector3d(0, 0, 2), Vector3d(1, 0, 0.5)));
   const double R = 2.0 / Pi;
   // t = 1: theta = pi/2, quarter circle: T = R, U = R.
   EXPECT_VEC_NEAR(origin + Vector3d(R, 0, R), g.Map(origin + Vector3d(0, 0, 1)), 1e-14);
@@ -518,9 +525,9 @@ TEST(GlobalDeformationBend, TinyCurvatureIsNearIdentityWithoutNaN)
     SCOPED_TRACE(rate);
     for (bool finiteRange : { false, true })
     {
-      const GlobalDeformation g = Make(MakeParams(GlobalDeformationMode::Bend, rate,
-        Vector3d(0.5, 0.5, -0.5), Vector3d(1, 2, 3), Vector3d(0, 0, 1), finiteRange ? -1.0 : -Inf,
-        finiteRange ? 1.0 : Inf));
+      const GlobalDeformation g = Make(
+        MakeParams(GlobalDeformationMode::Bend, rate, Vector3d(0.5, 0.5, -0.5), Vector3d(1, 2, 3),
+          Vector3d(0, 0, 1), finiteRange ? -1.0 : -Inf, finiteRange ? 1.0 : Inf));
       for (int i = 0; i < 100; ++i)
       {
         // |x - Origin| < 4: the true displacement is below k |x|^2 ~ 3e-13, while the
@@ -563,12 +570,12 @@ TEST(GlobalDeformationBend, JacobianMatchesFiniteDifferences)
 TEST(GlobalDeformation, ZeroRateIsExactlyIdentity)
 {
   Rng rng(29);
-  for (auto mode : { GlobalDeformationMode::Twist, GlobalDeformationMode::Bend,
-         GlobalDeformationMode::Taper })
+  for (auto mode :
+    { GlobalDeformationMode::Twist, GlobalDeformationMode::Bend, GlobalDeformationMode::Taper })
   {
     SCOPED_TRACE(static_cast<int>(mode));
-    const GlobalDeformation g = Make(MakeParams(mode, 0.0, Vector3d(0.3, -7.1, 2.2),
-      Vector3d(0.3, 0.2, -0.9), Vector3d(1, 0, 0), -0.3, 0.9));
+    const GlobalDeformation g = Make(MakeParams(
+      mode, 0.0, Vector3d(0.3, -7.1, 2.2), Vector3d(0.3, 0.2, -0.9), Vector3d(1, 0, 0), -0.3, 0.9));
     for (int i = 0; i < 100; ++i)
     {
       const Vector3d x = rng.Vec(-1e3, 1e3);
@@ -586,8 +593,8 @@ TEST(GlobalDeformation, MapPointsMatchesMapIncludingInPlace)
 {
   Rng rng(31);
   const std::size_t n = 64;
-  for (auto mode : { GlobalDeformationMode::Twist, GlobalDeformationMode::Bend,
-         GlobalDeformationMode::Taper })
+  for (auto mode :
+    { GlobalDeformationMode::Twist, GlobalDeformationMode::Bend, GlobalDeformationMode::Taper })
   {
     for (double rate : { 0.0, 0.35, 45.0 })
     {
@@ -600,7 +607,7 @@ TEST(GlobalDeformation, MapPointsMatchesMapIncludingInPlace)
         c = rng.Uniform(-3, 3);
       }
       std::vector<double> out(3 * n, NaN), jac(9 * n, NaN), inplace = in, jacInplace(9 * n, NaN),
-        outNoJ(3 * n, NaN);
+                                                            outNoJ(3 * n, NaN);
       g.MapPoints(n, in.data(), out.data(), jac.data());
       g.MapPoints(n, inplace.data(), inplace.data(), jacInplace.data());
       g.MapPoints(n, in.data(), outNoJ.data(), nullptr);
@@ -668,8 +675,8 @@ TEST(GlobalDeformation, GetParametersReturnsInput)
 TEST(GlobalDeformationValidate, ValidParametersGiveEmptyMessage)
 {
   EXPECT_EQ(GlobalDeformation::Validate(GlobalDeformationOptions()), "");
-  for (auto mode : { GlobalDeformationMode::Twist, GlobalDeformationMode::Bend,
-         GlobalDeformationMode::Taper })
+  for (auto mode :
+    { GlobalDeformationMode::Twist, GlobalDeformationMode::Bend, GlobalDeformationMode::Taper })
   {
     EXPECT_EQ(GlobalDeformation::Validate(MakeParams(mode, 30.0, Vector3d(1, 2, 3),
                 Vector3d(1e-30, 0, 0), Vector3d(0, 1e-20, 5), -1.0, 1.0)),
@@ -677,15 +684,15 @@ TEST(GlobalDeformationValidate, ValidParametersGiveEmptyMessage)
     EXPECT_EQ(GlobalDeformation::Validate(MakeParams(mode, -3.0, Vector3d(1, 2, 3),
                 Vector3d(1e300, 1e300, 0), Vector3d(0, 0, 1), 2.0, 2.0)),
       "");
-    EXPECT_EQ(GlobalDeformation::Validate(MakeParams(mode, 0.0, Vector3d::Zero(),
-                Vector3d::UnitZ(), Vector3d::UnitX(), 0.5, Inf)),
+    EXPECT_EQ(GlobalDeformation::Validate(MakeParams(
+                mode, 0.0, Vector3d::Zero(), Vector3d::UnitZ(), Vector3d::UnitX(), 0.5, Inf)),
       "");
   }
   // Twist and taper do not need a bend direction.
   for (auto mode : { GlobalDeformationMode::Twist, GlobalDeformationMode::Taper })
   {
-    EXPECT_EQ(GlobalDeformation::Validate(MakeParams(mode, 30.0, Vector3d::Zero(),
-                Vector3d(0, 0, 1), Vector3d(0, 0, -2))),
+    EXPECT_EQ(GlobalDeformation::Validate(
+                MakeParams(mode, 30.0, Vector3d::Zero(), Vector3d(0, 0, 1), Vector3d(0, 0, -2))),
       "");
     EXPECT_EQ(GlobalDeformation::Validate(
                 MakeParams(mode, 30.0, Vector3d::Zero(), Vector3d(0, 0, 1), Vector3d::Zero())),
@@ -701,8 +708,8 @@ TEST(GlobalDeformationValidate, InvalidParametersGiveMessage)
     GlobalDeformationOptions p;
   };
   std::vector<Case> cases;
-  for (auto mode : { GlobalDeformationMode::Twist, GlobalDeformationMode::Bend,
-         GlobalDeformationMode::Taper })
+  for (auto mode :
+    { GlobalDeformationMode::Twist, GlobalDeformationMode::Bend, GlobalDeformationMode::Taper })
   {
     auto base = MakeParams(mode, 10.0, Vector3d(1, 2, 3), Vector3d(0, 1, 1), Vector3d(1, 0, 0));
     auto p = base;

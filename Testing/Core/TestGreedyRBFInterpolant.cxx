@@ -198,7 +198,8 @@ TEST(GreedyRBF, ParallelErrorsEqualSerialOnes)
   GreedyRBFOptions o;
   o.Tolerance = 1e-5;
   int calls = 0;
-  o.ParallelFor = [&calls](std::size_t n, const std::function<void(std::size_t, std::size_t)>& body) {
+  o.ParallelFor = [&calls](std::size_t n, const std::function<void(std::size_t, std::size_t)>& body)
+  {
     ++calls;
     body(n / 2, n); // out of order
     body(0, n / 2);

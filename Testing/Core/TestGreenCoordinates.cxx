@@ -23,11 +23,11 @@ void Cube(Eigen::MatrixX3d& V, Eigen::MatrixX3i& F)
   }
   F.resize(12, 3);
   F << 0, 2, 1, 1, 2, 3, // z = 0
-    4, 5, 6, 5, 7, 6,     // z = 1
-    0, 1, 4, 1, 5, 4,     // y = 0
-    2, 6, 3, 3, 6, 7,     // y = 1
-    0, 4, 2, 2, 4, 6,     // x = 0
-    1, 3, 5, 3, 7, 5;     // x = 1
+    4, 5, 6, 5, 7, 6,    // z = 1
+    0, 1, 4, 1, 5, 4,    // y = 0
+    2, 6, 3, 3, 6, 7,    // y = 1
+    0, 4, 2, 2, 4, 6,    // x = 0
+    1, 3, 5, 3, 7, 5;    // x = 1
 }
 
 // A non-convex L-shaped prism: the unit cube with the quadrant x > 0.5, y > 0.5 removed,
@@ -235,8 +235,8 @@ TEST_P(GreenCages, ExteriorPointsUseTheExtensionAcrossTheirNearestFace)
 TEST_P(GreenCages, PointsOnFacesAndInFacePlanes)
 {
   // On a face (inner limit) and in the plane of a face beside it (the L's notch walls).
-  std::vector<Eigen::Vector3d> points = { { 0.3, 0.2, 0.0 }, { 0.0, 0.4, 0.6 },
-    { 0.25, 0.25, 1.0 }, { 0.3, 0.3, 0.5 }, { 0.2, 0.5, 0.5 }, { 0.4, 0.5, 0.3 } };
+  std::vector<Eigen::Vector3d> points = { { 0.3, 0.2, 0.0 }, { 0.0, 0.4, 0.6 }, { 0.25, 0.25, 1.0 },
+    { 0.3, 0.3, 0.5 }, { 0.2, 0.5, 0.5 }, { 0.4, 0.5, 0.3 } };
   // The cage's vertices, edge midpoints and points within 5e-8 of them (inside and out).
   for (Eigen::Index t = 0; t < F.rows(); ++t)
   {
@@ -338,7 +338,8 @@ TEST(CageGeometry, SelfIntersectionsAreFoundAndTouchingIsNot)
   LPrism(V, F);
   EXPECT_FALSE(deform::FirstSelfIntersection(V, F, 1e-9, a, b)); // non-convex, valid
   // Two tetrahedra in one mesh: apart, then interpenetrating.
-  auto twoTets = [](double shift, Eigen::MatrixX3d& W, Eigen::MatrixX3i& G) {
+  auto twoTets = [](double shift, Eigen::MatrixX3d& W, Eigen::MatrixX3i& G)
+  {
     W.resize(8, 3);
     W << 0, 0, 0, 1, 0, 0, 0, 1, 0, 0, 0, 1, //
       shift, 0.1, 0.1, shift + 1, 0.1, 0.1, shift, 1.1, 0.1, shift, 0.1, 1.1;

@@ -248,8 +248,8 @@ void ExpectLagrange(const HarmonicCoordinates& hc, const Cage& cage)
     (hc.Nodes().rowwise() - p.transpose()).rowwise().norm().minCoeff(&node);
     EXPECT_EQ(node, j);
     EXPECT_LE((hc.Nodes().row(node).transpose() - p).norm(), 1e-12);
-    EXPECT_LE((hc.NodeCoordinates().row(node).transpose() - VectorXd::Unit(k, j))
-                .lpNorm<Eigen::Infinity>(),
+    EXPECT_LE(
+      (hc.NodeCoordinates().row(node).transpose() - VectorXd::Unit(k, j)).lpNorm<Eigen::Infinity>(),
       Tol);
   }
 }
@@ -453,8 +453,8 @@ void ExpectDiscreteHarmonic(const HarmonicCoordinates& hc)
   std::vector<char> boundary(n, 0);
   for (std::size_t i = 0; i < faces.size(); ++i)
   {
-    const bool shared = (i > 0 && faces[i] == faces[i - 1]) ||
-      (i + 1 < faces.size() && faces[i] == faces[i + 1]);
+    const bool shared =
+      (i > 0 && faces[i] == faces[i - 1]) || (i + 1 < faces.size() && faces[i] == faces[i + 1]);
     if (!shared)
     {
       for (int c : faces[i])
@@ -592,9 +592,8 @@ TEST(Harmonic, ConvergenceL)
       errors[i] = std::max(errors[i], (w - wRef).lpNorm<Eigen::Infinity>());
     }
   }
-  const std::string trace = "errors for EdgeLength 1/6, 1/12, 1/24: " +
-    std::to_string(errors[0]) + ", " + std::to_string(errors[1]) + ", " +
-    std::to_string(errors[2]);
+  const std::string trace = "errors for EdgeLength 1/6, 1/12, 1/24: " + std::to_string(errors[0]) +
+    ", " + std::to_string(errors[1]) + ", " + std::to_string(errors[2]);
   SCOPED_TRACE(trace);
   RecordProperty("MaxErrors", trace);
   EXPECT_GT(errors[0], 0.0);
@@ -666,8 +665,8 @@ TEST(Harmonic, SelfIntersectingCages)
   // Two overlapping tetrahedra, sharing no vertices, as one "cage".
   Cage two;
   two.Vertices.resize(8, 3);
-  two.Vertices << 0, 0, 0, 1, 0, 0, 0, 1, 0, 0, 0, 1, 0.2, 0.2, 0.2, 1.2, 0.2, 0.2, 0.2, 1.2,
-    0.2, 0.2, 0.2, 1.2;
+  two.Vertices << 0, 0, 0, 1, 0, 0, 0, 1, 0, 0, 0, 1, 0.2, 0.2, 0.2, 1.2, 0.2, 0.2, 0.2, 1.2, 0.2,
+    0.2, 0.2, 1.2;
   two.Triangles.resize(8, 3);
   two.Triangles << 0, 2, 1, 0, 1, 3, 0, 3, 2, 1, 2, 3, 4, 6, 5, 4, 5, 7, 4, 7, 6, 5, 6, 7;
   msg = hc.Build(two.Vertices, two.Triangles);
@@ -735,12 +734,14 @@ TEST_F(HarmonicFixture, ConcurrentEvaluate)
   const std::size_t numThreads = 4;
   for (std::size_t t = 0; t < numThreads; ++t)
   {
-    threads.emplace_back([&, t]() {
-      for (std::size_t i = t; i < points.size(); i += numThreads)
+    threads.emplace_back(
+      [&, t]()
       {
-        LHC->Evaluate(points[i], parallel[i]);
-      }
-    });
+        for (std::size_t i = t; i < points.size(); i += numThreads)
+        {
+          LHC->Evaluate(points[i], parallel[i]);
+        }
+      });
   }
   for (std::thread& th : threads)
   {
@@ -766,7 +767,8 @@ TEST(HarmonicCoordinatesBuild, ProgressRisesAndFalseStopsTheBuildLeavingItEmpty)
   };
   HarmonicCoordinates full;
   ASSERT_EQ(full.Build(cube.Vertices, cube.Triangles, options), "");
-  ASSERT_GT(seen.size(), static_cast<std::size_t>(cube.Vertices.rows())); // one per cage vertex at least
+  ASSERT_GT(
+    seen.size(), static_cast<std::size_t>(cube.Vertices.rows())); // one per cage vertex at least
   EXPECT_TRUE(std::is_sorted(seen.begin(), seen.end()));
   EXPECT_DOUBLE_EQ(seen.back(), 1.0);
 

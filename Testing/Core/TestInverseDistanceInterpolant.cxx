@@ -48,7 +48,8 @@ MatrixX3d BodyAndFarField(int inner, int outer, unsigned seed = 5)
 // linear parts; the far field fixed (identity).
 void Pitch(const MatrixX3d& x, int inner, double degrees, MatrixX3d& d, MatrixXd& linear)
 {
-  const Matrix3d R = Eigen::AngleAxisd(degrees * M_PI / 180.0, Vector3d::UnitZ()).toRotationMatrix();
+  const Matrix3d R =
+    Eigen::AngleAxisd(degrees * M_PI / 180.0, Vector3d::UnitZ()).toRotationMatrix();
   const Vector3d pivot(0.5, 0, 0);
   d.setZero(x.rows(), 3);
   linear.setZero(x.rows(), 9);
@@ -187,7 +188,8 @@ TEST(InverseDistance, WithoutClustersItIsTheBruteForceSum)
   ASSERT_EQ(f.Solve(d), "");
   const Vector3d p = q.row(0).transpose();
   EXPECT_LT((Map(f, p) - p - BruteForce(x, d, MatrixXd(), p, L, E)).norm(), 1e-12);
-  EXPECT_GT((BruteForce(x, d, MatrixXd(), p, L, E) - BruteForce(x, d, linear, p, L, E)).norm(), 1e-3);
+  EXPECT_GT(
+    (BruteForce(x, d, MatrixXd(), p, L, E) - BruteForce(x, d, linear, p, L, E)).norm(), 1e-3);
 }
 
 TEST(InverseDistance, TheTreesSumIsCloseToTheExactSum)
@@ -246,7 +248,8 @@ TEST(InverseDistance, TheTreesSumHasNoJumps)
   double worst = 0.0;
   for (int line = 0; line < 4; ++line)
   {
-    const Vector3d start(-5.0, -2.0 + line, 0.7 - 0.4 * line), end(5.0, 1.5 - line, -0.5 + 0.3 * line);
+    const Vector3d start(-5.0, -2.0 + line, 0.7 - 0.4 * line),
+      end(5.0, 1.5 - line, -0.5 + 0.3 * line);
     const Vector3d step = (end - start).normalized() * h;
     const int n = static_cast<int>((end - start).norm() / h);
     std::vector<double> in(3 * static_cast<std::size_t>(n)), out(in.size()), J(3 * in.size());
@@ -258,7 +261,8 @@ TEST(InverseDistance, TheTreesSumHasNoJumps)
     f.MapPoints(static_cast<std::size_t>(n), in.data(), out.data(), J.data());
     for (int i = 1; i < n; ++i)
     {
-      const Vector3d change = Vector3d::Map(out.data() + 3 * i) - Vector3d::Map(out.data() + 3 * (i - 1));
+      const Vector3d change =
+        Vector3d::Map(out.data() + 3 * i) - Vector3d::Map(out.data() + 3 * (i - 1));
       const Eigen::Matrix<double, 3, 3, Eigen::RowMajor> Ji(J.data() + 9 * i);
       const Vector3d expected = Ji * step;
       // Beyond the map's own change: its curvature (h^2) and a jump, if any.
@@ -467,7 +471,8 @@ TEST(InverseDistance, OneNodeAndTinyLeavesAreSummedWithoutNaN)
     o.OpeningRatio = t;
     ASSERT_EQ(one.SetNodes(x1, o), "");
     ASSERT_EQ(one.Solve(d1), "");
-    for (const Vector3d& p : { Vector3d(0.5, -1.0, 2.0), Vector3d(3, 1, -2), Vector3d(0.5, -1.0, 2.1) })
+    for (const Vector3d& p :
+      { Vector3d(0.5, -1.0, 2.0), Vector3d(3, 1, -2), Vector3d(0.5, -1.0, 2.1) })
     {
       Matrix3d J;
       const Vector3d y = Map(one, p, &J);
@@ -511,8 +516,8 @@ TEST(InverseDistance, NoMotionIsTheIdentity)
 TEST(InverseDistance, BadInputIsRefusedWithAMessage)
 {
   InverseDistanceInterpolant f;
-  EXPECT_NE(f.SetNodes(MatrixX3d(0, 3), InverseDistanceOptions()).find("at least one"),
-    std::string::npos);
+  EXPECT_NE(
+    f.SetNodes(MatrixX3d(0, 3), InverseDistanceOptions()).find("at least one"), std::string::npos);
   MatrixX3d x = BodyAndFarField(20, 20);
   MatrixX3d nan = x;
   nan(3, 1) = std::numeric_limits<double>::quiet_NaN();

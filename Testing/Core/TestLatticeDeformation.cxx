@@ -34,8 +34,8 @@ namespace
 using deform::LatticeBasis;
 using deform::LatticeBorder;
 using deform::LatticeDeformation;
-using deform::LatticeOutside;
 using deform::LatticeOptions;
+using deform::LatticeOutside;
 using Eigen::Matrix3d;
 using Eigen::MatrixX3d;
 using Eigen::MatrixXd;
@@ -210,8 +210,8 @@ Vector3d RefDisplacement(const LatticeOptions& p, const MatrixX3d& D, const Vect
     {
       for (int i = 0; i < d[0]; ++i)
       {
-        const double w =
-          RefAxisWeight(p, 0, s[0], i) * RefAxisWeight(p, 1, s[1], j) * RefAxisWeight(p, 2, s[2], k);
+        const double w = RefAxisWeight(p, 0, s[0], i) * RefAxisWeight(p, 1, s[1], j) *
+          RefAxisWeight(p, 2, s[2], k);
         sum += w * D.row(i + d[0] * (j + d[1] * k)).transpose();
       }
     }
@@ -339,8 +339,8 @@ TEST(LatticeBasis1D, CardinalBSplineMatchesRecursiveDefinition)
       // Some trials exactly on knots and node midpoints.
       const double x = trial < 10 ? 0.5 * (trial - 3) : u(rng);
       const int first = deform::CardinalBSplineBasis(d, x, v, dv);
-      const int expectedFirst = d % 2 ? int(std::floor(x)) - (d - 1) / 2
-                                      : int(std::floor(x + 0.5)) - d / 2;
+      const int expectedFirst =
+        d % 2 ? int(std::floor(x)) - (d - 1) / 2 : int(std::floor(x + 0.5)) - d / 2;
       EXPECT_EQ(first, expectedFirst) << "d " << d << " x " << x;
       double sum = 0.0;
       double mean = 0.0;
@@ -377,9 +377,8 @@ TEST(LatticeBasis1D, CardinalBSplineMatchesRecursiveDefinition)
   {
     const double x = u(rng);
     const double f = x - std::floor(x);
-    const double vtk[4] = { (1 - f) * (1 - f) * (1 - f) / 6,
-      (3 * f * f * f - 6 * f * f + 4) / 6, (-3 * f * f * f + 3 * f * f + 3 * f + 1) / 6,
-      f * f * f / 6 };
+    const double vtk[4] = { (1 - f) * (1 - f) * (1 - f) / 6, (3 * f * f * f - 6 * f * f + 4) / 6,
+      (-3 * f * f * f + 3 * f * f + 3 * f + 1) / 6, f * f * f / 6 };
     const double dvtk[4] = { -(1 - f) * (1 - f) / 2, (9 * f * f - 12 * f) / 6,
       (-9 * f * f + 6 * f + 3) / 6, f * f / 2 };
     double v[4], dv[4];
@@ -552,7 +551,7 @@ TEST(LatticeWeights, PartitionOfUnityAndNonNegativity)
       }
     }
     const bool allInterpolating = std::all_of(c.Basis.begin(), c.Basis.end(),
-      [&](LatticeBasis b) { return b == Bern || b == Lin; }) ||
+                                    [&](LatticeBasis b) { return b == Bern || b == Lin; }) ||
       std::string(c.Name) == "BSpline1";
     if (allInterpolating)
     {
@@ -609,8 +608,7 @@ TEST(LatticeContinuity, BSplinesAreCdMinus1AcrossKnots)
     }
     for (int j = 0; j <= d; ++j)
     {
-      const double scale = std::max(
-        derivatives[0].row(j).norm(), derivatives[1].row(j).norm());
+      const double scale = std::max(derivatives[0].row(j).norm(), derivatives[1].row(j).norm());
       const double jump = (derivatives[0].row(j) - derivatives[1].row(j)).norm();
       ASSERT_GT(scale, 1e-3) << "degree " << d << " derivative " << j;
       if (j < d)
@@ -777,8 +775,8 @@ TEST(LatticeOutsidePolicy, ContinuedIsContinuousAcrossTheBoundary)
           const Vector3d yOut = continued.Map(World(p, out), D);
           EXPECT_LT((yIn - yOut).norm(), 1e-7) << c.Name;
           // Unchanged jumps there (the boundary control points moved).
-          EXPECT_GT((unchanged.Map(World(p, in), D) - unchanged.Map(World(p, out), D)).norm(),
-            1e-3);
+          EXPECT_GT(
+            (unchanged.Map(World(p, in), D) - unchanged.Map(World(p, out), D)).norm(), 1e-3);
           // Far outside: the displacement of the boundary point, != Unchanged.
           const Vector3d xFar = World(p, far);
           const Vector3d yFar = continued.Map(xFar, D);
@@ -851,12 +849,12 @@ TEST(LatticeSupport, SparseSumEqualsDenseEvaluation)
       const deform::LatticeBinding noGradients = lat.Bind(count, X.data(), false);
       EXPECT_FALSE(
         deform::ApplyLatticeBinding(noGradients, D, count, X.data(), Y2.data(), J2.data()));
-      EXPECT_TRUE(
-        deform::ApplyLatticeBinding(noGradients, D, count, X.data(), Y2.data(), nullptr));
+      EXPECT_TRUE(deform::ApplyLatticeBinding(noGradients, D, count, X.data(), Y2.data(), nullptr));
       EXPECT_EQ(Y1, Y2);
-      EXPECT_FALSE(deform::ApplyLatticeBinding(binding, D, count - 1, X.data(), Y2.data(), nullptr));
       EXPECT_FALSE(
-        deform::ApplyLatticeBinding(binding, D.topRows(N - 1), count, X.data(), Y2.data(), nullptr));
+        deform::ApplyLatticeBinding(binding, D, count - 1, X.data(), Y2.data(), nullptr));
+      EXPECT_FALSE(deform::ApplyLatticeBinding(
+        binding, D.topRows(N - 1), count, X.data(), Y2.data(), nullptr));
     }
   }
   // Support size (d+1)^3 for interior cubic points; fewer nearer the boundary.
@@ -877,8 +875,8 @@ TEST(LatticeSupport, SparseSumEqualsDenseEvaluation)
     s[trial % 3] = 0.05; // node units 0.25..0.3: the node -1 is missing
     EXPECT_EQ(lat.Support(World(p, s), idx.data(), w.data(), nullptr), 48);
   }
-  EXPECT_EQ(LatticeDeformation(Params(AllConfigs[0], { { 6, 5, 7 } })).GetMaximumSupportSize(),
-    210);
+  EXPECT_EQ(
+    LatticeDeformation(Params(AllConfigs[0], { { 6, 5, 7 } })).GetMaximumSupportSize(), 210);
 }
 
 // ---- direct manipulation ----------------------------------------------------------------
@@ -904,8 +902,8 @@ TEST(LatticeManipulation, SingleConstraintIsReachedWithMinimumNorm)
     const Eigen::RowVectorXd b = WeightRow(lat, c);
     const MatrixX3d expected = b.transpose() * (t - c).transpose() / b.squaredNorm();
     EXPECT_LT((res.Displacements - expected).cwiseAbs().maxCoeff(), 1e-12);
-    EXPECT_LT((res.ControlPoints - lat.GetRestControlPoints() - expected).cwiseAbs().maxCoeff(),
-      1e-12);
+    EXPECT_LT(
+      (res.ControlPoints - lat.GetRestControlPoints() - expected).cwiseAbs().maxCoeff(), 1e-12);
   }
 }
 
@@ -935,8 +933,8 @@ TEST(LatticeManipulation, DeterminedAndUnderdeterminedConstraintsAreReached)
     EXPECT_EQ(res.Rank, k.Q);
     for (int q = 0; q < k.Q; ++q)
     {
-      EXPECT_LT((lat.Map(C.row(q).transpose(), res.Displacements) - T.row(q).transpose()).norm(),
-        1e-10)
+      EXPECT_LT(
+        (lat.Map(C.row(q).transpose(), res.Displacements) - T.row(q).transpose()).norm(), 1e-10)
         << k.Config.Name;
     }
     EXPECT_LT(res.MaxResidual, 1e-10);
@@ -945,8 +943,8 @@ TEST(LatticeManipulation, DeterminedAndUnderdeterminedConstraintsAreReached)
     const MatrixXd B = DenseWeights(lat, C);
     const MatrixXd R = T - C;
     const MatrixXd expected = B.transpose() * (B * B.transpose()).ldlt().solve(R);
-    EXPECT_LT((res.Displacements - expected).cwiseAbs().maxCoeff(),
-      1e-9 * expected.cwiseAbs().maxCoeff())
+    EXPECT_LT(
+      (res.Displacements - expected).cwiseAbs().maxCoeff(), 1e-9 * expected.cwiseAbs().maxCoeff())
       << k.Config.Name;
   }
 }
@@ -1009,9 +1007,9 @@ TEST(LatticeManipulation, DuplicateConstraintsAreHandled)
   const double half = 0.5 * (other - T.row(1).transpose()).norm();
   EXPECT_NEAR(split.MaxResidual, half, 1e-10);
   EXPECT_NEAR(split.RMSResidual, std::sqrt(2 * half * half / 5), 1e-10);
-  EXPECT_LT((lat.Map(C.row(1).transpose(), split.Displacements) -
-              0.5 * (other + T.row(1).transpose()))
-              .norm(),
+  EXPECT_LT(
+    (lat.Map(C.row(1).transpose(), split.Displacements) - 0.5 * (other + T.row(1).transpose()))
+      .norm(),
     1e-10);
 }
 
@@ -1076,9 +1074,8 @@ TEST(LatticeValidation, RestFrameChecks)
   const Matrix3d A = ObliqueAxes();
   const MatrixX3d P = RegularGrid(ObliqueOrigin, A, dims);
   // GetRestControlPoints gives the same grid.
-  EXPECT_LT((LatticeDeformation(Params(AllConfigs[3])).GetRestControlPoints() - P)
-              .cwiseAbs()
-              .maxCoeff(),
+  EXPECT_LT(
+    (LatticeDeformation(Params(AllConfigs[3])).GetRestControlPoints() - P).cwiseAbs().maxCoeff(),
     1e-14);
   Vector3d o;
   Matrix3d axes;
@@ -1220,8 +1217,8 @@ TEST(LatticeBorder, ExtrapolatedCornersFollowTheirControlPointsAndJacobiansMatch
     // Interpolation at the corners needs kernels that vanish beyond the neighbouring
     // nodes (B-splines up to cubic): N_d(+-2) != 0 from quartics on.
     const int maxDegree = *std::max_element(c.Degree.begin(), c.Degree.end());
-    const bool anySpline = std::any_of(c.Basis.begin(), c.Basis.end(),
-      [](LatticeBasis b) { return b == LatticeBasis::BSpline; });
+    const bool anySpline = std::any_of(
+      c.Basis.begin(), c.Basis.end(), [](LatticeBasis b) { return b == LatticeBasis::BSpline; });
     for (int corner = 0; corner < 8 && !(anySpline && maxDegree > 3); ++corner)
     {
       const int i = corner & 1 ? li : 0, j = corner & 2 ? lj : 0, k = corner & 4 ? lk : 0;

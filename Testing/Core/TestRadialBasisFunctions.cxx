@@ -40,8 +40,7 @@ constexpr double NaN = std::numeric_limits<double>::quiet_NaN();
 constexpr double Inf = std::numeric_limits<double>::infinity();
 
 const RBFKernel AllKernels[] = { RBFKernel::Triharmonic, RBFKernel::Biharmonic,
-  RBFKernel::ThinPlate, RBFKernel::Gaussian, RBFKernel::InverseMultiquadric,
-  RBFKernel::Wendland };
+  RBFKernel::ThinPlate, RBFKernel::Gaussian, RBFKernel::InverseMultiquadric, RBFKernel::Wendland };
 
 std::string KernelName(RBFKernel k)
 {
@@ -136,7 +135,7 @@ struct Reference
 {
   RBFOptions P;
   MatrixX3d C;
-  MatrixX3d W;                    // k x 3
+  MatrixX3d W;                      // k x 3
   Eigen::Matrix<double, 4, 3> Poly; // rows c0, then C^T (same layout as GetPolynomial)
 
   Reference(const MatrixX3d& centres, const RBFOptions& p, const MatrixX3d& d)
@@ -285,8 +284,8 @@ Points Map(const RBFInterpolant& rbf, const MatrixX3d& x, MatrixXd* jacobians = 
   const Points in = x;
   Points out(x.rows(), 3);
   Eigen::Matrix<double, Eigen::Dynamic, 9, Eigen::RowMajor> J(x.rows(), 9);
-  rbf.MapPoints(static_cast<std::size_t>(x.rows()), in.data(), out.data(),
-    jacobians ? J.data() : nullptr);
+  rbf.MapPoints(
+    static_cast<std::size_t>(x.rows()), in.data(), out.data(), jacobians ? J.data() : nullptr);
   if (jacobians)
   {
     *jacobians = J;
@@ -385,9 +384,8 @@ TEST_P(RBFPerKernel, InterpolatesAtCentres)
     // Displacement() is the same evaluation, one point at a time.
     for (int j = 0; j < k; ++j)
     {
-      EXPECT_LE((rbf.Displacement(c.row(j).transpose()) - d.row(j).transpose())
-                  .cwiseAbs()
-                  .maxCoeff(),
+      EXPECT_LE(
+        (rbf.Displacement(c.row(j).transpose()) - d.row(j).transpose()).cwiseAbs().maxCoeff(),
         1e-9 * scale)
         << "centre " << j;
     }
@@ -475,8 +473,8 @@ TEST_P(RBFPerKernel, MatchesDenseSaddlePointSolve)
         // Gradient against the reference's own closed-form derivative.
         const Matrix3d G = ref.Gradient(x.row(i).transpose());
         const double gscale = std::max(1.0, G.cwiseAbs().maxCoeff());
-        EXPECT_LE((JacobianRow(J, i) - Matrix3d::Identity() - G).cwiseAbs().maxCoeff(),
-          1e-8 * gscale)
+        EXPECT_LE(
+          (JacobianRow(J, i) - Matrix3d::Identity() - G).cwiseAbs().maxCoeff(), 1e-8 * gscale)
           << "point " << i;
       }
     }
@@ -708,8 +706,7 @@ TEST(RBFKernelFunctions, DerivativeOverRMatchesClosedFormsAndFiniteDifferences)
       const double closed = RefDPhi(p, r) / r;
       EXPECT_NEAR(got, closed, 1e-13 * std::max(1.0, std::abs(closed)));
       const double h = 1e-6 * r;
-      const double fd =
-        (deform::RBFValue(p, r + h) - deform::RBFValue(p, r - h)) / (2 * h) / r;
+      const double fd = (deform::RBFValue(p, r + h) - deform::RBFValue(p, r - h)) / (2 * h) / r;
       EXPECT_NEAR(got, fd, 1e-6 * std::max(1.0, std::abs(fd)));
     }
   }

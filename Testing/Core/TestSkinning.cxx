@@ -109,7 +109,8 @@ TEST(Skinning, RestPoseIsIdentity)
   const auto W = RandomWeights(rng, n, m, 4);
   const auto x = RandomPoints(rng, n);
   const std::vector<AffineMap> maps(m); // identities
-  for (SkinningMethod method : { SkinningMethod::Linear, SkinningMethod::DualQuaternion, SkinningMethod::Blended })
+  for (SkinningMethod method :
+    { SkinningMethod::Linear, SkinningMethod::DualQuaternion, SkinningMethod::Blended })
   {
     const Skinned s = Skin(maps, W, method, x);
     for (int i = 0; i < n; ++i)
@@ -222,12 +223,14 @@ TEST(Skinning, AntipodalityFix)
   {
     ta.Dual[8 + c] *= -1;
   }
-  const double dot = ta.Dual[8] * tb.Dual[8] + ta.Dual[9] * tb.Dual[9] +
-    ta.Dual[10] * tb.Dual[10] + ta.Dual[11] * tb.Dual[11];
+  const double dot = ta.Dual[8] * tb.Dual[8] + ta.Dual[9] * tb.Dual[9] + ta.Dual[10] * tb.Dual[10] +
+    ta.Dual[11] * tb.Dual[11];
   ASSERT_LT(dot, 0);
   std::vector<double> outA(3 * n), outB(3 * n);
-  deform::SkinPoints(ta, W, SkinningMethod::DualQuaternion, nullptr, 0, 0, n, x.data(), outA.data(), nullptr);
-  deform::SkinPoints(tb, W, SkinningMethod::DualQuaternion, nullptr, 0, 0, n, x.data(), outB.data(), nullptr);
+  deform::SkinPoints(
+    ta, W, SkinningMethod::DualQuaternion, nullptr, 0, 0, n, x.data(), outA.data(), nullptr);
+  deform::SkinPoints(
+    tb, W, SkinningMethod::DualQuaternion, nullptr, 0, 0, n, x.data(), outB.data(), nullptr);
   for (int i = 0; i < 3 * n; ++i)
   {
     EXPECT_NEAR(outA[i], outB[i], 1e-12);
@@ -241,7 +244,8 @@ TEST(Skinning, AntipodalityFix)
   r[1].A = deform::AxisAngleRotation(axis, 350.0 * M_PI / 180);
   const std::vector<double> p = { 0.3, -0.7, 0.2 };
   const Skinned s = Skin(r, half, SkinningMethod::DualQuaternion, p);
-  EXPECT_LT((At(s.X, 0) - deform::AxisAngleRotation(axis, -5.0 * M_PI / 180) * At(p, 0)).norm(), 1e-12);
+  EXPECT_LT(
+    (At(s.X, 0) - deform::AxisAngleRotation(axis, -5.0 * M_PI / 180) * At(p, 0)).norm(), 1e-12);
 }
 
 TEST(Skinning, BlendedAtZeroAndOneIsLinearAndDualQuaternion)
@@ -298,7 +302,8 @@ TEST(Skinning, JacobianMatchesFiniteDifferencesWithWeightsFixed)
   T.Set(maps);
   ASSERT_FALSE(T.Rigid());
   const double h = 1e-6;
-  for (SkinningMethod method : { SkinningMethod::Linear, SkinningMethod::DualQuaternion, SkinningMethod::Blended })
+  for (SkinningMethod method :
+    { SkinningMethod::Linear, SkinningMethod::DualQuaternion, SkinningMethod::Blended })
   {
     for (int i = 0; i < n; ++i)
     {
@@ -377,7 +382,8 @@ TEST(Skinning, BoneMotion)
   EXPECT_LT((r(a) - pa).norm(), 1e-12);
   EXPECT_LT((r(b) - pb).norm(), 1e-12);
   const Vector3d off = a + Vector3d(0, 1, 1); // off the axis, at mid-bone height
-  EXPECT_LT((r(off) - (pa + deform::AxisAngleRotation(dir, M_PI / 2) * (m(off) - pa))).norm(), 1e-12);
+  EXPECT_LT(
+    (r(off) - (pa + deform::AxisAngleRotation(dir, M_PI / 2) * (m(off) - pa))).norm(), 1e-12);
   // Opposite axes: half a turn.
   const AffineMap flip = deform::BoneMotion(a, b, a, a - (b - a));
   EXPECT_LT((flip(b) - (a - (b - a))).norm(), 1e-12);
@@ -461,7 +467,8 @@ TEST(Skinning, APointWithoutInfluenceStaysWhereItIs)
   W.AppendDenseRow(some);
   W.AppendDenseRow(none);
   const std::vector<double> x = { 0.1, 0.2, 0.3, -0.4, 0.5, 0.6 };
-  for (SkinningMethod method : { SkinningMethod::Linear, SkinningMethod::DualQuaternion, SkinningMethod::Blended })
+  for (SkinningMethod method :
+    { SkinningMethod::Linear, SkinningMethod::DualQuaternion, SkinningMethod::Blended })
   {
     const Skinned s = Skin(maps, W, method, x);
     for (int c = 0; c < 3; ++c)

@@ -103,12 +103,13 @@ TEST(TetrahedralFEM, RegularTetrahedronHasTheAnalyticStiffness)
   const double scale = a / (2.0 * std::sqrt(2.0)); // those points have edge 2 sqrt 2
   Eigen::Matrix4d local;
   Eigen::Matrix3d inverse;
-  const double volume =
-    deform::TetrahedronStiffness(scale * p[0], scale * p[1], scale * p[2], scale * p[3], local, &inverse);
+  const double volume = deform::TetrahedronStiffness(
+    scale * p[0], scale * p[1], scale * p[2], scale * p[3], local, &inverse);
   EXPECT_NEAR(std::abs(volume), a * a * a / (6.0 * std::sqrt(2.0)), 1e-14);
   for (int i = 0; i < 4; ++i)
     for (int j = 0; j < 4; ++j)
-      EXPECT_NEAR(local(i, j), i == j ? a / (4 * std::sqrt(2.0)) : -a / (12 * std::sqrt(2.0)), 1e-14);
+      EXPECT_NEAR(
+        local(i, j), i == j ? a / (4 * std::sqrt(2.0)) : -a / (12 * std::sqrt(2.0)), 1e-14);
   // The inverse Jacobian gives barycentric coordinates: corner 2 maps to (0, 1, 0).
   const Eigen::Vector3d l = inverse * (scale * p[2] - scale * p[0]);
   EXPECT_NEAR((l - Eigen::Vector3d(0, 1, 0)).norm(), 0.0, 1e-14);
@@ -198,10 +199,12 @@ TEST(SkinningWeights, HarmonicWeightsReproduceAffineBoundaryData)
   options.Method = SkinningWeightMethod::Harmonic;
   Eigen::MatrixXd w;
   deform::SkinningWeightReport report;
-  ASSERT_EQ(deform::SolveSkinningWeights(g.Nodes, g.Tets, constrained, values, options, w, report), "");
+  ASSERT_EQ(
+    deform::SolveSkinningWeights(g.Nodes, g.Tets, constrained, values, options, w, report), "");
   double worst = 0.0;
   for (Eigen::Index n = 0; n < g.Nodes.rows(); ++n)
-    worst = std::max(worst, (w.row(n).transpose() - bary(g.Nodes.row(n).transpose())).cwiseAbs().maxCoeff());
+    worst = std::max(
+      worst, (w.row(n).transpose() - bary(g.Nodes.row(n).transpose())).cwiseAbs().maxCoeff());
   EXPECT_LT(worst, 1e-12);
   EXPECT_LT(report.PartitionError, 1e-12);
   EXPECT_EQ(report.Factorizations, 1);
@@ -227,7 +230,8 @@ TEST(SkinningWeights, BiharmonicMatchesADenseSolveOfTheLaplacianEnergy)
   options.Method = SkinningWeightMethod::Biharmonic;
   Eigen::MatrixXd w;
   deform::SkinningWeightReport report;
-  ASSERT_EQ(deform::SolveSkinningWeights(g.Nodes, g.Tets, h.Nodes, h.Values, options, w, report), "");
+  ASSERT_EQ(
+    deform::SolveSkinningWeights(g.Nodes, g.Tets, h.Nodes, h.Values, options, w, report), "");
   // Dense: Q = K M^-1 K from the cotangent assembly; minimise w^T Q w with w fixed on h.
   const Eigen::MatrixXd k = CotangentStiffness(g.Nodes, g.Tets);
   const Eigen::VectorXd m = deform::LumpedMass(g.Nodes, g.Tets);
@@ -266,7 +270,8 @@ TEST(SkinningWeights, BoundedBiharmonicIsBoundedInterpolatingAndSymmetric)
   options.Threads = 2;
   Eigen::MatrixXd w;
   deform::SkinningWeightReport report;
-  ASSERT_EQ(deform::SolveSkinningWeights(g.Nodes, g.Tets, h.Nodes, h.Values, options, w, report), "");
+  ASSERT_EQ(
+    deform::SolveSkinningWeights(g.Nodes, g.Tets, h.Nodes, h.Values, options, w, report), "");
   EXPECT_TRUE(report.AllConverged());
   for (int j = 0; j < 3; ++j)
   {
@@ -285,14 +290,16 @@ TEST(SkinningWeights, BoundedBiharmonicIsBoundedInterpolatingAndSymmetric)
       for (int i = 0; i <= 4; ++i)
       {
         const int a = g.Id(i, j, k), b = g.Id(j, i, k);
-        asymmetry = std::max({ asymmetry, std::abs(w(a, 0) - w(b, 1)), std::abs(w(a, 2) - w(b, 2)) });
+        asymmetry =
+          std::max({ asymmetry, std::abs(w(a, 0) - w(b, 1)), std::abs(w(a, 2) - w(b, 2)) });
       }
   EXPECT_LT(asymmetry, 1e-6);
   // The unconstrained biharmonic weights of the same handles do leave [0, 1] (otherwise
   // this test would not exercise the bounds).
   options.Method = SkinningWeightMethod::Biharmonic;
   Eigen::MatrixXd u;
-  ASSERT_EQ(deform::SolveSkinningWeights(g.Nodes, g.Tets, h.Nodes, h.Values, options, u, report), "");
+  ASSERT_EQ(
+    deform::SolveSkinningWeights(g.Nodes, g.Tets, h.Nodes, h.Values, options, u, report), "");
   EXPECT_LT(u.minCoeff(), -1e-4);
 }
 
@@ -308,7 +315,8 @@ TEST(SkinningWeights, OneThreadStillReportsProgressDuringTheQPAndStops)
   bool inQP = false;
   int polls = 0;
   bool stopAtFirstPoll = false;
-  options.Progress = [&](double f) {
+  options.Progress = [&](double f)
+  {
     if (f >= 1.0)
     {
       return true;
@@ -323,7 +331,8 @@ TEST(SkinningWeights, OneThreadStillReportsProgressDuringTheQPAndStops)
   };
   Eigen::MatrixXd w;
   deform::SkinningWeightReport report;
-  ASSERT_EQ(deform::SolveSkinningWeights(g.Nodes, g.Tets, h.Nodes, h.Values, options, w, report), "");
+  ASSERT_EQ(
+    deform::SolveSkinningWeights(g.Nodes, g.Tets, h.Nodes, h.Values, options, w, report), "");
   EXPECT_GT(polls, 0) << "no progress while the one worker solved";
   EXPECT_TRUE(report.AllConverged());
   inQP = false;
@@ -343,7 +352,8 @@ TEST(SkinningWeights, AFarHandleHasLittleInfluence)
   deform::SkinningWeightOptions options;
   Eigen::MatrixXd w;
   deform::SkinningWeightReport report;
-  ASSERT_EQ(deform::SolveSkinningWeights(g.Nodes, g.Tets, h.Nodes, h.Values, options, w, report), "");
+  ASSERT_EQ(
+    deform::SolveSkinningWeights(g.Nodes, g.Tets, h.Nodes, h.Values, options, w, report), "");
   double nearMax = 0.0, farMax = 0.0;
   for (Eigen::Index n = 0; n < g.Nodes.rows(); ++n)
   {
@@ -394,7 +404,9 @@ TEST(SkinningWeights, ActiveSetSatisfiesTheKKTConditions)
   int iterations = 0, violated = 0;
   double residual = 0.0;
   bool converged = false;
-  ASSERT_EQ(deform::SolveBoundedQuadratic(sparse, q, options, x, iterations, violated, residual, converged), "");
+  ASSERT_EQ(
+    deform::SolveBoundedQuadratic(sparse, q, options, x, iterations, violated, residual, converged),
+    "");
   EXPECT_TRUE(converged);
   EXPECT_GT(iterations, 0);
   EXPECT_EQ(violated, 0);
@@ -460,7 +472,8 @@ TEST(SkinningWeights, ReportsUndeterminedPartsAndBadConstraints)
   Eigen::MatrixXd w;
   deform::SkinningWeightReport report;
   Eigen::MatrixXd values = Eigen::MatrixXd::Identity(2, 2);
-  std::string error = deform::SolveSkinningWeights(nodes, tets, { 0, 1 }, values, options, w, report);
+  std::string error =
+    deform::SolveSkinningWeights(nodes, tets, { 0, 1 }, values, options, w, report);
   EXPECT_NE(error.find("holds no handle"), std::string::npos) << error;
   error = deform::SolveSkinningWeights(nodes, tets, { 0, 0 }, values, options, w, report);
   EXPECT_NE(error.find("constrained twice"), std::string::npos) << error;

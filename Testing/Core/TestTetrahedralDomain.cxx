@@ -24,7 +24,8 @@ void UVSphere(int around, int rings, Eigen::MatrixX3d& v, Eigen::MatrixX3i& f)
     for (int i = 0; i < around; ++i)
     {
       const double phi = M_PI * j / rings, theta = 2 * M_PI * i / around;
-      p.emplace_back(std::cos(theta) * std::sin(phi), std::sin(theta) * std::sin(phi), std::cos(phi));
+      p.emplace_back(
+        std::cos(theta) * std::sin(phi), std::sin(theta) * std::sin(phi), std::cos(phi));
     }
   p.emplace_back(0, 0, -1);
   const int south = static_cast<int>(p.size()) - 1;
@@ -89,7 +90,8 @@ TEST(TetrahedralDomain, ClosedSurfaceKeepsItsPointsAndFindsHandlesOutside)
   EXPECT_LE(d.OutsideDistance[v.rows() + 1], 2.5 - std::cos(M_PI / 16) + 1e-12);
   // Just below the north pole: too close to the surface to insert, mapped to a node nearby.
   ASSERT_GE(d.PointNodes[v.rows() + 2], 0);
-  EXPECT_LT((d.Nodes.row(d.PointNodes[v.rows() + 2]) - extra.row(2)).norm(), 0.1 * 2 * std::sqrt(3.0));
+  EXPECT_LT(
+    (d.Nodes.row(d.PointNodes[v.rows() + 2]) - extra.row(2)).norm(), 0.1 * 2 * std::sqrt(3.0));
   // The mesh fills the polyhedron exactly (divergence theorem).
   double enclosed = 0.0;
   for (Eigen::Index t = 0; t < f.rows(); ++t)
@@ -223,7 +225,7 @@ TEST(TetrahedralDomain, TheCallerCanStopTetGensRefinementAndOtherwiseGetsTheSame
   };
   deform::TetrahedralDomain checked;
   ASSERT_EQ(deform::TetrahedralizeClosedSurface(v, f, none, options, checked), "");
-  EXPECT_GT(asked, 1); // during the refinement, not only once at the end
+  EXPECT_GT(asked, 1);                 // during the refinement, not only once at the end
   EXPECT_EQ(checked.Tets, plain.Tets); // the check answers "suitable": the same mesh
   EXPECT_EQ(checked.Nodes, plain.Nodes);
 

@@ -47,7 +47,8 @@ std::vector<Eigen::Index> Range(Eigen::Index first, Eigen::Index count)
 }
 
 // Deform one point with one or more wires through the public API, as the filter does.
-Vector3d DeformPoint(const WireReference& ref, const WireShape& shape, const Vector3d& p, double m = 1.0)
+Vector3d DeformPoint(
+  const WireReference& ref, const WireShape& shape, const Vector3d& p, double m = 1.0)
 {
   std::vector<WireInfluence> inf;
   ref.Query(p.data(), inf);
@@ -76,7 +77,8 @@ TEST(WireDeformation, FalloffsAreOneAtTheWireZeroBeyondAndFlatAtTheRadius)
     }
     // C^1 at the radius: the one-sided slope vanishes.
     const double h = 1e-4;
-    EXPECT_NEAR((deform::WireFalloffValue(f, 1.0) - deform::WireFalloffValue(f, 1.0 - h)) / h, 0.0, 1e-3);
+    EXPECT_NEAR(
+      (deform::WireFalloffValue(f, 1.0) - deform::WireFalloffValue(f, 1.0 - h)) / h, 0.0, 1e-3);
   }
   EXPECT_DOUBLE_EQ(deform::WireFalloffValue(WireFalloff::Quartic, 0.5), 0.5625);
 }
@@ -207,7 +209,8 @@ TEST(WireDeformation, RotationTurnsAboutTheClosestPointByTheFalloffTimesTheAngle
 TEST(WireDeformation, FrameRotationFollowsARigidMotionOfACurvedWire)
 {
   // A helix-like wire moved rigidly: its rotation-minimising frames move with it, so each
-  // point near it turns by the fraction f of the same rotation Q about R(u), then moves by f(W(u) - R(u)).
+  // point near it turns by the fraction f of the same rotation Q about R(u), then moves by f(W(u) -
+  // R(u)).
   const int n = 40;
   MatrixX3d r(n + 1, 3);
   for (int i = 0; i <= n; ++i)
@@ -246,7 +249,8 @@ TEST(WireDeformation, FrameRotationFollowsARigidMotionOfACurvedWire)
     const Vector3d wu = q * ru + shift;
     const double f = c.Falloff;
     const Eigen::AngleAxisd full(q);
-    const Vector3d expected = ru + Eigen::AngleAxisd(f * full.angle(), full.axis()) * (p - ru) + f * (wu - ru);
+    const Vector3d expected =
+      ru + Eigen::AngleAxisd(f * full.angle(), full.axis()) * (p - ru) + f * (wu - ru);
     // The frames are propagated along a polyline: exact for a rigid motion up to round-off.
     EXPECT_LT((shape.Deform(ref, inf.data(), 1, 1.0, p) - expected).norm(), 1e-9);
     ++tested;
@@ -283,7 +287,8 @@ TEST(WireDeformation, DisjointWiresDoNotInterfere)
   w.row(1) << 1, 0.5, 0.2;
   w.row(4) << 1.5, 4.0, 1.0;
   WireShape shapeBoth, shapeFirst;
-  ASSERT_EQ(shapeBoth.Prepare(both, w, { { 1.5, 1.0 }, { 0.5, 1.0 } }, {}, WireRotation::Tangent), "");
+  ASSERT_EQ(
+    shapeBoth.Prepare(both, w, { { 1.5, 1.0 }, { 0.5, 1.0 } }, {}, WireRotation::Tangent), "");
   ASSERT_EQ(shapeFirst.Prepare(first, w, { { 1.5, 1.0 } }, {}, WireRotation::Tangent), "");
   WireReference second;
   ASSERT_EQ(second.Build(pts, { { 3, 4, 5 } }, { 1.0 }, WireFalloff::Quartic), "");
@@ -296,8 +301,8 @@ TEST(WireDeformation, DisjointWiresDoNotInterfere)
   {
     for (int i = 0; i < 300; ++i)
     {
-      const Vector3d p(1.0 + u(rng), u(rng), u(rng));          // near the first wire only
-      const Vector3d q(1.0 + u(rng), 5.2 + u(rng), u(rng));    // near the second only
+      const Vector3d p(1.0 + u(rng), u(rng), u(rng));       // near the first wire only
+      const Vector3d q(1.0 + u(rng), 5.2 + u(rng), u(rng)); // near the second only
       EXPECT_EQ(DeformPoint(both, shapeBoth, p, m), DeformPoint(first, shapeFirst, p, m));
       EXPECT_EQ(DeformPoint(both, shapeBoth, q, m), DeformPoint(second, shapeSecond, q, m));
       movedNear += (DeformPoint(both, shapeBoth, q, m) - q).norm() > 1e-3 ? 1 : 0;
@@ -314,7 +319,8 @@ TEST(WireDeformation, MultiWireBlendMatchesThePaperOnAHandComputedCase)
   //   dp1 = (0, 0, 225/256), dp2 = (0, 0, -98/256).
   //   m = 1: dp = (dp1 |dp1| + dp2 |dp2|) / (|dp1| + |dp2|) = (225^2 - 98^2) / (256 (225 + 98))
   //   m = 2: (225^3 - 98^3) / (256 (225^2 + 98^2));
-  //   m = 1/2: (225^1.5 - 98^1.5) / (256 (225^0.5 + 98^0.5)) = (3375 - 98^1.5) / (256 (15 + 98^0.5)).
+  //   m = 1/2: (225^1.5 - 98^1.5) / (256 (225^0.5 + 98^0.5)) = (3375 - 98^1.5) / (256 (15 +
+  //   98^0.5)).
   MatrixX3d pts(4, 3);
   pts << -3, 0, 0, 3, 0, 0, -3, 1, 0, 3, 1, 0;
   WireReference ref;
@@ -327,8 +333,10 @@ TEST(WireDeformation, MultiWireBlendMatchesThePaperOnAHandComputedCase)
   const Vector3d p(0, 0.25, 0);
   const double a = 225.0, b = 98.0;
   EXPECT_NEAR(DeformPoint(ref, shape, p, 1.0)[2], (a * a - b * b) / (256.0 * (a + b)), 1e-14);
-  EXPECT_NEAR(DeformPoint(ref, shape, p, 2.0)[2], (a * a * a - b * b * b) / (256.0 * (a * a + b * b)), 1e-14);
-  EXPECT_NEAR(DeformPoint(ref, shape, p, 0.5)[2], (3375.0 - std::pow(b, 1.5)) / (256.0 * (15.0 + std::sqrt(b))), 1e-14);
+  EXPECT_NEAR(
+    DeformPoint(ref, shape, p, 2.0)[2], (a * a * a - b * b * b) / (256.0 * (a * a + b * b)), 1e-14);
+  EXPECT_NEAR(DeformPoint(ref, shape, p, 0.5)[2],
+    (3375.0 - std::pow(b, 1.5)) / (256.0 * (15.0 + std::sqrt(b))), 1e-14);
   EXPECT_NEAR(DeformPoint(ref, shape, p, 1.0)[1], 0.25, 1e-15);
   // Large m: the larger displacement wins.
   EXPECT_NEAR(DeformPoint(ref, shape, p, 60.0)[2], a / 256.0, 1e-6);
@@ -371,7 +379,8 @@ TEST(WireDeformation, GridLocatorFindsWhatABruteForceScanFinds)
       double best = HUGE_VAL;
       for (int k = 0; k < segs; ++k)
       {
-        const Vector3d a = pts.row(lines[w][k]).transpose(), b = pts.row(lines[w][k + 1]).transpose();
+        const Vector3d a = pts.row(lines[w][k]).transpose(),
+                       b = pts.row(lines[w][k + 1]).transpose();
         const double t = std::clamp((p - a).dot(b - a) / (b - a).squaredNorm(), 0.0, 1.0);
         best = std::min(best, (p - a - t * (b - a)).norm());
       }
@@ -425,7 +434,8 @@ TEST(WireDeformation, DeformationIsContinuousAcrossPolylineVertices)
       ASSERT_EQ(i0.size(), 1u);
       ASSERT_EQ(i1.size(), 1u);
       EXPECT_NE(i0[0].Segment, i1[0].Segment); // the test does cross segments
-      EXPECT_LT((DeformPoint(ref, shape, p0) - p0 - (DeformPoint(ref, shape, p1) - p1)).norm(), 50 * e);
+      EXPECT_LT(
+        (DeformPoint(ref, shape, p0) - p0 - (DeformPoint(ref, shape, p1) - p1)).norm(), 50 * e);
     }
   }
 }
@@ -444,7 +454,9 @@ TEST(WireDeformation, TwistBeyondHalfATurnIsKept)
     const double d = std::sqrt(1.0 - std::sqrt(0.5));
     const Vector3d p(d, 0.0, 2.0);
     const double angle = 0.75 * M_PI; // half of 270 degrees, not -45
-    EXPECT_LT((DeformPoint(ref, shape, p) - Vector3d(d * std::cos(angle), d * std::sin(angle), 2.0)).norm(), 1e-12);
+    EXPECT_LT(
+      (DeformPoint(ref, shape, p) - Vector3d(d * std::cos(angle), d * std::sin(angle), 2.0)).norm(),
+      1e-12);
   }
 }
 
@@ -484,7 +496,10 @@ TEST(WireDeformation, ClosedWiresAreSmoothAcrossTheSeam)
       ASSERT_EQ(i0.size(), 1u);
       ASSERT_EQ(i1.size(), 1u);
       EXPECT_NE(i0[0].Segment, i1[0].Segment); // the test does cross the seam
-      EXPECT_LT((DeformPoint(ref, shape, before) - before - (DeformPoint(ref, shape, after) - after)).norm(), 100 * e)
+      EXPECT_LT(
+        (DeformPoint(ref, shape, before) - before - (DeformPoint(ref, shape, after) - after))
+          .norm(),
+        100 * e)
         << static_cast<int>(mode);
     }
   }
@@ -494,10 +509,12 @@ TEST(WireDeformation, GridLocatorHandlesFarApartWiresOfMixedRadii)
 {
   // Tiny and huge radii, wires far apart (the grid coarsens), points everywhere.
   MatrixX3d pts(8, 3);
-  pts << 0, 0, 0, 0.01, 0, 0, 100, 100, 100, 101, 100, 100, -50, 20, 0, -50, 21, 0, 0, 0, 50, 0, 0, 51;
+  pts << 0, 0, 0, 0.01, 0, 0, 100, 100, 100, 101, 100, 100, -50, 20, 0, -50, 21, 0, 0, 0, 50, 0, 0,
+    51;
   const std::vector<double> radii = { 0.002, 30.0, 0.5, 80.0 };
   WireReference ref;
-  ASSERT_EQ(ref.Build(pts, { { 0, 1 }, { 2, 3 }, { 4, 5 }, { 6, 7 } }, radii, WireFalloff::Smooth), "");
+  ASSERT_EQ(
+    ref.Build(pts, { { 0, 1 }, { 2, 3 }, { 4, 5 }, { 6, 7 } }, radii, WireFalloff::Smooth), "");
   std::mt19937 rng(9);
   std::uniform_real_distribution<double> u(-120.0, 140.0), near(-0.6, 0.6);
   int found = 0;
@@ -540,19 +557,24 @@ TEST(WireDeformation, BadInputIsReported)
   pts << 0, 0, 0, 0, 0, 0, 1, 0, 0, 1, 0, 0;
   WireReference ref;
   EXPECT_NE(ref.Build(pts, {}, {}, WireFalloff::Quartic).find("no wires"), std::string::npos);
-  EXPECT_NE(ref.Build(pts, { { 0, 2 } }, { 0.0 }, WireFalloff::Quartic).find("radius"), std::string::npos);
-  EXPECT_NE(ref.Build(pts, { { 0, 2 } }, { -1.0 }, WireFalloff::Quartic).find("wire 0"), std::string::npos);
-  EXPECT_NE(ref.Build(pts, { { 0, 1 } }, { 1.0 }, WireFalloff::Quartic).find("no segment"), std::string::npos);
+  EXPECT_NE(
+    ref.Build(pts, { { 0, 2 } }, { 0.0 }, WireFalloff::Quartic).find("radius"), std::string::npos);
+  EXPECT_NE(
+    ref.Build(pts, { { 0, 2 } }, { -1.0 }, WireFalloff::Quartic).find("wire 0"), std::string::npos);
+  EXPECT_NE(ref.Build(pts, { { 0, 1 } }, { 1.0 }, WireFalloff::Quartic).find("no segment"),
+    std::string::npos);
   // Zero-length segments are dropped and counted.
   ASSERT_EQ(ref.Build(pts, { { 0, 1, 2, 3 } }, { 1.0 }, WireFalloff::Quartic), "");
   EXPECT_EQ(ref.DroppedSegments(), 2);
   EXPECT_EQ(ref.NumberOfSegments(), 1);
   WireShape shape;
-  EXPECT_NE(shape.Prepare(ref, pts.topRows(3), { {} }, {}, WireRotation::Tangent).find("number of points"),
+  EXPECT_NE(
+    shape.Prepare(ref, pts.topRows(3), { {} }, {}, WireRotation::Tangent).find("number of points"),
     std::string::npos);
   MatrixX3d bad = pts;
   bad(2, 1) = NAN;
-  EXPECT_NE(shape.Prepare(ref, bad, { {} }, {}, WireRotation::Tangent).find("not finite"), std::string::npos);
+  EXPECT_NE(shape.Prepare(ref, bad, { {} }, {}, WireRotation::Tangent).find("not finite"),
+    std::string::npos);
   // A wire collapsed to a point in W keeps a defined rotation (R's tangent).
   MatrixX3d collapsed = pts;
   collapsed.row(2) = collapsed.row(0);

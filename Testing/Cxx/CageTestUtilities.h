@@ -7,8 +7,8 @@
 #include "vtkCellArray.h"
 #include "vtkIdList.h"
 #include "vtkNew.h"
-#include "vtkPoints.h"
 #include "vtkPointSet.h"
+#include "vtkPoints.h"
 #include "vtkPolyData.h"
 #include "vtkSmartPointer.h"
 
@@ -106,8 +106,8 @@ inline double Diagonal(vtkPolyData* cage)
 {
   double b[6];
   cage->GetBounds(b);
-  return std::sqrt((b[1] - b[0]) * (b[1] - b[0]) + (b[3] - b[2]) * (b[3] - b[2]) +
-    (b[5] - b[4]) * (b[5] - b[4]));
+  return std::sqrt(
+    (b[1] - b[0]) * (b[1] - b[0]) + (b[3] - b[2]) * (b[3] - b[2]) + (b[5] - b[4]) * (b[5] - b[4]));
 }
 
 inline vtkSmartPointer<vtkPolyData> PointCloud(const Points& points)
@@ -162,13 +162,14 @@ inline Points Concat(Points a, const Points& b)
   return a;
 }
 
-inline vtkSmartPointer<vtkPolyData> RandomlyMoved(vtkPolyData* cage, double amplitude, unsigned seed)
+inline vtkSmartPointer<vtkPolyData> RandomlyMoved(
+  vtkPolyData* cage, double amplitude, unsigned seed)
 {
   std::mt19937 rng(seed);
   std::uniform_real_distribution<double> u(-amplitude, amplitude);
-  return Moved(cage, [&](const Eigen::Vector3d& p) {
-    return Eigen::Vector3d(p[0] + u(rng), p[1] + u(rng), p[2] + u(rng));
-  });
+  return Moved(cage,
+    [&](const Eigen::Vector3d& p)
+    { return Eigen::Vector3d(p[0] + u(rng), p[1] + u(rng), p[2] + u(rng)); });
 }
 
 inline Points Apply(const Points& x, const Map& f)

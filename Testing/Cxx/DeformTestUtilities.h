@@ -2,8 +2,8 @@
 #ifndef DeformTestUtilities_h
 #define DeformTestUtilities_h
 
-#include "vtkCleanPolyData.h"
 #include "vtkAlgorithm.h"
+#include "vtkCleanPolyData.h"
 #include "vtkCommand.h"
 #include "vtkCubeSource.h"
 #include "vtkNew.h"
@@ -11,8 +11,8 @@
 #include "vtkPointSet.h"
 #include "vtkPoints.h"
 #include "vtkPolyData.h"
-#include "vtkTriangleFilter.h"
 #include "vtkSmartPointer.h"
+#include "vtkTriangleFilter.h"
 
 #include <gtest/gtest.h>
 
@@ -90,8 +90,8 @@ inline double MaxPointDistance(vtkPointSet* a, vtkPointSet* b)
     double y[3];
     a->GetPoint(i, x);
     b->GetPoint(i, y);
-    const double d2 = (x[0] - y[0]) * (x[0] - y[0]) + (x[1] - y[1]) * (x[1] - y[1]) +
-      (x[2] - y[2]) * (x[2] - y[2]);
+    const double d2 =
+      (x[0] - y[0]) * (x[0] - y[0]) + (x[1] - y[1]) * (x[1] - y[1]) + (x[2] - y[2]) * (x[2] - y[2]);
     worst = d2 > worst ? d2 : worst;
   }
   return std::sqrt(worst);

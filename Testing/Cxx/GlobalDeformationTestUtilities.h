@@ -96,27 +96,27 @@ inline void Configure(vtkGlobalDeformation* filter, const Params& p)
 inline std::vector<Params> ParameterSets()
 {
   std::vector<Params> sets;
-  sets.push_back(MakeParams("TwistSkew", vtkGlobalDeformation::TWIST, { 0.2, -0.1, 0.3 },
-    { 1, 2, 3 }, 75));
+  sets.push_back(
+    MakeParams("TwistSkew", vtkGlobalDeformation::TWIST, { 0.2, -0.1, 0.3 }, { 1, 2, 3 }, 75));
   {
-    Params p = MakeParams("TwistSkewLimited", vtkGlobalDeformation::TWIST, { -0.1, 0.05, 0.2 },
-      { 0, 1, 1 }, -120);
+    Params p = MakeParams(
+      "TwistSkewLimited", vtkGlobalDeformation::TWIST, { -0.1, 0.05, 0.2 }, { 0, 1, 1 }, -120);
     p.Limit = true;
     p.Range[0] = -0.25;
     p.Range[1] = 0.5;
     sets.push_back(p);
   }
   {
-    Params p = MakeParams("BendSkew", vtkGlobalDeformation::BEND, { 0.1, 0.2, -0.2 },
-      { 0.3, -1, 0.4 }, 50);
+    Params p =
+      MakeParams("BendSkew", vtkGlobalDeformation::BEND, { 0.1, 0.2, -0.2 }, { 0.3, -1, 0.4 }, 50);
     p.BendDirection[0] = 1; // not orthogonal to the axis: the filter must orthogonalise it
     p.BendDirection[1] = 0.5;
     p.BendDirection[2] = 0.2;
     sets.push_back(p);
   }
   {
-    Params p = MakeParams("BendSkewLimited", vtkGlobalDeformation::BEND, { -0.15, 0.1, 0.05 },
-      { 1, 0.2, -0.5 }, -35);
+    Params p = MakeParams(
+      "BendSkewLimited", vtkGlobalDeformation::BEND, { -0.15, 0.1, 0.05 }, { 1, 0.2, -0.5 }, -35);
     p.BendDirection[0] = 0.1;
     p.BendDirection[1] = 1;
     p.BendDirection[2] = 0.3;
@@ -125,11 +125,11 @@ inline std::vector<Params> ParameterSets()
     p.Range[1] = 0.35;
     sets.push_back(p);
   }
-  sets.push_back(MakeParams("TaperSkew", vtkGlobalDeformation::TAPER, { -0.3, 0.1, 0.2 },
-    { -2, 1, 1 }, 0.4));
+  sets.push_back(
+    MakeParams("TaperSkew", vtkGlobalDeformation::TAPER, { -0.3, 0.1, 0.2 }, { -2, 1, 1 }, 0.4));
   {
-    Params p = MakeParams("TaperSkewLimited", vtkGlobalDeformation::TAPER, { 0.05, -0.05, 0.1 },
-      { 0.5, 0.5, -1 }, 0.7);
+    Params p = MakeParams(
+      "TaperSkewLimited", vtkGlobalDeformation::TAPER, { 0.05, -0.05, 0.1 }, { 0.5, 0.5, -1 }, 0.7);
     p.Limit = true;
     p.Range[0] = -0.3;
     p.Range[1] = 0.45;
@@ -190,8 +190,8 @@ inline ::testing::AssertionResult PointsMatchCoreMap(
   }
   if (!(worst <= tolerance))
   {
-    return ::testing::AssertionFailure() << p.Name << ": point " << at << " is off by " << worst
-                                         << " (tolerance " << tolerance << ")";
+    return ::testing::AssertionFailure()
+      << p.Name << ": point " << at << " is off by " << worst << " (tolerance " << tolerance << ")";
   }
   if (input->GetNumberOfPoints() > 0 && !(moved > 1e-2))
   {
@@ -241,8 +241,8 @@ inline ::testing::AssertionResult SameCells(vtkCellArray* a, vtkCellArray* b)
   if (a->GetNumberOfCells() != b->GetNumberOfCells() ||
     a->GetNumberOfConnectivityIds() != b->GetNumberOfConnectivityIds())
   {
-    return ::testing::AssertionFailure() << a->GetNumberOfCells() << " vs " << b->GetNumberOfCells()
-                                         << " cells";
+    return ::testing::AssertionFailure()
+      << a->GetNumberOfCells() << " vs " << b->GetNumberOfCells() << " cells";
   }
   vtkNew<vtkIdList> ia;
   vtkNew<vtkIdList> ib;

@@ -31,8 +31,8 @@ using deformtest::MessageObserver;
 
 namespace
 {
-#define SKIP_WITHOUT_CGAL()                                                                     \
-  if (!vtkCageBuilder::HasCGAL())                                                             \
+#define SKIP_WITHOUT_CGAL()                                                                        \
+  if (!vtkCageBuilder::HasCGAL())                                                                  \
   GTEST_SKIP() << "Deform was built without CGAL (DEFORM_USE_CGAL=OFF)"
 
 // The armadillo (Debian's libcgal-demo, extracted at configure time), or null.
@@ -112,12 +112,12 @@ int CountIntersectingFaces(vtkPolyData* cage)
           shared = shared || a == b;
       if (shared)
         continue;
-      Eigen::Vector3d p[6] = { x[t[i][0]], x[t[i][1]], x[t[i][2]], x[t[j][0]], x[t[j][1]], x[t[j][2]] };
+      Eigen::Vector3d p[6] = { x[t[i][0]], x[t[i][1]], x[t[i][2]], x[t[j][0]], x[t[j][1]],
+        x[t[j][2]] };
       int coplanar = 0;
       double pt1[3], pt2[3], ids[2];
-      count += vtkIntersectionPolyDataFilter::TriangleTriangleIntersection(p[0].data(),
-        p[1].data(), p[2].data(), p[3].data(), p[4].data(), p[5].data(), coplanar, pt1, pt2, ids,
-        1e-12);
+      count += vtkIntersectionPolyDataFilter::TriangleTriangleIntersection(p[0].data(), p[1].data(),
+        p[2].data(), p[3].data(), p[4].data(), p[5].data(), coplanar, pt1, pt2, ids, 1e-12);
     }
   }
   return count;
@@ -179,7 +179,8 @@ vtkSmartPointer<vtkPolyData> Soup(vtkPolyData* mesh, unsigned seed)
   cagetest::Points points;
   cagetest::Polys polys;
   std::mt19937 rng(seed);
-  auto add = [&](const Eigen::Vector3d& a, const Eigen::Vector3d& b, const Eigen::Vector3d& c) {
+  auto add = [&](const Eigen::Vector3d& a, const Eigen::Vector3d& b, const Eigen::Vector3d& c)
+  {
     const vtkIdType i = static_cast<vtkIdType>(points.size());
     points.insert(points.end(), { a, b, c });
     polys.push_back({ i, i + 1, i + 2 });
@@ -196,7 +197,8 @@ vtkSmartPointer<vtkPolyData> Soup(vtkPolyData* mesh, unsigned seed)
   const auto first = cagetest::PolysOf(mesh).front();
   const Eigen::Vector3d a = x[first[0]], b = x[first[1]];
   const double l = (b - a).norm();
-  for (const Eigen::Vector3d& dir : { Eigen::Vector3d(1, 0, 0), Eigen::Vector3d(0, 1, 0), Eigen::Vector3d(0, 0, 1) })
+  for (const Eigen::Vector3d& dir :
+    { Eigen::Vector3d(1, 0, 0), Eigen::Vector3d(0, 1, 0), Eigen::Vector3d(0, 0, 1) })
     add(a, b, 0.5 * (a + b) + 2 * l * dir);
   std::shuffle(polys.begin(), polys.end(), rng);
   return cagetest::MakePolyData(points, polys);
@@ -337,9 +339,12 @@ TEST(CageBuilder, ArmadilloEndToEndIdentity)
   EXPECT_LE(deformtest::MaxPointDistance(out, armadillo), 1e-12 * cagetest::Diagonal(armadillo));
 
   // And the cage does move it: a translated cage translates the armadillo.
-  auto moved = cagetest::Moved(cage, [](const Eigen::Vector3d& p) -> Eigen::Vector3d {
-    return p + Eigen::Vector3d(3, -2, 1); // (an explicit type: no Eigen expression of a temporary)
-  });
+  auto moved = cagetest::Moved(cage,
+    [](const Eigen::Vector3d& p) -> Eigen::Vector3d
+    {
+      return p +
+        Eigen::Vector3d(3, -2, 1); // (an explicit type: no Eigen expression of a temporary)
+    });
   deform->SetInputData(2, moved);
   deform->Update();
   out = vtkPointSet::SafeDownCast(deform->GetOutput());
@@ -350,7 +355,8 @@ TEST(CageBuilder, ArmadilloEndToEndIdentity)
     double a[3], b[3];
     armadillo->GetPoint(i, a);
     out->GetPoint(i, b);
-    worst = std::max(worst, (Eigen::Vector3d(b[0] - a[0], b[1] - a[1], b[2] - a[2]) - Eigen::Vector3d(3, -2, 1)).norm());
+    worst = std::max(worst,
+      (Eigen::Vector3d(b[0] - a[0], b[1] - a[1], b[2] - a[2]) - Eigen::Vector3d(3, -2, 1)).norm());
   }
   EXPECT_LT(worst, 1e-4 * cagetest::Diagonal(armadillo));
 }
@@ -400,9 +406,9 @@ TEST(CageBuilder, TheIndependentChecksCatchBadCages)
   // The cube with a corner pushed through the opposite side: self-intersecting; the cube
   // turned inside out: negative volume; the cube without a face: open.
   auto cube = cagetest::Cube();
-  auto pierced = cagetest::Moved(cube, [](const Eigen::Vector3d& p) -> Eigen::Vector3d {
-    return p == Eigen::Vector3d(1, 1, 1) ? Eigen::Vector3d(-2, -2, -2) : p;
-  });
+  auto pierced = cagetest::Moved(cube,
+    [](const Eigen::Vector3d& p) -> Eigen::Vector3d
+    { return p == Eigen::Vector3d(1, 1, 1) ? Eigen::Vector3d(-2, -2, -2) : p; });
   EXPECT_GT(CountIntersectingFaces(pierced), 0);
   EXPECT_EQ(CountIntersectingFaces(cube), 0);
   cagetest::Polys flipped = cagetest::PolysOf(cube);

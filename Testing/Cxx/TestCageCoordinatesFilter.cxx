@@ -115,7 +115,8 @@ double MaxError(vtkPointSet* out, const Points& expected)
 {
   EXPECT_EQ(out->GetNumberOfPoints(), static_cast<vtkIdType>(expected.size()));
   double worst = 0;
-  for (vtkIdType i = 0; i < out->GetNumberOfPoints() && i < static_cast<vtkIdType>(expected.size()); ++i)
+  for (vtkIdType i = 0; i < out->GetNumberOfPoints() && i < static_cast<vtkIdType>(expected.size());
+       ++i)
   {
     Eigen::Vector3d y;
     out->GetPoint(i, y.data());
@@ -177,9 +178,10 @@ TEST_P(CageCoordinatesTypes, IdentityGivesTheInputBack)
   {
     const bool cube = rest->GetNumberOfPoints() == 8;
     // Inside points, and outside ones (which exercise Green's extension).
-    auto input = PointCloud(cube
-        ? Concat(InCube(80, 0.95, 1), OutsideCube(30, 1.2, 2.5, 2))
-        : Concat(InsideLPrism(0.2, 0.05), Points{ { 2.5, 2.5, 0.5 }, { -0.5, 1, 2 }, { 1.5, 1.5, 0.5 } }));
+    auto input =
+      PointCloud(cube ? Concat(InCube(80, 0.95, 1), OutsideCube(30, 1.2, 2.5, 2))
+                      : Concat(InsideLPrism(0.2, 0.05),
+                          Points{ { 2.5, 2.5, 0.5 }, { -0.5, 1, 2 }, { 1.5, 1.5, 0.5 } }));
     const double tolerance = 1e-9 * Diagonal(rest);
     auto copy = vtkSmartPointer<vtkPolyData>::New();
     copy->DeepCopy(rest);
@@ -284,7 +286,8 @@ TEST_P(CageCoordinatesTypes, InwardCageIsFlippedAndOneFlippedFaceIsAnError)
     Points x = cube ? InCube(100, 0.95, 7) : InsideLPrism(0.25, 0.05);
     if (type == vtkCageDeformation::MEAN_VALUE)
     {
-      x = Concat(x, cube ? OutsideCube(20, 1.2, 2.0, 8) : Points{ { 2.5, 2.5, 0.5 }, { 1.5, 1.5, 0.3 } });
+      x = Concat(
+        x, cube ? OutsideCube(20, 1.2, 2.0, 8) : Points{ { 2.5, 2.5, 0.5 }, { 1.5, 1.5, 0.3 } });
     }
     auto input = PointCloud(x);
     auto deformed = RandomlyMoved(rest, 0.2, 9);
@@ -314,7 +317,8 @@ TEST_P(CageCoordinatesTypes, InwardCageIsFlippedAndOneFlippedFaceIsAnError)
     Deformer bad(type, input, restOne, deformedOne);
     vtkPointSet* out = bad.Update();
     ASSERT_EQ(bad.Messages->Errors.size(), 1u);
-    EXPECT_NE(bad.Messages->Errors[0].find("oriented"), std::string::npos) << bad.Messages->Errors[0];
+    EXPECT_NE(bad.Messages->Errors[0].find("oriented"), std::string::npos)
+      << bad.Messages->Errors[0];
     EXPECT_EQ(out->GetNumberOfPoints(), 0);
   }
 }
@@ -347,7 +351,8 @@ TEST_P(CageCoordinatesTypes, OverTheMemoryBudgetMatchesCachedDouble)
     auto again = RandomlyMoved(rest, 0.25, 13);
     cached.Filter->SetInputData(2, again);
     uncached.Filter->SetInputData(2, again);
-    EXPECT_LT(deformtest::MaxPointDistance(cached.Update(), uncached.Update()), 1e-9 * Diagonal(rest));
+    EXPECT_LT(
+      deformtest::MaxPointDistance(cached.Update(), uncached.Update()), 1e-9 * Diagonal(rest));
     EXPECT_EQ(uncached.Filter->GetBindCount(), 1);
   }
 }
@@ -462,8 +467,8 @@ TEST_P(CageCoordinatesTypes, ArraysPassThroughWithTheDiagnostics)
 }
 
 INSTANTIATE_TEST_SUITE_P(CageCoordinates, CageCoordinatesTypes,
-  ::testing::Values(static_cast<int>(vtkCageDeformation::MEAN_VALUE),
-    static_cast<int>(vtkCageDeformation::GREEN)),
+  ::testing::Values(
+    static_cast<int>(vtkCageDeformation::MEAN_VALUE), static_cast<int>(vtkCageDeformation::GREEN)),
   [](const ::testing::TestParamInfo<int>& info) { return std::string(TypeName(info.param)); });
 
 // =========================================================================================
@@ -566,9 +571,8 @@ static void CheckMeanValueInterpolation(const double (*bary)[3], int count, unsi
         // The vertices' weights are exactly 0 or 1, even in float.
         const double tolerance = (i < v.size() ? 1e-9 : (dbl ? 1e-9 : 1e-6)) * size;
         EXPECT_LT((y - expected[i]).norm(), tolerance)
-          << (cube ? "cube" : "L") << (dbl ? " double" : " float") << ": point "
-          << x[i].transpose() << " went to " << y.transpose() << ", not "
-          << expected[i].transpose();
+          << (cube ? "cube" : "L") << (dbl ? " double" : " float") << ": point " << x[i].transpose()
+          << " went to " << y.transpose() << ", not " << expected[i].transpose();
       }
     }
   }
@@ -576,7 +580,8 @@ static void CheckMeanValueInterpolation(const double (*bary)[3], int count, unsi
 
 TEST(CageCoordinatesFilter, MeanValueInterpolateTheCageVerticesAndFaces)
 {
-  const double inside[3][3] = { { 1. / 3, 1. / 3, 1. / 3 }, { 0.6, 0.1, 0.3 }, { 0.05, 0.15, 0.8 } };
+  const double inside[3][3] = { { 1. / 3, 1. / 3, 1. / 3 }, { 0.6, 0.1, 0.3 },
+    { 0.05, 0.15, 0.8 } };
   CheckMeanValueInterpolation(inside, 3, 19);
 }
 
@@ -626,7 +631,8 @@ TEST(CageCoordinatesFilter, GreenReproduceSimilaritiesOfANonConvexCage)
   const Map similarity = [&](const Eigen::Vector3d& p) -> Eigen::Vector3d { return S * p + t; };
   auto rest = LPrism();
   const Points inside = InsideLPrism(0.15, 0.03);
-  const Points outside = { { 1.5, 1.5, 0.5 }, { 3, 0.5, 0.5 }, { 0.5, 0.5, -1 }, { 1.2, 1.2, 1.3 } };
+  const Points outside = { { 1.5, 1.5, 0.5 }, { 3, 0.5, 0.5 }, { 0.5, 0.5, -1 },
+    { 1.2, 1.2, 1.3 } };
   const Points x = Concat(inside, outside);
   auto input = PointCloud(x);
   const Points expected = Apply(x, similarity);
@@ -636,14 +642,17 @@ TEST(CageCoordinatesFilter, GreenReproduceSimilaritiesOfANonConvexCage)
     EXPECT_LT(MaxError(d.Update(), expected), (dbl ? 1e-9 : 1e-6) * Diagonal(rest));
     EXPECT_EQ(d.Filter->GetNumberOfPointsOutside(), static_cast<vtkIdType>(outside.size()));
     ASSERT_EQ(d.Messages->Warnings.size(), 1u);
-    EXPECT_NE(d.Messages->Warnings[0].find("outside"), std::string::npos) << d.Messages->Warnings[0];
+    EXPECT_NE(d.Messages->Warnings[0].find("outside"), std::string::npos)
+      << d.Messages->Warnings[0];
   }
   // Not an affine-map reproduction: a general linear map of the cage is not reproduced.
   Eigen::Matrix3d A;
   A << 1.5, 0.3, 0, 0, 0.7, 0.2, 0.1, 0, 1.1;
   Deformer affine(vtkCageDeformation::GREEN, input, rest,
     Moved(rest, [&](const Eigen::Vector3d& p) -> Eigen::Vector3d { return A * p; }), true);
-  EXPECT_GT(MaxError(affine.Update(), Apply(x, [&](const Eigen::Vector3d& p) -> Eigen::Vector3d { return A * p; })), 1e-3);
+  EXPECT_GT(MaxError(affine.Update(),
+              Apply(x, [&](const Eigen::Vector3d& p) -> Eigen::Vector3d { return A * p; })),
+    1e-3);
 }
 
 // 3. Green coordinates do not interpolate the cage in general (phi_i is not 1 at v_i: psi
@@ -676,8 +685,8 @@ TEST(CageCoordinatesFilter, GreenReproduceSimilaritiesOnAndNearTheCage)
   for (const auto& t : tris)
   {
     const Eigen::Vector3d edge = 0.5 * (v[t[0]] + v[t[1]]);
-    x.push_back(edge);                                           // on edges (or diagonals)
-    x.push_back((1 - 5e-8) * edge);                              // just inside them
+    x.push_back(edge);                                          // on edges (or diagonals)
+    x.push_back((1 - 5e-8) * edge);                             // just inside them
     x.push_back(0.2 * v[t[0]] + 0.3 * v[t[1]] + 0.5 * v[t[2]]); // on the faces
   }
   const Eigen::Matrix3d S = 1.2 * Rotation();
@@ -694,9 +703,9 @@ TEST(CageCoordinatesFilter, GreenReproduceSimilaritiesOnAndNearTheCage)
     {
       Eigen::Vector3d y;
       out->GetPoint(static_cast<vtkIdType>(i), y.data());
-      EXPECT_LT((y - expected[i]).norm(), 1e-6) << "point " << i << " at " << x[i].transpose()
-                                                 << " went to " << y.transpose() << ", not "
-                                                 << expected[i].transpose();
+      EXPECT_LT((y - expected[i]).norm(), 1e-6)
+        << "point " << i << " at " << x[i].transpose() << " went to " << y.transpose() << ", not "
+        << expected[i].transpose();
     }
   }
 }
@@ -750,12 +759,13 @@ TEST(CageCoordinatesFilter, GreenAreNearlyConformalAndMeanValueAreNot)
   // The top face stretched outward by 30% about its centre and sheared along x by 10% of
   // the cage's size. (In 3D, Green coordinates are only quasi-conformal: the stretch alone
   // gives a ratio of about 1.08 here, MVC about 1.19.)
-  auto deformed = Moved(rest, [](const Eigen::Vector3d& p) -> Eigen::Vector3d {
-    return p[2] > 0 ? Eigen::Vector3d(1.3 * p[0] + 0.2, 1.3 * p[1], p[2]) : p;
-  });
+  auto deformed = Moved(rest,
+    [](const Eigen::Vector3d& p) -> Eigen::Vector3d
+    { return p[2] > 0 ? Eigen::Vector3d(1.3 * p[0] + 0.2, 1.3 * p[1], p[2]) : p; });
   const Eigen::Vector3d centre(0.1, -0.15, 0.2);
   auto sphere = Sphere(centre, 0.04, 16); // 2% of the cage's size
-  auto ratio = [&](int type) {
+  auto ratio = [&](int type)
+  {
     Deformer d(type, sphere, rest, deformed, true);
     vtkPointSet* out = d.Update();
     // Least-squares affine fit y = M x + b of the deformed sphere.
@@ -792,7 +802,8 @@ TEST(CageCoordinatesFilter, BindsOnceWhileTheDeformedCageMoves)
   const double k = 12, m = 20;
   auto input = Sphere(Eigen::Vector3d(0.5, 0.5, 0.5), 0.3, 12);
   Deformer d(vtkCageDeformation::MEAN_VALUE, input, rest, nullptr);
-  auto animate = [&](int expectedBinds, int type) {
+  auto animate = [&](int expectedBinds, int type)
+  {
     vtkSmartPointer<vtkPolyData> previous;
     for (int frame = 0; frame < 5; ++frame)
     {

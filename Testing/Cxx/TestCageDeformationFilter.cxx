@@ -5,9 +5,9 @@
 
 #include "vtkCellArray.h"
 #include "vtkDeformPointSet.h"
-#include "vtkMath.h"
 #include "vtkInformation.h"
 #include "vtkInformationVector.h"
+#include "vtkMath.h"
 #include "vtkObjectFactory.h"
 #include "vtkPolyData.h"
 #include "vtkPolyDataAlgorithm.h"
@@ -30,7 +30,8 @@ using deformtest::MessageObserver;
 namespace
 {
 // The cage with its points moved by `move`.
-vtkSmartPointer<vtkPolyData> Moved(vtkPolyData* cage, const std::function<Eigen::Vector3d(const Eigen::Vector3d&)>& move)
+vtkSmartPointer<vtkPolyData> Moved(
+  vtkPolyData* cage, const std::function<Eigen::Vector3d(const Eigen::Vector3d&)>& move)
 {
   auto moved = vtkSmartPointer<vtkPolyData>::New();
   moved->DeepCopy(cage);
@@ -59,17 +60,17 @@ vtkSmartPointer<vtkPolyData> RandomlyMoved(vtkPolyData* cage)
 {
   std::mt19937 rng(3);
   std::uniform_real_distribution<double> u(-0.3, 0.3);
-  return Moved(cage, [&](const Eigen::Vector3d& p) {
-    return Eigen::Vector3d(p[0] + u(rng), p[1] + u(rng), p[2] + u(rng));
-  });
+  return Moved(cage,
+    [&](const Eigen::Vector3d& p)
+    { return Eigen::Vector3d(p[0] + u(rng), p[1] + u(rng), p[2] + u(rng)); });
 }
 // The cube cage twisted about z by t * 15 degrees per unit height, at time steps 0..4: an
 // animated cage, as a reader of a cage time series would deliver it.
 Eigen::Vector3d Twisted(const Eigen::Vector3d& p, double t)
 {
   const double a = t * 15.0 * M_PI / 180.0 * p[2];
-  return Eigen::Vector3d(std::cos(a) * p[0] - std::sin(a) * p[1],
-    std::sin(a) * p[0] + std::cos(a) * p[1], p[2]);
+  return Eigen::Vector3d(
+    std::cos(a) * p[0] - std::sin(a) * p[1], std::sin(a) * p[0] + std::cos(a) * p[1], p[2]);
 }
 
 class AnimatedCageSource : public vtkPolyDataAlgorithm
@@ -81,7 +82,8 @@ public:
 
 protected:
   AnimatedCageSource() { this->SetNumberOfInputPorts(0); }
-  int RequestInformation(vtkInformation*, vtkInformationVector**, vtkInformationVector* out) override
+  int RequestInformation(
+    vtkInformation*, vtkInformationVector**, vtkInformationVector* out) override
   {
     double steps[5] = { 0, 1, 2, 3, 4 };
     double range[2] = { 0, 4 };
@@ -135,7 +137,9 @@ TEST(CageDeformationFilter, ATimeSeriesOfCagesAnimatesTheMeshBindingOnce)
       fresh->SetInputData(1, rest);
       fresh->SetInputData(2, Moved(rest, [t](const Eigen::Vector3d& p) { return Twisted(p, t); }));
       fresh->Update();
-      EXPECT_LT(deformtest::MaxPointDistance(frame, vtkPointSet::SafeDownCast(fresh->GetOutputDataObject(0))), 1e-12)
+      EXPECT_LT(deformtest::MaxPointDistance(
+                  frame, vtkPointSet::SafeDownCast(fresh->GetOutputDataObject(0))),
+        1e-12)
         << "time " << t;
       const double moved = deformtest::MaxPointDistance(frame, sphere);
       if (step > 0 && step < 5)
@@ -188,12 +192,15 @@ TEST(CageDeformationFilter, IdentityAndAffineReproduction)
   filter->SetInputData(1, rest);
   filter->SetInputData(2, Moved(rest, [](const Eigen::Vector3d& p) { return p; }));
   filter->Update();
-  EXPECT_LT(deformtest::MaxPointDistance(vtkPointSet::SafeDownCast(filter->GetOutputDataObject(0)), sphere), 1e-6);
+  EXPECT_LT(
+    deformtest::MaxPointDistance(vtkPointSet::SafeDownCast(filter->GetOutputDataObject(0)), sphere),
+    1e-6);
 
   Eigen::Matrix3d A;
   A << 1.2, 0.1, -0.2, 0.05, 0.9, 0.3, -0.1, 0.2, 1.1;
   const Eigen::Vector3d t(0.3, -0.4, 0.5);
-  filter->SetInputData(2, Moved(rest, [&](const Eigen::Vector3d& p) -> Eigen::Vector3d { return A * p + t; }));
+  filter->SetInputData(
+    2, Moved(rest, [&](const Eigen::Vector3d& p) -> Eigen::Vector3d { return A * p + t; }));
   filter->Update();
   auto* out = vtkPointSet::SafeDownCast(filter->GetOutputDataObject(0));
   ASSERT_EQ(out->GetNumberOfPoints(), sphere->GetNumberOfPoints());
@@ -283,7 +290,8 @@ TEST(CageDeformationFilter, OpenOrMismatchedCagesAreErrors)
     filter->SetInputData(2, open);
     filter->Update();
     ASSERT_EQ(messages->Errors.size(), 1u);
-    EXPECT_NE(messages->Errors[0].find("3 boundary edges"), std::string::npos) << messages->Errors[0];
+    EXPECT_NE(messages->Errors[0].find("3 boundary edges"), std::string::npos)
+      << messages->Errors[0];
     EXPECT_EQ(vtkPointSet::SafeDownCast(filter->GetOutputDataObject(0))->GetNumberOfPoints(), 0);
   }
   // Same counts, other connectivity: two triangles' vertex orders swapped.

@@ -67,7 +67,8 @@ vtkSmartPointer<vtkUnstructuredGrid> EveryCellType()
   vtkNew<vtkPoints> points;
   points->SetDataTypeToDouble();
   grid->SetPoints(points);
-  auto add = [&](int type, std::vector<std::array<double, 3>> pts, double ox) {
+  auto add = [&](int type, std::vector<std::array<double, 3>> pts, double ox)
+  {
     std::vector<vtkIdType> ids;
     for (auto p : pts)
     {
@@ -81,7 +82,8 @@ vtkSmartPointer<vtkUnstructuredGrid> EveryCellType()
     { { 0, 0, 0 }, { 1, 0, 0 }, { 1, 1, 0 }, { 0, 1, 0 }, { 0, 0, 1 }, { 1, 0, 1 }, { 1, 1, 1 },
       { 0, 1, 1 } },
     1.5);
-  add(VTK_WEDGE, { { 0, 0, 0 }, { 1, 0, 0 }, { 0, 1, 0 }, { 0, 0, 1 }, { 1, 0, 1 }, { 0, 1, 1 } }, 3);
+  add(
+    VTK_WEDGE, { { 0, 0, 0 }, { 1, 0, 0 }, { 0, 1, 0 }, { 0, 0, 1 }, { 1, 0, 1 }, { 0, 1, 1 } }, 3);
   add(VTK_PYRAMID, { { 0, 0, 0 }, { 1, 0, 0 }, { 1, 1, 0 }, { 0, 1, 0 }, { 0.5, 0.5, 1 } }, 4.5);
   add(VTK_VOXEL,
     { { 0, 0, 0 }, { 1, 0, 0 }, { 0, 1, 0 }, { 1, 1, 0 }, { 0, 0, 1 }, { 1, 0, 1 }, { 0, 1, 1 },
@@ -116,7 +118,8 @@ vtkSmartPointer<vtkUnstructuredGrid> EveryCellType()
   add(VTK_TRIANGLE, { { 0, 0, 5 }, { 1, 0, 5 }, { 0, 1, 5 } }, 0);
   add(VTK_QUAD, { { 0, 0, 5 }, { 1, 0, 5.2 }, { 1, 1, 5 }, { 0, 1, 5.1 } }, 1.5);
   add(VTK_PIXEL, { { 0, 0, 5 }, { 1, 0, 5 }, { 0, 1, 5 }, { 1, 1, 5 } }, 3);
-  add(VTK_POLYGON, { { 0, 0, 5 }, { 2, 0, 5 }, { 2, 1, 5 }, { 1, 1, 5 }, { 1, 2, 5 }, { 0, 2, 5 } }, 4.5);
+  add(VTK_POLYGON, { { 0, 0, 5 }, { 2, 0, 5 }, { 2, 1, 5 }, { 1, 1, 5 }, { 1, 2, 5 }, { 0, 2, 5 } },
+    4.5);
   add(VTK_TRIANGLE_STRIP, { { 0, 0, 5 }, { 0, 1, 5 }, { 1, 0, 5 }, { 1, 1, 5 }, { 2, 0, 5 } }, 6);
   add(VTK_LINE, { { 0, 0, 7 }, { 1, 2, 7 } }, 0);
   add(VTK_POLY_LINE, { { 0, 0, 7 }, { 1, 0, 7 }, { 1, 1, 8 } }, 1.5);
@@ -166,7 +169,8 @@ TEST(CellQuality, TetrahedraMatchVTKsSignedVolumesUnderATwist)
   twist->Update();
   auto* out = vtkUnstructuredGrid::SafeDownCast(twist->GetOutput());
   ASSERT_GT(out->GetNumberOfCells(), 500);
-  auto signedVolumes = [](vtkDataSet* ds) {
+  auto signedVolumes = [](vtkDataSet* ds)
+  {
     vtkNew<vtkMeshQuality> q;
     q->SetInputData(ds);
     q->SetTetQualityMeasureToVolume();
@@ -184,7 +188,8 @@ TEST(CellQuality, TetrahedraMatchVTKsSignedVolumesUnderATwist)
   double worst = 0;
   for (vtkIdType c = 0; c < out->GetNumberOfCells(); ++c)
   {
-    worst = std::max(worst, std::abs(ratio->GetTuple1(c) - moved->GetTuple1(c) / rest->GetTuple1(c)));
+    worst =
+      std::max(worst, std::abs(ratio->GetTuple1(c) - moved->GetTuple1(c) / rest->GetTuple1(c)));
   }
   EXPECT_LT(worst, 1e-12);
   EXPECT_EQ(twist->GetNumberOfInvertedCells(), 0);
@@ -255,7 +260,8 @@ TEST(CellQuality, EveryCellTypeUnderAnAffineMap)
       type == VTK_TRIANGLE_STRIP)
     {
       // Planar in z = const: the area scales by |det A A^-T e_z|.
-      const double scale = (A.determinant() * A.inverse().transpose() * Eigen::Vector3d::UnitZ()).norm();
+      const double scale =
+        (A.determinant() * A.inverse().transpose() * Eigen::Vector3d::UnitZ()).norm();
       EXPECT_NEAR(ratio->GetTuple1(c), scale, 1e-12) << "cell type " << type;
     }
     if (type == VTK_VERTEX)
@@ -272,7 +278,8 @@ TEST(CellQuality, EveryCellTypeUnderAnAffineMap)
     EXPECT_EQ(inverted->GetTuple1(c), 0) << "cell type " << type;
   }
   EXPECT_EQ(f->GetNumberOfInvertedCells(), 0);
-  auto* count = vtkIdTypeArray::SafeDownCast(out->GetFieldData()->GetArray("NumberOfInvertedCells"));
+  auto* count =
+    vtkIdTypeArray::SafeDownCast(out->GetFieldData()->GetArray("NumberOfInvertedCells"));
   auto* minimum = out->GetFieldData()->GetArray("MinimumCellVolumeRatio");
   ASSERT_TRUE(count && minimum);
   EXPECT_EQ(count->GetValue(0), 0);
@@ -336,8 +343,8 @@ TEST(CellQuality, AReflectionInvertsTheCellsWarnsAndRefusingEmptiesTheOutput)
   EXPECT_EQ(f->GetNumberOfInvertedCells(), expected);
   EXPECT_TRUE(messages->Errors.empty());
   ASSERT_EQ(messages->Warnings.size(), 1u);
-  EXPECT_NE(messages->Warnings[0].find(std::to_string(expected) + " cells are inverted"),
-    std::string::npos)
+  EXPECT_NE(
+    messages->Warnings[0].find(std::to_string(expected) + " cells are inverted"), std::string::npos)
     << messages->Warnings[0];
 
   // Refused: one error, an empty output.
@@ -382,7 +389,8 @@ TEST(CellQuality, OffByDefaultAndPerBlockInComposites)
   {
     auto* leaf = vtkDataSet::SafeDownCast(out->GetBlock(b));
     ASSERT_NE(leaf, nullptr);
-    auto* count = vtkIdTypeArray::SafeDownCast(leaf->GetFieldData()->GetArray("NumberOfInvertedCells"));
+    auto* count =
+      vtkIdTypeArray::SafeDownCast(leaf->GetFieldData()->GetArray("NumberOfInvertedCells"));
     ASSERT_NE(count, nullptr);
     EXPECT_GT(count->GetValue(0), 0);
     perBlock = count->GetValue(0);
@@ -391,7 +399,8 @@ TEST(CellQuality, OffByDefaultAndPerBlockInComposites)
   // Off: no arrays.
   f->ComputeCellQualityOff();
   f->Update();
-  auto* leaf = vtkDataSet::SafeDownCast(vtkMultiBlockDataSet::SafeDownCast(f->GetOutputDataObject(0))->GetBlock(0));
+  auto* leaf = vtkDataSet::SafeDownCast(
+    vtkMultiBlockDataSet::SafeDownCast(f->GetOutputDataObject(0))->GetBlock(0));
   ASSERT_NE(leaf, nullptr);
   EXPECT_EQ(CellArray(leaf, "CellInverted"), nullptr);
   EXPECT_EQ(leaf->GetFieldData()->GetArray("NumberOfInvertedCells"), nullptr);

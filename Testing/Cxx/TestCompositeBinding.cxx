@@ -16,8 +16,8 @@
 #include "vtkDataAssembly.h"
 #include "vtkDoubleArray.h"
 #include "vtkFieldData.h"
-#include "vtkInformation.h"
 #include "vtkIdList.h"
+#include "vtkInformation.h"
 #include "vtkIntArray.h"
 #include "vtkLatticeBuilder.h"
 #include "vtkLatticeDeformation.h"
@@ -91,8 +91,8 @@ vtkSmartPointer<vtkPolyData> MovedCage(vtkPolyData* cage, double t)
     double p[3];
     moved->GetPoint(i, p);
     // A smooth non-affine motion of the cage vertices.
-    moved->GetPoints()->SetPoint(i, p[0] + 0.2 * t * p[1] * p[1], p[1] + 0.1 * t * p[0],
-      p[2] * (1 + 0.3 * t) + 0.05 * t);
+    moved->GetPoints()->SetPoint(
+      i, p[0] + 0.2 * t * p[1] * p[1], p[1] + 0.1 * t * p[0], p[2] * (1 + 0.3 * t) + 0.05 * t);
   }
   return moved;
 }
@@ -103,8 +103,9 @@ vtkPointSet* LeafOf(vtkDataObject* composite, int block)
 }
 
 // The filter made by `make`, run on `block` alone with the given controls.
-vtkSmartPointer<vtkPointSet> Alone(const std::function<vtkSmartPointer<vtkDeformationFilter>()>& make,
-  vtkDataObject* block, vtkDataObject* rest, vtkDataObject* deformed)
+vtkSmartPointer<vtkPointSet> Alone(
+  const std::function<vtkSmartPointer<vtkDeformationFilter>()>& make, vtkDataObject* block,
+  vtkDataObject* rest, vtkDataObject* deformed)
 {
   auto filter = make();
   filter->SetInputData(0, block);
@@ -170,8 +171,8 @@ TEST(CompositeBinding, AnAnimatedCageBindsEachBlockOnce)
     EXPECT_GT(MaxPointDistance(LeafOf(out, b), LeafOf(input, b)), 0.01);
     EXPECT_NE(LeafOf(out, b)->GetPointData()->GetArray("Tag"), nullptr);
     EXPECT_NE(LeafOf(out, b)->GetCellData()->GetArray("CellTag"), nullptr);
-    EXPECT_STREQ(out->GetMetaData(b)->Get(vtkCompositeDataSet::NAME()),
-      ("ball " + std::to_string(b)).c_str());
+    EXPECT_STREQ(
+      out->GetMetaData(b)->Get(vtkCompositeDataSet::NAME()), ("ball " + std::to_string(b)).c_str());
   }
 }
 
@@ -239,7 +240,8 @@ TEST(CompositeBinding, EveryCoordinateTypeAndMethodMatchesItsBlocks)
   }
   for (int type : types)
   {
-    auto make = [type]() {
+    auto make = [type]()
+    {
       auto f = vtkSmartPointer<vtkCageDeformation>::New();
       f->SetCoordinates(type);
       f->SetHarmonicEdgeLength(0.2);
@@ -285,7 +287,8 @@ TEST(CompositeBinding, EveryCoordinateTypeAndMethodMatchesItsBlocks)
     lifted->GetPoint(i, p);
     lifted->GetPoints()->SetPoint(i, p[0], p[1] + 0.1 * p[0] * p[0], p[2] + 0.1);
   }
-  auto makeWire = []() {
+  auto makeWire = []()
+  {
     auto f = vtkSmartPointer<vtkWireDeformation>::New();
     f->SetDropoffRadius(0.4);
     return vtkSmartPointer<vtkDeformationFilter>(f);
@@ -312,7 +315,8 @@ TEST(CompositeBinding, EveryCoordinateTypeAndMethodMatchesItsBlocks)
   auto posed = vtkSmartPointer<vtkPolyData>::New();
   posed->DeepCopy(skeleton);
   posed->GetPoints()->SetPoint(2, 1.0, 0, 3.7);
-  auto makeSkin = []() {
+  auto makeSkin = []()
+  {
     auto f = vtkSmartPointer<vtkSkinningDeformation>::New();
     f->SetMethod(vtkSkinningDeformation::DUAL_QUATERNION);
     return vtkSmartPointer<vtkDeformationFilter>(f);
@@ -354,7 +358,8 @@ TEST(CompositeBinding, AMethodWhoseBindIgnoresTheInputBindsOnceForAllBlocks)
   auto targets = vtkSmartPointer<vtkPolyData>::New();
   targets->DeepCopy(centres);
   targets->GetPoints()->SetPoint(0, -1.1, -0.8, -0.9);
-  auto make = []() { return vtkSmartPointer<vtkDeformationFilter>(vtkSmartPointer<vtkRBFDeformation>::New()); };
+  auto make = []()
+  { return vtkSmartPointer<vtkDeformationFilter>(vtkSmartPointer<vtkRBFDeformation>::New()); };
   auto filter = make();
   filter->SetInputData(0, input);
   filter->SetInputData(1, centres);
@@ -382,9 +387,8 @@ TEST(CompositeBinding, AMethodWhoseBindIgnoresTheInputBindsOnceForAllBlocks)
     bent->GetPoint(i, p);
     bent->GetPoints()->SetPoint(i, p[0], p[1] + 0.3 * p[0] * p[0], p[2]);
   }
-  auto makeLattice = []() {
-    return vtkSmartPointer<vtkDeformationFilter>(vtkSmartPointer<vtkLatticeDeformation>::New());
-  };
+  auto makeLattice = []()
+  { return vtkSmartPointer<vtkDeformationFilter>(vtkSmartPointer<vtkLatticeDeformation>::New()); };
   auto ffd = makeLattice();
   ffd->SetInputData(0, input);
   ffd->SetInputData(1, lattice);
@@ -412,7 +416,8 @@ TEST(CompositeBinding, TheMemoryBudgetCoversEveryBlock)
   EXPECT_EQ(messages->Warnings.size(), 3u) << "three blocks over the budget";
   EXPECT_LE(filter->GetBindingMemorySize(), 3.5 * block);
   EXPECT_GE(filter->GetBindingMemorySize(), 3.0 * block);
-  auto make = []() { return vtkSmartPointer<vtkDeformationFilter>(vtkSmartPointer<vtkCageDeformation>::New()); };
+  auto make = []()
+  { return vtkSmartPointer<vtkDeformationFilter>(vtkSmartPointer<vtkCageDeformation>::New()); };
   ExpectEqualsBlockByBlock(make, input, filter->GetOutputDataObject(0), cage, moved, 1e-6);
 }
 
@@ -481,7 +486,8 @@ TEST(CompositeBinding, EmptyLeavesPassAndErrorsNameTheirBlock)
   EXPECT_STREQ(out->GetMetaData(1u)->Get(vtkCompositeDataSet::NAME()), "wing");
   auto* wing = vtkPointSet::SafeDownCast(out->GetPartition(1, 0));
   ASSERT_NE(wing, nullptr);
-  EXPECT_EQ(wing->GetNumberOfPoints(), vtkPointSet::SafeDownCast(second->GetPartition(0))->GetNumberOfPoints());
+  EXPECT_EQ(wing->GetNumberOfPoints(),
+    vtkPointSet::SafeDownCast(second->GetPartition(0))->GetNumberOfPoints());
   auto* empty = vtkPointSet::SafeDownCast(out->GetPartition(0, 1));
   ASSERT_NE(empty, nullptr);
   EXPECT_EQ(empty->GetNumberOfPoints(), 0);
@@ -531,7 +537,8 @@ TEST(CompositeBinding, ConstraintArrayCentresComeFromEveryBlock)
   }
   whole->GetPointData()->AddArray(marks);
   // Two halves by x (each with every point, so shared points are duplicated).
-  auto half = [&](bool positive) {
+  auto half = [&](bool positive)
+  {
     auto part = vtkSmartPointer<vtkPolyData>::New();
     vtkNew<vtkPoints> points;
     points->SetDataTypeToDouble();
@@ -556,7 +563,8 @@ TEST(CompositeBinding, ConstraintArrayCentresComeFromEveryBlock)
   split->SetBlock(0, half(false));
   split->SetBlock(1, half(true));
 
-  auto run = [](vtkDataObject* input) {
+  auto run = [](vtkDataObject* input)
+  {
     vtkNew<vtkRBFDeformation> rbf;
     rbf->SetConstraintArray("Marks");
     rbf->SetHandleTranslation(0.1, 0.2, 0.3);
@@ -596,7 +604,8 @@ TEST(CompositeBinding, ConstraintArrayCentresComeFromEveryBlock)
           double a[3], c[3];
           out->GetPoint(i, a);
           wholeOut->GetPoint(j, c);
-          worst = std::max(worst, std::max({ std::abs(a[0] - c[0]), std::abs(a[1] - c[1]), std::abs(a[2] - c[2]) }));
+          worst = std::max(worst,
+            std::max({ std::abs(a[0] - c[0]), std::abs(a[1] - c[1]), std::abs(a[2] - c[2]) }));
           ++compared;
           break;
         }
@@ -635,7 +644,8 @@ TEST(CompositeBinding, CageBuilderBuildsOneCageAroundEveryBlock)
   append->AddInputData(vtkPolyData::SafeDownCast(blocks->GetBlock(0)));
   append->AddInputData(vtkPolyData::SafeDownCast(blocks->GetBlock(1)));
   append->Update();
-  auto build = [](vtkDataObject* input) {
+  auto build = [](vtkDataObject* input)
+  {
     vtkNew<vtkCageBuilder> builder;
     builder->SetInputData(input);
     builder->SetTargetNumberOfVertices(80);
@@ -675,7 +685,8 @@ TEST(CompositeBinding, SkinningWeightsSolveOnceOnTheWholeOfTheBlocks)
   // half, with all points): one domain, so the same weights at the same points.
   auto cylinder = deformtest::ClosedCylinder(0.5, 4, 17, 12);
   auto handles = deformtest::TwoBoneSkeleton();
-  auto half = [&](bool top) {
+  auto half = [&](bool top)
+  {
     auto part = vtkSmartPointer<vtkPolyData>::New();
     part->SetPoints(cylinder->GetPoints());
     vtkNew<vtkCellArray> polys;
@@ -700,7 +711,8 @@ TEST(CompositeBinding, SkinningWeightsSolveOnceOnTheWholeOfTheBlocks)
   blocks->SetNumberOfBlocks(2);
   blocks->SetBlock(0, half(false));
   blocks->SetBlock(1, half(true));
-  auto solve = [&](vtkDataObject* input) {
+  auto solve = [&](vtkDataObject* input)
+  {
     vtkNew<vtkSkinningWeights> weights;
     weights->SetInputData(0, input);
     weights->SetInputData(1, handles);

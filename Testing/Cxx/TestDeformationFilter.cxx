@@ -100,20 +100,20 @@ vtkSmartPointer<vtkPolyData> MakePolygonSoup()
   vtkNew<vtkPoints> points;
   points->SetDataTypeToDouble();
   const double xyz[][3] = {
-    { 0.0, 0.0, 0.0 }, { 0.5, 0.1, 0.2 }, { 0.1, 0.6, -0.3 },    // triangle A
+    { 0.0, 0.0, 0.0 }, { 0.5, 0.1, 0.2 }, { 0.1, 0.6, -0.3 },      // triangle A
     { -0.8, -0.7, 0.9 }, { -0.4, -0.9, 0.7 }, { -0.6, -0.3, 1.0 }, // triangle B, disconnected
-    { 0.0, 0.0, 0.0 },                                            // duplicate of point 0
-    { 0.7, -0.5, -0.6 }, { 0.9, 0.2, -0.8 },                      // the shared edge 7-8
-    { 0.3, 0.1, -1.0 }, { 1.1, -0.3, -0.2 }, { 0.6, 0.5, -0.4 },  // its three apexes
-    { -0.9, 0.8, 0.1 }, { -0.5, 0.9, -0.2 },                      // with the duplicate
+    { 0.0, 0.0, 0.0 },                                             // duplicate of point 0
+    { 0.7, -0.5, -0.6 }, { 0.9, 0.2, -0.8 },                       // the shared edge 7-8
+    { 0.3, 0.1, -1.0 }, { 1.1, -0.3, -0.2 }, { 0.6, 0.5, -0.4 },   // its three apexes
+    { -0.9, 0.8, 0.1 }, { -0.5, 0.9, -0.2 },                       // with the duplicate
   };
   for (const auto& x : xyz)
   {
     points->InsertNextPoint(x);
   }
   vtkNew<vtkCellArray> polys;
-  const vtkIdType tris[][3] = { { 0, 1, 2 }, { 3, 4, 5 }, { 7, 8, 9 }, { 7, 8, 10 },
-    { 8, 7, 11 }, { 6, 12, 13 } };
+  const vtkIdType tris[][3] = { { 0, 1, 2 }, { 3, 4, 5 }, { 7, 8, 9 }, { 7, 8, 10 }, { 8, 7, 11 },
+    { 6, 12, 13 } };
   for (const auto& t : tris)
   {
     polys->InsertNextCell(3, t);
@@ -254,8 +254,8 @@ vtkSmartPointer<vtkRectilinearGrid> MakeRectilinearGrid()
 {
   if (!a || !b)
   {
-    return ::testing::AssertionFailure() << "missing array " << (a ? a->GetName() : "")
-                                         << (b ? b->GetName() : "");
+    return ::testing::AssertionFailure()
+      << "missing array " << (a ? a->GetName() : "") << (b ? b->GetName() : "");
   }
   const std::string name = a->GetName() ? a->GetName() : "";
   if (name != (b->GetName() ? b->GetName() : "") ||
@@ -288,8 +288,8 @@ vtkSmartPointer<vtkRectilinearGrid> MakeRectilinearGrid()
       {
         if (da->GetComponent(i, k) != db->GetComponent(i, k))
         {
-          return ::testing::AssertionFailure() << "array '" << name << "' differs at tuple " << i
-                                               << " component " << k;
+          return ::testing::AssertionFailure()
+            << "array '" << name << "' differs at tuple " << i << " component " << k;
         }
       }
     }
@@ -632,8 +632,8 @@ TEST(DeformationFilter, PassesPointCellStringAndFieldArraysAndLeavesTheInputUnch
     // The input: same points, same arrays, bit for bit.
     ASSERT_EQ(sphere->GetNumberOfPoints(), before->GetNumberOfPoints());
     EXPECT_EQ(deformtest::MaxPointDistance(sphere, before), 0.0) << p.Name;
-    EXPECT_EQ(sphere->GetPointData()->GetNumberOfArrays(),
-      before->GetPointData()->GetNumberOfArrays())
+    EXPECT_EQ(
+      sphere->GetPointData()->GetNumberOfArrays(), before->GetPointData()->GetNumberOfArrays())
       << p.Name;
     EXPECT_TRUE(SameArrays(before->GetPointData(), sphere->GetPointData(), true)) << p.Name;
     EXPECT_TRUE(SameArrays(before->GetCellData(), sphere->GetCellData(), true)) << p.Name;
@@ -653,8 +653,8 @@ std::vector<Params> NormalsParameterSets()
   {
     // 1/k = 180 / (40 pi) = 1.43, beyond the sphere (radius 0.9 around a point ~0.3 from
     // the axis' origin): no inversion, so surface and J^-T n agree on orientation.
-    Params p = MakeParams("Bend", vtkGlobalDeformation::BEND, { 0.05, 0.1, -0.1 },
-      { 0.2, -0.3, 1 }, 40);
+    Params p =
+      MakeParams("Bend", vtkGlobalDeformation::BEND, { 0.05, 0.1, -0.1 }, { 0.2, -0.3, 1 }, 40);
     p.BendDirection[0] = 1;
     p.BendDirection[1] = 0.3;
     p.BendDirection[2] = 0;
@@ -776,7 +776,8 @@ TEST(DeformationFilter, VectorsAreMappedByTheJacobian)
   auto sphere = MakeSphere(24, vtkAlgorithm::DOUBLE_PRECISION);
   const vtkIdType np = sphere->GetNumberOfPoints();
   const vtkIdType nc = sphere->GetNumberOfCells();
-  auto makeField = [&](const char* name, vtkIdType n, double phase) {
+  auto makeField = [&](const char* name, vtkIdType n, double phase)
+  {
     auto a = vtkSmartPointer<vtkDoubleArray>::New();
     a->SetName(name);
     a->SetNumberOfComponents(3);
@@ -818,9 +819,8 @@ TEST(DeformationFilter, VectorsAreMappedByTheJacobian)
 
     deform::GlobalDeformation map(ToCore(p));
     const double eps = 1e-6;
-    auto directional = [&](const Eigen::Vector3d& x, const Eigen::Vector3d& dir) {
-      return Eigen::Vector3d((map.Map(x + eps * dir) - map.Map(x - eps * dir)) / (2 * eps));
-    };
+    auto directional = [&](const Eigen::Vector3d& x, const Eigen::Vector3d& dir)
+    { return Eigen::Vector3d((map.Map(x + eps * dir) - map.Map(x - eps * dir)) / (2 * eps)); };
     double worstV = 0, worstW = 0, worstCell = 0, changed = 0;
     vtkIdType kinks = 0;
     for (vtkIdType i = 0; i < np; ++i)
@@ -830,7 +830,8 @@ TEST(DeformationFilter, VectorsAreMappedByTheJacobian)
       {
         // Central differences straddling a range end see a kink; skip those few points.
         Eigen::Vector3d a(p.Axis[0], p.Axis[1], p.Axis[2]);
-        const double t = (x - Eigen::Vector3d(p.Origin[0], p.Origin[1], p.Origin[2])).dot(a.normalized());
+        const double t =
+          (x - Eigen::Vector3d(p.Origin[0], p.Origin[1], p.Origin[2])).dot(a.normalized());
         if (std::abs(t - p.Range[0]) < 1e-4 || std::abs(t - p.Range[1]) < 1e-4)
         {
           ++kinks;
@@ -919,7 +920,7 @@ TEST(DeformationFilter, KeepsFloatAndDoublePointPrecision)
     for (const auto& p : ParameterSets())
     {
       vtkSmartPointer<vtkDataObject> outObject = Deform(sphere, p);
-    auto* out = vtkPolyData::SafeDownCast(outObject);
+      auto* out = vtkPolyData::SafeDownCast(outObject);
       ASSERT_TRUE(out);
       ASSERT_NE(out->GetPoints(), nullptr);
       EXPECT_EQ(out->GetPoints()->GetDataType(), type) << p.Name;
@@ -1082,8 +1083,8 @@ TEST(DeformationFilter, ThreadsAreScopedToTheExecution)
   const char* maxThreads = std::getenv("VTK_SMP_MAX_THREADS");
   const int hardware = static_cast<int>(std::thread::hardware_concurrency());
   // STDThread clamps VTK_SMP_MAX_THREADS to the cores.
-  const int cores = maxThreads && std::atoi(maxThreads) > 0 ? std::min(std::atoi(maxThreads), hardware)
-                                                           : hardware;
+  const int cores =
+    maxThreads && std::atoi(maxThreads) > 0 ? std::min(std::atoi(maxThreads), hardware) : hardware;
 
   // Inside: STDThread on every core (or VTK_SMP_MAX_THREADS); after: Sequential again,
   // so the other VTK filters of the process keep the behaviour their user chose.
@@ -1167,10 +1168,12 @@ TEST(DeformationFilter, ParallelAndSequentialResultsAreIdentical)
   {
     ASSERT_EQ(setenv("VTK_SMP_BACKEND_IN_USE", "Sequential", 1), 0);
   }
-  vtkSMPTools::LocalScope(vtkSMPTools::Config{ 1, "Sequential", false }, [&]() {
-    filter->Modified();
-    filter->Update();
-  });
+  vtkSMPTools::LocalScope(vtkSMPTools::Config{ 1, "Sequential", false },
+    [&]()
+    {
+      filter->Modified();
+      filter->Update();
+    });
   if (!requested)
   {
     ASSERT_EQ(unsetenv("VTK_SMP_BACKEND_IN_USE"), 0);

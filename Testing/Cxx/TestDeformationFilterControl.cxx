@@ -54,7 +54,8 @@ public:
 
 protected:
   TemporalControlSource() { this->SetNumberOfInputPorts(0); }
-  int RequestInformation(vtkInformation*, vtkInformationVector**, vtkInformationVector* out) override
+  int RequestInformation(
+    vtkInformation*, vtkInformationVector**, vtkInformationVector* out) override
   {
     double steps[4] = { 0, 1, 2, 3 };
     double range[2] = { 0, 3 };
@@ -157,8 +158,8 @@ TEST(DeformationFilterControl, EmptyRestControlIsAnError)
   filter->SetInputData(2, vtkNew<vtkPolyData>());
   filter->Update();
   ASSERT_EQ(messages->Errors.size(), 1u);
-  EXPECT_NE(messages->Errors[0].find("rest control object (port 1) is missing or empty"),
-    std::string::npos)
+  EXPECT_NE(
+    messages->Errors[0].find("rest control object (port 1) is missing or empty"), std::string::npos)
     << messages->Errors[0];
   EXPECT_EQ(vtkPointSet::SafeDownCast(filter->GetOutputDataObject(0))->GetNumberOfPoints(), 0);
 }

@@ -215,14 +215,15 @@ TEST(GlobalDeformationFilter, ZeroAxisIsAnError)
 
 TEST(GlobalDeformationFilter, NaNOriginIsAnError)
 {
-  Params p = MakeParams(
-    "NaNOrigin", vtkGlobalDeformation::TAPER, { 0, std::nan(""), 0 }, { 0, 0, 1 }, 0.5);
+  Params p =
+    MakeParams("NaNOrigin", vtkGlobalDeformation::TAPER, { 0, std::nan(""), 0 }, { 0, 0, 1 }, 0.5);
   ExpectOneErrorAndEmptyOutput(MakeSphere(8), p, "Origin has a NaN");
 }
 
 TEST(GlobalDeformationFilter, NaNRateIsAnError)
 {
-  Params p = MakeParams("NaNRate", vtkGlobalDeformation::BEND, { 0, 0, 0 }, { 0, 0, 1 }, std::nan(""));
+  Params p =
+    MakeParams("NaNRate", vtkGlobalDeformation::BEND, { 0, 0, 0 }, { 0, 0, 1 }, std::nan(""));
   ExpectOneErrorAndEmptyOutput(MakeSphere(8), p, "Rate is NaN");
 }
 
@@ -264,7 +265,7 @@ TEST(GlobalDeformationFilter, ZeroRateGivesTheInputPointsExactlyInEveryMode)
     {
       p.Rate = 0;
       vtkSmartPointer<vtkDataObject> outObject = Deform(sphere, p);
-    auto* out = vtkPolyData::SafeDownCast(outObject);
+      auto* out = vtkPolyData::SafeDownCast(outObject);
       ASSERT_TRUE(out);
       ASSERT_EQ(out->GetNumberOfPoints(), sphere->GetNumberOfPoints());
       EXPECT_EQ(out->GetPoints()->GetDataType(), sphere->GetPoints()->GetDataType());

@@ -7,8 +7,8 @@
 // Every test is skipped in a build without TetGen.
 #include "CageTestUtilities.h"
 #include "DeformTestUtilities.h"
-#include "vtkCallbackCommand.h"
 #include "vtkCageDeformation.h"
+#include "vtkCallbackCommand.h"
 
 #include "vtkCellArray.h"
 #include "vtkFloatArray.h"
@@ -186,7 +186,8 @@ const char* Name(vtkPolyData* cage)
 // output is then computed): the input points come back, inside and outside the cage.
 TEST(HarmonicCageFilter, IdentityGivesTheInputBack)
 {
-  if (!vtkCageDeformation::HasHarmonicCoordinates()) GTEST_SKIP() << "built without TetGen";
+  if (!vtkCageDeformation::HasHarmonicCoordinates())
+    GTEST_SKIP() << "built without TetGen";
   for (auto rest : { Cube(), LPrism() })
   {
     ASSERT_GT(SignedVolume(rest), 0) << "the test cages are oriented outward";
@@ -224,7 +225,8 @@ TEST(HarmonicCageFilter, IdentityGivesTheInputBack)
 // measured 4e-15 inside and 1e-12 outside, bound by 1e-9.
 TEST(HarmonicCageFilter, AffineMapsAreReproducedInsideAndOutside)
 {
-  if (!vtkCageDeformation::HasHarmonicCoordinates()) GTEST_SKIP() << "built without TetGen";
+  if (!vtkCageDeformation::HasHarmonicCoordinates())
+    GTEST_SKIP() << "built without TetGen";
   for (auto rest : { Cube(), LPrism() })
   {
     const bool cube = rest->GetNumberOfPoints() == 8;
@@ -258,7 +260,8 @@ TEST(HarmonicCageFilter, AffineMapsAreReproducedInsideAndOutside)
 // mesh, so this is the harmonic path, not the mean value fallback.
 TEST(HarmonicCageFilter, InterpolateTheCageVerticesAndFaces)
 {
-  if (!vtkCageDeformation::HasHarmonicCoordinates()) GTEST_SKIP() << "built without TetGen";
+  if (!vtkCageDeformation::HasHarmonicCoordinates())
+    GTEST_SKIP() << "built without TetGen";
   const double bary[3][3] = { { 1. / 3, 1. / 3, 1. / 3 }, { 0.6, 0.1, 0.3 }, { 0.05, 0.15, 0.8 } };
   for (auto rest : { Cube(), LPrism() })
   {
@@ -285,8 +288,8 @@ TEST(HarmonicCageFilter, InterpolateTheCageVerticesAndFaces)
       out->GetPoint(static_cast<vtkIdType>(i), y.data());
       const double tolerance = (i < v.size() ? 1e-9 : 1e-6) * size;
       EXPECT_LT((y - expected[i]).norm(), tolerance)
-        << Name(rest) << ": point " << x[i].transpose() << " went to " << y.transpose()
-        << ", not " << expected[i].transpose();
+        << Name(rest) << ": point " << x[i].transpose() << " went to " << y.transpose() << ", not "
+        << expected[i].transpose();
     }
   }
 }
@@ -297,7 +300,8 @@ TEST(HarmonicCageFilter, InterpolateTheCageVerticesAndFaces)
 // at points where the harmonic ones do not: the check tells the two apart.
 TEST(HarmonicCageFilter, PartitionOfUnityAndNonNegativity)
 {
-  if (!vtkCageDeformation::HasHarmonicCoordinates()) GTEST_SKIP() << "built without TetGen";
+  if (!vtkCageDeformation::HasHarmonicCoordinates())
+    GTEST_SKIP() << "built without TetGen";
   for (auto rest : { Cube(), LPrism() })
   {
     const bool cube = rest->GetNumberOfPoints() == 8;
@@ -305,15 +309,15 @@ TEST(HarmonicCageFilter, PartitionOfUnityAndNonNegativity)
     const Points outside = cube ? OutsideCube(40, 1.02, 3.0, 7) : OutsideL(40, 7);
     auto input = PointCloud(Concat(inside, outside));
     const vtkIdType n = static_cast<vtkIdType>(inside.size());
-    auto diagnose = [&](int type, std::vector<double>& minima) {
+    auto diagnose = [&](int type, std::vector<double>& minima)
+    {
       Deformer d(input, rest, nullptr, 1.0 / 24.0, false, type);
       d.Filter->ComputeDiagnosticsOn();
       vtkPointSet* out = d.Update();
       auto* sum = vtkFloatArray::SafeDownCast(out->GetPointData()->GetArray("CageWeightSum"));
       auto* minimum =
         vtkFloatArray::SafeDownCast(out->GetPointData()->GetArray("CageMinimumWeight"));
-      auto* flag =
-        vtkUnsignedCharArray::SafeDownCast(out->GetPointData()->GetArray("InsideCage"));
+      auto* flag = vtkUnsignedCharArray::SafeDownCast(out->GetPointData()->GetArray("InsideCage"));
       ASSERT_TRUE(sum && minimum && flag);
       ASSERT_EQ(sum->GetNumberOfTuples(), input->GetNumberOfPoints());
       minima.clear();
@@ -354,7 +358,8 @@ TEST(HarmonicCageFilter, PartitionOfUnityAndNonNegativity)
 // deformed face: both coordinates are linear on the cage's faces.
 TEST(HarmonicCageFilter, ContinuousAcrossTheCage)
 {
-  if (!vtkCageDeformation::HasHarmonicCoordinates()) GTEST_SKIP() << "built without TetGen";
+  if (!vtkCageDeformation::HasHarmonicCoordinates())
+    GTEST_SKIP() << "built without TetGen";
   const double bary[3][3] = { { 1. / 3, 1. / 3, 1. / 3 }, { 0.6, 0.15, 0.25 }, { 0.1, 0.2, 0.7 } };
   for (auto rest : { Cube(), LPrism() })
   {
@@ -399,13 +404,16 @@ TEST(HarmonicCageFilter, ContinuousAcrossTheCage)
 // and 1/24 approaches the one at 1/40.
 TEST(HarmonicCageFilter, ConvergesAsTheMeshIsRefined)
 {
-  if (!vtkCageDeformation::HasHarmonicCoordinates()) GTEST_SKIP() << "built without TetGen";
+  if (!vtkCageDeformation::HasHarmonicCoordinates())
+    GTEST_SKIP() << "built without TetGen";
   auto rest = LPrism();
-  auto deformed = Moved(rest, [](const Eigen::Vector3d& p) -> Eigen::Vector3d {
-    // Bend and twist: quadratic in the vertex positions, so not affine on them.
-    return p + Eigen::Vector3d(0.3 * p[1] * p[2], -0.25 * p[0] * p[0] + 0.2 * p[2],
-                 0.35 * p[0] * p[1]);
-  });
+  auto deformed = Moved(rest,
+    [](const Eigen::Vector3d& p) -> Eigen::Vector3d
+    {
+      // Bend and twist: quadratic in the vertex positions, so not affine on them.
+      return p +
+        Eigen::Vector3d(0.3 * p[1] * p[2], -0.25 * p[0] * p[0] + 0.2 * p[2], 0.35 * p[0] * p[1]);
+    });
   auto input = PointCloud(InL(300, 0.02, 9));
   Deformer reference(input, rest, deformed, 1.0 / 40.0, true);
   const Points exact = PointsOf(reference.Update());
@@ -427,7 +435,8 @@ TEST(HarmonicCageFilter, ConvergesAsTheMeshIsRefined)
 // in float, 36 in double; points outside add a row of k mean value coordinates.
 TEST(HarmonicCageFilter, StoresTwentyBytesAPointInside)
 {
-  if (!vtkCageDeformation::HasHarmonicCoordinates()) GTEST_SKIP() << "built without TetGen";
+  if (!vtkCageDeformation::HasHarmonicCoordinates())
+    GTEST_SKIP() << "built without TetGen";
   auto rest = Cube();
   const Points inside = InCube(200, 0.95, 10);
   const Points outside = OutsideCube(50, 1.1, 2.0, 12);
@@ -458,7 +467,8 @@ TEST(HarmonicCageFilter, StoresTwentyBytesAPointInside)
 // not while the coordinates are mean value ones (it is not used then).
 TEST(HarmonicCageFilter, BindsOnlyWhenTheHarmonicSetupChanges)
 {
-  if (!vtkCageDeformation::HasHarmonicCoordinates()) GTEST_SKIP() << "built without TetGen";
+  if (!vtkCageDeformation::HasHarmonicCoordinates())
+    GTEST_SKIP() << "built without TetGen";
   auto rest = LPrism();
   auto input = PointCloud(InL(150, 0.02, 13));
   Deformer d(input, rest, nullptr, 1.0 / 12.0);
@@ -497,8 +507,8 @@ TEST(HarmonicCageFilter, BindsOnlyWhenTheHarmonicSetupChanges)
   d.Filter->SetCoordinatesToHarmonic();
   vtkPointSet* out = d.Update();
   EXPECT_EQ(d.Filter->GetBindCount(), 6);
-  Deformer fresh(input, rest, vtkPolyData::SafeDownCast(d.Filter->GetInputDataObject(2, 0)),
-    1.0 / 10.0);
+  Deformer fresh(
+    input, rest, vtkPolyData::SafeDownCast(d.Filter->GetInputDataObject(2, 0)), 1.0 / 10.0);
   EXPECT_LT(deformtest::MaxPointDistance(out, fresh.Update()), 1e-12);
   EXPECT_TRUE(d.Messages->Errors.empty());
 }
@@ -508,7 +518,8 @@ TEST(HarmonicCageFilter, BindsOnlyWhenTheHarmonicSetupChanges)
 // inside: one error that says so, an empty output, for every coordinate type.
 TEST(HarmonicCageFilter, SelfIntersectingCageIsAnError)
 {
-  if (!vtkCageDeformation::HasHarmonicCoordinates()) GTEST_SKIP() << "built without TetGen";
+  if (!vtkCageDeformation::HasHarmonicCoordinates())
+    GTEST_SKIP() << "built without TetGen";
   auto cube = Cube();
   Points v = PointsOf(cube);
   int moved = -1;
@@ -552,7 +563,8 @@ TEST(HarmonicCageFilter, SelfIntersectingCageIsAnError)
 // deformed by an affine map of the cage, over two frames.
 TEST(HarmonicCageFilter, CompositeInputFollowsTheCage)
 {
-  if (!vtkCageDeformation::HasHarmonicCoordinates()) GTEST_SKIP() << "built without TetGen";
+  if (!vtkCageDeformation::HasHarmonicCoordinates())
+    GTEST_SKIP() << "built without TetGen";
   auto rest = LPrism();
   const Points a = InL(120, 0.02, 16), b = InL(70, 0.02, 17);
   vtkNew<vtkMultiBlockDataSet> blocks;
@@ -561,9 +573,8 @@ TEST(HarmonicCageFilter, CompositeInputFollowsTheCage)
   blocks->SetBlock(1, PointCloud(b));
   const double size = Diagonal(rest);
   Deformer d(blocks, rest, nullptr);
-  const Map second = [](const Eigen::Vector3d& p) -> Eigen::Vector3d {
-    return 0.9 * Affine(p) + Eigen::Vector3d(-0.2, 0.1, 0.3);
-  };
+  const Map second = [](const Eigen::Vector3d& p) -> Eigen::Vector3d
+  { return 0.9 * Affine(p) + Eigen::Vector3d(-0.2, 0.1, 0.3); };
   for (const Map& map : { Map(Affine), second })
   {
     d.Filter->SetInputData(2, Moved(rest, map));
@@ -586,7 +597,8 @@ TEST(HarmonicCageFilter, CompositeInputFollowsTheCage)
 // event): an empty output, no message, nothing kept; the next update binds and deforms.
 TEST(HarmonicCageFilter, AbortDuringTheBindEmptiesTheOutputWithoutAnErrorAndTheNextUpdateBinds)
 {
-  if (!vtkCageDeformation::HasHarmonicCoordinates()) GTEST_SKIP() << "built without TetGen";
+  if (!vtkCageDeformation::HasHarmonicCoordinates())
+    GTEST_SKIP() << "built without TetGen";
   auto rest = Cube();
   auto input = PointCloud(InCube(200, 0.97, 1));
   auto moved = vtkSmartPointer<vtkPolyData>::New();
@@ -607,14 +619,16 @@ TEST(HarmonicCageFilter, AbortDuringTheBindEmptiesTheOutputWithoutAnErrorAndTheN
   } state{ d.Filter };
   vtkNew<vtkCallbackCommand> onProgress;
   onProgress->SetClientData(&state);
-  onProgress->SetCallback([](vtkObject*, unsigned long, void* data, void*) {
-    auto* s = static_cast<State*>(data);
-    const char* text = s->Filter->GetProgressText();
-    if (text && std::string(text) == "Binding" && ++s->Events == 3 && s->Abort)
+  onProgress->SetCallback(
+    [](vtkObject*, unsigned long, void* data, void*)
     {
-      s->Filter->SetAbortExecute(1);
-    }
-  });
+      auto* s = static_cast<State*>(data);
+      const char* text = s->Filter->GetProgressText();
+      if (text && std::string(text) == "Binding" && ++s->Events == 3 && s->Abort)
+      {
+        s->Filter->SetAbortExecute(1);
+      }
+    });
   d.Filter->AddObserver(vtkCommand::ProgressEvent, onProgress);
   EXPECT_EQ(d.Update()->GetNumberOfPoints(), 0);
   EXPECT_TRUE(d.Messages->Errors.empty());
@@ -636,8 +650,8 @@ TEST(HarmonicCageFilter, AbortDuringTheBindEmptiesTheOutputWithoutAnErrorAndTheN
     double x[3], y[3];
     input->GetPoint(i, x);
     out->GetPoint(i, y);
-    worst = std::max(worst, (Affine(Eigen::Vector3d(x[0], x[1], x[2])) -
-                              Eigen::Vector3d(y[0], y[1], y[2])).norm());
+    worst = std::max(worst,
+      (Affine(Eigen::Vector3d(x[0], x[1], x[2])) - Eigen::Vector3d(y[0], y[1], y[2])).norm());
   }
   EXPECT_LT(worst, 1e-6 * Diagonal(rest)); // the affine map, reproduced (test 2's bound)
   EXPECT_TRUE(d.Messages->Errors.empty());

@@ -69,15 +69,16 @@ double MaxOffGrid(vtkStructuredGrid* grid, const Eigen::Vector3d& o, const Eigen
         double x[3];
         grid->GetPoint(id++, x);
         const Eigen::Vector3d expected = o +
-          A * Eigen::Vector3d(double(i) / (d[0] - 1), double(j) / (d[1] - 1),
-                double(k) / (d[2] - 1));
+          A *
+            Eigen::Vector3d(double(i) / (d[0] - 1), double(j) / (d[1] - 1), double(k) / (d[2] - 1));
         worst = std::max(worst, (Eigen::Vector3d(x[0], x[1], x[2]) - expected).norm());
       }
   return worst;
 }
 
 // Smallest and largest local coordinate of the points in the frame (o, A).
-std::pair<double, double> LocalRange(const Mat& x, const Eigen::Vector3d& o, const Eigen::Matrix3d& A)
+std::pair<double, double> LocalRange(
+  const Mat& x, const Eigen::Vector3d& o, const Eigen::Matrix3d& A)
 {
   const Eigen::Matrix3d inverse = A.inverse();
   double lo = 1e300;
@@ -294,8 +295,8 @@ TEST(LatticeBuilder, CompositeInputUsesAllBlocks)
   builder->SetPadding(0);
   auto lattice = Build(blocks, builder);
   EXPECT_LT((FieldTuple(lattice, "LatticeOrigin", 0) - Eigen::Vector3d(0, -1, 0)).norm(), 1e-12);
-  EXPECT_LT((FieldAxes(lattice) - Eigen::Vector3d(3, 2, 2).asDiagonal().toDenseMatrix()).norm(),
-    1e-12);
+  EXPECT_LT(
+    (FieldAxes(lattice) - Eigen::Vector3d(3, 2, 2).asDiagonal().toDenseMatrix()).norm(), 1e-12);
 }
 
 TEST(LatticeBuilder, BoxPlacementMatchesVTKTransform)
@@ -313,7 +314,8 @@ TEST(LatticeBuilder, BoxPlacementMatchesVTKTransform)
   M->RotateX(angles[0]);
   M->RotateY(angles[1]);
   M->Scale(scale);
-  auto apply = [&](double px, double py, double pz) {
+  auto apply = [&](double px, double py, double pz)
+  {
     double p[3] = { px, py, pz };
     M->TransformPoint(p, p);
     return Eigen::Vector3d(p[0], p[1], p[2]);
@@ -352,8 +354,8 @@ TEST(LatticeBuilder, BoxPlacementMatchesVTKTransform)
   builder->SetBoxRotation(0, 0, 0);
   builder->SetBoxScale(1, 1, 1);
   auto identity = Build(cloud, builder);
-  EXPECT_LT((FieldTuple(identity, "LatticeOrigin", 0) - Eigen::Vector3d(b[0], b[2], b[4])).norm(),
-    1e-12);
+  EXPECT_LT(
+    (FieldTuple(identity, "LatticeOrigin", 0) - Eigen::Vector3d(b[0], b[2], b[4])).norm(), 1e-12);
   EXPECT_LT((FieldAxes(identity) -
               Eigen::Vector3d(b[1] - b[0], b[3] - b[2], b[5] - b[4]).asDiagonal().toDenseMatrix())
               .norm(),

@@ -31,8 +31,8 @@ using deformtest::MessageObserver;
 namespace
 {
 // A regular lattice o + (i/l) S + (j/m) T + (k/n) U with the frame in its field data.
-vtkSmartPointer<vtkStructuredGrid> Lattice(const Eigen::Vector3d& o, const Eigen::Matrix3d& A,
-  int ni, int nj, int nk, bool withFrame = true)
+vtkSmartPointer<vtkStructuredGrid> Lattice(
+  const Eigen::Vector3d& o, const Eigen::Matrix3d& A, int ni, int nj, int nk, bool withFrame = true)
 {
   vtkNew<vtkPoints> points;
   points->SetDataTypeToDouble();
@@ -40,8 +40,8 @@ vtkSmartPointer<vtkStructuredGrid> Lattice(const Eigen::Vector3d& o, const Eigen
     for (int j = 0; j < nj; ++j)
       for (int i = 0; i < ni; ++i)
       {
-        const Eigen::Vector3d p = o + A * Eigen::Vector3d(double(i) / (ni - 1),
-                                            double(j) / (nj - 1), double(k) / (nk - 1));
+        const Eigen::Vector3d p =
+          o + A * Eigen::Vector3d(double(i) / (ni - 1), double(j) / (nj - 1), double(k) / (nk - 1));
         points->InsertNextPoint(p.data());
       }
   auto grid = vtkSmartPointer<vtkStructuredGrid>::New();
@@ -96,8 +96,8 @@ vtkSmartPointer<vtkPolyData> Cloud(const std::vector<Eigen::Vector3d>& x)
 }
 
 // Random points with local coordinates in [lo, hi]^3 of the frame (o, A).
-std::vector<Eigen::Vector3d> LocalRandom(const Eigen::Vector3d& o, const Eigen::Matrix3d& A,
-  int n, double lo, double hi, unsigned seed)
+std::vector<Eigen::Vector3d> LocalRandom(
+  const Eigen::Vector3d& o, const Eigen::Matrix3d& A, int n, double lo, double hi, unsigned seed)
 {
   std::mt19937 rng(seed);
   std::uniform_real_distribution<double> u(lo, hi);
@@ -136,15 +136,15 @@ TEST(LatticeDeformationFilter, CubicBSplinesMatchVTKsBSplineTransform)
   auto rest = Lattice(o, extent.asDiagonal(), dims[0], dims[1], dims[2]);
   std::mt19937 rng(5);
   std::uniform_real_distribution<double> u(-0.2, 0.2);
-  auto deformed = Moved(rest, [&](const Eigen::Vector3d& p) {
-    return Eigen::Vector3d(p[0] + u(rng), p[1] + u(rng), p[2] + u(rng));
-  });
+  auto deformed = Moved(rest,
+    [&](const Eigen::Vector3d& p)
+    { return Eigen::Vector3d(p[0] + u(rng), p[1] + u(rng), p[2] + u(rng)); });
 
   vtkNew<vtkImageData> coefficients;
   coefficients->SetDimensions(dims[0], dims[1], dims[2]);
   coefficients->SetOrigin(o.data());
-  coefficients->SetSpacing(extent[0] / (dims[0] - 1), extent[1] / (dims[1] - 1),
-    extent[2] / (dims[2] - 1));
+  coefficients->SetSpacing(
+    extent[0] / (dims[0] - 1), extent[1] / (dims[1] - 1), extent[2] / (dims[2] - 1));
   vtkNew<vtkDoubleArray> d;
   d->SetNumberOfComponents(3);
   d->SetNumberOfTuples(rest->GetNumberOfPoints());
@@ -270,7 +270,8 @@ TEST(LatticeDeformationFilter, AffineMapsWithExactNormalsAndDeterminants)
   Eigen::Matrix3d M;
   M << 1.1, 0.2, 0.0, -0.1, 0.9, 0.3, 0.2, 0.0, 1.2;
   const Eigen::Vector3d t(0.3, -0.2, 0.5);
-  auto deformed = Moved(rest, [&](const Eigen::Vector3d& p) -> Eigen::Vector3d { return M * p + t; });
+  auto deformed =
+    Moved(rest, [&](const Eigen::Vector3d& p) -> Eigen::Vector3d { return M * p + t; });
   vtkNew<vtkSphereSource> sphereSource;
   sphereSource->SetRadius(0.8);
   sphereSource->SetOutputPointsPrecision(vtkAlgorithm::DOUBLE_PRECISION);
@@ -311,9 +312,9 @@ TEST(LatticeDeformationFilter, OutsideUnchangedOrContinued)
   auto rest = Lattice(o, Eigen::Matrix3d::Identity(), 4, 4, 4);
   // Lift the whole top layer (k = 3) by 0.5: points above the lattice jump under Unchanged
   // and follow the top under Continued.
-  auto deformed = Moved(rest, [](const Eigen::Vector3d& p) -> Eigen::Vector3d {
-    return p[2] > 0.99 ? Eigen::Vector3d(p + Eigen::Vector3d(0, 0, 0.5)) : p;
-  });
+  auto deformed = Moved(rest,
+    [](const Eigen::Vector3d& p) -> Eigen::Vector3d
+    { return p[2] > 0.99 ? Eigen::Vector3d(p + Eigen::Vector3d(0, 0, 0.5)) : p; });
   const std::vector<Eigen::Vector3d> x = { { 0.5, 0.5, 1.0 - 1e-9 }, { 0.5, 0.5, 1.0 + 1e-9 },
     { 0.5, 0.5, 1.7 } };
   auto input = Cloud(x);
@@ -352,17 +353,18 @@ TEST(LatticeDeformationFilter, FrameFromFieldDataOrPointsAndBadLattices)
   auto input = Cloud(LocalRandom(o, Oblique(), 100, 0.0, 1.0, 9));
   std::mt19937 rng(2);
   std::uniform_real_distribution<double> u(-0.1, 0.1);
-  auto deformed = Moved(withFrame, [&](const Eigen::Vector3d& p) {
-    return Eigen::Vector3d(p[0] + u(rng), p[1] + u(rng), p[2] + u(rng));
-  });
+  auto deformed = Moved(withFrame,
+    [&](const Eigen::Vector3d& p)
+    { return Eigen::Vector3d(p[0] + u(rng), p[1] + u(rng), p[2] + u(rng)); });
   vtkNew<vtkLatticeDeformation> a, b;
-  EXPECT_LT(deformtest::MaxPointDistance(Deform(a, input, withFrame, deformed),
-              Deform(b, input, withoutFrame, deformed)),
+  EXPECT_LT(deformtest::MaxPointDistance(
+              Deform(a, input, withFrame, deformed), Deform(b, input, withoutFrame, deformed)),
     1e-13);
   EXPECT_GT(deformtest::MaxPointDistance(a->GetOutput(), input), 0.01);
 
-  auto expectError = [&](vtkStructuredGrid* rest, vtkStructuredGrid* moved, const char* what,
-                       int degree = 3) {
+  auto expectError =
+    [&](vtkStructuredGrid* rest, vtkStructuredGrid* moved, const char* what, int degree = 3)
+  {
     vtkNew<vtkLatticeDeformation> f;
     vtkNew<MessageObserver> messages;
     messages->Watch(f);
@@ -404,7 +406,8 @@ TEST(LatticeDeformationFilter, FrameFromFieldDataOrPointsAndBadLattices)
     f->SetInputData(2, notAGrid);
     f->Update();
     ASSERT_EQ(messages->Errors.size(), 1u);
-    EXPECT_NE(messages->Errors[0].find("vtkStructuredGrid"), std::string::npos) << messages->Errors[0];
+    EXPECT_NE(messages->Errors[0].find("vtkStructuredGrid"), std::string::npos)
+      << messages->Errors[0];
     EXPECT_EQ(vtkPointSet::SafeDownCast(f->GetOutputDataObject(0))->GetNumberOfPoints(), 0);
   }
 }
@@ -413,13 +416,14 @@ TEST(LatticeDeformationFilter, BindsOnceAcrossInputsAndBases)
 {
   const Eigen::Vector3d o(0, 0, 0);
   auto rest = Lattice(o, Eigen::Matrix3d::Identity(), 4, 4, 4);
-  auto deformed = Moved(rest, [](const Eigen::Vector3d& p) -> Eigen::Vector3d {
-    return p + Eigen::Vector3d(0.1 * p[2] * p[2], 0, 0);
-  });
+  auto deformed = Moved(rest,
+    [](const Eigen::Vector3d& p) -> Eigen::Vector3d
+    { return p + Eigen::Vector3d(0.1 * p[2] * p[2], 0, 0); });
   vtkNew<vtkLatticeDeformation> filter;
   for (unsigned seed = 0; seed < 3; ++seed)
   {
-    Deform(filter, Cloud(LocalRandom(o, Eigen::Matrix3d::Identity(), 50, 0, 1, seed)), rest, deformed);
+    Deform(
+      filter, Cloud(LocalRandom(o, Eigen::Matrix3d::Identity(), 50, 0, 1, seed)), rest, deformed);
     filter->SetAllBases(seed % 3);
   }
   EXPECT_EQ(filter->GetBindCount(), 1);
@@ -440,9 +444,9 @@ TEST(LatticeDeformationFilter, ThreadedEvaluationMatchesTheCoreOnManyPoints)
   auto rest = Lattice(o, Oblique(), 5, 4, 6);
   std::mt19937 rng(31);
   std::uniform_real_distribution<double> u(-0.15, 0.15);
-  auto deformed = Moved(rest, [&](const Eigen::Vector3d& p) {
-    return Eigen::Vector3d(p[0] + u(rng), p[1] + u(rng), p[2] + u(rng));
-  });
+  auto deformed = Moved(rest,
+    [&](const Eigen::Vector3d& p)
+    { return Eigen::Vector3d(p[0] + u(rng), p[1] + u(rng), p[2] + u(rng)); });
   const auto x = LocalRandom(o, Oblique(), 60000, -0.1, 1.1, 17);
   auto input = Cloud(x);
   vtkNew<vtkFloatArray> normals;
@@ -480,7 +484,8 @@ TEST(LatticeDeformationFilter, ThreadedEvaluationMatchesTheCoreOnManyPoints)
     out->GetPoint(i, got.data());
     out->GetPointData()->GetNormals()->GetTuple(i, n.data());
     worstPoint = std::max(worstPoint, (got - y).norm());
-    const Eigen::Vector3d expected = (J.inverse().transpose() * Eigen::Vector3d(0, 0, 1)).normalized();
+    const Eigen::Vector3d expected =
+      (J.inverse().transpose() * Eigen::Vector3d(0, 0, 1)).normalized();
     worstNormal = std::max(worstNormal, (n - expected).norm());
   }
   EXPECT_LT(worstPoint, 1e-12);

@@ -109,8 +109,8 @@ TEST(LatticeDirectManipulation, OneConstraintReachesItsTarget)
     int dims[3];
     m.Output->GetDimensions(dims);
     EXPECT_EQ(dims[0] * 100 + dims[1] * 10 + dims[2], 444);
-    const Eigen::Vector3d mapped = MapThrough(rest, m.Output, c.row(0).transpose(),
-      static_cast<deform::LatticeBasis>(basis));
+    const Eigen::Vector3d mapped =
+      MapThrough(rest, m.Output, c.row(0).transpose(), static_cast<deform::LatticeBasis>(basis));
     EXPECT_LT((mapped - t.row(0).transpose()).norm(), 1e-9) << basis;
     EXPECT_LT(FieldScalar(m.Output, "ConstraintRMSResidual"), 1e-12) << basis;
     EXPECT_LT(FieldScalar(m.Output, "ConstraintMaxResidual"), 1e-12) << basis;
@@ -208,8 +208,8 @@ TEST(LatticeDirectManipulation, ContinuedAllowsConstraintsOutside)
   c << 1.5, 0.2, 0.0; // outside, beyond the x = 1 face
   Mat t = c;
   t(0, 1) += 0.3;
-  const Manipulation m = Manipulate(rest, c, t, vtkLatticeDirectManipulation::BSPLINE,
-    vtkLatticeDirectManipulation::CONTINUED);
+  const Manipulation m = Manipulate(
+    rest, c, t, vtkLatticeDirectManipulation::BSPLINE, vtkLatticeDirectManipulation::CONTINUED);
   EXPECT_TRUE(m.Errors.empty());
   ASSERT_EQ(m.Output->GetNumberOfPoints(), 64);
   EXPECT_LT((MapThrough(rest, m.Output, c.row(0).transpose(), deform::LatticeBasis::BSpline,

@@ -6,8 +6,8 @@
 // (interpolation), a least-squares affine fit solved here (the limit of heavy smoothing),
 // and, for the large threaded run and the caching checks, deform::RBFInterpolant or a fresh
 // filter on the same data.
-#include "DeformTestUtilities.h"
 #include "CageGeometry.h"
+#include "DeformTestUtilities.h"
 #include "RadialBasisFunctions.h"
 #include "vtkRBFDeformation.h"
 
@@ -215,7 +215,8 @@ TEST(RBFDeformationFilter, BiharmonicEqualsVTKThinPlateSplineWithRBasis)
     tps->InternalTransformDerivative(x, y, d);
     for (int r = 0; r < 3; ++r)
     {
-      wantVectors(i, r) = d[r][0] * vectors(i, 0) + d[r][1] * vectors(i, 1) + d[r][2] * vectors(i, 2);
+      wantVectors(i, r) =
+        d[r][0] * vectors(i, 0) + d[r][1] * vectors(i, 1) + d[r][2] * vectors(i, 2);
     }
   }
   const Mat got = PointsOf(out);
@@ -660,7 +661,8 @@ TEST(RBFDeformationFilter, ErrorsGiveOneMessageAndAnEmptyOutput)
 {
   const Mat three = RandomMatrix(3, 101, -1, 1);
   Mat coplanar = RandomMatrix(10, 102, -1, 1);
-  coplanar.col(2) = 0.3 * coplanar.col(0) - 0.2 * coplanar.col(1) + Eigen::VectorXd::Constant(10, 0.1);
+  coplanar.col(2) =
+    0.3 * coplanar.col(0) - 0.2 * coplanar.col(1) + Eigen::VectorXd::Constant(10, 0.1);
   Mat duplicate = RandomMatrix(10, 103, -1, 1);
   duplicate.row(6) = duplicate.row(2);
   Mat nearDuplicate = duplicate; // within the relative tolerance (1e-9 of the diagonal)
@@ -669,34 +671,40 @@ TEST(RBFDeformationFilter, ErrorsGiveOneMessageAndAnEmptyOutput)
 
   const std::vector<ErrorCase> cases = {
     { "ThreeCentres", "There are 3 centres",
-      [&](vtkRBFDeformation* f) {
+      [&](vtkRBFDeformation* f)
+      {
         f->SetInputData(1, Cloud(three));
         f->SetInputData(2, Cloud(three));
       } },
     { "CoplanarCentres", "lie on one plane",
-      [&](vtkRBFDeformation* f) {
+      [&](vtkRBFDeformation* f)
+      {
         f->SetInputData(1, Cloud(coplanar));
         f->SetInputData(2, Cloud(coplanar));
       } },
     { "DuplicateCentres", "Centres 2 and 6 coincide",
-      [&](vtkRBFDeformation* f) {
+      [&](vtkRBFDeformation* f)
+      {
         f->SetInputData(1, Cloud(duplicate));
         f->SetInputData(2, Cloud(duplicate));
       } },
     { "NearlyDuplicateCentres", "Centres 2 and 6 coincide",
-      [&](vtkRBFDeformation* f) {
+      [&](vtkRBFDeformation* f)
+      {
         f->SetInputData(1, Cloud(nearDuplicate));
         f->SetInputData(2, Cloud(nearDuplicate));
       } },
     { "CountsDiffer", "deformed control object (port 2) has 11 points",
       [&](vtkRBFDeformation* f) { f->SetInputData(2, Cloud(twelve.topRows(11))); } },
     { "MissingDisplacementArray", "no 3-component point array 'Nope'",
-      [&](vtkRBFDeformation* f) {
+      [&](vtkRBFDeformation* f)
+      {
         f->SetInputConnection(2, nullptr);
         f->SetDisplacementArray("Nope");
       } },
     { "OneComponentDisplacementArray", "no 3-component point array 'S'",
-      [&](vtkRBFDeformation* f) {
+      [&](vtkRBFDeformation* f)
+      {
         auto rest = Cloud(twelve);
         vtkNew<vtkDoubleArray> s;
         s->SetName("S");
@@ -718,7 +726,8 @@ TEST(RBFDeformationFilter, ErrorsGiveOneMessageAndAnEmptyOutput)
     { "NaNTargetOnPort2", "deformed control object (port 2) has non-finite",
       [&](vtkRBFDeformation* f) { f->SetInputData(2, CloudWithNaN(twelve, 4)); } },
     { "NaNHandleTarget", "HandleTarget is (0, nan, 0); give a finite position",
-      [&](vtkRBFDeformation* f) {
+      [&](vtkRBFDeformation* f)
+      {
         f->SetHandleIndex(3);
         f->SetHandleTarget(0, NaN, 0);
       } },
@@ -727,17 +736,20 @@ TEST(RBFDeformationFilter, ErrorsGiveOneMessageAndAnEmptyOutput)
     { "NaNRestCentre", "rest control object (port 1) has non-finite",
       [&](vtkRBFDeformation* f) { f->SetInputData(1, CloudWithNaN(twelve, 4)); } },
     { "GaussianShapeZero", "shape parameter must be positive",
-      [&](vtkRBFDeformation* f) {
+      [&](vtkRBFDeformation* f)
+      {
         f->SetKernelToGaussian();
         f->SetShapeParameter(0.0);
       } },
     { "InverseMultiquadricShapeNegative", "shape parameter must be positive",
-      [&](vtkRBFDeformation* f) {
+      [&](vtkRBFDeformation* f)
+      {
         f->SetKernelToInverseMultiquadric();
         f->SetShapeParameter(-1.0);
       } },
     { "WendlandRadiusZero", "support radius",
-      [&](vtkRBFDeformation* f) {
+      [&](vtkRBFDeformation* f)
+      {
         f->SetKernelToWendland();
         f->SetSupportRadius(0.0);
       } },
@@ -870,7 +882,8 @@ TEST(RBFDeformationFilter, SmoothingApproachesTheCentresAndStaysContinuous)
     filter->Update();
     const Mat mapped = Output(filter);
     ASSERT_EQ(mapped.rows(), line.rows());
-    const double step = (mapped.bottomRows(n - 1) - mapped.topRows(n - 1)).rowwise().norm().maxCoeff();
+    const double step =
+      (mapped.bottomRows(n - 1) - mapped.topRows(n - 1)).rowwise().norm().maxCoeff();
     EXPECT_LT(step, 5 * 1e-4);
     EXPECT_GT(step, 0.2 * 1e-4);
 

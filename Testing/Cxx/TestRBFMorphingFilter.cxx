@@ -354,7 +354,8 @@ TEST(RBFMorphing, InverseDistanceEstimatesTheRotationOfASolversTurningBody)
   fromArray->BlendRotationsOff();
   fromArray->Update();
   EXPECT_GT(deformtest::MaxPointDistance(fromArray->GetOutput(), b), 0.1);
-  EXPECT_LT(MeasuredBoundaryError(c, vtkPointSet::SafeDownCast(fromArray->GetOutput()), motion), 1e-12);
+  EXPECT_LT(
+    MeasuredBoundaryError(c, vtkPointSet::SafeDownCast(fromArray->GetOutput()), motion), 1e-12);
 }
 
 TEST(RBFMorphing, TheRotationAboutAPointEqualsItsMatrixAndComposesWithTheTranslation)
@@ -370,7 +371,8 @@ TEST(RBFMorphing, TheRotationAboutAPointEqualsItsMatrixAndComposesWithTheTransla
   byMatrix->SetHandleTransform(m.data());
   byMatrix->Update();
   EXPECT_LT(deformtest::MaxPointDistance(byAngle->GetOutput(), byMatrix->GetOutput()), 1e-9);
-  EXPECT_LT(MeasuredBoundaryError(c, vtkPointSet::SafeDownCast(byAngle->GetOutput()), motion), 1e-9);
+  EXPECT_LT(
+    MeasuredBoundaryError(c, vtkPointSet::SafeDownCast(byAngle->GetOutput()), motion), 1e-9);
 }
 
 TEST(RBFMorphing, ASolversDisplacementArrayDrivesTheHandlesAndPinnedPointsIgnoreIt)
@@ -378,7 +380,7 @@ TEST(RBFMorphing, ASolversDisplacementArrayDrivesTheHandlesAndPinnedPointsIgnore
   MorphCase c = MakeCase(900, 400, 300);
   const Eigen::Affine3d motion = Pitch(8.0);
   AddBodyDisplacements(c, motion, Eigen::Vector3d(5, 5, 5)); // (garbage where not read)
-  auto f = Morph(c, vtkRBFDeformation::DENSE, 45.0); // the rotation is not used then
+  auto f = Morph(c, vtkRBFDeformation::DENSE, 45.0);         // the rotation is not used then
   f->SetConstraintDisplacementArray("fsi");
   f->Update();
   EXPECT_LT(MeasuredBoundaryError(c, vtkPointSet::SafeDownCast(f->GetOutput()), motion), 1e-9);
@@ -412,14 +414,16 @@ TEST(RBFMorphing, TooFewCentresForTheToleranceWarnAndReportTheError)
   EXPECT_TRUE(messages->Errors.empty());
   EXPECT_EQ(FieldValue(out, "RBFNumberOfCentres"), 100);
   EXPECT_GT(FieldValue(out, "RBFBoundaryError"), FieldValue(out, "RBFBoundaryTolerance"));
-  EXPECT_NEAR(FieldValue(out, "RBFBoundaryError"), MeasuredBoundaryError(c, out, Pitch(10.0)), 1e-9);
+  EXPECT_NEAR(
+    FieldValue(out, "RBFBoundaryError"), MeasuredBoundaryError(c, out, Pitch(10.0)), 1e-9);
   // Dense with fewer centres than constraints: a sample, and the error says how far off.
   auto dense = Morph(c, vtkRBFDeformation::DENSE, 10.0);
   dense->SetMaximumNumberOfCentres(200);
   dense->Update();
   auto* approx = vtkPointSet::SafeDownCast(dense->GetOutput());
   EXPECT_EQ(FieldValue(approx, "RBFNumberOfCentres"), 200);
-  EXPECT_NEAR(FieldValue(approx, "RBFBoundaryError"), MeasuredBoundaryError(c, approx, Pitch(10.0)), 1e-9);
+  EXPECT_NEAR(
+    FieldValue(approx, "RBFBoundaryError"), MeasuredBoundaryError(c, approx, Pitch(10.0)), 1e-9);
   EXPECT_GT(FieldValue(approx, "RBFBoundaryError"), 1e-6);
 }
 
@@ -437,18 +441,20 @@ TEST(RBFMorphing, AbortBetweenGreedyRoundsEmptiesTheOutputWithoutAnErrorAndTheNe
   } state{ f };
   vtkNew<vtkCallbackCommand> onProgress;
   onProgress->SetClientData(&state);
-  onProgress->SetCallback([](vtkObject*, unsigned long, void* data, void*) {
-    auto* s = static_cast<State*>(data);
-    const char* text = s->Filter->GetProgressText();
-    if (text && std::string(text) == "Fitting the constraints")
+  onProgress->SetCallback(
+    [](vtkObject*, unsigned long, void* data, void*)
     {
-      ++s->Rounds;
-      if (s->Abort)
+      auto* s = static_cast<State*>(data);
+      const char* text = s->Filter->GetProgressText();
+      if (text && std::string(text) == "Fitting the constraints")
       {
-        s->Filter->SetAbortExecute(1);
+        ++s->Rounds;
+        if (s->Abort)
+        {
+          s->Filter->SetAbortExecute(1);
+        }
       }
-    }
-  });
+    });
   f->AddObserver(vtkCommand::ProgressEvent, onProgress);
   vtkNew<MessageObserver> messages;
   messages->Watch(f);
@@ -483,7 +489,8 @@ TEST(RBFMorphing, BadInputGetsOneErrorAndAnEmptyOutput)
   const double NaN = std::numeric_limits<double>::quiet_NaN();
   const std::vector<Case> cases = {
     { "three constraints", "3 centres",
-      [](MorphCase& c, vtkRBFDeformation*) {
+      [](MorphCase& c, vtkRBFDeformation*)
+      {
         auto* marks = vtkIntArray::SafeDownCast(c.Mesh->GetPointData()->GetArray("boundary"));
         for (vtkIdType i = 3; i < marks->GetNumberOfTuples(); ++i)
         {
@@ -491,7 +498,8 @@ TEST(RBFMorphing, BadInputGetsOneErrorAndAnEmptyOutput)
         }
       } },
     { "near-duplicate constraints", "coincide",
-      [](MorphCase& c, vtkRBFDeformation*) {
+      [](MorphCase& c, vtkRBFDeformation*)
+      {
         double x[3];
         c.Mesh->GetPoint(0, x);
         x[0] += 1e-12;
@@ -500,7 +508,8 @@ TEST(RBFMorphing, BadInputGetsOneErrorAndAnEmptyOutput)
     { "missing displacement array", "Constraint Displacement Array",
       [](MorphCase&, vtkRBFDeformation* f) { f->SetConstraintDisplacementArray("nope"); } },
     { "short displacement array", "Constraint Displacement Array",
-      [](MorphCase& c, vtkRBFDeformation* f) {
+      [](MorphCase& c, vtkRBFDeformation* f)
+      {
         vtkNew<vtkDoubleArray> d;
         d->SetName("short");
         d->SetNumberOfComponents(3);
@@ -510,7 +519,8 @@ TEST(RBFMorphing, BadInputGetsOneErrorAndAnEmptyOutput)
         f->SetConstraintDisplacementArray("short");
       } },
     { "NaN displacement", "non-finite (NaN or infinite) displacements",
-      [NaN](MorphCase& c, vtkRBFDeformation* f) {
+      [NaN](MorphCase& c, vtkRBFDeformation* f)
+      {
         vtkNew<vtkDoubleArray> d;
         d->SetName("bad");
         d->SetNumberOfComponents(3);
@@ -521,26 +531,30 @@ TEST(RBFMorphing, BadInputGetsOneErrorAndAnEmptyOutput)
         f->SetConstraintDisplacementArray("bad");
       } },
     { "NaN matrix", "HandleTransform",
-      [NaN](MorphCase&, vtkRBFDeformation* f) {
+      [NaN](MorphCase&, vtkRBFDeformation* f)
+      {
         const double m[16] = { 1, 0, 0, NaN, 0, 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1 };
         f->SetHandleTransform(m);
       } },
     { "zero rotation axis", "non-zero axis",
       [](MorphCase&, vtkRBFDeformation* f) { f->SetHandleRotationAxis(0, 0, 0); } },
     { "projective matrix", "infinity",
-      [](MorphCase&, vtkRBFDeformation* f) {
+      [](MorphCase&, vtkRBFDeformation* f)
+      {
         const double m[16] = { 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 0 };
         f->SetHandleTransform(m);
       } },
     { "negative tolerance", "Boundary Tolerance",
       [](MorphCase&, vtkRBFDeformation* f) { f->SetBoundaryTolerance(-1); } },
     { "IDW exponents", "Inverse Distance Exponents",
-      [](MorphCase&, vtkRBFDeformation* f) {
+      [](MorphCase&, vtkRBFDeformation* f)
+      {
         f->SetMethodToInverseDistance();
         f->SetInverseDistanceExponents(5, 3);
       } },
     { "IDW NaN displacement", "non-finite (NaN or infinite) displacements",
-      [NaN](MorphCase& c, vtkRBFDeformation* f) {
+      [NaN](MorphCase& c, vtkRBFDeformation* f)
+      {
         f->SetMethodToInverseDistance();
         vtkNew<vtkDoubleArray> d;
         d->SetName("bad");
@@ -552,7 +566,8 @@ TEST(RBFMorphing, BadInputGetsOneErrorAndAnEmptyOutput)
         f->SetConstraintDisplacementArray("bad");
       } },
     { "IDW without constraints", "no point of the input is marked",
-      [](MorphCase& c, vtkRBFDeformation* f) {
+      [](MorphCase& c, vtkRBFDeformation* f)
+      {
         f->SetMethodToInverseDistance();
         auto* marks = vtkIntArray::SafeDownCast(c.Mesh->GetPointData()->GetArray("boundary"));
         marks->Fill(0);

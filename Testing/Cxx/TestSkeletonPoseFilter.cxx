@@ -71,7 +71,8 @@ TEST(SkeletonPose, ForwardKinematicsMatchesAChainComposedByHand)
 
   // By hand: G(root bone) = T(j0) R(z, 30) T(-j0); G(next) = G(root) T(j1) R(y, 45) T(-j1);
   // G(last) = G(next) T(j2) R(x, 60) T(-j2).
-  auto about = [&](vtkTransform* t, int joint, double angle, double x, double y, double z) {
+  auto about = [&](vtkTransform* t, int joint, double angle, double x, double y, double z)
+  {
     double j[3];
     skeleton->GetPoint(joint, j);
     t->Translate(j);

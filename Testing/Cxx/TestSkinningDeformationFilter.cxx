@@ -31,8 +31,8 @@
 #include <string>
 #include <vector>
 
-using deformtest::MessageObserver;
 using deformtest::Copy;
+using deformtest::MessageObserver;
 
 namespace
 {
@@ -165,7 +165,8 @@ vtkSmartPointer<vtkPolyData> MixedHandles()
   return h;
 }
 
-const std::vector<std::string> MixedNames = { "point 0", "point 1", "bone 0", "bone 1", "region 0" };
+const std::vector<std::string> MixedNames = { "point 0", "point 1", "bone 0", "bone 1",
+  "region 0" };
 
 double RelativeDifference(vtkPolyData* a, vtkPolyData* b)
 {
@@ -247,7 +248,9 @@ TEST(SkinningDeformation, MatchesVtkWeightedTransformFilter)
   T[1]->Translate(-0.3, 0.4, 0.1);
   // Bones: rotations about an axis perpendicular to the bone through its first joint,
   // then a translation (so the least rotation between the axes is exactly this one).
-  auto bone = [](vtkTransform* t, const double* a, const double* axis, double angle, const double* d) {
+  auto bone = [](
+                vtkTransform* t, const double* a, const double* axis, double angle, const double* d)
+  {
     t->Translate(-a[0], -a[1], -a[2]);
     t->RotateWXYZ(angle, axis);
     t->Translate(a[0] + d[0], a[1] + d[1], a[2] + d[2]);
@@ -290,12 +293,14 @@ TEST(SkinningDeformation, MatchesVtkWeightedTransformFilter)
     theirs->GetPoint(i, q);
     for (int c = 0; c < 3; ++c)
     {
-      const double ulp = std::nextafter(static_cast<float>(std::abs(q[c])), 1e30f) - std::abs(static_cast<float>(q[c]));
+      const double ulp = std::nextafter(static_cast<float>(std::abs(q[c])), 1e30f) -
+        std::abs(static_cast<float>(q[c]));
       worst = std::max(worst, std::abs(p[c] - q[c]) / ulp);
     }
   }
   std::printf("vs vtkWeightedTransformFilter (float output): largest difference %.2f float ulps, "
-              "%.2e of the size\n", worst, RelativeDifference(ours, theirs));
+              "%.2e of the size\n",
+    worst, RelativeDifference(ours, theirs));
   EXPECT_LE(worst, 1.0);
   // And something did move.
   EXPECT_GT(RelativeDifference(ours, mesh), 0.05);
@@ -393,7 +398,8 @@ TEST(SkinningDeformation, OneRigidMotionOfEveryHandleTypeMovesRigidly)
         n0->GetTuple(i, a);
         g->TransformNormal(a, b);
         const double* c = n->GetTuple3(i);
-        worst = std::max(worst, std::abs(b[0] - c[0]) + std::abs(b[1] - c[1]) + std::abs(b[2] - c[2]));
+        worst =
+          std::max(worst, std::abs(b[0] - c[0]) + std::abs(b[1] - c[1]) + std::abs(b[2] - c[2]));
       }
       EXPECT_LT(worst, 1e-5); // float normals
     }
@@ -523,7 +529,9 @@ TEST(SkinningDeformation, RestPoseIsIdentityAndBindsOnce)
   {
     skin->SetMethod(method);
     skin->Update();
-    EXPECT_LT(deformtest::MaxPointDistance(vtkPointSet::SafeDownCast(skin->GetOutputDataObject(0)), cylinder), 1e-12);
+    EXPECT_LT(deformtest::MaxPointDistance(
+                vtkPointSet::SafeDownCast(skin->GetOutputDataObject(0)), cylinder),
+      1e-12);
   }
   EXPECT_EQ(skin->GetBindCount(), 1);
   EXPECT_EQ(skin->GetNumberOfHandles(), 2);
@@ -533,7 +541,9 @@ TEST(SkinningDeformation, RestPoseIsIdentityAndBindsOnce)
   posed->Modified();
   skin->Update();
   EXPECT_EQ(skin->GetBindCount(), 1);
-  EXPECT_GT(deformtest::MaxPointDistance(vtkPointSet::SafeDownCast(skin->GetOutputDataObject(0)), cylinder), 0.1);
+  EXPECT_GT(
+    deformtest::MaxPointDistance(vtkPointSet::SafeDownCast(skin->GetOutputDataObject(0)), cylinder),
+    0.1);
 }
 
 TEST(SkinningDeformation, RegionTransformModesAndPolylineBones)
@@ -572,7 +582,8 @@ TEST(SkinningDeformation, RegionTransformModesAndPolylineBones)
   }
   auto affine = Copy(mesh);
   TransformPoints(affine, a);
-  auto run = [&](int mode) {
+  auto run = [&](int mode)
+  {
     return Skin(mesh, rest, posed, vtkSkinningDeformation::LINEAR, nullptr,
       [mode](vtkSkinningDeformation* s) { s->SetRegionTransform(mode); });
   };
@@ -601,7 +612,8 @@ TEST(SkinningDeformation, RegionTransformModesAndPolylineBones)
   const vtkIdType ids[3] = { 0, 1, 2 };
   polyline->InsertNextCell(3, ids);
   chain->SetLines(polyline);
-  auto bend = [](vtkPolyData* skeleton) {
+  auto bend = [](vtkPolyData* skeleton)
+  {
     auto p = Copy(skeleton);
     p->GetPoints()->SetPoint(2, 1.5, 0, 2 + std::sqrt(4 - 2.25));
     return p;
@@ -624,7 +636,8 @@ void ExpectError(vtkPolyData* mesh, vtkPolyData* rest, vtkPolyData* posed,
   ASSERT_EQ(observer->Errors.size(), 1u);
   for (const auto& w : words)
   {
-    EXPECT_NE(observer->Errors[0].find(w), std::string::npos) << "'" << w << "' not in: " << observer->Errors[0];
+    EXPECT_NE(observer->Errors[0].find(w), std::string::npos)
+      << "'" << w << "' not in: " << observer->Errors[0];
   }
   EXPECT_EQ(out->GetNumberOfPoints(), 0);
   observer->Delete();
@@ -671,7 +684,8 @@ TEST(SkinningDeformation, ErrorsOnBadInput)
   ExpectError(weighted, rest, collapsedPose, { "posed bone 1", "zero length" });
   // A blend array that is not there.
   ExpectError(weighted, rest, posed, { "no 1-component point array 'Nope'" },
-    [](vtkSkinningDeformation* s) {
+    [](vtkSkinningDeformation* s)
+    {
       s->SetMethodToBlended();
       s->SetBlendArrayName("Nope");
     });

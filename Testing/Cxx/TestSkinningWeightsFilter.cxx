@@ -187,7 +187,8 @@ void ExpectUnitPartitionAndBounds(const Result& r, double tolerance = 1e-12)
 
 TEST(SkinningWeightsFilter, PointHandlesOnASphereArePartitionedBoundedAndMirrored)
 {
-  if (!vtkSkinningWeights::HasTetGen()) GTEST_SKIP() << "built without TetGen";
+  if (!vtkSkinningWeights::HasTetGen())
+    GTEST_SKIP() << "built without TetGen";
   auto sphere = Sphere();
   vtkNew<vtkDoubleArray> foo;
   foo->SetName("Foo");
@@ -223,7 +224,8 @@ TEST(SkinningWeightsFilter, PointHandlesOnASphereArePartitionedBoundedAndMirrore
     sphere->GetPoint(i, p);
     const double q[3] = { -p[0], p[1], p[2] };
     const vtkIdType j = locator->FindClosestPoint(q);
-    worst = std::max(worst, std::abs(r.Weights->GetComponent(i, 0) - r.Weights->GetComponent(j, 1)));
+    worst =
+      std::max(worst, std::abs(r.Weights->GetComponent(i, 0) - r.Weights->GetComponent(j, 1)));
     if (p[0] > 0.9)
     {
       side = std::max(side, r.Weights->GetComponent(i, 0));
@@ -235,7 +237,8 @@ TEST(SkinningWeightsFilter, PointHandlesOnASphereArePartitionedBoundedAndMirrore
 
 TEST(SkinningWeightsFilter, BoneChainInACylinderIsLocalAndSymmetric)
 {
-  if (!vtkSkinningWeights::HasTetGen()) GTEST_SKIP() << "built without TetGen";
+  if (!vtkSkinningWeights::HasTetGen())
+    GTEST_SKIP() << "built without TetGen";
   auto cylinder = Cylinder();
   auto bones = Handles({ { 0, -0.8, 0 }, { 0, 0, 0 }, { 0, 0.8, 0 } }, {}, { 0, 1, 2 });
   for (int method : { vtkSkinningWeights::BOUNDED_BIHARMONIC, vtkSkinningWeights::BIHARMONIC,
@@ -272,8 +275,8 @@ TEST(SkinningWeightsFilter, BoneChainInACylinderIsLocalAndSymmetric)
       }
       const double q[3] = { p[0], -p[1], p[2] };
       const vtkIdType j = locator->FindClosestPoint(q);
-      asymmetry = std::max(asymmetry,
-        std::abs(r.Weights->GetComponent(i, 0) - r.Weights->GetComponent(j, 1)));
+      asymmetry = std::max(
+        asymmetry, std::abs(r.Weights->GetComponent(i, 0) - r.Weights->GetComponent(j, 1)));
     }
     EXPECT_GT(bottom, 0.8) << "method " << method;
     EXPECT_LT(topOfBone0, 0.2) << "method " << method;
@@ -286,7 +289,8 @@ vtkSmartPointer<vtkUnstructuredGrid> TetGrid(int n)
 {
   auto grid = vtkSmartPointer<vtkUnstructuredGrid>::New();
   vtkNew<vtkPoints> pts;
-  auto id = [n](int i, int j, int k) { return static_cast<vtkIdType>((k * (n + 1) + j) * (n + 1) + i); };
+  auto id = [n](int i, int j, int k)
+  { return static_cast<vtkIdType>((k * (n + 1) + j) * (n + 1) + i); };
   for (int k = 0; k <= n; ++k)
     for (int j = 0; j <= n; ++j)
       for (int i = 0; i <= n; ++i)
@@ -316,7 +320,8 @@ TEST(SkinningWeightsFilter, TetrahedralInputsUseTheirCellsAndInterpolateTheHandl
 {
   auto grid = TetGrid(4);
   // Point handles on nodes, and a bone along the grid line y = z = 3 from x = 0 to 4.
-  auto handles = Handles({ { 1, 1, 1 }, { 3, 1, 2 }, { 0, 3, 3 }, { 4, 3, 3 } }, { 0, 1 }, { 2, 3 });
+  auto handles =
+    Handles({ { 1, 1, 1 }, { 3, 1, 2 }, { 0, 3, 3 }, { 4, 3, 3 } }, { 0, 1 }, { 2, 3 });
   vtkNew<vtkSkinningWeights> filter;
   Result r = RunFilter(filter, grid, handles);
   ASSERT_TRUE(r.Errors.empty()) << r.Errors[0];
@@ -324,7 +329,8 @@ TEST(SkinningWeightsFilter, TetrahedralInputsUseTheirCellsAndInterpolateTheHandl
   EXPECT_TRUE(vtkUnstructuredGrid::SafeDownCast(r.Output) != nullptr);
   EXPECT_EQ(Field(r.Output, "SkinningWeightsTetrahedra"), 6 * 64);
   ExpectUnitPartitionAndBounds(r);
-  auto at = [&](int i, int j, int k, int c) { return r.Weights->GetComponent((k * 5 + j) * 5 + i, c); };
+  auto at = [&](int i, int j, int k, int c)
+  { return r.Weights->GetComponent((k * 5 + j) * 5 + i, c); };
   EXPECT_NEAR(at(1, 1, 1, 0), 1.0, 1e-12);
   EXPECT_NEAR(at(3, 1, 2, 1), 1.0, 1e-12);
   for (int i = 0; i <= 4; ++i)
@@ -336,7 +342,8 @@ TEST(SkinningWeightsFilter, TetrahedralInputsUseTheirCellsAndInterpolateTheHandl
 
 TEST(SkinningWeightsFilter, CageHandlesAreLinearOnTheCageFacesAndMixWithOtherHandles)
 {
-  if (!vtkSkinningWeights::HasTetGen()) GTEST_SKIP() << "built without TetGen";
+  if (!vtkSkinningWeights::HasTetGen())
+    GTEST_SKIP() << "built without TetGen";
   // Input: a point cloud (sphere points and points on the faces of a cube cage inside it),
   // so the domain is the convex hull. Handles: one point, the cube cage, and a region of
   // the input points.
@@ -453,9 +460,11 @@ TEST(SkinningWeightsFilter, CageHandlesAreLinearOnTheCageFacesAndMixWithOtherHan
 
 TEST(SkinningWeightsFilter, MaximumInfluencesKeepsTheLargestAndReportsTheChange)
 {
-  if (!vtkSkinningWeights::HasTetGen()) GTEST_SKIP() << "built without TetGen";
+  if (!vtkSkinningWeights::HasTetGen())
+    GTEST_SKIP() << "built without TetGen";
   auto cylinder = Cylinder();
-  auto bones = Handles({ { 0, -0.8, 0 }, { 0, -0.3, 0 }, { 0, 0.3, 0 }, { 0, 0.8, 0 } }, {}, { 0, 1, 2, 3 });
+  auto bones =
+    Handles({ { 0, -0.8, 0 }, { 0, -0.3, 0 }, { 0, 0.3, 0 }, { 0, 0.8, 0 } }, {}, { 0, 1, 2, 3 });
   vtkNew<vtkSkinningWeights> all;
   Result full = RunFilter(all, cylinder, bones);
   ASSERT_TRUE(full.Errors.empty()) << full.Errors[0];
@@ -488,7 +497,8 @@ TEST(SkinningWeightsFilter, MaximumInfluencesKeepsTheLargestAndReportsTheChange)
 
 TEST(SkinningWeightsFilter, OpenSurfacesAndPointCloudsUseAnEnclosingDomain)
 {
-  if (!vtkSkinningWeights::HasTetGen()) GTEST_SKIP() << "built without TetGen";
+  if (!vtkSkinningWeights::HasTetGen())
+    GTEST_SKIP() << "built without TetGen";
   vtkNew<vtkSphereSource> half;
   half->SetThetaResolution(16);
   half->SetPhiResolution(12);
@@ -511,7 +521,8 @@ TEST(SkinningWeightsFilter, OpenSurfacesAndPointCloudsUseAnEnclosingDomain)
   hull->SetEdgeLength(0.1);
   Result r = RunFilter(hull, open, outside);
   ASSERT_EQ(r.Errors.size(), 1u);
-  EXPECT_NE(r.Errors[0].find("Handle 0 (point 0) is outside the domain"), std::string::npos) << r.Errors[0];
+  EXPECT_NE(r.Errors[0].find("Handle 0 (point 0) is outside the domain"), std::string::npos)
+    << r.Errors[0];
   EXPECT_NE(r.Errors[0].find("is 0.1 away"), std::string::npos) << r.Errors[0];
   vtkNew<vtkSkinningWeights> box;
   box->SetDomain(vtkSkinningWeights::BOUNDING_BOX);
@@ -522,7 +533,8 @@ TEST(SkinningWeightsFilter, OpenSurfacesAndPointCloudsUseAnEnclosingDomain)
 
 TEST(SkinningWeightsFilter, TheEnvelopeDomainMeshesAThinShellAroundAnOpenSurface)
 {
-  if (!vtkSkinningWeights::HasTetGen()) GTEST_SKIP() << "built without TetGen";
+  if (!vtkSkinningWeights::HasTetGen())
+    GTEST_SKIP() << "built without TetGen";
   // A half sphere (a bowl, open) with one handle on each side of its rim, on the surface:
   // the envelope (the Cage Builder's wrap, a thin closed shell round the bowl) is meshed
   // with every input point as a node, and gives valid, mirrored, local weights.
@@ -575,7 +587,8 @@ TEST(SkinningWeightsFilter, TheEnvelopeDomainMeshesAThinShellAroundAnOpenSurface
 
 TEST(SkinningWeightsFilter, BadInputsGiveOneActionableError)
 {
-  if (!vtkSkinningWeights::HasTetGen()) GTEST_SKIP() << "built without TetGen";
+  if (!vtkSkinningWeights::HasTetGen())
+    GTEST_SKIP() << "built without TetGen";
   auto sphere = Sphere();
   auto expectError = [](Result r, const std::string& text)
   {
@@ -590,13 +603,15 @@ TEST(SkinningWeightsFilter, BadInputsGiveOneActionableError)
   }
   {
     vtkNew<vtkSkinningWeights> filter;
-    expectError(RunFilter(filter, sphere, Handles({ { 0, 0, 0 }, { 0, 0, 0 }, { 0.5, 0, 0 } }, {}, { 0, 1, 2 })),
+    expectError(RunFilter(filter, sphere,
+                  Handles({ { 0, 0, 0 }, { 0, 0, 0 }, { 0.5, 0, 0 } }, {}, { 0, 1, 2 })),
       "has zero length");
   }
   {
     vtkNew<vtkSkinningWeights> filter;
     filter->SetRegionArrayName("Nope");
-    expectError(RunFilter(filter, sphere, Handles({ { 0, 0, 0 } }, { 0 })), "no point array \"Nope\"");
+    expectError(
+      RunFilter(filter, sphere, Handles({ { 0, 0, 0 } }, { 0 })), "no point array \"Nope\"");
   }
   {
     vtkNew<vtkSkinningWeights> filter;
@@ -609,13 +624,14 @@ TEST(SkinningWeightsFilter, BadInputsGiveOneActionableError)
     append->AddInputData(Sphere(1.0, 0.7));
     append->Update();
     vtkNew<vtkSkinningWeights> filter;
-    expectError(RunFilter(filter, append->GetOutput(), Handles({ { 0, 0, 0 } }, { 0 })),
-      "intersects itself");
+    expectError(
+      RunFilter(filter, append->GetOutput(), Handles({ { 0, 0, 0 } }, { 0 })), "intersects itself");
   }
 }
 TEST(SkinningWeightsFilter, WithoutTetGenOnlyVolumesAreSupported)
 {
-  if (vtkSkinningWeights::HasTetGen()) GTEST_SKIP() << "built with TetGen";
+  if (vtkSkinningWeights::HasTetGen())
+    GTEST_SKIP() << "built with TetGen";
   vtkNew<vtkSkinningWeights> filter;
   Result r = RunFilter(filter, Sphere(), Handles({ { 0, 0, 0 } }, { 0 }));
   ASSERT_EQ(r.Errors.size(), 1u);

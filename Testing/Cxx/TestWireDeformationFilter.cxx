@@ -104,7 +104,8 @@ double Quartic(double x)
   return x < 1.0 ? (1 - x * x) * (1 - x * x) : 0.0;
 }
 
-vtkPolyData* RunWires(vtkWireDeformation* filter, vtkPolyData* input, vtkPolyData* rest, vtkPolyData* moved)
+vtkPolyData* RunWires(
+  vtkWireDeformation* filter, vtkPolyData* input, vtkPolyData* rest, vtkPolyData* moved)
 {
   filter->SetInputData(0, input);
   filter->SetInputData(1, rest);
@@ -199,7 +200,8 @@ TEST(WireDeformationFilter, ScaleAndRotationActAboutTheWire)
 TEST(WireDeformationFilter, PerWireCellArraysOverrideTheProperties)
 {
   // Two parallel wires far apart; the second has radius 0.5 and scale 3 from cell data.
-  auto wires = Curves({ { -2, 0, 0 }, { 0, 0, 0 }, { 2, 0, 0 }, { -2, 5, 0 }, { 0, 5, 0 }, { 2, 5, 0 } }, 3);
+  auto wires =
+    Curves({ { -2, 0, 0 }, { 0, 0, 0 }, { 2, 0, 0 }, { -2, 5, 0 }, { 0, 5, 0 }, { 2, 5, 0 } }, 3);
   vtkNew<vtkDoubleArray> radius;
   radius->SetName("DropoffRadius");
   radius->InsertNextValue(1.0);
@@ -451,7 +453,8 @@ TEST(WireDeformationFilter, BadInputGetsAClearError)
     const double delta[3] = { 0, 0, 1 };
     RunWires(filter, input, wire, Moved(wire, delta));
     ASSERT_FALSE(messages->Errors.empty());
-    EXPECT_NE(messages->Errors[0].find("DropoffRadius is 0"), std::string::npos) << messages->Errors[0];
+    EXPECT_NE(messages->Errors[0].find("DropoffRadius is 0"), std::string::npos)
+      << messages->Errors[0];
     filter->SetDropoffRadius(1.0);
     auto withArray = vtkSmartPointer<vtkPolyData>::New();
     withArray->DeepCopy(wire);

@@ -40,7 +40,8 @@ protected:
 
   std::string Bind(vtkPointSet* input, vtkDataObject* rest) override;
   std::string PrepareEvaluation(vtkDataObject* rest, vtkDataObject* deformed) override;
-  void EvaluatePositions(vtkIdType n, const double* in, double* out, double* jacobians) const override;
+  void EvaluatePositions(
+    vtkIdType n, const double* in, double* out, double* jacobians) const override;
 
   double BindingParameter = 0;
   double Scale = 1;

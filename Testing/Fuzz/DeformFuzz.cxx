@@ -71,8 +71,9 @@ void HashFields(std::size_t& h, vtkFieldData* fields)
     {
       for (vtkIdType i = 0; i < data->GetNumberOfValues(); ++i)
       {
-        MixDouble(h, data->GetComponent(i / data->GetNumberOfComponents(),
-                       static_cast<int>(i % data->GetNumberOfComponents())));
+        MixDouble(h,
+          data->GetComponent(i / data->GetNumberOfComponents(),
+            static_cast<int>(i % data->GetNumberOfComponents())));
       }
     }
     else if (auto* strings = vtkStringArray::SafeDownCast(array))
@@ -120,11 +121,12 @@ std::string NonFiniteArray(vtkDataObject* input, vtkDataObject* output)
   {
     return std::string();
   }
-  auto finite = [](vtkDataArray* a) {
+  auto finite = [](vtkDataArray* a)
+  {
     for (vtkIdType i = 0; i < a->GetNumberOfValues(); ++i)
     {
-      if (!std::isfinite(a->GetComponent(i / a->GetNumberOfComponents(),
-            static_cast<int>(i % a->GetNumberOfComponents()))))
+      if (!std::isfinite(a->GetComponent(
+            i / a->GetNumberOfComponents(), static_cast<int>(i % a->GetNumberOfComponents()))))
       {
         return false;
       }
@@ -193,7 +195,8 @@ std::string Judge(const Case& c, std::string& outcome)
   vtkDataObject* output = run.Filter->GetOutputDataObject(0);
   const long long outPoints = NumberOfPoints(output);
   const long long inPoints = run.Inputs.empty() ? 0 : NumberOfPoints(run.Inputs[0]);
-  auto firstLines = [&text]() {
+  auto firstLines = [&text]()
+  {
     std::string t = text.substr(0, 600);
     for (char& ch : t)
     {
@@ -220,14 +223,15 @@ std::string Judge(const Case& c, std::string& outcome)
   }
   if (run.Expectation == Expect::Error)
   {
-    return "accepted an input that must be refused (" + std::to_string(outPoints) +
-      " points out" + (text.empty() ? "" : "; said: " + firstLines()) + ")";
+    return "accepted an input that must be refused (" + std::to_string(outPoints) + " points out" +
+      (text.empty() ? "" : "; said: " + firstLines()) + ")";
   }
   if (!PointsFinite(output))
   {
     return "a success with non-finite output points" + (text.empty() ? "" : ": " + firstLines());
   }
-  const std::string badArray = run.Inputs.empty() ? std::string() : NonFiniteArray(run.Inputs[0], output);
+  const std::string badArray =
+    run.Inputs.empty() ? std::string() : NonFiniteArray(run.Inputs[0], output);
   if (!badArray.empty())
   {
     return "a success with non-finite values in its " + badArray;
@@ -291,7 +295,8 @@ std::size_t ContentHash(vtkDataObject* object)
   }
   if (auto* poly = vtkPolyData::SafeDownCast(object))
   {
-    for (vtkCellArray* cells : { poly->GetVerts(), poly->GetLines(), poly->GetPolys(), poly->GetStrips() })
+    for (vtkCellArray* cells :
+      { poly->GetVerts(), poly->GetLines(), poly->GetPolys(), poly->GetStrips() })
     {
       Mix(h, static_cast<std::size_t>(cells ? cells->GetNumberOfConnectivityIds() : 0));
     }

@@ -34,7 +34,7 @@ enum class Expect
 /** One executed case, as the child sees it. */
 struct Run
 {
-  vtkSmartPointer<vtkAlgorithm> Filter; // set up, not yet updated
+  vtkSmartPointer<vtkAlgorithm> Filter;               // set up, not yet updated
   std::vector<vtkSmartPointer<vtkDataObject>> Inputs; // the objects given to the filter
   Expect Expectation = Expect::ErrorOrValid;
   bool KeepsPoints = true; // a deformation: the output has the input's (port 0) points

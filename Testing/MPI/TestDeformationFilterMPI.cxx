@@ -12,9 +12,9 @@
 #include "vtkSmartPointer.h"
 #include "vtkSphereSource.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
-#include <algorithm>
 #include <map>
 #include <tuple>
 #include <vector>
@@ -120,7 +120,8 @@ int main(int argc, char* argv[])
       double q[3];
       first->GetPoint(i, p);
       local->GetPoint(i, q);
-      worst = std::max({ worst, std::abs(p[0] - q[0]), std::abs(p[1] - q[1]), std::abs(p[2] - q[2]) });
+      worst =
+        std::max({ worst, std::abs(p[0] - q[0]), std::abs(p[1] - q[1]), std::abs(p[2] - q[2]) });
     }
     if (!first || first->GetNumberOfPoints() != local->GetNumberOfPoints() || worst > 0)
     {
@@ -187,7 +188,8 @@ int main(int argc, char* argv[])
         part->GetPoint(i, p);
         serialOut->GetPoint(found->second, q);
         seen[static_cast<std::size_t>(found->second)] = 1;
-        worst = std::max(worst, std::max({ std::abs(p[0] - q[0]), std::abs(p[1] - q[1]), std::abs(p[2] - q[2]) }));
+        worst = std::max(
+          worst, std::max({ std::abs(p[0] - q[0]), std::abs(p[1] - q[1]), std::abs(p[2] - q[2]) }));
         ++compared;
       }
     }

@@ -37,7 +37,7 @@ int main()
   deform::GlobalDeformationOptions p;
   p.Rate = 90;
   const Eigen::Vector3d q = deform::GlobalDeformation(p).Map(Eigen::Vector3d(1, 0, 1));
-  std::printf("downstream: max twist error %g, core maps (1,0,1) to (%g, %g, %g)\n", worst, q[0],
-    q[1], q[2]);
+  std::printf(
+    "downstream: max twist error %g, core maps (1,0,1) to (%g, %g, %g)\n", worst, q[0], q[1], q[2]);
   return worst < 1e-6 && std::fabs(q[0]) < 1e-12 && std::fabs(q[1] - 1) < 1e-12 ? 0 : 1;
 }
