@@ -272,7 +272,7 @@ TEST(InverseDistance, TheTreesSumHasNoJumps)
   std::printf("largest |change - J step| / step along the lines: %.3g\n", worst);
   // Measured: 0.0024 (the curvature, and the blend's own slope, which the Jacobian leaves
   // out); without the blend (first-order clusters) the jumps gave 4.1.
-  EXPECT_LT(worst, 0.05);
+  EXPECT_LT(worst, 0.01);
 }
 
 TEST(InverseDistance, InterpolatesEveryNodeAndKeepsPinnedNodesExactly)

@@ -358,7 +358,8 @@ TEST(CageBuilder, ArmadilloEndToEndIdentity)
     worst = std::max(worst,
       (Eigen::Vector3d(b[0] - a[0], b[1] - a[1], b[2] - a[2]) - Eigen::Vector3d(3, -2, 1)).norm());
   }
-  EXPECT_LT(worst, 1e-4 * cagetest::Diagonal(armadillo));
+  // Measured 6e-10 of the diagonal: the output's float points.
+  EXPECT_LT(worst, 1e-8 * cagetest::Diagonal(armadillo));
 }
 
 TEST(CageBuilder, BadInput)

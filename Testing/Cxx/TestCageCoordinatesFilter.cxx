@@ -182,11 +182,11 @@ TEST_P(CageCoordinatesTypes, IdentityGivesTheInputBack)
       PointCloud(cube ? Concat(InCube(80, 0.95, 1), OutsideCube(30, 1.2, 2.5, 2))
                       : Concat(InsideLPrism(0.2, 0.05),
                           Points{ { 2.5, 2.5, 0.5 }, { -0.5, 1, 2 }, { 1.5, 1.5, 0.5 } }));
-    const double tolerance = 1e-9 * Diagonal(rest);
+    // x + sum_j w_j (p'_j - p_j) with p' = p: exact (the README's claim), whatever w is.
     auto copy = vtkSmartPointer<vtkPolyData>::New();
     copy->DeepCopy(rest);
     Deformer same(type, input, rest, copy);
-    EXPECT_LT(deformtest::MaxPointDistance(same.Update(), input), tolerance) << TypeName(type);
+    EXPECT_EQ(deformtest::MaxPointDistance(same.Update(), input), 0.0) << TypeName(type);
     EXPECT_EQ(same.Filter->GetBindCount(), 1);
 
     Deformer diagnostics(type, input, rest, nullptr);
@@ -194,7 +194,7 @@ TEST_P(CageCoordinatesTypes, IdentityGivesTheInputBack)
     vtkPointSet* out = diagnostics.Update();
     EXPECT_EQ(diagnostics.Filter->GetBindCount(), 1) << "the output was computed, not passed";
     ASSERT_NE(out->GetPointData()->GetArray("CageWeightSum"), nullptr);
-    EXPECT_LT(deformtest::MaxPointDistance(out, input), tolerance) << TypeName(type);
+    EXPECT_EQ(deformtest::MaxPointDistance(out, input), 0.0) << TypeName(type);
     EXPECT_TRUE(diagnostics.Messages->Errors.empty());
   }
 }

@@ -253,7 +253,8 @@ TEST(CageDeformationFilter, OverTheMemoryBudgetGivesTheSameResultWithAWarning)
   const double floatError =
     deformtest::MaxPointDistance(vtkPointSet::SafeDownCast(cached->GetOutputDataObject(0)),
       vtkPointSet::SafeDownCast(uncached->GetOutputDataObject(0)));
-  EXPECT_LT(floatError, 1e-6 * displacement);
+  // Measured 1.3e-7 to 1.7e-7 of the cage's motion (the README's "about 1e-7").
+  EXPECT_LT(floatError, 3e-7 * displacement);
   EXPECT_GT(floatError, 0.0); // float storage is really in use
   cached->DoublePrecisionCoordinatesOn();
   cached->Update();

@@ -216,8 +216,9 @@ TEST(CellQuality, HexahedraAgreeWithVTKsCellSizesUnderATwist)
   {
     worst = std::max(worst, std::abs(ratio->GetTuple1(c) - moved[c] / rest[c]));
   }
-  // The twisted hexahedra have non-planar faces: the two split them differently.
-  EXPECT_LT(worst, 2e-3) << worst;
+  // The twisted hexahedra have non-planar faces, which both measure the same way (measured
+  // 1e-15 apart).
+  EXPECT_LT(worst, 1e-12) << worst;
   EXPECT_EQ(twist->GetNumberOfInvertedCells(), 0);
 }
 

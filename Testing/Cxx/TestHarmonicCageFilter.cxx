@@ -194,11 +194,11 @@ TEST(HarmonicCageFilter, IdentityGivesTheInputBack)
     const bool cube = rest->GetNumberOfPoints() == 8;
     auto input = PointCloud(cube ? Concat(InCube(200, 0.97, 1), OutsideCube(30, 1.1, 2.5, 2))
                                  : Concat(InL(200, 0.02, 1), OutsideL(20, 2)));
-    const double tolerance = 1e-9 * Diagonal(rest);
+    // x + sum_j w_j (p'_j - p_j) with p' = p: exact (the README's claim).
     auto copy = vtkSmartPointer<vtkPolyData>::New();
     copy->DeepCopy(rest);
     Deformer same(input, rest, copy);
-    EXPECT_LT(deformtest::MaxPointDistance(same.Update(), input), tolerance) << Name(rest);
+    EXPECT_EQ(deformtest::MaxPointDistance(same.Update(), input), 0.0) << Name(rest);
     EXPECT_EQ(same.Update()->GetNumberOfPoints(), input->GetNumberOfPoints());
     EXPECT_EQ(same.Filter->GetBindCount(), 1);
     EXPECT_TRUE(same.Messages->Errors.empty());
@@ -209,7 +209,7 @@ TEST(HarmonicCageFilter, IdentityGivesTheInputBack)
     EXPECT_EQ(diagnostics.Filter->GetBindCount(), 1) << "the output was computed, not passed";
     ASSERT_NE(out->GetPointData()->GetArray("CageWeightSum"), nullptr);
     ASSERT_EQ(out->GetNumberOfPoints(), input->GetNumberOfPoints());
-    EXPECT_LT(deformtest::MaxPointDistance(out, input), tolerance) << Name(rest);
+    EXPECT_EQ(deformtest::MaxPointDistance(out, input), 0.0) << Name(rest);
     EXPECT_TRUE(diagnostics.Messages->Errors.empty());
   }
 }
@@ -393,9 +393,10 @@ TEST(HarmonicCageFilter, ContinuousAcrossTheCage)
       jump = std::max(jump, (a - b).norm());
       moved = std::max(moved, (a - in[i]).norm());
     }
-    EXPECT_LT(jump, 1e-5 * size) << Name(rest);
-    EXPECT_LT(MaxError(result, onDeformed), 1e-5 * size) << Name(rest) << " inside";
-    EXPECT_LT(MaxError(result, onDeformed, in.size()), 1e-5 * size) << Name(rest) << " outside";
+    // Measured: jumps of 6e-8 to 8e-8, 3e-8 to 4e-8 from the face (float storage).
+    EXPECT_LT(jump, 5e-7 * size) << Name(rest);
+    EXPECT_LT(MaxError(result, onDeformed), 5e-7 * size) << Name(rest) << " inside";
+    EXPECT_LT(MaxError(result, onDeformed, in.size()), 5e-7 * size) << Name(rest) << " outside";
     EXPECT_GT(moved, 0.05) << "the points really moved";
   }
 }

@@ -264,7 +264,7 @@ TEST(RBFMorphing, InverseDistanceIsExactAtTheConstraintsAndCarriesCellsNearTheBo
     }
   }
   ASSERT_GT(moved, 1.0);
-  EXPECT_LT(worstNear, 0.1 * moved) << worstNear << " of " << moved;
+  EXPECT_LT(worstNear, 1e-3 * moved) << worstNear << " of " << moved; // measured 2e-5-1.6e-4
   // The tree's sum against the exact one (opening ratio 0): within what the core measured.
   auto exact = Morph(c, vtkRBFDeformation::INVERSE_DISTANCE, 60.0);
   exact->BlendRotationsOn();
@@ -279,7 +279,8 @@ TEST(RBFMorphing, InverseDistanceIsExactAtTheConstraintsAndCarriesCellsNearTheBo
     largest = std::max(largest, (Point(reference, i) - Point(c.Mesh, i)).norm());
   }
   EXPECT_GT(apart, 0.0); // (the tree does shorten the sum)
-  EXPECT_LT(apart, 0.01 * largest) << apart << " of " << largest;
+  // Measured 7e-4 to 8e-4 (the core's 8e-4 with displacements alone); 2.5x that.
+  EXPECT_LT(apart, 2e-3 * largest) << apart << " of " << largest;
 }
 
 TEST(RBFMorphing, InverseDistanceFollowsASolversDisplacementArrayAndTargetsOnPortOne)

@@ -37,7 +37,7 @@ def check(label):
     print("%-30s %d points, worst error %.3g (relative %.3g)" %
           (label, got.GetNumberOfPoints(), worst, worst / size))
     if want.GetNumberOfPoints() == 0 or got.GetNumberOfPoints() != want.GetNumberOfPoints() \
-            or worst > 1e-5 * size:
+            or worst > 1e-6 * size:  # measured 3.1e-7 (float points) at most
         sys.exit("FAILED: %s does not reproduce the cage's similarity" % label)
     return got
 

@@ -58,8 +58,9 @@ if wing < 500 or box < 200:
     sys.exit("FAILED: the Boundary marks are missing")
 if max(worst_wing, worst_box) > tolerance or abs(max(worst_wing, worst_box) - error) > 1e-9:
     sys.exit("FAILED: the boundary is not met, or not reported as it is")
-if inverted != 0 or not 0.5 < smallest < 1.0:
-    sys.exit("FAILED: cells inverted at 10 degrees")
+# The README's figures: none inverted, smallest volume ratio 0.92 (measured 0.922).
+if inverted != 0 or abs(smallest - 0.92) > 0.01:
+    sys.exit("FAILED: cells inverted at 10 degrees, or a smallest ratio far from 0.92")
 ratios = after.GetCellData().GetArray("CellVolumeRatio")
 if ratios is None or ratios.GetNumberOfTuples() != after.GetNumberOfCells():
     sys.exit("FAILED: no CellVolumeRatio cell array")
@@ -73,18 +74,28 @@ if "Inverted cells: 0" not in shown:
 warnings = []
 morph.GetClientSideObject().AddObserver(
     "WarningEvent", lambda obj, event: warnings.append(obj.GetClassName()))
+# The README's "the first at 90": none at 60 degrees, a few at 90 (3 measured).
+inverted_at = {}
+for angle in (60.0, 90.0):
+    morph.HandleRotationAngle = -angle
+    inverted_at[angle] = field(servermanager.Fetch(morph), "NumberOfInvertedCells")
+print("inverted cells at 60 and 90 degrees: %d, %d" % (inverted_at[60.0], inverted_at[90.0]))
+if inverted_at[60.0] != 0 or not 0 < inverted_at[90.0] < 50:
+    sys.exit("FAILED: the first inverted cells do not come at 90 degrees")
 morph.HandleRotationAngle = -120.0
 far = servermanager.Fetch(morph)
 flags = far.GetCellData().GetArray("CellInverted")
 counted = sum(int(flags.GetValue(i)) for i in range(flags.GetNumberOfTuples()))
 shown = servermanager.Fetch(text).GetColumn(0).GetValue(0)
 print("at 120 degrees: %d inverted cells; the text: %s" % (counted, shown))
-if counted == 0 or field(far, "NumberOfInvertedCells") != counted:
-    sys.exit("FAILED: no inverted cells reported at 120 degrees")
+# "About a thousand at 120" (1,088 measured).
+if not 900 < counted < 1300 or field(far, "NumberOfInvertedCells") != counted:
+    sys.exit("FAILED: not about a thousand inverted cells reported at 120 degrees")
 if "Inverted cells: %d" % counted not in shown:
     sys.exit("FAILED: the text does not show the count")
-if len(warnings) != 1:
-    sys.exit("FAILED: %d warnings about the inverted cells, not 1" % len(warnings))
+if len(warnings) != 2:
+    sys.exit("FAILED: %d warnings about the inverted cells, not 2 (90 and 120 degrees)"
+             % len(warnings))
 
 # The same pitch of 10 degrees by inverse distance weighting: exact at the wing and the box
 # (to rounding), and no inverted cell either.
@@ -105,6 +116,6 @@ print("inverse distance weighting at 10 degrees: boundary error %.2e, %d inverte
                                       field(idw, "MinimumCellVolumeRatio")))
 if idw.GetNumberOfPoints() != n or worst > 1e-12 or field(idw, "NumberOfInvertedCells") != 0:
     sys.exit("FAILED: inverse distance weighting misses the boundary or inverts cells")
-if len(warnings) != 1:
+if len(warnings) != 2:
     sys.exit("FAILED: warnings from inverse distance weighting")
 print("1 passed, 0 failed")

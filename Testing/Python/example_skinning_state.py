@@ -46,16 +46,17 @@ if simple.FindSource("Dual quaternion") is not None:
         fail("the skinned cylinder lost points")
     if not B.abs(loss_dqs) < 0.001:  # this state's weights: measured 0.03% (README)
         fail("dual-quaternion skinning changed the volume by %.3f%%" % (100 * loss_dqs))
-    if not 0.10 < loss_lbs < 0.18:  # this state's weights: measured 13.8% (README: 14%)
+    if not 0.133 < loss_lbs < 0.143:  # this state's weights: measured 13.80% (README: 14%)
         fail("linear blend skinning lost %.3f%%, not the candy wrapper's 14%%" % (100 * loss_lbs))
-    # The far end (z = 4) is turned by 90 degrees about z (weights 0.9997 there).
+    # The far end (z = 4) is turned by 90 degrees about z: its weights are the second bone's
+    # alone (measured 2e-16 from the turn).
     worst = 0.0
     for i in range(rest.GetNumberOfPoints()):
         x, y = rest.GetPoint(i), dqs.GetPoint(i)
         if x[2] > 3.99:
             worst = B.max(worst, B.abs(y[0] + x[1]), B.abs(y[1] - x[0]), B.abs(y[2] - x[2]))
     print("far end vs a 90 degree turn: worst %.2e" % worst)
-    if worst > 2e-3:
+    if worst > 1e-9:
         fail("the twisted end is not turned by 90 degrees")
     binds = dqs_proxy.GetClientSideObject().GetBindCount()
     simple.FindSource("Pose").BoneRotations = [1, 0, 0, 1, 45]
@@ -85,7 +86,7 @@ else:
         moved += B.max(B.abs(a - c) for a, c in zip(h, p)) > 1e-3 * mesh_size
     print("%d handles (%d moved): worst handle error %.2e of the size" %
           (rest_handles.GetNumberOfPoints(), moved, worst / mesh_size))
-    if moved != 2 or worst > 1e-4 * mesh_size:
+    if moved != 2 or worst > 1e-7 * mesh_size:  # measured 1.1e-8 (float points)
         fail("the handles' own points do not follow the handles")
     skinned_proxy.Method = "Linear"
     lbs = servermanager.Fetch(skinned_proxy)

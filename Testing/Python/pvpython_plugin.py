@@ -93,7 +93,8 @@ for i in range(inp.GetNumberOfPoints()):
     want = (1.0 + math.cos(th) * (u - 1 / k) + 1 / k, y, 3.0 - math.sin(th) * (u - 1 / k))
     got = out.GetPoint(i)
     worst = max(worst, max(abs(a - b) for a, b in zip(got, want)))
-check(worst < 1e-5, "bend matches Barr's formula (max error %g)" % worst)
+# float points: measured 1.2e-7
+check(worst < 5e-7, "bend matches Barr's formula (max error %g)" % worst)
 det = out.GetPointData().GetArray("JacobianDeterminant")
 check(det is not None, "JacobianDeterminant array produced")
 x0 = inp.GetPoint(0)
@@ -181,7 +182,8 @@ out = servermanager.Fetch(r)
 check(out.GetNumberOfPoints() == ball_data.GetNumberOfPoints(), "RBF: same number of points")
 worst = max(abs(a - b) for i in range(out.GetNumberOfPoints())
             for a, b in zip(out.GetPoint(i), affine(ball_data.GetPoint(i))))
-check(worst < 1e-5, "RBF: affine targets reproduce the affine map (max error %g)" % worst)
+# float points: measured 1.1e-7
+check(worst < 5e-7, "RBF: affine targets reproduce the affine map (max error %g)" % worst)
 det = out.GetPointData().GetArray("JacobianDeterminant")
 check(det is not None and abs(det.GetValue(0) - 1.2 * 0.8 * 1.1) < 1e-5,
       "RBF: det J is the affine map's determinant")
@@ -241,7 +243,8 @@ for i in range(before.GetNumberOfPoints()):
     x, y, z = before.GetPoint(i)
     got = after.GetPoint(i)
     worst = max(worst, abs(got[0] - 1.5 * x), abs(got[1] - y), abs(got[2] - z))
-check(worst < 1e-5, "cage: a scaled cage scales the points (max error %g)" % worst)
+# float points: measured 6e-8
+check(worst < 5e-7, "cage: a scaled cage scales the points (max error %g)" % worst)
 
 # Wire Deformation: the defaults of the XML, the radius from the input's extent, and a
 # translated straight wire moving the points near it by the fall-off times the translation.
@@ -274,6 +277,7 @@ for i in range(before.GetNumberOfPoints()):
     f = (1 - d * d) ** 2 if d < 1 else 0.0
     got = after.GetPoint(i)
     worst = max(worst, abs(got[0] - x), abs(got[1] - y), abs(got[2] - (z + 0.25 * f)))
-check(worst < 1e-5, "wire: a lifted wire lifts the points by the fall-off (max error %g)" % worst)
+# float points: measured 2.8e-8
+check(worst < 5e-7, "wire: a lifted wire lifts the points by the fall-off (max error %g)" % worst)
 
 print("all checks passed")
