@@ -10,8 +10,10 @@
 #include "DeformCellUtilities.h"
 #include "DeformEigenAdapters.h"
 #include "vtkCellArray.h"
+#include "vtkFieldData.h"
 #include "vtkFloatArray.h"
 #include "vtkIdList.h"
+#include "vtkIdTypeArray.h"
 #include "vtkNew.h"
 #include "vtkObjectFactory.h"
 #include "vtkPointData.h"
@@ -448,6 +450,8 @@ std::string vtkCageDeformation::BuildHarmonic()
     I.HarmonicTriangles = I.Triangles;
     I.HarmonicEdge = this->HarmonicEdgeLength;
   }
+  this->NumberOfHarmonicNodes = static_cast<vtkIdType>(I.Harmonic->Nodes().rows());
+  this->NumberOfHarmonicTetrahedra = static_cast<vtkIdType>(I.Harmonic->Tetrahedra().rows());
   return std::string();
 }
 
@@ -846,6 +850,17 @@ void vtkCageDeformation::EvaluateBoundPoints(
 void vtkCageDeformation::AddOutputPointArrays(vtkPointSet* output)
 {
   const Internals& I = *this->Internal;
+  if (I.Type == HARMONIC)
+  {
+    for (const auto& count : { std::make_pair("CageHarmonicNodes", this->NumberOfHarmonicNodes),
+           std::make_pair("CageHarmonicTetrahedra", this->NumberOfHarmonicTetrahedra) })
+    {
+      vtkNew<vtkIdTypeArray> a;
+      a->SetName(count.first);
+      a->InsertNextValue(count.second);
+      output->GetFieldData()->AddArray(a);
+    }
+  }
   const CageBinding& B = *I.Bound;
   const vtkIdType n = output->GetNumberOfPoints();
   if (!this->ComputeDiagnostics || static_cast<vtkIdType>(B.WeightSum.size()) != n)
@@ -881,4 +896,6 @@ void vtkCageDeformation::PrintSelf(ostream& os, vtkIndent indent)
   os << indent << "CoordinatesCached: " << this->CoordinatesCached << "\n";
   os << indent << "BytesPerPoint: " << this->BytesPerPoint << "\n";
   os << indent << "NumberOfPointsOutside: " << this->NumberOfPointsOutside << "\n";
+  os << indent << "NumberOfHarmonicNodes: " << this->NumberOfHarmonicNodes << "\n";
+  os << indent << "NumberOfHarmonicTetrahedra: " << this->NumberOfHarmonicTetrahedra << "\n";
 }

@@ -43,7 +43,8 @@
  * ComputeDiagnostics the output gets `CageWeightSum` (1 where the coordinates are a
  * partition of unity; for Green the sum of the vertex coordinates), `CageMinimumWeight`
  * (negative where MVC or Green coordinates are not convex) and `InsideCage` (1 or 0, from
- * the cage's winding number).
+ * the cage's winding number). With Harmonic coordinates the field data holds the size of
+ * the tetrahedral mesh (CageHarmonicNodes, CageHarmonicTetrahedra).
  */
 #ifndef vtkCageDeformation_h
 #define vtkCageDeformation_h
@@ -121,6 +122,17 @@ public:
   /** Number of input points outside the cage at the last bind. */
   vtkGetMacro(NumberOfPointsOutside, vtkIdType);
 
+  ///@{
+  /**
+   * The tetrahedral mesh of the last harmonic solve: its nodes and tetrahedra (0 before
+   * one). With Harmonic coordinates the output's field data carries them too, as
+   * CageHarmonicNodes and CageHarmonicTetrahedra (one value each), so the cost of a Harmonic
+   * Edge Length can be read off in the GUI's Information panel.
+   */
+  vtkGetMacro(NumberOfHarmonicNodes, vtkIdType);
+  vtkGetMacro(NumberOfHarmonicTetrahedra, vtkIdType);
+  ///@}
+
 protected:
   vtkCageDeformation();
   ~vtkCageDeformation() override;
@@ -146,6 +158,8 @@ protected:
   bool CoordinatesCached = false;
   double BytesPerPoint = 0.0;
   vtkIdType NumberOfPointsOutside = 0;
+  vtkIdType NumberOfHarmonicNodes = 0;
+  vtkIdType NumberOfHarmonicTetrahedra = 0;
 
 private:
   vtkCageDeformation(const vtkCageDeformation&) = delete;

@@ -11,6 +11,7 @@
 #include "vtkCallbackCommand.h"
 
 #include "vtkCellArray.h"
+#include "vtkFieldData.h"
 #include "vtkFloatArray.h"
 #include "vtkIdList.h"
 #include "vtkMultiBlockDataSet.h"
@@ -24,6 +25,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <functional>
 #include <limits>
 #include <random>
@@ -430,6 +432,44 @@ TEST(HarmonicCageFilter, ConvergesAsTheMeshIsRefined)
   EXPECT_GT(errors[1], errors[2]);
   EXPECT_LT(errors[2], errors[0] / 2) << errors[0] << " " << errors[1] << " " << errors[2];
   EXPECT_GT(errors[0], 1e-6) << "the resolution matters: the test can fail";
+}
+
+// 6b. The tetrahedral mesh is reported (field data and getters): it keeps the cage's
+// vertices and refines as the edge length shrinks (about 8x the tetrahedra at half the
+// edge); mean value coordinates report none.
+TEST(HarmonicCageFilter, ReportsItsTetrahedralMesh)
+{
+  if (!vtkCageDeformation::HasHarmonicCoordinates())
+    GTEST_SKIP() << "built without TetGen";
+  auto rest = LPrism();
+  auto input = PointCloud(InL(50, 0.02, 3));
+  auto count = [](vtkPointSet* out, const char* name) -> vtkIdType
+  {
+    vtkDataArray* a = out ? out->GetFieldData()->GetArray(name) : nullptr;
+    return a && a->GetNumberOfTuples() == 1 ? static_cast<vtkIdType>(a->GetTuple1(0)) : -1;
+  };
+  std::vector<vtkIdType> tetrahedra;
+  for (double fraction : { 1.0 / 6.0, 1.0 / 12.0 })
+  {
+    Deformer d(input, rest, Moved(rest, Affine), fraction);
+    vtkPointSet* out = d.Update();
+    ASSERT_EQ(out->GetNumberOfPoints(), input->GetNumberOfPoints());
+    EXPECT_EQ(count(out, "CageHarmonicNodes"), d.Filter->GetNumberOfHarmonicNodes());
+    EXPECT_EQ(count(out, "CageHarmonicTetrahedra"), d.Filter->GetNumberOfHarmonicTetrahedra());
+    EXPECT_GE(d.Filter->GetNumberOfHarmonicNodes(), rest->GetNumberOfPoints());
+    EXPECT_GT(d.Filter->GetNumberOfHarmonicTetrahedra(), d.Filter->GetNumberOfHarmonicNodes());
+    tetrahedra.push_back(d.Filter->GetNumberOfHarmonicTetrahedra());
+  }
+  std::printf("L cage: %lld tetrahedra at edge 1/6, %lld at 1/12\n",
+    static_cast<long long>(tetrahedra[0]), static_cast<long long>(tetrahedra[1]));
+  EXPECT_GT(tetrahedra[1], 4 * tetrahedra[0]);
+  EXPECT_LT(tetrahedra[1], 16 * tetrahedra[0]);
+
+  Deformer meanValue(
+    input, rest, Moved(rest, Affine), 1.0 / 24.0, false, vtkCageDeformation::MEAN_VALUE);
+  vtkPointSet* out = meanValue.Update();
+  ASSERT_EQ(out->GetNumberOfPoints(), input->GetNumberOfPoints());
+  EXPECT_EQ(out->GetFieldData()->GetArray("CageHarmonicTetrahedra"), nullptr);
 }
 
 // 7. Storage: a tetrahedron index and 4 barycentric coordinates a point inside, 20 bytes
