@@ -435,8 +435,8 @@ TEST(HarmonicCageFilter, ConvergesAsTheMeshIsRefined)
 }
 
 // 6b. The tetrahedral mesh is reported (field data and getters): it keeps the cage's
-// vertices and refines as the edge length shrinks (about 8x the tetrahedra at half the
-// edge); mean value coordinates report none.
+// vertices and refines as the edge length shrinks (measured 5.6x the tetrahedra at half the
+// edge, from 1/12 to 1/24; 8x in the limit); mean value coordinates report none.
 TEST(HarmonicCageFilter, ReportsItsTetrahedralMesh)
 {
   if (!vtkCageDeformation::HasHarmonicCoordinates())
@@ -449,7 +449,7 @@ TEST(HarmonicCageFilter, ReportsItsTetrahedralMesh)
     return a && a->GetNumberOfTuples() == 1 ? static_cast<vtkIdType>(a->GetTuple1(0)) : -1;
   };
   std::vector<vtkIdType> tetrahedra;
-  for (double fraction : { 1.0 / 6.0, 1.0 / 12.0 })
+  for (double fraction : { 1.0 / 12.0, 1.0 / 24.0 })
   {
     Deformer d(input, rest, Moved(rest, Affine), fraction);
     vtkPointSet* out = d.Update();
@@ -460,7 +460,7 @@ TEST(HarmonicCageFilter, ReportsItsTetrahedralMesh)
     EXPECT_GT(d.Filter->GetNumberOfHarmonicTetrahedra(), d.Filter->GetNumberOfHarmonicNodes());
     tetrahedra.push_back(d.Filter->GetNumberOfHarmonicTetrahedra());
   }
-  std::printf("L cage: %lld tetrahedra at edge 1/6, %lld at 1/12\n",
+  std::printf("L cage: %lld tetrahedra at edge 1/12, %lld at 1/24\n",
     static_cast<long long>(tetrahedra[0]), static_cast<long long>(tetrahedra[1]));
   EXPECT_GT(tetrahedra[1], 4 * tetrahedra[0]);
   EXPECT_LT(tetrahedra[1], 16 * tetrahedra[0]);
