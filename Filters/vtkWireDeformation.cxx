@@ -363,7 +363,7 @@ std::string vtkWireDeformation::PrepareEvaluation(vtkDataObject* rest, vtkDataOb
 }
 
 void vtkWireDeformation::EvaluatePositions(
-  vtkIdType n, const double* in, double* out, double*) const
+  vtkIdType n, const double* in, double* out, double* jacobians) const
 {
   const Internals& I = *this->Internal;
   std::vector<deform::WireInfluence> influences;
@@ -372,14 +372,16 @@ void vtkWireDeformation::EvaluatePositions(
     influences.clear();
     I.Reference.Query(in + 3 * i, influences);
     const Eigen::Vector3d p(in[3 * i], in[3 * i + 1], in[3 * i + 2]);
-    const Eigen::Vector3d q =
-      I.Shape.Deform(I.Reference, influences.data(), influences.size(), this->Localization, p);
+    const Eigen::Vector3d q = jacobians
+      ? I.Shape.DeformWithJacobian(I.Reference, influences.data(), influences.size(),
+          this->Localization, p, jacobians + 9 * i)
+      : I.Shape.Deform(I.Reference, influences.data(), influences.size(), this->Localization, p);
     std::copy(q.data(), q.data() + 3, out + 3 * i);
   }
 }
 
 void vtkWireDeformation::EvaluateBoundPoints(
-  vtkIdType first, vtkIdType n, const double* in, double* out, double*) const
+  vtkIdType first, vtkIdType n, const double* in, double* out, double* jacobians) const
 {
   const Internals& I = *this->Internal;
   const WireBinding& B = *I.Bound;
@@ -389,11 +391,18 @@ void vtkWireDeformation::EvaluateBoundPoints(
     if (influences.second == 0)
     {
       std::copy(in + 3 * k, in + 3 * k + 3, out + 3 * k);
+      if (jacobians)
+      {
+        std::fill(jacobians + 9 * k, jacobians + 9 * k + 9, 0.0);
+        jacobians[9 * k] = jacobians[9 * k + 4] = jacobians[9 * k + 8] = 1.0;
+      }
       continue;
     }
     const Eigen::Vector3d p(in[3 * k], in[3 * k + 1], in[3 * k + 2]);
-    const Eigen::Vector3d q =
-      I.Shape.Deform(I.Reference, influences.first, influences.second, this->Localization, p);
+    const Eigen::Vector3d q = jacobians
+      ? I.Shape.DeformWithJacobian(I.Reference, influences.first, influences.second,
+          this->Localization, p, jacobians + 9 * k)
+      : I.Shape.Deform(I.Reference, influences.first, influences.second, this->Localization, p);
     std::copy(q.data(), q.data() + 3, out + 3 * k);
   }
 }

@@ -33,8 +33,9 @@
  * Bind finds, for every input point, the closest point of each wire within reach through a
  * uniform grid of the segments (no scan of every segment), and stores its segment,
  * parameter and falloff (24 bytes per point and wire in reach, plus 4 bytes per point). Evaluation
- * then only reads the deformed wires, threaded. Normals and vectors use the base class's
- * finite-difference Jacobian (the closest-point parameter's derivative has no simple closed form).
+ * then only reads the deformed wires, threaded. The Jacobian (normals, vectors, det J) is
+ * exact: every step is differentiated in forward mode, the closest-point parameter included
+ * (t(p) = (p - a).e / |e|^2 on its segment), with no finite differences.
  * With ComputeDiagnostics the output gets `WireInfluenceCount` (how many wires reach each point)
  * and `WireFalloff` (the largest F). The math lives in deform::WireReference and deform::WireShape
  * (Deform::Core).
@@ -141,6 +142,7 @@ protected:
   void SetCurrentBinding(const std::shared_ptr<Binding>& binding) override;
   bool IsIdentity(vtkDataObject* rest, vtkDataObject* deformed) override;
   std::string PrepareEvaluation(vtkDataObject* rest, vtkDataObject* deformed) override;
+  bool HasAnalyticJacobian() const override { return true; }
   void EvaluatePositions(
     vtkIdType n, const double* in, double* out, double* jacobians) const override;
   void EvaluateBoundPoints(

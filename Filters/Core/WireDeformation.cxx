@@ -1,6 +1,7 @@
 #include "WireDeformation.h"
 
 #include <Eigen/Geometry>
+#include <unsupported/Eigen/AutoDiff>
 
 #include <algorithm>
 #include <cmath>
@@ -11,11 +12,6 @@ namespace deform
 namespace
 {
 using Quaternion = Eigen::Quaterniond;
-
-Quaternion ToQuaternion(const Eigen::Vector4d& v)
-{
-  return Quaternion(v[3], v[0], v[1], v[2]);
-}
 
 Eigen::Vector4d FromQuaternion(const Quaternion& q)
 {
@@ -41,34 +37,148 @@ Quaternion MinimalRotation(const Eigen::Vector3d& a, const Eigen::Vector3d& b)
   return Quaternion(Eigen::AngleAxisd(std::atan2(s, c), axis / s));
 }
 
-// q raised to the power `fraction`: the same axis, the angle scaled.
-Quaternion Fraction(const Quaternion& q, double fraction)
+using Dual = Eigen::AutoDiffScalar<Eigen::Vector3d>; // a value and its gradient along p
+
+inline double Value(double x)
 {
-  Quaternion r = q;
-  if (r.w() < 0.0)
+  return x;
+}
+inline double Value(const Dual& x)
+{
+  return x.value();
+}
+inline Eigen::Vector3d Values(const Eigen::Vector3d& v)
+{
+  return v;
+}
+inline Eigen::Vector3d Values(const Eigen::Matrix<Dual, 3, 1>& v)
+{
+  return Eigen::Vector3d(v[0].value(), v[1].value(), v[2].value());
+}
+
+// atan2(y, x) with its derivative (Eigen's AutoDiff atan2 returns a dynamic-size gradient).
+inline double Atan2(double y, double x)
+{
+  return std::atan2(y, x);
+}
+inline Dual Atan2(const Dual& y, const Dual& x)
+{
+  const double r2 = x.value() * x.value() + y.value() * y.value();
+  return Dual(std::atan2(y.value(), x.value()),
+    Eigen::Vector3d((x.value() * y.derivatives() - y.value() * x.derivatives()) / r2));
+}
+
+// Row i of an n x 3 matrix, as a column of T.
+template <typename T>
+Eigen::Matrix<T, 3, 1> Row(const Eigen::MatrixX3d& m, Eigen::Index i)
+{
+  return Eigen::Matrix<T, 3, 1>(T(m(i, 0)), T(m(i, 1)), T(m(i, 2)));
+}
+
+// Quaternions below are (x, y, z, w) columns, so that they can carry derivatives.
+// q raised to the power `fraction`: the same axis, the angle scaled.
+template <typename T>
+Eigen::Matrix<T, 4, 1> Fraction(const Eigen::Matrix<T, 4, 1>& q, const T& fraction)
+{
+  using std::cos;
+  using std::sin;
+  using std::sqrt;
+  Eigen::Matrix<T, 4, 1> r = q;
+  if (Value(r[3]) < 0.0)
   {
-    r.coeffs() = -r.coeffs(); // the shorter way round
+    r = -r; // the shorter way round
   }
-  const double s = r.vec().norm();
-  if (s < 1e-15)
+  const Eigen::Matrix<T, 3, 1> axis = r.template head<3>();
+  const T s = sqrt(axis.dot(axis));
+  if (Value(s) < 1e-15)
   {
-    return Quaternion::Identity();
+    return Eigen::Matrix<T, 4, 1>(T(0.0), T(0.0), T(0.0), T(1.0));
   }
-  const double half = std::atan2(s, r.w()) * fraction;
-  const Eigen::Vector3d v = r.vec() / s * std::sin(half);
-  return Quaternion(std::cos(half), v[0], v[1], v[2]);
+  const T half = Atan2(s, r[3]) * fraction;
+  const Eigen::Matrix<T, 3, 1> v = axis / s * T(sin(half));
+  return Eigen::Matrix<T, 4, 1>(v[0], v[1], v[2], T(cos(half)));
+}
+
+// v turned by the unit quaternion q (Eigen's formula: v + 2 w (u x v) + u x (2 u x v)).
+template <typename T>
+Eigen::Matrix<T, 3, 1> RotateByQuaternion(
+  const Eigen::Matrix<T, 4, 1>& q, const Eigen::Matrix<T, 3, 1>& v)
+{
+  const Eigen::Matrix<T, 3, 1> u = q.template head<3>();
+  const Eigen::Matrix<T, 3, 1> uu = T(2.0) * u.cross(v);
+  return v + q[3] * uu + u.cross(uu);
+}
+
+// Spherical interpolation from unit a to unit b at t (Eigen's Quaternion::slerp).
+template <typename T>
+Eigen::Matrix<T, 4, 1> Slerp(const Eigen::Vector4d& a, const Eigen::Vector4d& b, const T& t)
+{
+  using std::sin;
+  const double one = 1.0 - Eigen::NumTraits<double>::epsilon();
+  const double d = a.dot(b);
+  const double absD = std::abs(d);
+  T scale0, scale1;
+  if (absD >= one)
+  {
+    scale0 = T(1.0) - t;
+    scale1 = t;
+  }
+  else
+  {
+    const double theta = std::acos(absD);
+    const double sinTheta = std::sin(theta);
+    scale0 = T(sin((T(1.0) - t) * theta)) / sinTheta;
+    scale1 = T(sin(t * theta)) / sinTheta;
+  }
+  if (d < 0.0)
+  {
+    scale1 = -scale1;
+  }
+  return scale0 * a.cast<T>() + scale1 * b.cast<T>();
 }
 
 // v turned by `angle` about the unit axis k (Rodrigues' formula).
-Eigen::Vector3d Rotate(const Eigen::Vector3d& v, const Eigen::Vector3d& k, double angle)
+template <typename T>
+Eigen::Matrix<T, 3, 1> Rotate(
+  const Eigen::Matrix<T, 3, 1>& v, const Eigen::Matrix<T, 3, 1>& k, const T& angle)
 {
-  const double co = std::cos(angle), si = std::sin(angle);
-  return co * v + si * k.cross(v) + (1.0 - co) * k.dot(v) * k;
+  using std::cos;
+  using std::sin;
+  const T co = cos(angle), si = sin(angle);
+  return co * v + si * k.cross(v) + (T(1.0) - co) * k.dot(v) * k;
 }
 
-Eigen::Vector3d Lerp(const Eigen::Vector3d& a, const Eigen::Vector3d& b, double t)
+template <typename T>
+Eigen::Matrix<T, 3, 1> Lerp(
+  const Eigen::Matrix<T, 3, 1>& a, const Eigen::Matrix<T, 3, 1>& b, const T& t)
 {
-  return (1.0 - t) * a + t * b;
+  return (T(1.0) - t) * a + t * b;
+}
+
+// f(x) of WireFalloffValue for 0 <= x, with its derivative when T carries one.
+template <typename T>
+T FalloffAt(WireFalloff falloff, const T& x)
+{
+  if (!(Value(x) < 1.0))
+  {
+    return T(0.0);
+  }
+  switch (falloff)
+  {
+    case WireFalloff::Smooth:
+      return T(1.0) - x * x * (T(3.0) - 2.0 * x);
+    case WireFalloff::Wendland:
+    {
+      const T a = T(1.0) - x;
+      return a * a * a * a * (T(4.0) * x + 1.0);
+    }
+    case WireFalloff::Quartic:
+    default:
+    {
+      const T a = T(1.0) - x * x;
+      return a * a;
+    }
+  }
 }
 
 // Unit tangents at the two ends of each segment of each wire: the mean of the two adjacent
@@ -331,27 +441,7 @@ void FillGrid(const WireReference& wires, const Eigen::MatrixX3d& points, const 
 //------------------------------------------------------------------------------
 double WireFalloffValue(WireFalloff falloff, double x)
 {
-  if (!(x < 1.0))
-  {
-    return 0.0;
-  }
-  x = std::max(x, 0.0);
-  switch (falloff)
-  {
-    case WireFalloff::Smooth:
-      return 1.0 - x * x * (3.0 - 2.0 * x);
-    case WireFalloff::Wendland:
-    {
-      const double a = 1.0 - x;
-      return a * a * a * a * (4.0 * x + 1.0);
-    }
-    case WireFalloff::Quartic:
-    default:
-    {
-      const double a = 1.0 - x * x;
-      return a * a;
-    }
-  }
+  return FalloffAt<double>(falloff, std::max(x, 0.0));
 }
 
 //------------------------------------------------------------------------------
@@ -571,66 +661,116 @@ std::string WireShape::Prepare(const WireReference& reference, const Eigen::Matr
 }
 
 //------------------------------------------------------------------------------
-Eigen::Vector3d WireShape::Displacement(
-  const WireReference& reference, const WireInfluence& influence, const Eigen::Vector3d& p) const
+template <typename T>
+Eigen::Matrix<T, 3, 1> WireShape::DisplacementAt(const WireReference& reference, std::int64_t s,
+  const T& t, const T& f, const Eigen::Matrix<T, 3, 1>& p) const
 {
-  const Eigen::Index s = influence.Segment;
-  const double t = influence.T;
-  const double f = influence.Falloff;
+  using std::sqrt;
+  using V3 = Eigen::Matrix<T, 3, 1>;
   const Eigen::Index a = reference.SegmentPoints[2 * s], b = reference.SegmentPoints[2 * s + 1];
   const WireOptions& parameters = this->Parameters[reference.SegmentWire[s]];
-  const Eigen::Vector3d r = Lerp(reference.Points.row(a), reference.Points.row(b), t);
-  const Eigen::Vector3d w = Lerp(this->Points.row(a), this->Points.row(b), t);
+  const V3 r = Lerp<T>(Row<T>(reference.Points, a), Row<T>(reference.Points, b), t);
+  const V3 w = Lerp<T>(Row<T>(this->Points, a), Row<T>(this->Points, b), t);
 
   // Scale about R(u).
-  Eigen::Vector3d offset = (1.0 + (parameters.Scale - 1.0) * f) * (p - r);
+  V3 offset = (T(1.0) + (parameters.Scale - 1.0) * f) * (p - r);
   // R'(u), needed by the twist and by the tangent rotation: computed once.
   const bool needsTangent = !this->Twist.empty() || this->Rotation == WireRotation::Tangent;
-  Eigen::Vector3d tr = Eigen::Vector3d::UnitX();
+  V3 tr = V3::UnitX();
   if (needsTangent)
   {
-    const Eigen::Vector3d v = Lerp(reference.StartTangents.row(s), reference.EndTangents.row(s), t);
-    const double n = v.norm();
-    tr = n > 1e-12 ? Eigen::Vector3d(v / n) : reference.StartTangents.row(s).transpose().eval();
+    const V3 v = Lerp<T>(Row<T>(reference.StartTangents, s), Row<T>(reference.EndTangents, s), t);
+    const T n = sqrt(v.dot(v));
+    tr = Value(n) > 1e-12 ? V3(v / n) : Row<T>(reference.StartTangents, s);
   }
   // Twist about R'(u) by F times the interpolated angle (a plain angle, so turns beyond
   // half a turn are kept), before the wire's rotation carries it along.
   if (!this->Twist.empty())
   {
-    const double angle = f * ((1.0 - t) * this->Twist[a] + t * this->Twist[b]);
-    if (angle != 0.0)
+    const T angle = f * ((T(1.0) - t) * this->Twist[a] + t * this->Twist[b]);
+    if (Value(angle) != 0.0)
     {
-      offset = Rotate(offset, tr, angle);
+      offset = Rotate<T>(offset, tr, angle);
     }
   }
   // Rotate about R(u) by the fraction F RotationAmount of the wire's rotation at u.
-  const double fraction = f * parameters.RotationAmount;
-  if (this->Rotation == WireRotation::Frame && fraction != 0.0)
+  const T fraction = f * parameters.RotationAmount;
+  if (this->Rotation == WireRotation::Frame && Value(fraction) != 0.0)
   {
-    const Quaternion q =
-      ToQuaternion(this->StartRotations[s]).slerp(t, ToQuaternion(this->EndRotations[s]));
-    offset = Fraction(q, fraction) * offset;
+    const Eigen::Matrix<T, 4, 1> q = Slerp<T>(this->StartRotations[s], this->EndRotations[s], t);
+    offset = RotateByQuaternion<T>(Fraction<T>(q, fraction), offset);
   }
-  else if (this->Rotation == WireRotation::Tangent && fraction != 0.0)
+  else if (this->Rotation == WireRotation::Tangent && Value(fraction) != 0.0)
   {
-    Eigen::Vector3d tw = Lerp(this->StartTangents.row(s), this->EndTangents.row(s), t);
-    const double n = tw.norm();
-    tw = n > 1e-12 ? Eigen::Vector3d(tw / n) : tr;
-    const Eigen::Vector3d axis = tr.cross(tw);
-    const double sine = axis.norm();
-    if (sine > 1e-12)
+    V3 tw = Lerp<T>(Row<T>(this->StartTangents, s), Row<T>(this->EndTangents, s), t);
+    const T n = sqrt(tw.dot(tw));
+    tw = Value(n) > 1e-12 ? V3(tw / n) : tr;
+    const V3 axis = tr.cross(tw);
+    const T sine = sqrt(axis.dot(axis));
+    if (Value(sine) > 1e-12)
     {
       // Rodrigues' formula: one atan2 and one sin/cos pair.
-      offset = Rotate(offset, axis / sine, std::atan2(sine, tr.dot(tw)) * fraction);
+      offset = Rotate<T>(offset, V3(axis / sine), T(Atan2(sine, T(tr.dot(tw))) * fraction));
     }
-    else if (tr.dot(tw) < 0.0)
+    else if (Value(tr.dot(tw)) < 0.0)
     {
-      offset = Fraction(MinimalRotation(tr, tw), fraction) * offset; // turned right round
+      // Turned right round (a measure-zero set: its rotation's derivative is left out).
+      const Eigen::Vector4d half = FromQuaternion(MinimalRotation(Values(tr), Values(tw)));
+      offset = RotateByQuaternion<T>(Fraction<T>(half.cast<T>(), fraction), offset);
     }
   }
   // Translate by F (W(u) - R(u)).
   return r + offset + f * (w - r) - p;
 }
+
+//------------------------------------------------------------------------------
+Eigen::Vector3d WireShape::Displacement(
+  const WireReference& reference, const WireInfluence& influence, const Eigen::Vector3d& p) const
+{
+  return this->DisplacementAt<double>(
+    reference, influence.Segment, influence.T, influence.Falloff, p);
+}
+
+namespace
+{
+// The blend of section 3.2, p + sum_i dp_i |dp_i|^m / sum_i |dp_i|^m, with the weights
+// relative to the largest |dp_i| (the same blend, without under- or overflow for large m;
+// the common factor cancels, so it needs no derivative). Where every dp_i is zero, p.
+template <typename T>
+Eigen::Matrix<T, 3, 1> Blend(
+  const Eigen::Matrix<T, 3, 1>* dp, std::size_t count, double m, const Eigen::Matrix<T, 3, 1>& p)
+{
+  using std::pow;
+  using std::sqrt;
+  if (count == 1)
+  {
+    return p + dp[0];
+  }
+  double largest = 0.0;
+  for (std::size_t i = 0; i < count; ++i)
+  {
+    largest = std::max(largest, Value(T(dp[i].dot(dp[i]))));
+  }
+  if (largest == 0.0)
+  {
+    return p;
+  }
+  Eigen::Matrix<T, 3, 1> sum = Eigen::Matrix<T, 3, 1>::Zero();
+  T weights(0.0);
+  for (std::size_t i = 0; i < count; ++i)
+  {
+    const T ratio = dp[i].dot(dp[i]) / largest;
+    if (Value(ratio) == 0.0)
+    {
+      continue; // weight 0, and a weight whose slope there is 0 (m > 1) or a kink (m <= 1)
+    }
+    const T weight = m == 1.0 ? T(sqrt(ratio)) : (m == 2.0 ? ratio : T(pow(ratio, 0.5 * m)));
+    sum += weight * dp[i];
+    weights += weight;
+  }
+  return p + sum / weights;
+}
+} // namespace
 
 //------------------------------------------------------------------------------
 Eigen::Vector3d WireShape::Deform(const WireReference& reference, const WireInfluence* influences,
@@ -640,12 +780,7 @@ Eigen::Vector3d WireShape::Deform(const WireReference& reference, const WireInfl
   {
     return p;
   }
-  if (count == 1)
-  {
-    return p + this->Displacement(reference, influences[0], p);
-  }
-  // The weights |dp_i|^m relative to the largest |dp_i| (the same blend, without under- or
-  // overflow for large m). Few wires reach a point: keep their displacements on the stack.
+  // Few wires reach a point: keep their displacements on the stack.
   constexpr std::size_t stack = 16;
   Eigen::Vector3d local[stack];
   std::vector<Eigen::Vector3d> heap;
@@ -655,26 +790,63 @@ Eigen::Vector3d WireShape::Deform(const WireReference& reference, const WireInfl
     heap.resize(count);
     dp = heap.data();
   }
-  double largest = 0.0;
   for (std::size_t i = 0; i < count; ++i)
   {
     dp[i] = this->Displacement(reference, influences[i], p);
-    largest = std::max(largest, dp[i].squaredNorm());
   }
-  if (largest == 0.0)
+  return Blend<double>(dp, count, m, p);
+}
+
+//------------------------------------------------------------------------------
+Eigen::Vector3d WireShape::DeformWithJacobian(const WireReference& reference,
+  const WireInfluence* influences, std::size_t count, double m, const Eigen::Vector3d& p,
+  double jacobian[9]) const
+{
+  using std::sqrt;
+  using V3 = Eigen::Matrix<Dual, 3, 1>;
+  V3 x;
+  for (int c = 0; c < 3; ++c)
   {
-    return p;
+    x[c] = Dual(p[c], 3, c); // d x / d p_c = e_c
   }
-  Eigen::Vector3d sum = Eigen::Vector3d::Zero();
-  double weights = 0.0;
+  std::vector<V3> dp(count);
   for (std::size_t i = 0; i < count; ++i)
   {
-    const double ratio = dp[i].squaredNorm() / largest;
-    const double weight =
-      m == 1.0 ? std::sqrt(ratio) : (m == 2.0 ? ratio : std::pow(ratio, 0.5 * m));
-    sum += weight * dp[i];
-    weights += weight;
+    // The closest point's parameter t(p) and fall-off F(p), as Query found them, with their
+    // derivatives: dt/dp = e / |e|^2 inside the segment, 0 where clamped to an end.
+    const std::int64_t s = influences[i].Segment;
+    const V3 a = Row<Dual>(reference.Points, reference.SegmentPoints[2 * s]);
+    const V3 e = Row<Dual>(reference.Points, reference.SegmentPoints[2 * s + 1]) - a;
+    const V3 q = x - a;
+    const Dual ee = e.dot(e);
+    Dual t = q.dot(e) / ee;
+    if (!(Value(t) > 0.0))
+    {
+      t = Dual(0.0);
+    }
+    else if (!(Value(t) < 1.0))
+    {
+      t = Dual(1.0);
+    }
+    const V3 offset = q - t * e;
+    const Dual d2 = offset.dot(offset);
+    const double radius = reference.Radii[reference.SegmentWire[s]];
+    // At the curve itself (d = 0) every fall-off is flat: F' = 0 there.
+    const Dual f = Value(d2) > 0.0 ? FalloffAt(reference.Falloff, Dual(sqrt(d2) / radius))
+                                   : Dual(WireFalloffValue(reference.Falloff, 0.0));
+    dp[i] = this->DisplacementAt<Dual>(reference, s, t, f, x);
   }
-  return p + sum / weights;
+  const V3 y = count == 0 ? x : Blend<Dual>(dp.data(), count, m, x);
+  Eigen::Vector3d out;
+  for (int r = 0; r < 3; ++r)
+  {
+    out[r] = y[r].value();
+    for (int c = 0; c < 3; ++c)
+    {
+      // A component with no dependence on p keeps an empty derivative vector.
+      jacobian[3 * r + c] = y[r].derivatives().size() == 3 ? y[r].derivatives()[c] : 0.0;
+    }
+  }
+  return out;
 }
 } // namespace deform

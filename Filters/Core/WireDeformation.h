@@ -155,7 +155,25 @@ public:
   Eigen::Vector3d Deform(const WireReference& reference, const WireInfluence* influences,
     std::size_t count, double m, const Eigen::Vector3d& p) const;
 
+  /**
+   * Deform, with the Jacobian d p' / d p written row-major into `jacobian` (J(r, c) at
+   * [3 r + c]). Exact (forward-mode differentiation of every step), with the closest-point
+   * parameter differentiated too: t(p) = (p - a).e / |e|^2 on the influence's segment
+   * (0 where t is clamped to a segment end), and F(p) = f(|p - R(t)| / r). The influences'
+   * stored T and Falloff are not used: they are recomputed from p, so p must be the point
+   * they were found for (or any point whose closest points lie on the same segments).
+   */
+  Eigen::Vector3d DeformWithJacobian(const WireReference& reference,
+    const WireInfluence* influences, std::size_t count, double m, const Eigen::Vector3d& p,
+    double jacobian[9]) const;
+
 private:
+  // Displacement for a closest point at parameter t of segment s with fall-off f; T is
+  // double, or a value with its derivatives (DeformWithJacobian).
+  template <typename T>
+  Eigen::Matrix<T, 3, 1> DisplacementAt(const WireReference& reference, std::int64_t s, const T& t,
+    const T& f, const Eigen::Matrix<T, 3, 1>& p) const;
+
   Eigen::MatrixX3d Points;
   std::vector<WireOptions> Parameters;
   std::vector<double> Twist;

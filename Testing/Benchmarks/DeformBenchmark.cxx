@@ -47,7 +47,8 @@
 //   cage         bind 1x; re-deform W+B3; vtkDeformPointSet bind 1x, re-deform W+B3;
 //                the copy W+B3
 //   ffd, skin    bind 1x; deform W+B3; the VTK peer W+B3 (serial)
-//   wire         bind+1st 1x; deform W+B3; the VTK query 1x on every 10th point, x10
+//   wire         bind+1st 1x; deform W+B3 (without and with vectors); the VTK query 1x on
+//                every 10th point, x10
 //   multiblock   bind 1x; per frame, the mean of 19 updates
 //   cagebuilder, bbw   every step 1x
 #include "RadialBasisFunctions.h"
@@ -886,8 +887,9 @@ void BenchmarkWire(vtkPolyData* cloud, int cores)
   const vtkIdType n = cloud->GetNumberOfPoints();
   std::printf("\nWire deformation: %lld points in [-1, 1]^3 (float), %d cores, backend %s\n",
     static_cast<long long>(n), cores, vtkSMPTools::GetBackend());
-  std::printf("%-22s %7s %9s %9s %10s %9s %8s %10s %13s %11s\n", "wires", "radius", "in reach",
-    "bind+1st", "deform", "1 thread", "cpu/wall", "B/point", "VTK query ref", "warp floor");
+  std::printf("%-22s %7s %9s %9s %10s %9s %8s %10s %13s %11s %10s\n", "wires", "radius", "in reach",
+    "bind+1st", "deform", "1 thread", "cpu/wall", "B/point", "VTK query ref", "warp floor",
+    "vectors");
   vtkNew<vtkWarpVector> warp;
   warp->SetInputData(cloud);
   const Timing warpTime = Measure(cores,
@@ -915,6 +917,15 @@ void BenchmarkWire(vtkPolyData* cloud, int cores)
     const double bind = timings.Bind;
     const Timing& all = timings.All;
     const Timing& one = timings.One;
+    // The same update with the cloud's vectors transformed by the Jacobian at every point.
+    filter->TransformVectorsOn();
+    filter->Update();
+    const Timing withJacobian = Measure(cores,
+      [&]
+      {
+        moved->Modified();
+        filter->Update();
+      });
     // VTK's nearest built-in for the bind: one closest-point query within the radius per
     // point on a vtkStaticCellLocator of the segments (ours finds the closest point of
     // every wire in reach).
@@ -949,9 +960,10 @@ void BenchmarkWire(vtkPolyData* cloud, int cores)
           });
     char label[32];
     std::snprintf(label, sizeof label, "%d x %d segments", c.Wires, c.Segments);
-    std::printf("%-22s %7.2f %8.1f%% %8.3fs %9.4fs %8.4fs %8.2f %10.1f %12.3fs %10.1fx\n", label,
-      c.Radius, 100.0 * filter->GetNumberOfInfluencedPoints() / n, bind, all.Wall, one.Wall,
-      all.CpuPerWall, filter->GetBytesPerPoint(), vtkBind, all.Wall / warpTime.Wall);
+    std::printf("%-22s %7.2f %8.1f%% %8.3fs %9.4fs %8.4fs %8.2f %10.1f %12.3fs %10.1fx %9.2fx\n",
+      label, c.Radius, 100.0 * filter->GetNumberOfInfluencedPoints() / n, bind, all.Wall, one.Wall,
+      all.CpuPerWall, filter->GetBytesPerPoint(), vtkBind, all.Wall / warpTime.Wall,
+      withJacobian.Wall / all.Wall);
   }
   std::printf(
     "bind+1st: first update (the closest points of every wire in reach, threaded,\n"
@@ -963,7 +975,9 @@ void BenchmarkWire(vtkPolyData* cloud, int cores)
     "and that query finds one closest segment where our bind finds every wire in reach\n"
     "and deforms, so no ratio is printed; warp floor: our deform time over\n"
     "vtkWarpVector's on the same points (all cores; a different map, the cost of\n"
-    "touching every point once).\n");
+    "touching every point once); vectors: the deform with the cloud's vectors\n"
+    "transformed by the (analytic) Jacobian at every point, over the deform without\n"
+    "(best of 3, all cores).\n");
 }
 
 // The cage builder on `input` at each target, and vtkHull around the same points.

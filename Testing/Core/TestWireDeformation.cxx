@@ -10,7 +10,9 @@
 
 #include <Eigen/Geometry>
 
+#include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <random>
 #include <vector>
 
@@ -581,5 +583,129 @@ TEST(WireDeformation, BadInputIsReported)
   ASSERT_EQ(shape.Prepare(ref, collapsed, { {} }, {}, WireRotation::Frame), "");
   const Vector3d p(0.5, 0.2, 0.0);
   EXPECT_TRUE(DeformPoint(ref, shape, p).allFinite());
+}
+// The analytic Jacobian (forward-mode, with the closest point's parameter and fall-off
+// differentiated) against central differences of Deform, in every rotation mode and
+// fall-off, with a twist array, a scale, a rotation amount and two wires that overlap
+// (the blend, exponents 1 and 2.5). Its value is Deform's. Points whose influences change
+// segment within the difference step are left out (the map has a kink there).
+TEST(WireDeformation, JacobianMatchesFiniteDifferencesInEveryMode)
+{
+  const int n = 30;
+  MatrixX3d r(2 * (n + 1), 3), w(2 * (n + 1), 3);
+  for (int i = 0; i <= n; ++i)
+  {
+    const double t = 2.5 * i / n;
+    r.row(i) << std::cos(t), std::sin(t), 0.3 * t;                 // a helix
+    r.row(n + 1 + i) << 1.2 - 0.8 * t, 0.3 + 0.1 * t * t, 0.2 * t; // a bent line across it
+  }
+  for (Eigen::Index i = 0; i < r.rows(); ++i)
+  {
+    const Vector3d x = r.row(i).transpose();
+    w.row(i) = (x + Vector3d(0.2 * std::sin(2 * x[2]), 0.15 * x[0] * x[1], -0.1 + 0.2 * x[0]))
+                 .transpose(); // a non-rigid bend of both wires
+  }
+  std::vector<double> twist(r.rows());
+  for (std::size_t i = 0; i < twist.size(); ++i)
+  {
+    twist[i] = 0.6 * std::sin(0.3 * static_cast<double>(i));
+  }
+  WireOptions options;
+  options.Scale = 1.4;
+  options.RotationAmount = 0.8;
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<double> u(-0.45, 0.45);
+  const double h = 1e-6;
+  for (WireFalloff falloff : { WireFalloff::Quartic, WireFalloff::Smooth, WireFalloff::Wendland })
+  {
+    WireReference ref;
+    ASSERT_EQ(ref.Build(r, { Range(0, n + 1), Range(n + 1, n + 1) }, { 0.5, 0.7 }, falloff), "");
+    for (WireRotation rotation : { WireRotation::None, WireRotation::Tangent, WireRotation::Frame })
+    {
+      WireShape shape;
+      ASSERT_EQ(shape.Prepare(ref, w, { options, options }, twist, rotation), "");
+      for (double m : { 1.0, 2.5 })
+      {
+        int tested = 0, blended = 0;
+        double worst = 0.0, largest = 0.0;
+        for (int k = 0; k < 120; ++k)
+        {
+          const Vector3d p = r.row(k % r.rows()).transpose() + Vector3d(u(rng), u(rng), u(rng));
+          std::vector<WireInfluence> inf;
+          ref.Query(p.data(), inf);
+          if (inf.empty())
+          {
+            continue;
+          }
+          bool sameSegments = true;
+          Eigen::Matrix3d fd;
+          for (int c = 0; c < 3 && sameSegments; ++c)
+          {
+            Vector3d a = p, b = p;
+            a[c] += h;
+            b[c] -= h;
+            std::vector<WireInfluence> ia, ib;
+            ref.Query(a.data(), ia);
+            ref.Query(b.data(), ib);
+            sameSegments = ia.size() == inf.size() && ib.size() == inf.size();
+            for (std::size_t j = 0; sameSegments && j < inf.size(); ++j)
+            {
+              sameSegments = ia[j].Segment == inf[j].Segment && ib[j].Segment == inf[j].Segment &&
+                ia[j].T > 0 && ia[j].T < 1 && ib[j].T > 0 && ib[j].T < 1;
+            }
+            fd.col(c) = (shape.Deform(ref, ia.data(), ia.size(), m, a) -
+                          shape.Deform(ref, ib.data(), ib.size(), m, b)) /
+              (2 * h);
+          }
+          if (!sameSegments)
+          {
+            continue;
+          }
+          double jacobian[9];
+          const Vector3d value =
+            shape.DeformWithJacobian(ref, inf.data(), inf.size(), m, p, jacobian);
+          EXPECT_LT((value - shape.Deform(ref, inf.data(), inf.size(), m, p)).norm(), 1e-12);
+          const Eigen::Matrix3d J =
+            Eigen::Map<Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>(jacobian);
+          worst = std::max(worst, (J - fd).norm());
+          largest = std::max(largest, (J - Eigen::Matrix3d::Identity()).norm());
+          ++tested;
+          blended += inf.size() > 1;
+        }
+        SCOPED_TRACE(::testing::Message()
+          << "falloff " << static_cast<int>(falloff) << ", rotation " << static_cast<int>(rotation)
+          << ", m " << m);
+        std::printf("falloff %d, rotation %d, m %.1f: %d points (%d blended), |J - I| up to %.2f, "
+                    "|J - J_fd| up to %.1e\n",
+          static_cast<int>(falloff), static_cast<int>(rotation), m, tested, blended, largest,
+          worst);
+        EXPECT_GT(tested, 40);
+        EXPECT_GT(blended, 3) << "the blend of two wires is exercised";
+        EXPECT_GT(largest, 0.3) << "the map is far from a translation: the test can fail";
+        // Central differences err by about h^2 |f3| + 1e-16 / h: measured 2e-10 to 4e-10.
+        EXPECT_LT(worst, 1e-8) << "largest |J - J_fd| " << worst;
+      }
+    }
+  }
+}
+
+// Where no wire reaches (and where the wires do not move), the Jacobian is the identity.
+TEST(WireDeformation, JacobianIsTheIdentityWhereNothingMoves)
+{
+  const MatrixX3d r = Straight(Vector3d(0, 0, 0), Vector3d(2, 0, 0), 4);
+  WireReference ref;
+  ASSERT_EQ(ref.Build(r, { Range(0, 5) }, { 0.5 }, WireFalloff::Quartic), "");
+  WireShape shape;
+  ASSERT_EQ(shape.Prepare(ref, r, { {} }, {}, WireRotation::Tangent), "");
+  for (const Vector3d& p : { Vector3d(1.1, 0.2, 0.1), Vector3d(1.0, 3.0, 0.0) })
+  {
+    std::vector<WireInfluence> inf;
+    ref.Query(p.data(), inf);
+    double jacobian[9];
+    EXPECT_LT(
+      (shape.DeformWithJacobian(ref, inf.data(), inf.size(), 1.0, p, jacobian) - p).norm(), 1e-15);
+    const Eigen::Matrix3d J = Eigen::Map<Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>(jacobian);
+    EXPECT_LT((J - Eigen::Matrix3d::Identity()).norm(), 1e-14) << p.transpose();
+  }
 }
 } // namespace

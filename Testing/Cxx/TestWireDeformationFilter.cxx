@@ -23,7 +23,10 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <array>
 #include <cmath>
+#include <cstdio>
 #include <random>
 
 namespace
@@ -338,6 +341,93 @@ TEST(WireDeformationFilter, NormalsFollowTheDeformedSurface)
   }
   EXPECT_LT(worst, vtkMath::RadiansFromDegrees(2.0));
   EXPECT_GT(moved2, vtkMath::RadiansFromDegrees(5.0)); // the normals really changed
+}
+
+TEST(WireDeformationFilter, JacobianDeterminantMatchesFiniteDifferencesOfTheOutput)
+{
+  // Two curved wires bent non-rigidly, with a scale, frame rotation and the blend: the
+  // filter's det J (its analytic Jacobian, through the bound points) against central
+  // differences of whole filter runs on shifted copies of the input.
+  std::vector<std::array<double, 3>> pts;
+  for (int i = 0; i < 9; ++i)
+  {
+    const double t = 0.3 * i;
+    pts.push_back({ std::cos(t), std::sin(t), 0.2 * t });
+  }
+  for (int i = 0; i < 9; ++i)
+  {
+    pts.push_back({ 1.0 - 0.25 * i, 0.4, 0.1 * i });
+  }
+  auto rest = Curves(pts, 9);
+  auto bent = vtkSmartPointer<vtkPolyData>::New();
+  bent->DeepCopy(rest);
+  for (vtkIdType i = 0; i < bent->GetNumberOfPoints(); ++i)
+  {
+    double p[3];
+    bent->GetPoint(i, p);
+    bent->GetPoints()->SetPoint(
+      i, p[0] + 0.2 * std::sin(2 * p[2]), p[1] + 0.15 * p[0] * p[1], p[2] - 0.1 + 0.2 * p[0]);
+  }
+  auto run = [&](vtkPolyData* input, bool determinant) -> vtkSmartPointer<vtkPolyData>
+  {
+    vtkNew<vtkWireDeformation> filter;
+    filter->SetDropoffRadius(0.6);
+    filter->SetScale(1.3);
+    filter->SetRotation(vtkWireDeformation::FRAME);
+    filter->SetRotationAmount(0.7);
+    filter->SetLocalization(2.0);
+    filter->SetComputeJacobianDeterminant(determinant);
+    auto out = vtkSmartPointer<vtkPolyData>::New();
+    out->DeepCopy(RunWires(filter, input, rest, bent));
+    return out;
+  };
+  auto cloud = Cloud(300, -1.2, 1.6, 4);
+  auto out = run(cloud, true);
+  ASSERT_EQ(out->GetNumberOfPoints(), cloud->GetNumberOfPoints());
+  vtkDataArray* det = out->GetPointData()->GetArray("JacobianDeterminant");
+  ASSERT_NE(det, nullptr);
+  const double h = 1e-5;
+  vtkSmartPointer<vtkPolyData> shifted[3][2];
+  for (int c = 0; c < 3; ++c)
+  {
+    for (int side = 0; side < 2; ++side)
+    {
+      auto copy = vtkSmartPointer<vtkPolyData>::New();
+      copy->DeepCopy(cloud);
+      for (vtkIdType i = 0; i < copy->GetNumberOfPoints(); ++i)
+      {
+        double p[3];
+        copy->GetPoint(i, p);
+        p[c] += side == 0 ? h : -h;
+        copy->GetPoints()->SetPoint(i, p);
+      }
+      shifted[c][side] = run(copy, false);
+      ASSERT_EQ(shifted[c][side]->GetNumberOfPoints(), cloud->GetNumberOfPoints());
+    }
+  }
+  double worst = 0.0, farthest = 0.0;
+  for (vtkIdType i = 0; i < cloud->GetNumberOfPoints(); ++i)
+  {
+    double J[3][3];
+    for (int c = 0; c < 3; ++c)
+    {
+      double a[3], b[3];
+      shifted[c][0]->GetPoint(i, a);
+      shifted[c][1]->GetPoint(i, b);
+      for (int r = 0; r < 3; ++r)
+      {
+        J[r][c] = (a[r] - b[r]) / (2 * h);
+      }
+    }
+    const double fd = vtkMath::Determinant3x3(J);
+    worst = std::max(worst, std::abs(det->GetTuple1(i) - fd));
+    farthest = std::max(farthest, std::abs(fd - 1.0));
+  }
+  std::printf("wire det J against finite differences: largest difference %.1e (det J - 1 up to "
+              "%.2f)\n",
+    worst, farthest);
+  EXPECT_GT(farthest, 0.2) << "the map changes volumes: the test can fail";
+  EXPECT_LT(worst, 1e-7); // central differences of the output: measured 1.2e-9
 }
 
 TEST(WireDeformationFilter, ThreadsGiveTheSameResultAsOneThread)
