@@ -109,6 +109,31 @@ Eigen::Matrix<T, 3, 1> RotateByQuaternion(
   return v + q[3] * uu + u.cross(uu);
 }
 
+// The half turn about a unit vector perpendicular to unit a, Eigen's a.unitOrthogonal()
+// (MinimalRotation's choice for opposite vectors), written in T so that the axis's
+// dependence on a is differentiated too.
+template <typename T>
+Eigen::Matrix<T, 4, 1> HalfTurnAbout(const Eigen::Matrix<T, 3, 1>& a)
+{
+  using std::sqrt;
+  const double precision = Eigen::NumTraits<double>::dummy_precision();
+  const double x = std::abs(Value(a[0])), y = std::abs(Value(a[1])), z = std::abs(Value(a[2]));
+  Eigen::Matrix<T, 3, 1> k;
+  if (!(x <= z * precision) || !(y <= z * precision))
+  {
+    const T n = sqrt(a[0] * a[0] + a[1] * a[1]);
+    k << -a[1] / n, a[0] / n, T(0.0);
+  }
+  else
+  {
+    const T n = sqrt(a[1] * a[1] + a[2] * a[2]);
+    k << T(0.0), -a[2] / n, a[1] / n;
+  }
+  // Eigen's Quaternion(AngleAxis(pi, k)): (k sin(pi / 2), cos(pi / 2)).
+  const double w = std::cos(0.5 * M_PI);
+  return Eigen::Matrix<T, 4, 1>(k[0], k[1], k[2], T(w));
+}
+
 // Spherical interpolation from unit a to unit b at t (Eigen's Quaternion::slerp).
 template <typename T>
 Eigen::Matrix<T, 4, 1> Slerp(const Eigen::Vector4d& a, const Eigen::Vector4d& b, const T& t)
@@ -714,9 +739,8 @@ Eigen::Matrix<T, 3, 1> WireShape::DisplacementAt(const WireReference& reference,
     }
     else if (Value(tr.dot(tw)) < 0.0)
     {
-      // Turned right round (a measure-zero set: its rotation's derivative is left out).
-      const Eigen::Vector4d half = FromQuaternion(MinimalRotation(Values(tr), Values(tw)));
-      offset = RotateByQuaternion<T>(Fraction<T>(half.cast<T>(), fraction), offset);
+      // Turned right round (as where W' = -R' along a segment): MinimalRotation's half turn.
+      offset = RotateByQuaternion<T>(Fraction<T>(HalfTurnAbout<T>(tr), fraction), offset);
     }
   }
   // Translate by F (W(u) - R(u)).
@@ -809,42 +833,48 @@ Eigen::Vector3d WireShape::DeformWithJacobian(const WireReference& reference,
   {
     x[c] = Dual(p[c], 3, c); // d x / d p_c = e_c
   }
-  std::vector<V3> dp(count);
+  // Few wires reach a point: keep their displacements on the stack.
+  constexpr std::size_t stack = 16;
+  V3 local[stack];
+  std::vector<V3> heap;
+  V3* dp = local;
+  if (count > stack)
+  {
+    heap.resize(count);
+    dp = heap.data();
+  }
   for (std::size_t i = 0; i < count; ++i)
   {
-    // The closest point's parameter t(p) and fall-off F(p), as Query found them, with their
-    // derivatives: dt/dp = e / |e|^2 inside the segment, 0 where clamped to an end.
-    const std::int64_t s = influences[i].Segment;
+    // The closest point's parameter t(p) and fall-off F(p): their values as Query found them
+    // (so that the positions do not depend on whether the Jacobian is asked for), their
+    // derivatives from the formulas: dt/dp = e / |e|^2 inside the segment, 0 where t is
+    // clamped to an end; dF/dp = f'(d / r) (d(d)/dp) / r.
+    const WireInfluence& influence = influences[i];
+    const std::int64_t s = influence.Segment;
     const V3 a = Row<Dual>(reference.Points, reference.SegmentPoints[2 * s]);
     const V3 e = Row<Dual>(reference.Points, reference.SegmentPoints[2 * s + 1]) - a;
     const V3 q = x - a;
-    const Dual ee = e.dot(e);
-    Dual t = q.dot(e) / ee;
-    if (!(Value(t) > 0.0))
-    {
-      t = Dual(0.0);
-    }
-    else if (!(Value(t) < 1.0))
-    {
-      t = Dual(1.0);
-    }
+    const bool inside = influence.T > 0.0 && influence.T < 1.0;
+    const Dual t(influence.T,
+      inside ? Eigen::Vector3d(Values(e) / Values(e).squaredNorm()) : Eigen::Vector3d::Zero());
     const V3 offset = q - t * e;
     const Dual d2 = offset.dot(offset);
     const double radius = reference.Radii[reference.SegmentWire[s]];
     // At the curve itself (d = 0) every fall-off is flat: F' = 0 there.
-    const Dual f = Value(d2) > 0.0 ? FalloffAt(reference.Falloff, Dual(sqrt(d2) / radius))
-                                   : Dual(WireFalloffValue(reference.Falloff, 0.0));
+    const Eigen::Vector3d slope = Value(d2) > 0.0
+      ? FalloffAt(reference.Falloff, Dual(sqrt(d2) / radius)).derivatives()
+      : Eigen::Vector3d::Zero();
+    const Dual f(influence.Falloff, slope);
     dp[i] = this->DisplacementAt<Dual>(reference, s, t, f, x);
   }
-  const V3 y = count == 0 ? x : Blend<Dual>(dp.data(), count, m, x);
+  const V3 y = count == 0 ? x : Blend<Dual>(dp, count, m, x);
   Eigen::Vector3d out;
   for (int r = 0; r < 3; ++r)
   {
     out[r] = y[r].value();
     for (int c = 0; c < 3; ++c)
     {
-      // A component with no dependence on p keeps an empty derivative vector.
-      jacobian[3 * r + c] = y[r].derivatives().size() == 3 ? y[r].derivatives()[c] : 0.0;
+      jacobian[3 * r + c] = y[r].derivatives()[c];
     }
   }
   return out;

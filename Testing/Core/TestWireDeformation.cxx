@@ -584,11 +584,75 @@ TEST(WireDeformation, BadInputIsReported)
   const Vector3d p(0.5, 0.2, 0.0);
   EXPECT_TRUE(DeformPoint(ref, shape, p).allFinite());
 }
-// The analytic Jacobian (forward-mode, with the closest point's parameter and fall-off
-// differentiated) against central differences of Deform, in every rotation mode and
-// fall-off, with a twist array, a scale, a rotation amount and two wires that overlap
-// (the blend, exponents 1 and 2.5). Its value is Deform's. Points whose influences change
-// segment within the difference step are left out (the map has a kink there).
+// The analytic Jacobian against central differences of Deform at points near the wires:
+// returns the largest |J - J_fd| and counts the points tested, blended (more than one wire)
+// and clamped (a closest point at a segment end). Its value must be Deform's. Points whose
+// influences change segment or clamping within the difference step are left out (the map
+// has a kink there).
+struct JacobianCheck
+{
+  int Tested = 0, Blended = 0, Clamped = 0;
+  double Worst = 0.0, Largest = 0.0; // |J - J_fd|, |J - I|
+};
+
+JacobianCheck CheckJacobian(const WireReference& ref, const WireShape& shape, double m,
+  const MatrixX3d& near, double spread, unsigned seed)
+{
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> u(-spread, spread);
+  const double h = 1e-6;
+  auto sameCase = [](const WireInfluence& a, const WireInfluence& b) {
+    return a.Segment == b.Segment && (a.T == 0.0) == (b.T == 0.0) && (a.T == 1.0) == (b.T == 1.0);
+  };
+  JacobianCheck check;
+  for (int k = 0; k < 120; ++k)
+  {
+    const Vector3d p = near.row(k % near.rows()).transpose() + Vector3d(u(rng), u(rng), u(rng));
+    std::vector<WireInfluence> inf;
+    ref.Query(p.data(), inf);
+    if (inf.empty())
+    {
+      continue;
+    }
+    bool same = true;
+    Eigen::Matrix3d fd;
+    for (int c = 0; c < 3 && same; ++c)
+    {
+      Vector3d a = p, b = p;
+      a[c] += h;
+      b[c] -= h;
+      std::vector<WireInfluence> ia, ib;
+      ref.Query(a.data(), ia);
+      ref.Query(b.data(), ib);
+      same = ia.size() == inf.size() && ib.size() == inf.size();
+      for (std::size_t j = 0; same && j < inf.size(); ++j)
+      {
+        same = sameCase(ia[j], inf[j]) && sameCase(ib[j], inf[j]);
+      }
+      fd.col(c) = (shape.Deform(ref, ia.data(), ia.size(), m, a) -
+                    shape.Deform(ref, ib.data(), ib.size(), m, b)) /
+        (2 * h);
+    }
+    if (!same)
+    {
+      continue;
+    }
+    double jacobian[9];
+    const Vector3d value = shape.DeformWithJacobian(ref, inf.data(), inf.size(), m, p, jacobian);
+    EXPECT_LT((value - shape.Deform(ref, inf.data(), inf.size(), m, p)).norm(), 1e-12);
+    const Eigen::Matrix3d J = Eigen::Map<Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>(jacobian);
+    check.Worst = std::max(check.Worst, (J - fd).norm());
+    check.Largest = std::max(check.Largest, (J - Eigen::Matrix3d::Identity()).norm());
+    ++check.Tested;
+    check.Blended += inf.size() > 1;
+    check.Clamped += std::any_of(
+      inf.begin(), inf.end(), [](const WireInfluence& i) { return i.T == 0.0 || i.T == 1.0; });
+  }
+  return check;
+}
+
+// In every rotation mode and fall-off, with a twist array, a scale, a rotation amount and two
+// open wires that overlap (the blend, exponents 1 and 2.5), bent non-rigidly.
 TEST(WireDeformation, JacobianMatchesFiniteDifferencesInEveryMode)
 {
   const int n = 30;
@@ -613,9 +677,6 @@ TEST(WireDeformation, JacobianMatchesFiniteDifferencesInEveryMode)
   WireOptions options;
   options.Scale = 1.4;
   options.RotationAmount = 0.8;
-  std::mt19937 rng(5);
-  std::uniform_real_distribution<double> u(-0.45, 0.45);
-  const double h = 1e-6;
   for (WireFalloff falloff : { WireFalloff::Quartic, WireFalloff::Smooth, WireFalloff::Wendland })
   {
     WireReference ref;
@@ -626,67 +687,73 @@ TEST(WireDeformation, JacobianMatchesFiniteDifferencesInEveryMode)
       ASSERT_EQ(shape.Prepare(ref, w, { options, options }, twist, rotation), "");
       for (double m : { 1.0, 2.5 })
       {
-        int tested = 0, blended = 0;
-        double worst = 0.0, largest = 0.0;
-        for (int k = 0; k < 120; ++k)
-        {
-          const Vector3d p = r.row(k % r.rows()).transpose() + Vector3d(u(rng), u(rng), u(rng));
-          std::vector<WireInfluence> inf;
-          ref.Query(p.data(), inf);
-          if (inf.empty())
-          {
-            continue;
-          }
-          bool sameSegments = true;
-          Eigen::Matrix3d fd;
-          for (int c = 0; c < 3 && sameSegments; ++c)
-          {
-            Vector3d a = p, b = p;
-            a[c] += h;
-            b[c] -= h;
-            std::vector<WireInfluence> ia, ib;
-            ref.Query(a.data(), ia);
-            ref.Query(b.data(), ib);
-            sameSegments = ia.size() == inf.size() && ib.size() == inf.size();
-            for (std::size_t j = 0; sameSegments && j < inf.size(); ++j)
-            {
-              sameSegments = ia[j].Segment == inf[j].Segment && ib[j].Segment == inf[j].Segment &&
-                ia[j].T > 0 && ia[j].T < 1 && ib[j].T > 0 && ib[j].T < 1;
-            }
-            fd.col(c) = (shape.Deform(ref, ia.data(), ia.size(), m, a) -
-                          shape.Deform(ref, ib.data(), ib.size(), m, b)) /
-              (2 * h);
-          }
-          if (!sameSegments)
-          {
-            continue;
-          }
-          double jacobian[9];
-          const Vector3d value =
-            shape.DeformWithJacobian(ref, inf.data(), inf.size(), m, p, jacobian);
-          EXPECT_LT((value - shape.Deform(ref, inf.data(), inf.size(), m, p)).norm(), 1e-12);
-          const Eigen::Matrix3d J =
-            Eigen::Map<Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>(jacobian);
-          worst = std::max(worst, (J - fd).norm());
-          largest = std::max(largest, (J - Eigen::Matrix3d::Identity()).norm());
-          ++tested;
-          blended += inf.size() > 1;
-        }
+        const JacobianCheck c = CheckJacobian(ref, shape, m, r, 0.45, 5);
+        std::printf("falloff %d, rotation %d, m %.1f: %d points (%d blended, %d clamped), "
+                    "|J - I| up to %.2f, |J - J_fd| up to %.1e\n",
+          static_cast<int>(falloff), static_cast<int>(rotation), m, c.Tested, c.Blended, c.Clamped,
+          c.Largest, c.Worst);
         SCOPED_TRACE(::testing::Message()
           << "falloff " << static_cast<int>(falloff) << ", rotation " << static_cast<int>(rotation)
           << ", m " << m);
-        std::printf("falloff %d, rotation %d, m %.1f: %d points (%d blended), |J - I| up to %.2f, "
-                    "|J - J_fd| up to %.1e\n",
-          static_cast<int>(falloff), static_cast<int>(rotation), m, tested, blended, largest,
-          worst);
-        EXPECT_GT(tested, 40);
-        EXPECT_GT(blended, 3) << "the blend of two wires is exercised";
-        EXPECT_GT(largest, 0.3) << "the map is far from a translation: the test can fail";
+        EXPECT_GT(c.Tested, 40);
+        EXPECT_GT(c.Blended, 3) << "the blend of two wires is exercised";
+        EXPECT_GT(c.Clamped, 3) << "closest points at the wires' ends are exercised";
+        EXPECT_GT(c.Largest, 0.3) << "the map is far from a translation: the test can fail";
         // Central differences err by about h^2 |f3| + 1e-16 / h: measured 2e-10 to 4e-10.
-        EXPECT_LT(worst, 1e-8) << "largest |J - J_fd| " << worst;
+        EXPECT_LT(c.Worst, 1e-8);
       }
     }
   }
+}
+
+// A closed wire (a circle, across its seam) bent and twisted, and a curved wire reversed
+// (W = -R: W' = -R' on every segment, the tangent rotation's half-turn branch).
+TEST(WireDeformation, JacobianMatchesFiniteDifferencesOnClosedAndReversedWires)
+{
+  const int n = 24;
+  MatrixX3d circle(n, 3), bentCircle(n, 3);
+  std::vector<Eigen::Index> loop = Range(0, n);
+  loop.push_back(0);
+  std::vector<double> twist(n);
+  for (int i = 0; i < n; ++i)
+  {
+    const double a = 2 * M_PI * i / n;
+    circle.row(i) << std::cos(a), std::sin(a), 0.0;
+    bentCircle.row(i) << 1.1 * std::cos(a), std::sin(a), 0.3 * std::sin(2 * a);
+    twist[i] = 0.5 * std::cos(a);
+  }
+  WireReference closed;
+  ASSERT_EQ(closed.Build(circle, { loop }, { 0.4 }, WireFalloff::Quartic), "");
+  for (WireRotation rotation : { WireRotation::Tangent, WireRotation::Frame })
+  {
+    WireShape shape;
+    ASSERT_EQ(shape.Prepare(closed, bentCircle, { {} }, twist, rotation), "");
+    const JacobianCheck c = CheckJacobian(closed, shape, 1.0, circle, 0.3, 7);
+    std::printf("closed wire, rotation %d: %d points, |J - I| up to %.2f, |J - J_fd| up to %.1e\n",
+      static_cast<int>(rotation), c.Tested, c.Largest, c.Worst);
+    EXPECT_GT(c.Tested, 60);
+    EXPECT_GT(c.Largest, 0.3);
+    EXPECT_LT(c.Worst, 1e-8);
+  }
+
+  const int k = 20;
+  MatrixX3d arc(k + 1, 3);
+  for (int i = 0; i <= k; ++i)
+  {
+    const double a = 1.5 * i / k;
+    arc.row(i) << std::cos(a), std::sin(a), 0.2 * a;
+  }
+  const MatrixX3d reversed = -arc;
+  WireReference open;
+  ASSERT_EQ(open.Build(arc, { Range(0, k + 1) }, { 0.5 }, WireFalloff::Smooth), "");
+  WireShape shape;
+  ASSERT_EQ(shape.Prepare(open, reversed, { {} }, {}, WireRotation::Tangent), "");
+  const JacobianCheck c = CheckJacobian(open, shape, 1.0, arc, 0.35, 9);
+  std::printf("reversed wire: %d points, |J - I| up to %.2f, |J - J_fd| up to %.1e\n", c.Tested,
+    c.Largest, c.Worst);
+  EXPECT_GT(c.Tested, 60);
+  EXPECT_GT(c.Largest, 0.3);
+  EXPECT_LT(c.Worst, 1e-8);
 }
 
 // Where no wire reaches (and where the wires do not move), the Jacobian is the identity.

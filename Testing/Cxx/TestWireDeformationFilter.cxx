@@ -382,10 +382,21 @@ TEST(WireDeformationFilter, JacobianDeterminantMatchesFiniteDifferencesOfTheOutp
     return out;
   };
   auto cloud = Cloud(300, -1.2, 1.6, 4);
+  // Active vectors, transformed by J: they check the Jacobian's layout, which det J cannot.
+  vtkNew<vtkDoubleArray> vectors;
+  vectors->SetName("V");
+  vectors->SetNumberOfComponents(3);
+  for (vtkIdType i = 0; i < cloud->GetNumberOfPoints(); ++i)
+  {
+    vectors->InsertNextTuple3(0.3 + 0.01 * i, -0.7, 0.5 - 0.002 * i);
+  }
+  cloud->GetPointData()->SetVectors(vectors);
   auto out = run(cloud, true);
   ASSERT_EQ(out->GetNumberOfPoints(), cloud->GetNumberOfPoints());
   vtkDataArray* det = out->GetPointData()->GetArray("JacobianDeterminant");
   ASSERT_NE(det, nullptr);
+  vtkDataArray* turned = out->GetPointData()->GetVectors();
+  ASSERT_NE(turned, nullptr);
   const double h = 1e-5;
   vtkSmartPointer<vtkPolyData> shifted[3][2];
   for (int c = 0; c < 3; ++c)
@@ -405,7 +416,7 @@ TEST(WireDeformationFilter, JacobianDeterminantMatchesFiniteDifferencesOfTheOutp
       ASSERT_EQ(shifted[c][side]->GetNumberOfPoints(), cloud->GetNumberOfPoints());
     }
   }
-  double worst = 0.0, farthest = 0.0;
+  double worst = 0.0, farthest = 0.0, worstVector = 0.0;
   for (vtkIdType i = 0; i < cloud->GetNumberOfPoints(); ++i)
   {
     double J[3][3];
@@ -420,14 +431,21 @@ TEST(WireDeformationFilter, JacobianDeterminantMatchesFiniteDifferencesOfTheOutp
       }
     }
     const double fd = vtkMath::Determinant3x3(J);
+    double v[3], Jv[3], got[3];
+    vectors->GetTuple(i, v);
+    vtkMath::Multiply3x3(J, v, Jv);
+    turned->GetTuple(i, got);
+    worstVector = std::max(worstVector,
+      std::sqrt(vtkMath::Distance2BetweenPoints(Jv, got)) / std::max(1e-3, vtkMath::Norm(Jv)));
     worst = std::max(worst, std::abs(det->GetTuple1(i) - fd));
     farthest = std::max(farthest, std::abs(fd - 1.0));
   }
   std::printf("wire det J against finite differences: largest difference %.1e (det J - 1 up to "
-              "%.2f)\n",
-    worst, farthest);
+              "%.2f); J v: %.1e relative\n",
+    worst, farthest, worstVector);
   EXPECT_GT(farthest, 0.2) << "the map changes volumes: the test can fail";
   EXPECT_LT(worst, 1e-7); // central differences of the output: measured 1.2e-9
+  EXPECT_LT(worstVector, 1e-7);
 }
 
 TEST(WireDeformationFilter, ThreadsGiveTheSameResultAsOneThread)
