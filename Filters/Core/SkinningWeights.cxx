@@ -529,9 +529,9 @@ std::string SolveBoundedHandles(const SpMat& aII, const Eigen::MatrixXd& q, doub
   }
   if (poll)
   {
-    while (done.load() < m)
+    // Once a stop is asked for, the workers see `abort` and return: no more polls.
+    while (done.load() < m && progress(0.3 + 0.65 * done.load() / m))
     {
-      progress(0.3 + 0.65 * done.load() / m);
       std::this_thread::sleep_for(std::chrono::milliseconds(20));
     }
   }
