@@ -6,7 +6,7 @@
 
 #include "GreedyRBFInterpolant.h"
 #include "InverseDistanceInterpolant.h"
-#include "RadialBasisFunctions.h"
+#include "RBFInterpolant.h"
 
 #include <Eigen/Geometry>
 

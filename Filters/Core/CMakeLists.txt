@@ -9,7 +9,7 @@ set(sources
   GreenCoordinates.cxx
   LatticeDeformation.cxx
   MeanValueCage.cxx
-  RadialBasisFunctions.cxx
+  RBFInterpolant.cxx
   Skinning.cxx
   SkinningWeights.cxx
   TetrahedralFEM.cxx
@@ -25,7 +25,7 @@ set(headers
   GreenCoordinates.h
   LatticeDeformation.h
   MeanValueCage.h
-  RadialBasisFunctions.h
+  RBFInterpolant.h
   Skinning.h
   SkinningWeights.h
   TetrahedralFEM.h
@@ -86,7 +86,7 @@ target_compile_options(DeformCore PRIVATE -Wall -Wextra
   $<$<CXX_COMPILER_ID:Clang>:-Wno-pass-failed>)
 # The RBF sums vectorise across query points (omp simd, no OpenMP runtime); sqrt needs no
 # errno for that.
-set_source_files_properties(RadialBasisFunctions.cxx GreedyRBFInterpolant.cxx CageGeometry.cxx Skinning.cxx PROPERTIES COMPILE_OPTIONS "-O3;-fno-math-errno;-fopenmp-simd")
+set_source_files_properties(RBFInterpolant.cxx GreedyRBFInterpolant.cxx CageGeometry.cxx Skinning.cxx PROPERTIES COMPILE_OPTIONS "-O3;-fno-math-errno;-fopenmp-simd")
 
 install(TARGETS DeformCore EXPORT DeformCore
   ARCHIVE DESTINATION "${CMAKE_INSTALL_LIBDIR}")

@@ -20,7 +20,7 @@
 #ifndef deform_GreedyRBFInterpolant_h
 #define deform_GreedyRBFInterpolant_h
 
-#include "RadialBasisFunctions.h"
+#include "RBFInterpolant.h"
 
 #include <Eigen/Core>
 

@@ -51,7 +51,7 @@
 //                every 10th point, x10
 //   multiblock   bind 1x; per frame, the mean of 19 updates
 //   cagebuilder, bbw   every step 1x
-#include "RadialBasisFunctions.h"
+#include "RBFInterpolant.h"
 #include "vtkCageBuilder.h"
 #include "vtkSkinningWeights.h"
 #ifdef DEFORM_HAS_TETGEN

@@ -6,7 +6,7 @@ add_executable(TestDeformCore
   TestGreedyRBFInterpolant.cxx
   TestInverseDistanceInterpolant.cxx
   TestLatticeDeformation.cxx
-  TestRadialBasisFunctions.cxx
+  TestRBFInterpolant.cxx
   TestSkinning.cxx
   TestSkinningWeights.cxx
   TestWireDeformation.cxx)

@@ -8,7 +8,7 @@
 // filter on the same data.
 #include "CageGeometry.h"
 #include "DeformTestUtilities.h"
-#include "RadialBasisFunctions.h"
+#include "RBFInterpolant.h"
 #include "vtkRBFDeformation.h"
 
 #include "vtkCellArray.h"

@@ -22,8 +22,8 @@
 // fit needs k^2 doubles and k^3/3 operations at BLAS speed. The compactly supported
 // Wendland kernel gives a sparse, positive definite kernel matrix A, factored by a sparse
 // LDL^T; the polynomial part then solves through the 4 x 4 Schur complement P^T A^-1 P.
-#ifndef deform_RadialBasisFunctions_h
-#define deform_RadialBasisFunctions_h
+#ifndef deform_RBFInterpolant_h
+#define deform_RBFInterpolant_h
 
 #include <Eigen/Core>
 

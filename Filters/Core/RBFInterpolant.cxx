@@ -1,4 +1,4 @@
-#include "RadialBasisFunctions.h"
+#include "RBFInterpolant.h"
 
 #include "DeformSIMD.h"
 

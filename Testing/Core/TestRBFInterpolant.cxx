@@ -9,7 +9,7 @@
 // d(x) = sum_j w_j phi(|x - c_j|) + c0 + C x. The interpolant itself eliminates the
 // polynomial by a QR of a centred, scaled P and factors the projected kernel matrix by Cholesky
 // (dense kernels) or the whole system by SparseLU (Wendland), so the two share no code.
-#include "RadialBasisFunctions.h"
+#include "RBFInterpolant.h"
 
 #include <gtest/gtest.h>
 
