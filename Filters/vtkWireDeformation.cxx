@@ -388,14 +388,9 @@ void vtkWireDeformation::EvaluateBoundPoints(
   for (vtkIdType k = 0; k < n; ++k)
   {
     const auto influences = B.Of(first + k);
-    if (influences.second == 0)
+    if (influences.second == 0 && !jacobians)
     {
-      std::copy(in + 3 * k, in + 3 * k + 3, out + 3 * k);
-      if (jacobians)
-      {
-        std::fill(jacobians + 9 * k, jacobians + 9 * k + 9, 0.0);
-        jacobians[9 * k] = jacobians[9 * k + 4] = jacobians[9 * k + 8] = 1.0;
-      }
+      std::copy(in + 3 * k, in + 3 * k + 3, out + 3 * k); // out of every wire's reach
       continue;
     }
     const Eigen::Vector3d p(in[3 * k], in[3 * k + 1], in[3 * k + 2]);

@@ -47,10 +47,6 @@ inline double Value(const Dual& x)
 {
   return x.value();
 }
-inline Eigen::Vector3d Values(const Eigen::Vector3d& v)
-{
-  return v;
-}
 inline Eigen::Vector3d Values(const Eigen::Matrix<Dual, 3, 1>& v)
 {
   return Eigen::Vector3d(v[0].value(), v[1].value(), v[2].value());
@@ -855,8 +851,9 @@ Eigen::Vector3d WireShape::DeformWithJacobian(const WireReference& reference,
     const V3 e = Row<Dual>(reference.Points, reference.SegmentPoints[2 * s + 1]) - a;
     const V3 q = x - a;
     const bool inside = influence.T > 0.0 && influence.T < 1.0;
-    const Dual t(influence.T,
-      inside ? Eigen::Vector3d(Values(e) / Values(e).squaredNorm()) : Eigen::Vector3d::Zero());
+    const Eigen::Vector3d edge = Values(e);
+    const Dual t(
+      influence.T, inside ? Eigen::Vector3d(edge / edge.squaredNorm()) : Eigen::Vector3d::Zero());
     const V3 offset = q - t * e;
     const Dual d2 = offset.dot(offset);
     const double radius = reference.Radii[reference.SegmentWire[s]];
