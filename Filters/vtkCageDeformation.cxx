@@ -46,6 +46,14 @@ struct CageBinding : vtkDeformationFilter::Binding
   std::vector<float> WeightsF; // n x Stride, row-major, when cached
   std::vector<double> WeightsD;
 
+  // Gradients of the coefficients (world units), when J was needed at the bind: per row of
+  // WeightsF/D, three rows of Stride values (d/dx, d/dy, d/dz). For harmonic coordinates,
+  // the rows of the points outside (inside, J comes from each tetrahedron).
+  bool Gradients = false;      // J of every bound point is available
+  bool GradientsAsked = false; // J was needed at the bind (so a rebind would not add them)
+  std::vector<float> GradientsF;
+  std::vector<double> GradientsD;
+
   // Harmonic: each point's tetrahedron (>= 0), or -1 - its row in the outside table of
   // mean value coordinates; and its barycentric coordinates.
   std::vector<int> Tet;
@@ -61,6 +69,7 @@ struct CageBinding : vtkDeformationFilter::Binding
   std::size_t GetMemorySize() const override
   {
     return WeightsF.size() * sizeof(float) + WeightsD.size() * sizeof(double) +
+      GradientsF.size() * sizeof(float) + GradientsD.size() * sizeof(double) +
       Tet.size() * sizeof(int) + Barycentric.size() * sizeof(float) +
       BarycentricD.size() * sizeof(double) + WeightSum.size() * sizeof(float) +
       MinimumWeight.size() * sizeof(float) + Inside.size();
@@ -69,6 +78,64 @@ struct CageBinding : vtkDeformationFilter::Binding
   template <typename T>
   const T* Row(vtkIdType i, std::size_t stride) const;
 };
+
+// Stores coefficients w (stride values) as row `row`, and when `gradients` is not null their
+// gradients (stride x 3) as three rows.
+void StoreRow(CageBinding& B, std::size_t row, std::size_t stride, const Eigen::VectorXd& w,
+  const Eigen::MatrixX3d* gradients)
+{
+  const std::size_t offset = row * stride;
+  if (B.Double)
+  {
+    std::copy(w.data(), w.data() + stride, B.WeightsD.data() + offset);
+  }
+  else
+  {
+    std::transform(w.data(), w.data() + stride, B.WeightsF.data() + offset,
+      [](double v) { return static_cast<float>(v); });
+  }
+  if (!gradients)
+  {
+    return;
+  }
+  for (int c = 0; c < 3; ++c)
+  {
+    const std::size_t to = (3 * row + c) * stride;
+    for (std::size_t j = 0; j < stride; ++j)
+    {
+      const double g = (*gradients)(static_cast<Eigen::Index>(j), c);
+      if (B.Double)
+        B.GradientsD[to + j] = g;
+      else
+        B.GradientsF[to + j] = static_cast<float>(g);
+    }
+  }
+}
+
+// J = I + sum_j D_j g_j^T at `n` stored rows from `row` on (D: the coefficients' vectors as
+// columns x, y, z; g: the stored gradients), into jacobians (n x 9, row-major).
+void StoredJacobians(const CageBinding& B, std::size_t row, std::size_t n, std::size_t stride,
+  const double* x, const double* y, const double* z, double* jacobians)
+{
+  thread_local std::vector<double> sums;
+  sums.resize(9 * n);
+  const std::size_t offset = 3 * row * stride;
+  // Row 3 i + c of the gradients gives column c of J - I.
+  if (B.Double)
+    deform::WeightedSums(B.GradientsD.data() + offset, 3 * n, stride, stride, x, y, z, sums.data());
+  else
+    deform::WeightedSums(B.GradientsF.data() + offset, 3 * n, stride, stride, x, y, z, sums.data());
+  for (std::size_t i = 0; i < n; ++i)
+  {
+    for (int r = 0; r < 3; ++r)
+    {
+      for (int c = 0; c < 3; ++c)
+      {
+        jacobians[9 * i + 3 * r + c] = (r == c ? 1.0 : 0.0) + sums[9 * i + 3 * c + r];
+      }
+    }
+  }
+}
 
 template <>
 const float* CageBinding::Row<float>(vtkIdType i, std::size_t stride) const
@@ -139,6 +206,36 @@ struct vtkCageDeformation::Internals
                       : true;
   }
 
+  // Coefficients as above, and their gradients with respect to world position p (one row
+  // per coefficient): forward-mode derivatives for mean value coordinates, central
+  // differences for Green's.
+  bool CoefficientsAndGradients(
+    const Eigen::Vector3d& p, Eigen::VectorXd& w, Eigen::MatrixX3d& g, bool needInside) const
+  {
+    const Eigen::Vector3d x = this->Local(p);
+    bool inside = true;
+    if (this->Type == GREEN)
+    {
+      Eigen::VectorXd phi, psi;
+      Eigen::MatrixX3d dphi, dpsi;
+      inside =
+        deform::GreenCoordinatesAndGradients(this->Rest, this->Triangles, x, phi, psi, dphi, dpsi);
+      w.resize(phi.size() + psi.size());
+      w << phi, psi;
+      g.resize(w.size(), 3);
+      g << dphi, dpsi;
+    }
+    else
+    {
+      this->MeanValue.CoordinatesAndGradients(x, w, g);
+      inside = needInside
+        ? deform::InsideClosedMesh(this->Rest, this->Triangles, x, this->Tolerance)
+        : true;
+    }
+    g /= this->Scale; // d/dx of the frame's x = (p - Centre) / Scale
+    return inside;
+  }
+
   // sum_j w_j D_j over the first w.size() coefficients.
   void Displacement(const Eigen::VectorXd& w, double* out) const
   {
@@ -182,6 +279,26 @@ struct vtkCageDeformation::Internals
       out[1] += weight * this->NodeDisplacement(node, 1);
       out[2] += weight * this->NodeDisplacement(node, 2);
     }
+  }
+
+  // J in tetrahedron t, where the map is linear: I + [d_a - d_0] [p_a - p_0]^-1 (a = 1..3;
+  // p: the nodes in world units, d: their displacements).
+  void TetrahedronJacobian(int t, double* jacobian) const
+  {
+    const Eigen::MatrixX4i& tets = this->Harmonic->Tetrahedra();
+    const Eigen::MatrixX3d& nodes = this->Harmonic->Nodes();
+    Eigen::Matrix3d edges, moves;
+    for (int a = 1; a < 4; ++a)
+    {
+      edges.col(a - 1) = this->Scale * (nodes.row(tets(t, a)) - nodes.row(tets(t, 0))).transpose();
+      moves.col(a - 1) =
+        (this->NodeDisplacement.row(tets(t, a)) - this->NodeDisplacement.row(tets(t, 0)))
+          .transpose();
+    }
+    const Eigen::Matrix3d J = Eigen::Matrix3d::Identity() + moves * edges.inverse();
+    using RowMajor = Eigen::Matrix<double, 3, 3, Eigen::RowMajor>;
+    Eigen::Map<RowMajor> out(jacobian);
+    out = J;
   }
 #endif
 };
@@ -522,7 +639,11 @@ std::string vtkCageDeformation::BindHarmonic(vtkPointSet* input, double scalar, 
     });
   // Outside points: a table of mean value coordinates, one row each, in point order.
   const vtkIdType rows = outside;
-  B.OutsideCached = static_cast<double>(rows) * k * scalar <= budget;
+  B.GradientsAsked = this->PointJacobiansNeeded(input);
+  const double gradientFactor = B.GradientsAsked ? 4.0 : 1.0;
+  B.OutsideCached = static_cast<double>(rows) * k * scalar * gradientFactor <= budget;
+  // Inside, J comes from each tetrahedron; outside from the rows' stored gradients.
+  B.Gradients = rows == 0 || (B.OutsideCached && B.GradientsAsked);
   int row = 0;
   std::vector<vtkIdType> outsidePoints;
   for (vtkIdType i = 0; i < n; ++i)
@@ -535,30 +656,38 @@ std::string vtkCageDeformation::BindHarmonic(vtkPointSet* input, double scalar, 
   }
   if (B.OutsideCached)
   {
-    (B.Double ? B.WeightsD.resize(static_cast<std::size_t>(rows) * k)
-              : B.WeightsF.resize(static_cast<std::size_t>(rows) * k));
+    const std::size_t size = static_cast<std::size_t>(rows) * k;
+    (B.Double ? B.WeightsD.resize(size) : B.WeightsF.resize(size));
+    (B.Double ? B.GradientsD.resize(B.GradientsAsked ? 3 * size : 0)
+              : B.GradientsF.resize(B.GradientsAsked ? 3 * size : 0));
     vtkSMPTools::For(0, rows, 64,
       [&](vtkIdType b, vtkIdType e)
       {
         Eigen::VectorXd w;
+        Eigen::MatrixX3d g;
         for (vtkIdType r = b; r < e; ++r)
         {
           double x[3];
           input->GetPoint(outsidePoints[r], x);
-          I.MeanValue.Coordinates(I.Local(Eigen::Vector3d(x[0], x[1], x[2])), w);
-          const std::size_t offset = static_cast<std::size_t>(r) * k;
-          if (B.Double)
-            std::copy(w.data(), w.data() + k, B.WeightsD.data() + offset);
+          const Eigen::Vector3d p(x[0], x[1], x[2]);
+          if (B.GradientsAsked)
+          {
+            I.CoefficientsAndGradients(p, w, g, false); // mean value coordinates (I.Type)
+          }
           else
-            std::transform(w.data(), w.data() + k, B.WeightsF.data() + offset,
-              [](double v) { return static_cast<float>(v); });
+          {
+            I.MeanValue.Coordinates(I.Local(p), w);
+          }
+          StoreRow(B, static_cast<std::size_t>(r), k, w, B.GradientsAsked ? &g : nullptr);
         }
       });
   }
   B.Cached = B.OutsideCached;
   this->CoordinatesCached = B.Cached;
   this->BytesPerPoint = 4.0 + 4.0 * scalar +
-    (B.OutsideCached && n > 0 ? static_cast<double>(rows) * k * scalar / n : 0.0);
+    (B.OutsideCached && n > 0
+        ? static_cast<double>(rows) * k * scalar * (B.Gradients ? 4.0 : 1.0) / n
+        : 0.0);
   this->NumberOfPointsOutside = rows;
   if (diagnostics)
   {
@@ -584,9 +713,20 @@ std::string vtkCageDeformation::BindCoefficients(vtkPointSet* input, double scal
   std::atomic<vtkIdType> outside{ 0 };
   const double bytes = static_cast<double>(n) * I.Stride * scalar;
   B.Cached = bytes <= budget;
+  // Gradients too (three times the coefficients' memory) when J is needed.
+  B.GradientsAsked = this->PointJacobiansNeeded(input);
+  B.Gradients = B.Cached && B.GradientsAsked && 4.0 * bytes <= budget;
   this->CoordinatesCached = B.Cached;
-  this->BytesPerPoint = B.Cached ? I.Stride * scalar : 0.0;
+  this->BytesPerPoint = B.Cached ? I.Stride * scalar * (B.Gradients ? 4.0 : 1.0) : 0.0;
   const bool needInside = I.Type == GREEN || diagnostics;
+  if (B.Cached && B.GradientsAsked && !B.Gradients)
+  {
+    vtkWarningMacro(<< "The coordinates' gradients, for the normals, vectors or Jacobian "
+                    << "determinant, would take " << 3.0 * bytes / (1024.0 * 1024.0)
+                    << " MiB more, over the memory budget of " << this->MemoryBudget
+                    << " MiB; they come from finite differences at every evaluation "
+                    << "(slower). Raise Memory Budget to store them.");
+  }
   if (!B.Cached)
   {
     vtkWarningMacro(<< "The coordinates of " << n << " points and " << I.Stride
@@ -603,10 +743,12 @@ std::string vtkCageDeformation::BindCoefficients(vtkPointSet* input, double scal
   else if (B.Double)
   {
     B.WeightsD.resize(static_cast<std::size_t>(n) * I.Stride);
+    B.GradientsD.resize(B.Gradients ? 3 * B.WeightsD.size() : 0);
   }
   else
   {
     B.WeightsF.resize(static_cast<std::size_t>(n) * I.Stride);
+    B.GradientsF.resize(B.Gradients ? 3 * B.WeightsF.size() : 0);
   }
   // In chunks, so that the progress bar moves (from this thread only).
   const vtkIdType chunk = std::max<vtkIdType>(4096, n / 20);
@@ -617,23 +759,20 @@ std::string vtkCageDeformation::BindCoefficients(vtkPointSet* input, double scal
       [&](vtkIdType b, vtkIdType e)
       {
         Eigen::VectorXd w;
+        Eigen::MatrixX3d g;
         vtkIdType missed = 0;
         for (vtkIdType i = b; i < e; ++i)
         {
           double x[3];
           input->GetPoint(i, x);
-          const bool inside = I.Coefficients(Eigen::Vector3d(x[0], x[1], x[2]), w, needInside);
+          const Eigen::Vector3d p(x[0], x[1], x[2]);
+          const bool inside = B.Gradients ? I.CoefficientsAndGradients(p, w, g, needInside)
+                                          : I.Coefficients(p, w, needInside);
           missed += inside ? 0 : 1;
-          const std::size_t offset = static_cast<std::size_t>(i) * I.Stride;
           // Not cached: only counting the points outside (and diagnostics).
-          if (B.Cached && B.Double)
+          if (B.Cached)
           {
-            std::copy(w.data(), w.data() + I.Stride, B.WeightsD.data() + offset);
-          }
-          else if (B.Cached)
-          {
-            std::transform(w.data(), w.data() + I.Stride, B.WeightsF.data() + offset,
-              [](double v) { return static_cast<float>(v); });
+            StoreRow(B, static_cast<std::size_t>(i), I.Stride, w, B.Gradients ? &g : nullptr);
           }
           if (diagnostics)
           {
@@ -803,16 +942,25 @@ void vtkCageDeformation::EvaluateBoundPoints(
           I.Interpolate(t, B.BarycentricD.data() + offset, y);
         else
           I.Interpolate(t, B.Barycentric.data() + offset, y);
+        if (jacobians)
+        {
+          I.TetrahedronJacobian(t, jacobians + 9 * i);
+        }
       }
       else if (B.OutsideCached)
       {
-        const std::size_t offset = static_cast<std::size_t>(-1 - t) * k;
+        const std::size_t row = static_cast<std::size_t>(-1 - t);
+        const std::size_t offset = row * k;
         if (B.Double)
           deform::WeightedSums(
             B.WeightsD.data() + offset, 1, k, k, I.DX.data(), I.DY.data(), I.DZ.data(), y);
         else
           deform::WeightedSums(
             B.WeightsF.data() + offset, 1, k, k, I.DX.data(), I.DY.data(), I.DZ.data(), y);
+        if (jacobians)
+        {
+          StoredJacobians(B, row, 1, k, I.DX.data(), I.DY.data(), I.DZ.data(), jacobians + 9 * i);
+        }
       }
       else
       {
@@ -845,6 +993,25 @@ void vtkCageDeformation::EvaluateBoundPoints(
   {
     out[i] += in[i];
   }
+  if (jacobians)
+  {
+    StoredJacobians(B, static_cast<std::size_t>(first), static_cast<std::size_t>(n), I.Stride,
+      I.DX.data(), I.DY.data(), I.DZ.data(), jacobians);
+  }
+}
+
+bool vtkCageDeformation::HasBoundPointJacobian() const
+{
+  return this->Internal->Bound && this->Internal->Bound->Gradients;
+}
+
+bool vtkCageDeformation::BindingSuffices(const Binding* binding, vtkPointSet* input) const
+{
+  // A binding made without gradients binds again once J is needed (unless they were
+  // asked for and did not fit the memory budget: binding again would not add them).
+  const auto* bound = dynamic_cast<const CageBinding*>(binding);
+  return !bound || bound->Gradients || bound->GradientsAsked || !bound->Cached ||
+    !this->PointJacobiansNeeded(input);
 }
 
 void vtkCageDeformation::AddOutputPointArrays(vtkPointSet* output)

@@ -38,8 +38,17 @@
  * are recomputed at every evaluation instead (with a warning).
  *
  * The cage must be closed, manifold, consistently oriented and without degenerate faces;
- * polygons are fan-triangulated. Normals and vectors use the base class's
- * finite-difference Jacobian (six coordinate evaluations per point). With
+ * polygons are fan-triangulated. Normals, vectors and det J use J = I + sum_j D_j grad
+ * w_j^T, from gradients of the coordinates that the bind stores when the input needs J
+ * (PointJacobiansNeeded: normals or vectors to carry, or JacobianDeterminant on; a binding
+ * without them binds again once J is needed): exact forward-mode derivatives for mean value
+ * coordinates, central differences of the coordinates (step 1e-5 of the cage's size) for
+ * Green's; three more values per coefficient, 12 bytes per point and coefficient in float,
+ * 24 in double. Harmonic coordinates store nothing more: inside, J is the tetrahedron's
+ * (the interpolated map is linear there), outside the mean value rows store their
+ * gradients. Over MemoryBudget the gradients are not stored (a warning) and J falls back to
+ * the base class's finite differences (six coordinate evaluations per point), as it does
+ * for cell arrays (at cell centres, not bound points). With
  * ComputeDiagnostics the output gets `CageWeightSum` (1 where the coordinates are a
  * partition of unity; for Green the sum of the vertex coordinates), `CageMinimumWeight`
  * (negative where MVC or Green coordinates are not convex) and `InsideCage` (1 or 0, from
@@ -91,8 +100,10 @@ public:
   ///@{
   /**
    * Most memory, in MiB, that the stored coordinates may take (per input point: 4 bytes,
-   * or 8 in double precision, per cage vertex, and for Green per cage face too). Beyond it
-   * they are recomputed at every evaluation. Default 2048.
+   * or 8 in double precision, per cage vertex, and for Green per cage face too; four times
+   * that with the gradients for normals, vectors or det J). Beyond it they are recomputed
+   * at every evaluation (and gradients that do not fit are replaced by finite differences).
+   * Default 2048.
    */
   void SetMemoryBudget(double mebibytes);
   vtkGetMacro(MemoryBudget, double);
@@ -117,7 +128,7 @@ public:
 
   /** Whether the last bind stored the coordinates (false: over the memory budget). */
   vtkGetMacro(CoordinatesCached, bool);
-  /** Bytes the last bind stored per input point. */
+  /** Bytes the last bind stored per input point (gradients included). */
   vtkGetMacro(BytesPerPoint, double);
   /** Number of input points outside the cage at the last bind. */
   vtkGetMacro(NumberOfPointsOutside, vtkIdType);
@@ -149,6 +160,8 @@ protected:
   void EvaluateBoundPoints(
     vtkIdType first, vtkIdType n, const double* in, double* out, double* jacobians) const override;
   void AddOutputPointArrays(vtkPointSet* output) override;
+  bool HasBoundPointJacobian() const override;
+  bool BindingSuffices(const Binding* binding, vtkPointSet* input) const override;
 
   int Coordinates = MEAN_VALUE;
   double HarmonicEdgeLength = 1.0 / 24.0;

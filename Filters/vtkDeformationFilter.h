@@ -337,6 +337,30 @@ protected:
   virtual bool HasAnalyticJacobian() const { return false; }
 
   /**
+   * Whether EvaluateBoundPoints fills `jacobians` for the points of the bound input (from
+   * what Bind stored), even where EvaluatePositions does not. Default HasAnalyticJacobian().
+   */
+  virtual bool HasBoundPointJacobian() const { return this->HasAnalyticJacobian(); }
+
+  /**
+   * Whether this execution needs J at the points of `input`: Jacobian Determinant on, or a
+   * point array to carry through the map (normals, vectors, named geometric arrays). A Bind
+   * may then store what J needs.
+   */
+  bool PointJacobiansNeeded(vtkPointSet* input) const;
+
+  /**
+   * Whether a kept binding still serves this execution's `input`: false (for example, it
+   * lacks gradients that are now needed) binds again. Default true.
+   */
+  virtual bool BindingSuffices(const Binding* binding, vtkPointSet* input) const
+  {
+    (void)binding;
+    (void)input;
+    return true;
+  }
+
+  /**
    * Map `n` arbitrary positions. `in`, `out`: n x 3 doubles, interleaved. `jacobians`:
    * null, or n x 9 doubles, row-major per point (J(r, c) at [9 i + 3 r + c]); only filled
    * when HasAnalyticJacobian(). Called from several threads at once: must be const-safe.

@@ -78,7 +78,10 @@ bool vtkDeformationFilter::BindBlock(const Block& block, vtkPointSet* input, vtk
   const long long index = perInput ? block.Index : -1;
   const vtkMTimeType parameters = this->BindingParametersTime.GetMTime();
   auto sameControl = [&](const BindingSlot& slot)
-  { return slot.RestContent == I.RestContent && slot.ParametersTime == parameters; };
+  {
+    return slot.RestContent == I.RestContent && slot.ParametersTime == parameters &&
+      this->BindingSuffices(slot.Data.get(), input);
+  };
   auto use = [&](BindingSlot& slot)
   {
     slot.Used = true;

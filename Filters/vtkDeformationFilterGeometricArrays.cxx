@@ -324,6 +324,36 @@ std::vector<GeometricArray> vtkDeformationFilter::CollectGeometricArrays(
 }
 
 //------------------------------------------------------------------------------
+bool vtkDeformationFilter::PointJacobiansNeeded(vtkPointSet* input) const
+{
+  if (this->ComputeJacobianDeterminant)
+  {
+    return true;
+  }
+  vtkPointData* attributes = input->GetPointData();
+  const vtkIdType n = input->GetNumberOfPoints();
+  // The arrays CollectGeometricArrays would carry.
+  auto carried = [&](vtkDataArray* a)
+  { return a && a->GetNumberOfComponents() == 3 && a->GetNumberOfTuples() == n; };
+  if ((this->TransformNormals && carried(attributes->GetNormals())) ||
+    (this->TransformVectors && carried(attributes->GetVectors())))
+  {
+    return true;
+  }
+  for (const auto* names : { &this->GeometricNormalArrays, &this->GeometricVectorArrays })
+  {
+    for (const auto& name : *names)
+    {
+      if (carried(attributes->GetArray(name.c_str())))
+      {
+        return true;
+      }
+    }
+  }
+  return false;
+}
+
+//------------------------------------------------------------------------------
 void vtkDeformationFilter::InstallGeometricArrays(
   const std::vector<GeometricArray>& arrays, vtkDataSetAttributes* output)
 {
@@ -426,7 +456,7 @@ bool vtkDeformationFilter::MapPoints(vtkPointSet* input, vtkPointSet* output, bo
   outPoints->SetNumberOfPoints(n);
 
   const bool needJacobian = determinant || !arrays.empty();
-  const bool analytic = this->HasAnalyticJacobian();
+  const bool analytic = this->HasBoundPointJacobian();
   const double step = this->FiniteDifferenceStep * this->FiniteDifferenceLength;
   std::atomic<vtkIdType> inverted{ 0 };
   auto process = [&](vtkIdType first, vtkIdType m, const double* in, double* out)

@@ -14,7 +14,9 @@
         coordinates (Joshi et al. 2007) solve Laplace's equation inside the cage and are
         never negative. The cage must be closed, manifold and consistently oriented;
         polygons are triangulated. The coordinates are computed once and reused while only
-        the deformed cage changes, so animating the cage is fast.
+        the deformed cage changes, so animating the cage is fast; with normals (or vectors,
+        or the Jacobian determinant) their gradients are stored too, so that normals follow
+        the deformation without finite differences.
       </Documentation>
       <InputProperty name="Input" command="SetInputConnection" port_index="0">
         <ProxyGroupDomain name="groups">
@@ -107,8 +109,10 @@
         <DoubleRangeDomain name="range" min="0" />
         <Documentation>
           Most memory (MiB) for the stored coordinates (4 bytes, or 8 in double precision,
-          per point and cage vertex, and for Green per cage face too). Beyond it they are
-          recomputed at every update, which is much slower.
+          per point and cage vertex, and for Green per cage face too; four times that when
+          normals, vectors or the Jacobian determinant are computed, which store the
+          coordinates' gradients too). Beyond it they are recomputed at every update, which
+          is much slower.
         </Documentation>
       </DoubleVectorProperty>
       <!-- The unit in a group title (a label would rename the Python property). -->

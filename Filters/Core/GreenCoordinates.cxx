@@ -342,6 +342,33 @@ bool GreenCoordinates(const Eigen::MatrixX3d& vertices, const Eigen::MatrixX3i& 
   return false;
 }
 
+bool GreenCoordinatesAndGradients(const Eigen::MatrixX3d& vertices,
+  const Eigen::MatrixX3i& triangles, const Eigen::Vector3d& x, Eigen::VectorXd& phi,
+  Eigen::VectorXd& psi, Eigen::MatrixX3d& dphi, Eigen::MatrixX3d& dpsi)
+{
+  const bool inside = GreenCoordinates(vertices, triangles, x, phi, psi);
+  const double size = vertices.rows() > 0
+    ? (vertices.colwise().maxCoeff() - vertices.colwise().minCoeff()).norm()
+    : 0.0;
+  const double h = 1e-5 * size;
+  dphi.setZero(phi.size(), 3);
+  dpsi.setZero(psi.size(), 3);
+  if (h <= 0)
+  {
+    return inside;
+  }
+  Eigen::VectorXd phiPlus, psiPlus, phiMinus, psiMinus;
+  for (int c = 0; c < 3; ++c)
+  {
+    const Eigen::Vector3d step = h * Eigen::Vector3d::Unit(c);
+    GreenCoordinates(vertices, triangles, x + step, phiPlus, psiPlus);
+    GreenCoordinates(vertices, triangles, x - step, phiMinus, psiMinus);
+    dphi.col(c) = (phiPlus - phiMinus) / (2.0 * h);
+    dpsi.col(c) = (psiPlus - psiMinus) / (2.0 * h);
+  }
+  return inside;
+}
+
 Eigen::MatrixX3d GreenScaledNormals(
   const Eigen::MatrixX3d& rest, const Eigen::MatrixX3d& deformed, const Eigen::MatrixX3i& triangles)
 {

@@ -49,6 +49,18 @@ bool GreenCoordinates(const Eigen::MatrixX3d& vertices, const Eigen::MatrixX3i& 
   const Eigen::Vector3d& x, Eigen::VectorXd& phi, Eigen::VectorXd& psi);
 
 /**
+ * Green coordinates of one point, as GreenCoordinates gives them, and their gradients by
+ * central differences of GreenCoordinates with a step of 1e-5 of the cage's size (six more
+ * evaluations; the closed forms' derivatives are not implemented).
+ * dphi: out, k x 3 (resized): row i is the gradient of phi_i at x.
+ * dpsi: out, m x 3 (resized): row j is the gradient of psi_j at x.
+ * Returns whether x is inside the cage.
+ */
+bool GreenCoordinatesAndGradients(const Eigen::MatrixX3d& vertices,
+  const Eigen::MatrixX3i& triangles, const Eigen::Vector3d& x, Eigen::VectorXd& phi,
+  Eigen::VectorXd& psi, Eigen::MatrixX3d& dphi, Eigen::MatrixX3d& dpsi);
+
+/**
  * The stretch-scaled deformed normals s_j n'_j (m x 3) of the paper's eq. 18:
  * s_j = sqrt(|u'|^2 |v|^2 - 2 (u'.v')(u.v) + |v'|^2 |u|^2) / (sqrt(8) area(t_j)), with
  * u, v the rest face's edges from its first vertex and u', v' the deformed ones.

@@ -2,6 +2,8 @@
 
 #include "VectorMath.h"
 
+#include <unsupported/Eigen/AutoDiff>
+
 #include <algorithm>
 #include <cmath>
 #include <map>
@@ -40,33 +42,72 @@ MeanValueCage::MeanValueCage(const Eigen::MatrixX3d& vertices, const Eigen::Matr
   }
 }
 
-void MeanValueCage::Coordinates(
-  const Eigen::Vector3d& x, Eigen::VectorXd& weights, double epsilon) const
+namespace
 {
-  const Eigen::Index n = this->Vertices.rows();
-  weights.setZero(n);
+// Forward-mode derivatives: a value and its gradient with respect to x.
+using Dual = Eigen::AutoDiffScalar<Eigen::Vector3d>;
+
+inline double Value(double v)
+{
+  return v;
+}
+inline double Value(const Dual& v)
+{
+  return v.value();
+}
+inline double NonNegative(double v)
+{
+  return std::max(0.0, v);
+}
+inline Dual NonNegative(const Dual& v)
+{
+  return v.value() > 0.0 ? v : Dual(0.0, Eigen::Vector3d::Zero());
+}
+// out = atan2(y, x), batched (vectorised) for doubles.
+inline void Atan2(const double* y, const double* x, double* out, std::size_t n)
+{
+  vectormath::Atan2(y, x, out, n);
+}
+inline void Atan2(const Dual* y, const Dual* x, Dual* out, std::size_t n)
+{
+  for (std::size_t i = 0; i < n; ++i)
+  {
+    const double a = y[i].value(), b = x[i].value();
+    out[i] = Dual(std::atan2(a, b),
+      Eigen::Vector3d((b * y[i].derivatives() - a * x[i].derivatives()) / (a * a + b * b)));
+  }
+}
+
+// The mean value coordinates of x (3 values of T) into weights (n values, zeroed here), for
+// T = double, or Dual for their gradients too. `scratch` is the caller's (per thread).
+template <typename T>
+void MeanValueWeights(const Eigen::MatrixX3d& vertices, const Eigen::MatrixX3i& triangles,
+  const Eigen::MatrixX2i& edges, const Eigen::MatrixX3i& triangleEdges, const T* x, T* weights,
+  double epsilon, std::vector<T>& scratch)
+{
+  using std::sqrt;
+  const Eigen::Index n = vertices.rows();
+  std::fill(weights, weights + n, T(0.0));
   if (n == 0)
   {
     return;
   }
-  // Scratch per thread: unit vectors from x to the vertices and their distances; per edge
-  // the angle theta it spans from x and the sine and cosine of theta / 2.
-  thread_local std::vector<double> scratch;
-  const Eigen::Index E = this->Edges.rows();
+  // Scratch: unit vectors from x to the vertices and their distances; per edge the angle
+  // theta it spans from x and the sine and cosine of theta / 2.
+  const Eigen::Index E = edges.rows();
   scratch.resize(static_cast<std::size_t>(4 * n + 3 * E));
-  double* d = scratch.data();
-  double* u = d + n; // n x 3
-  double* theta = u + 3 * n;
-  double* sinHalf = theta + E;
-  double* cosHalf = sinHalf + E;
+  T* d = scratch.data();
+  T* u = d + n; // n x 3
+  T* theta = u + 3 * n;
+  T* sinHalf = theta + E;
+  T* cosHalf = sinHalf + E;
   for (Eigen::Index j = 0; j < n; ++j)
   {
-    const double v[3] = { this->Vertices(j, 0) - x[0], this->Vertices(j, 1) - x[1],
-      this->Vertices(j, 2) - x[2] };
-    d[j] = std::sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]);
-    if (d[j] < epsilon)
+    const T v[3] = { vertices(j, 0) - x[0], vertices(j, 1) - x[1], vertices(j, 2) - x[2] };
+    d[j] = sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]);
+    if (Value(d[j]) < epsilon)
     {
-      weights[j] = 1.0; // x is on vertex j
+      weights[j] = T(1.0); // x is on vertex j
       return;
     }
     for (int c = 0; c < 3; ++c)
@@ -79,74 +120,77 @@ void MeanValueCage::Coordinates(
   // batched (vectorised) over the edges.
   for (Eigen::Index e = 0; e < E; ++e)
   {
-    const double* a = u + 3 * this->Edges(e, 0);
-    const double* b = u + 3 * this->Edges(e, 1);
-    const double l = std::sqrt((a[0] - b[0]) * (a[0] - b[0]) + (a[1] - b[1]) * (a[1] - b[1]) +
+    const T* a = u + 3 * edges(e, 0);
+    const T* b = u + 3 * edges(e, 1);
+    const T l = sqrt((a[0] - b[0]) * (a[0] - b[0]) + (a[1] - b[1]) * (a[1] - b[1]) +
       (a[2] - b[2]) * (a[2] - b[2]));
-    const double m = std::sqrt((a[0] + b[0]) * (a[0] + b[0]) + (a[1] + b[1]) * (a[1] + b[1]) +
+    const T m = sqrt((a[0] + b[0]) * (a[0] + b[0]) + (a[1] + b[1]) * (a[1] + b[1]) +
       (a[2] + b[2]) * (a[2] + b[2]));
-    const double r = std::sqrt(l * l + m * m); // 2, up to rounding
+    const T r = sqrt(l * l + m * m); // 2, up to rounding
     sinHalf[e] = l / r;
     cosHalf[e] = m / r;
   }
-  vectormath::Atan2(sinHalf, cosHalf, theta, static_cast<std::size_t>(E));
+  Atan2(sinHalf, cosHalf, theta, static_cast<std::size_t>(E));
   for (Eigen::Index e = 0; e < E; ++e)
   {
     theta[e] *= 2.0;
   }
 
-  double total = 0.0;
-  for (Eigen::Index t = 0; t < this->Triangles.rows(); ++t)
+  T total(0.0);
+  for (Eigen::Index t = 0; t < triangles.rows(); ++t)
   {
-    const int v[3] = { this->Triangles(t, 0), this->Triangles(t, 1), this->Triangles(t, 2) };
-    double th[3], sa[3], ca[3], sinTheta[3];
+    const int v[3] = { triangles(t, 0), triangles(t, 1), triangles(t, 2) };
+    T th[3], sa[3], ca[3], sinTheta[3];
     for (int i = 0; i < 3; ++i)
     {
-      const int e = this->TriangleEdges(t, i);
+      const int e = triangleEdges(t, i);
       th[i] = theta[e];
       sa[i] = sinHalf[e];
       ca[i] = cosHalf[e];
       sinTheta[i] = 2.0 * sa[i] * ca[i];
     }
-    const double h = (th[0] + th[1] + th[2]) / 2.0;
-    if (M_PI - h < epsilon)
+    const T h = (th[0] + th[1] + th[2]) / 2.0;
+    if (M_PI - Value(h) < epsilon)
     {
       // x lies on this triangle: its 2D barycentric coordinates.
-      weights.setZero(n);
-      double sum = 0.0;
+      std::fill(weights, weights + n, T(0.0));
+      T sum(0.0);
       for (int i = 0; i < 3; ++i)
       {
-        const double w = sinTheta[i] * d[v[(i + 2) % 3]] * d[v[(i + 1) % 3]];
+        const T w = sinTheta[i] * d[v[(i + 2) % 3]] * d[v[(i + 1) % 3]];
         weights[v[i]] += w;
         sum += w;
       }
-      weights /= sum;
+      for (Eigen::Index j = 0; j < n; ++j)
+      {
+        weights[j] /= sum;
+      }
       return;
     }
     // sin(h) and sin(h - theta_i), h = sum of the half-angles, by the addition formulas.
-    const double sinH =
+    const T sinH =
       sa[0] * ca[1] * ca[2] + ca[0] * sa[1] * ca[2] + ca[0] * ca[1] * sa[2] - sa[0] * sa[1] * sa[2];
     // sign(det[u1, u2, u3]): which side of the triangle x is on.
-    const double* a = u + 3 * v[0];
-    const double* b = u + 3 * v[1];
-    const double* e = u + 3 * v[2];
-    const double det = a[0] * (b[1] * e[2] - b[2] * e[1]) - a[1] * (b[0] * e[2] - b[2] * e[0]) +
-      a[2] * (b[0] * e[1] - b[1] * e[0]);
+    const T* a = u + 3 * v[0];
+    const T* b = u + 3 * v[1];
+    const T* e = u + 3 * v[2];
+    const double det = Value(a[0] * (b[1] * e[2] - b[2] * e[1]) -
+      a[1] * (b[0] * e[2] - b[2] * e[0]) + a[2] * (b[0] * e[1] - b[1] * e[0]));
     if (std::abs(det) <= epsilon)
     {
       continue; // x is outside this triangle, in its plane: no contribution
     }
     const double sign = det < 0 ? -1.0 : 1.0;
-    double c[3], s[3];
+    T c[3], s[3];
     bool coplanar = false;
     for (int i = 0; i < 3; ++i)
     {
       const int j = (i + 1) % 3, k = (i + 2) % 3;
-      const double sinRest =
+      const T sinRest =
         (sa[j] * ca[k] + ca[j] * sa[k]) * ca[i] - (ca[j] * ca[k] - sa[j] * sa[k]) * sa[i];
       c[i] = 2.0 * sinH * sinRest / (sinTheta[j] * sinTheta[k]) - 1.0;
-      s[i] = sign * std::sqrt(std::max(0.0, 1.0 - c[i] * c[i]));
-      coplanar |= std::abs(s[i]) <= epsilon;
+      s[i] = sign * sqrt(NonNegative(1.0 - c[i] * c[i]));
+      coplanar |= std::abs(Value(s[i])) <= epsilon;
     }
     if (coplanar)
     {
@@ -156,15 +200,48 @@ void MeanValueCage::Coordinates(
     {
       const int next = (i + 1) % 3;
       const int prev = (i + 2) % 3;
-      const double w =
+      const T w =
         (th[i] - c[next] * th[prev] - c[prev] * th[next]) / (d[v[i]] * sinTheta[next] * s[prev]);
       weights[v[i]] += w;
       total += w;
     }
   }
-  if (total != 0.0)
+  if (Value(total) != 0.0)
   {
-    weights /= total;
+    for (Eigen::Index j = 0; j < n; ++j)
+    {
+      weights[j] /= total;
+    }
+  }
+}
+} // namespace
+
+void MeanValueCage::Coordinates(
+  const Eigen::Vector3d& x, Eigen::VectorXd& weights, double epsilon) const
+{
+  thread_local std::vector<double> scratch;
+  weights.resize(this->Vertices.rows());
+  MeanValueWeights(this->Vertices, this->Triangles, this->Edges, this->TriangleEdges, x.data(),
+    weights.data(), epsilon, scratch);
+}
+
+void MeanValueCage::CoordinatesAndGradients(const Eigen::Vector3d& x, Eigen::VectorXd& weights,
+  Eigen::MatrixX3d& gradients, double epsilon) const
+{
+  thread_local std::vector<Dual> scratch;
+  thread_local std::vector<Dual> w;
+  const Eigen::Index n = this->Vertices.rows();
+  const Dual p[3] = { Dual(x[0], Eigen::Vector3d::UnitX()), Dual(x[1], Eigen::Vector3d::UnitY()),
+    Dual(x[2], Eigen::Vector3d::UnitZ()) };
+  w.resize(static_cast<std::size_t>(n));
+  MeanValueWeights(this->Vertices, this->Triangles, this->Edges, this->TriangleEdges, p, w.data(),
+    epsilon, scratch);
+  weights.resize(n);
+  gradients.resize(n, 3);
+  for (Eigen::Index j = 0; j < n; ++j)
+  {
+    weights[j] = w[j].value();
+    gradients.row(j) = w[j].derivatives().transpose();
   }
 }
 

@@ -43,6 +43,17 @@ public:
   void Coordinates(
     const Eigen::Vector3d& x, Eigen::VectorXd& weights, double epsilon = 1e-10) const;
 
+  /**
+   * The coordinates of x and their gradients, by forward-mode differentiation of the same
+   * evaluation (exact up to rounding, about 4x the cost of Coordinates).
+   * weights:   out, n weights (resized), as Coordinates gives them.
+   * gradients: out, n x 3 (resized): row j is the gradient of w_j at x. The rows sum to zero.
+   *            On a vertex or a face (the special cases above), the gradient of that case's
+   *            formula: zero on a vertex, the face's barycentric gradient on a face.
+   */
+  void CoordinatesAndGradients(const Eigen::Vector3d& x, Eigen::VectorXd& weights,
+    Eigen::MatrixX3d& gradients, double epsilon = 1e-10) const;
+
   Eigen::Index NumberOfVertices() const { return this->Vertices.rows(); }
 
 private:

@@ -2,7 +2,7 @@
 // the same process, the agreement of the two results printed beside every ratio where the
 // peer computes the same thing.
 //
-// Usage: DeformBenchmark [barr|rbf|cage|ffd|wire|multiblock|cagebuilder|skin|bbw|all]
+// Usage: DeformBenchmark [barr|rbf|cage|normals|ffd|wire|multiblock|cagebuilder|skin|bbw|all]
 //                        [--vtk-2000] [--mesh FILE.vtp] [number of points ...]
 //   'all' runs every mode but bbw. --mesh adds that surface to rbf, ffd, cage and
 //   cagebuilder, and bbw needs it (the demo writes the armadillo to
@@ -18,6 +18,9 @@
 //         coordinate type vs vtkDeformPointSet (its first execution binds, the next
 //         follows the moved cage), with memory per point and the redeform's bandwidth
 //         against a plain threaded copy of the same number of bytes (1M points in a ball).
+//   normals: the same cage on a surface with point normals (--mesh, or a 25,600-point
+//         sphere): bind and re-deform for each coordinate type without normals, with
+//         normals from the stored gradients, and with finite differences at every update.
 //   ffd:  lattice deformation with 4^3, 8^3 and 16^3 control points and each basis; the
 //         cubic B-spline rows vs vtkBSplineTransform through vtkTransformFilter (BorderMode
 //         Zero), with the agreement.
@@ -46,6 +49,7 @@
 //   rbf          every column 1x, VTK included
 //   cage         bind 1x; re-deform W+B3; vtkDeformPointSet bind 1x, re-deform W+B3;
 //                the copy W+B3
+//   normals      bind 1x; re-deform W+B3; re-deform with finite differences 1x
 //   ffd, skin    bind 1x; deform W+B3; the VTK peer W+B3 (serial)
 //   wire         bind+1st 1x; deform W+B3 (without and with vectors); the VTK query 1x on
 //                every 10th point, x10
@@ -90,6 +94,7 @@
 #include "vtkPointData.h"
 #include "vtkPoints.h"
 #include "vtkPolyData.h"
+#include "vtkPolyDataNormals.h"
 #include "vtkSMPTools.h"
 #include "vtkSphereSource.h"
 #include "vtkStructuredGrid.h"
@@ -621,6 +626,132 @@ void BenchmarkCage(vtkPointSet* input, const std::string& label, int cores, bool
     "of a threaded copy of as many bytes (1.00 = as fast as a copy); x VTK: VTK's\n"
     "time over ours; vs VTK: largest distance from vtkDeformPointSet's points.\n");
 }
+// Cage deformation of a surface with point normals: for each coordinate type, the bind
+// and re-deform without normals (Transform Normals off), with normals from the gradients
+// stored at the bind, and with normals from finite differences of the map at every update
+// (the path before gradients were stored; forced here by a memory budget that holds the
+// coefficients but not their gradients). The same 322-vertex cage as BenchmarkCage. The
+// agreement: the largest difference of the two paths' unit normals.
+void BenchmarkCageNormals(vtkPolyData* surface, const std::string& label, int cores)
+{
+  vtkNew<vtkPolyDataNormals> normals;
+  normals->SetInputData(surface);
+  normals->SplittingOff(); // the same points
+  normals->ComputePointNormalsOn();
+  normals->ComputeCellNormalsOff();
+  normals->Update();
+  vtkPolyData* input = normals->GetOutput();
+  const vtkIdType n = input->GetNumberOfPoints();
+  double bounds[6];
+  input->GetBounds(bounds);
+  vtkNew<vtkPolyData> rest, moved, movedAgain;
+  MakeCage(bounds, rest, moved);
+  movedAgain->DeepCopy(moved);
+  for (vtkIdType i = 0; i < movedAgain->GetNumberOfPoints(); ++i)
+  {
+    double p[3];
+    movedAgain->GetPoint(i, p);
+    movedAgain->GetPoints()->SetPoint(i, p[0], p[1], p[2] + 0.01 * (bounds[5] - bounds[4]));
+  }
+  std::printf("\nCage deformation with point normals: %s, %lld points, cage of %lld vertices "
+              "and %lld triangles, %d cores, backend %s\n",
+    label.c_str(), static_cast<long long>(n), static_cast<long long>(rest->GetNumberOfPoints()),
+    static_cast<long long>(rest->GetNumberOfPolys()), cores, vtkSMPTools::GetBackend());
+  std::printf("%-18s %9s %9s %10s %10s %7s %9s %10s %8s %8s %10s\n", "coordinates", "bind",
+    "bind+J", "re-deform", "re+normals", "ratio", "bytes/pt", "re+FD", "ratio", "FD/ours", "vs FD");
+  const char* names[] = { "mean value", "green", "harmonic" };
+  const int types[] = { vtkCageDeformation::MEAN_VALUE, vtkCageDeformation::GREEN,
+    vtkCageDeformation::HARMONIC };
+  for (int row = 0; row < 3; ++row)
+  {
+    if (types[row] == vtkCageDeformation::HARMONIC && !vtkCageDeformation::HasHarmonicCoordinates())
+    {
+      std::printf("%-18s (this build has no TetGen)\n", names[row]);
+      continue;
+    }
+    // 0: no normals; 1: stored gradients; 2: finite differences at every update.
+    double bind[3] = { 0, 0, 0 }, redeform[3] = { 0, 0, 0 }, bytes = 0;
+    vtkSmartPointer<vtkPointSet> result[3];
+    for (int path = 0; path < 3; ++path)
+    {
+      vtkNew<vtkCageDeformation> filter;
+      filter->SetCoordinates(types[row]);
+      filter->SetTransformNormals(path > 0);
+      filter->SetInputData(0, input);
+      filter->SetInputData(1, rest);
+      filter->SetInputData(2, moved);
+      if (path == 2)
+      {
+        if (types[row] == vtkCageDeformation::HARMONIC)
+        {
+          continue; // J of points inside is each tetrahedron's: nothing to force
+        }
+        const double stride = static_cast<double>(rest->GetNumberOfPoints()) +
+          (types[row] == vtkCageDeformation::GREEN ? rest->GetNumberOfPolys() : 0);
+        filter->SetMemoryBudget(2.0 * n * stride * 4.0 / (1024.0 * 1024.0));
+      }
+      else
+      {
+        filter->SetMemoryBudget(1e6);
+      }
+      bind[path] = Seconds([&] { filter->Update(); });
+      int pose = 0;
+      auto redeformOnce = [&]
+      {
+        filter->SetInputData(2, pose++ % 2 ? moved : movedAgain);
+        filter->Update();
+      };
+      // Finite differences recompute the coordinates six times a point: one cold run.
+      redeform[path] = path == 2 ? Seconds(redeformOnce) : Measure(cores, redeformOnce).Wall;
+      filter->SetInputData(2, moved);
+      filter->Update();
+      if (path == 1)
+      {
+        bytes = filter->GetBytesPerPoint();
+      }
+      result[path] = vtkPointSet::SafeDownCast(filter->GetOutputDataObject(0));
+    }
+    auto normalsDifference = [&](vtkPointSet* a, vtkPointSet* b)
+    {
+      vtkDataArray* x = a ? a->GetPointData()->GetNormals() : nullptr;
+      vtkDataArray* y = b ? b->GetPointData()->GetNormals() : nullptr;
+      if (!x || !y || x->GetNumberOfTuples() != y->GetNumberOfTuples() || x == y)
+      {
+        return std::numeric_limits<double>::quiet_NaN();
+      }
+      double worst = 0;
+      for (vtkIdType i = 0; i < x->GetNumberOfTuples(); ++i)
+      {
+        for (int c = 0; c < 3; ++c)
+        {
+          worst = std::max(worst, std::abs(x->GetComponent(i, c) - y->GetComponent(i, c)));
+        }
+      }
+      return worst;
+    };
+    if (result[2])
+    {
+      std::printf("%-18s %8.3fs %8.3fs %9.4fs %9.4fs %6.2fx %9.0f %9.3fs %7.0fx %7.0fx %10.1e\n",
+        names[row], bind[0], bind[1], redeform[0], redeform[1], redeform[1] / redeform[0], bytes,
+        redeform[2], redeform[2] / redeform[0], redeform[2] / redeform[1],
+        normalsDifference(result[1], result[2]));
+    }
+    else
+    {
+      std::printf("%-18s %8.3fs %8.3fs %9.4fs %9.4fs %6.2fx %9.0f %10s %8s %8s %10s\n", names[row],
+        bind[0], bind[1], redeform[0], redeform[1], redeform[1] / redeform[0], bytes, "-", "-", "-",
+        "-");
+    }
+  }
+  std::printf(
+    "bind: first update without normals, bind+J: with them (coordinates and their gradients);\n"
+    "re-deform: update after the cage moves without normals, re+normals: with normals from the\n"
+    "stored gradients (both one warm-up, best of 3), ratio: re+normals over re-deform;\n"
+    "bytes/pt: stored per point with gradients; re+FD: with normals from finite differences at\n"
+    "every update (the path before, one cold run), its ratio over re-deform and over ours;\n"
+    "vs FD: the largest difference of the two paths' unit normals.\n");
+}
+
 // A composite input over an animated cage: the 1M-point ball as one block and split into
 // `blocks` blocks (contiguous index ranges), deformed by a 322-vertex cage over `frames`
 // frames; the time per frame of each, their ratio, the binds done, and the agreement.
@@ -1583,8 +1714,9 @@ int main(int argc, char* argv[])
   for (int i = 1; i < argc; ++i)
   {
     const std::string arg = argv[i];
-    if (arg == "barr" || arg == "rbf" || arg == "cage" || arg == "ffd" || arg == "wire" ||
-      arg == "cagebuilder" || arg == "skin" || arg == "bbw" || arg == "multiblock" || arg == "all")
+    if (arg == "barr" || arg == "rbf" || arg == "cage" || arg == "normals" || arg == "ffd" ||
+      arg == "wire" || arg == "cagebuilder" || arg == "skin" || arg == "bbw" ||
+      arg == "multiblock" || arg == "all")
     {
       which = arg;
     }
@@ -1638,6 +1770,25 @@ int main(int argc, char* argv[])
     }
     auto ball = MakeBall(sizes.empty() ? 1000000 : sizes.front());
     BenchmarkCage(ball, "a random point cloud in a ball (float)", cores, true);
+  }
+  if (which == "normals" || which == "all")
+  {
+    // Without --mesh: a 25,600-point sphere stands in for the surface.
+    vtkSmartPointer<vtkPolyData> surface;
+    if (!mesh.empty())
+    {
+      surface = ReadSurface(mesh);
+    }
+    else
+    {
+      vtkNew<vtkSphereSource> sphere;
+      sphere->SetThetaResolution(160);
+      sphere->SetPhiResolution(162);
+      sphere->Update();
+      surface = sphere->GetOutput();
+      surface->GetPointData()->Initialize();
+    }
+    BenchmarkCageNormals(surface, mesh.empty() ? "a UV sphere" : mesh, cores);
   }
   if (which == "multiblock" || which == "all")
   {

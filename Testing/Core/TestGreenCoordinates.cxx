@@ -284,6 +284,34 @@ TEST_P(GreenCages, SimilarityOfTheCageIsReproduced)
   }
 }
 
+// The gradients (central differences, step 1e-5 of the size) are the derivative of the
+// reproduction x = sum_i phi_i v_i + sum_j psi_j n_j: sum_i v_i grad phi_i^T + sum_j n_j
+// grad psi_j^T = I, inside and outside (where the nearest face, and so the extension, does
+// not change within the step), and sum_i grad phi_i = 0. The coordinates are those of
+// GreenCoordinates. Truncation is of order 1e-10 and round-off 1e-16 / 1e-5 of the
+// coordinates: bound by 1e-7.
+TEST_P(GreenCages, GradientsAreTheDerivativeOfTheReproduction)
+{
+  int checked = 0;
+  for (const Eigen::Vector3d& x : RandomPoints(200, -0.5, 1.5, 12))
+  {
+    Eigen::VectorXd phi, psi, phi0, psi0;
+    Eigen::MatrixX3d dphi, dpsi;
+    const bool in = deform::GreenCoordinatesAndGradients(V, F, x, phi, psi, dphi, dpsi);
+    EXPECT_EQ(in, deform::GreenCoordinates(V, F, x, phi0, psi0));
+    EXPECT_EQ((phi - phi0).cwiseAbs().maxCoeff(), 0.0);
+    EXPECT_EQ((psi - psi0).cwiseAbs().maxCoeff(), 0.0);
+    ASSERT_EQ(dphi.rows(), V.rows());
+    ASSERT_EQ(dpsi.rows(), F.rows());
+    const Eigen::Matrix3d J = V.transpose() * dphi + N.transpose() * dpsi;
+    EXPECT_LT((J - Eigen::Matrix3d::Identity()).norm(), 1e-7) << x.transpose() << " in " << in;
+    EXPECT_LT(dphi.colwise().sum().norm(), 1e-7);
+    EXPECT_GT(dphi.norm(), 0.1);
+    ++checked;
+  }
+  EXPECT_EQ(checked, 200);
+}
+
 INSTANTIATE_TEST_SUITE_P(CubeAndL, GreenCages, ::testing::Values(0, 1));
 
 TEST(CageGeometry, NormalizedVerticesSpanOneAndReconstruct)

@@ -5,8 +5,11 @@
 #define CageTestUtilities_h
 
 #include "vtkCellArray.h"
+#include "vtkDataArray.h"
+#include "vtkDoubleArray.h"
 #include "vtkIdList.h"
 #include "vtkNew.h"
+#include "vtkPointData.h"
 #include "vtkPointSet.h"
 #include "vtkPoints.h"
 #include "vtkPolyData.h"
@@ -19,6 +22,7 @@
 #include <algorithm>
 #include <cmath>
 #include <functional>
+#include <limits>
 #include <random>
 #include <string>
 #include <vector>
@@ -180,6 +184,77 @@ inline Points Apply(const Points& x, const Map& f)
     y.push_back(f(p));
   }
   return y;
+}
+
+// Random unit vectors (seeded) as the active normals of `data`, one per point.
+inline void AddRandomNormals(vtkPolyData* data, unsigned seed)
+{
+  std::mt19937 rng(seed);
+  std::normal_distribution<double> g;
+  vtkNew<vtkDoubleArray> normals;
+  normals->SetName("Normals");
+  normals->SetNumberOfComponents(3);
+  normals->SetNumberOfTuples(data->GetNumberOfPoints());
+  for (vtkIdType i = 0; i < data->GetNumberOfPoints(); ++i)
+  {
+    const Eigen::Vector3d n = Eigen::Vector3d(g(rng), g(rng), g(rng)).normalized();
+    normals->SetTuple(i, n.data());
+  }
+  data->GetPointData()->SetNormals(normals);
+}
+
+// How far the output's JacobianDeterminant and normals are from those of the linear map A
+// (det A, and the input normals n mapped to cof(A) n = det(A) A^-T n, normalised): the
+// largest of the relative determinant error and the normals' distance. Fails (returns
+// infinity) when an array is missing.
+inline double JacobianError(vtkPointSet* input, vtkPointSet* output, const Eigen::Matrix3d& A)
+{
+  vtkDataArray* det = output->GetPointData()->GetArray("JacobianDeterminant");
+  vtkDataArray* in = input->GetPointData()->GetNormals();
+  vtkDataArray* out = output->GetPointData()->GetNormals();
+  const vtkIdType n = input->GetNumberOfPoints();
+  if (!det || !in || !out || det->GetNumberOfTuples() != n || out->GetNumberOfTuples() != n ||
+    n == 0)
+  {
+    return std::numeric_limits<double>::infinity();
+  }
+  const Eigen::Matrix3d cofactor = A.determinant() * A.inverse().transpose();
+  double worst = 0;
+  for (vtkIdType i = 0; i < n; ++i)
+  {
+    Eigen::Vector3d a, b;
+    in->GetTuple(i, a.data());
+    out->GetTuple(i, b.data());
+    worst =
+      std::max(worst, std::abs(det->GetTuple1(i) - A.determinant()) / std::abs(A.determinant()));
+    worst = std::max(worst, (b - (cofactor * a).normalized()).norm());
+  }
+  return worst;
+}
+
+// The largest difference of the JacobianDeterminant arrays and of the normals of two
+// outputs of the same input (infinity when one is missing).
+inline double JacobianDifference(vtkPointSet* a, vtkPointSet* b)
+{
+  double worst = 0;
+  for (const char* name : { "JacobianDeterminant", "Normals" })
+  {
+    vtkDataArray* x = a->GetPointData()->GetArray(name);
+    vtkDataArray* y = b->GetPointData()->GetArray(name);
+    if (!x || !y || x->GetNumberOfTuples() != y->GetNumberOfTuples() ||
+      x->GetNumberOfComponents() != y->GetNumberOfComponents() || x->GetNumberOfTuples() == 0)
+    {
+      return std::numeric_limits<double>::infinity();
+    }
+    for (vtkIdType i = 0; i < x->GetNumberOfTuples(); ++i)
+    {
+      for (int c = 0; c < x->GetNumberOfComponents(); ++c)
+      {
+        worst = std::max(worst, std::abs(x->GetComponent(i, c) - y->GetComponent(i, c)));
+      }
+    }
+  }
+  return worst;
 }
 
 inline bool AnyContains(const std::vector<std::string>& messages, const std::string& what)

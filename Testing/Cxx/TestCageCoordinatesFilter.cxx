@@ -8,6 +8,7 @@
 #include "DeformTestUtilities.h"
 #include "vtkCageDeformation.h"
 
+#include "vtkCell.h"
 #include "vtkCellArray.h"
 #include "vtkCellData.h"
 #include "vtkCleanPolyData.h"
@@ -466,6 +467,69 @@ TEST_P(CageCoordinatesTypes, ArraysPassThroughWithTheDiagnostics)
   EXPECT_EQ(grid->GetPointData()->GetNumberOfArrays(), 1) << "the input is not modified";
 }
 
+// 12. With normals to carry and JacobianDeterminant on, J comes from the coordinates'
+// gradients stored at the bind (three more rows a point: BytesPerPoint four times the
+// coefficients'), not from finite differences at every evaluation. Exact for a map the
+// coordinates reproduce (any affine map for mean value, a similarity for Green): det J =
+// det A and the normals cof(A) n, inside and outside the cage. For a random cage the same
+// as the finite differences of the path that stores nothing (over the memory budget).
+// Tolerances: float coefficients round to 6e-8 relative, of gradients of order 1 to 10 here
+// (1e-5); in double what is left is the finite differences' (step 1e-5 of the size: for
+// Green's stored gradients, and for the unstored path's J) truncation, measured 1e-9, and
+// cancellation near the cage, bound by 1e-6.
+TEST_P(CageCoordinatesTypes, StoredGradientsGiveTheJacobian)
+{
+  const int type = GetParam();
+  Eigen::Matrix3d A;
+  if (type == vtkCageDeformation::GREEN)
+    A = 1.3 * Rotation();
+  else
+    A << 1.2, 0.3, -0.2, 0.05, 0.8, 0.4, -0.25, 0.2, 1.4;
+  const Eigen::Vector3d b(0.3, -0.4, 0.5);
+  for (auto rest : { Cube(), LPrism() })
+  {
+    const bool cube = rest->GetNumberOfPoints() == 8;
+    auto input = PointCloud(cube ? Concat(InCube(100, 0.95, 20), OutsideCube(20, 1.1, 2.0, 21))
+                                 : Concat(InsideLPrism(0.25, 0.05), Points{ { 2.5, 0.3, 0.6 } }));
+    // (The point outside the L is nearest to the inside of one triangle: where two are
+    // nearest, Green's extension switches faces and J does not exist.)
+    AddRandomNormals(input, 22);
+    double triangles = 0; // the cage's polygons, fan-triangulated
+    for (vtkIdType c = 0; c < rest->GetNumberOfCells(); ++c)
+    {
+      triangles += static_cast<double>(rest->GetCell(c)->GetNumberOfPoints() - 2);
+    }
+    const double stride = static_cast<double>(rest->GetNumberOfPoints()) +
+      (type == vtkCageDeformation::GREEN ? triangles : 0.0);
+    auto affine = Moved(rest, [&](const Eigen::Vector3d& p) { return Eigen::Vector3d(A * p + b); });
+    for (bool dbl : { false, true })
+    {
+      Deformer d(type, input, rest, affine, dbl);
+      d.Filter->ComputeJacobianDeterminantOn();
+      vtkPointSet* out = d.Update();
+      EXPECT_EQ(d.Filter->GetBytesPerPoint(), 4 * stride * (dbl ? 8 : 4)) << TypeName(type);
+      EXPECT_LT(JacobianError(input, out, A), dbl ? 1e-6 : 1e-5)
+        << TypeName(type) << (dbl ? " double" : " float") << (cube ? " cube" : " L");
+      EXPECT_EQ(d.Filter->GetNumberOfInvertedPoints(), 0);
+    }
+    auto deformed = RandomlyMoved(rest, 0.25, 23);
+    Deformer stored(type, input, rest, deformed, true);
+    Deformer differenced(type, input, rest, deformed, true);
+    differenced.Filter->SetMemoryBudget(0);
+    for (auto* d : { &stored, &differenced })
+    {
+      d->Filter->ComputeJacobianDeterminantOn();
+    }
+    const double difference = JacobianDifference(stored.Update(), differenced.Update());
+    EXPECT_LT(difference, 1e-6) << TypeName(type) << (cube ? " cube" : " L");
+    EXPECT_EQ(differenced.Filter->GetBytesPerPoint(), 0.0) << "the unstored path is compared";
+    // The map is not affine: J varies, so the comparison is not of constants.
+    vtkDataArray* det = stored.Filter->GetOutput()->GetPointData()->GetArray("JacobianDeterminant");
+    ASSERT_NE(det, nullptr);
+    EXPECT_GT(det->GetRange()[1] - det->GetRange()[0], 0.05);
+  }
+}
+
 INSTANTIATE_TEST_SUITE_P(CageCoordinates, CageCoordinatesTypes,
   ::testing::Values(
     static_cast<int>(vtkCageDeformation::MEAN_VALUE), static_cast<int>(vtkCageDeformation::GREEN)),
@@ -796,6 +860,8 @@ TEST(CageCoordinatesFilter, GreenAreNearlyConformalAndMeanValueAreNot)
 
 // 7. Animating the deformed cage binds once; changing the coordinates (or their precision)
 // binds once more. Bytes per point: 4 k (MVC float), 8 k (double), 4 (k + m) for Green.
+// Once J is needed (here: normals come back) the gradients are stored too, in one more bind
+// (four times the bytes); they are kept when J is no longer needed.
 TEST(CageCoordinatesFilter, BindsOnceWhileTheDeformedCageMoves)
 {
   auto rest = LPrism();
@@ -823,6 +889,8 @@ TEST(CageCoordinatesFilter, BindsOnceWhileTheDeformedCageMoves)
     EXPECT_GT(MaxError(d.Update(), before), 1e-4) << "the new frame is computed";
     EXPECT_EQ(d.Filter->GetBindCount(), expectedBinds);
   };
+  // Without normals (the sphere's are removed), only the coefficients are stored.
+  input->GetPointData()->SetNormals(nullptr);
   animate(1, vtkCageDeformation::MEAN_VALUE);
   EXPECT_EQ(d.Filter->GetBytesPerPoint(), 4 * k);
   d.Filter->SetCoordinatesToMeanValue(); // unchanged: no bind
@@ -840,4 +908,16 @@ TEST(CageCoordinatesFilter, BindsOnceWhileTheDeformedCageMoves)
   d.Update();
   EXPECT_EQ(d.Filter->GetBindCount(), 4);
   EXPECT_EQ(d.Filter->GetBytesPerPoint(), 4 * k);
+  auto withNormals = Sphere(Eigen::Vector3d(0.5, 0.5, 0.5), 0.3, 12); // the same points
+  d.Filter->SetInputData(0, withNormals);
+  d.Update();
+  EXPECT_EQ(d.Filter->GetBindCount(), 5);
+  EXPECT_EQ(d.Filter->GetBytesPerPoint(), 16 * k);
+  d.Filter->SetInputData(0, input);
+  d.Filter->ComputeJacobianDeterminantOn();
+  d.Update();
+  EXPECT_EQ(d.Filter->GetBindCount(), 5) << "the same points' binding, with gradients";
+  d.Filter->ComputeJacobianDeterminantOff();
+  d.Update();
+  EXPECT_EQ(d.Filter->GetBindCount(), 5);
 }

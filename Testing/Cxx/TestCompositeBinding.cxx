@@ -406,6 +406,7 @@ TEST(CompositeBinding, TheMemoryBudgetCoversEveryBlock)
   const double block = 362.0 * 8 * 4;
   vtkNew<vtkCageDeformation> filter;
   filter->SetMemoryBudget(3.5 * block / (1024.0 * 1024.0)); // room for three blocks
+  filter->TransformNormalsOff(); // the coefficients only (normals would store gradients too)
   filter->SetInputData(0, input);
   filter->SetInputData(1, cage);
   filter->SetInputData(2, moved);

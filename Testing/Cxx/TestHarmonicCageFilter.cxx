@@ -256,6 +256,52 @@ TEST(HarmonicCageFilter, AffineMapsAreReproducedInsideAndOutside)
   }
 }
 
+// 2b. With normals to carry and JacobianDeterminant on, J inside is each tetrahedron's
+// (where the interpolated map is linear; nothing more is stored) and outside comes from the
+// gradients of the mean value rows, stored at the bind. An affine map of the cage is
+// reproduced, so J = A: det J = det A and the normals are cof(A) n. Tolerance: the nodes'
+// displacements solve to 1e-12 and TetGen's tetrahedra are not slivers (edge ratios below
+// 100), so J inside is exact to 1e-9; outside, float rows of gradients of order 1 round to
+// 1e-7 (double: 1e-12). For a random cage, inside J is constant per tetrahedron and agrees
+// with the finite differences of the map away from the tetrahedra's faces only, so the
+// unstored path is not compared there; the outside rows are.
+TEST(HarmonicCageFilter, JacobiansOfAffineMapsInsideAndOutside)
+{
+  if (!vtkCageDeformation::HasHarmonicCoordinates())
+    GTEST_SKIP() << "built without TetGen";
+  Eigen::Matrix3d A;
+  A << 1.2, 0.3, -0.2, 0.05, 0.8, 0.4, -0.25, 0.2, 1.4;
+  for (auto rest : { Cube(), LPrism() })
+  {
+    const bool cube = rest->GetNumberOfPoints() == 8;
+    const Points inside = cube ? InCube(200, 0.99, 5) : InL(200, 0.01, 5);
+    const Points outside = cube ? OutsideCube(30, 1.05, 3.0, 6) : OutsideL(30, 6);
+    auto input = PointCloud(Concat(inside, outside));
+    AddRandomNormals(input, 7);
+    auto deformed = Moved(rest, Affine);
+    for (bool dbl : { false, true })
+    {
+      Deformer d(input, rest, deformed, 1.0 / 12.0, dbl);
+      d.Filter->ComputeJacobianDeterminantOn();
+      vtkPointSet* out = d.Update();
+      EXPECT_LT(JacobianError(input, out, A), dbl ? 1e-9 : 1e-6)
+        << Name(rest) << (dbl ? " double" : " float");
+      EXPECT_EQ(d.Filter->GetNumberOfInvertedPoints(), 0);
+    }
+    // Outside, against the finite differences of the path that stores no rows.
+    auto random = RandomlyMoved(rest, 0.25, 8);
+    auto far = PointCloud(outside);
+    AddRandomNormals(far, 9);
+    Deformer stored(far, rest, random, 1.0 / 12.0, true);
+    Deformer differenced(far, rest, random, 1.0 / 12.0, true);
+    differenced.Filter->SetMemoryBudget(0);
+    stored.Filter->ComputeJacobianDeterminantOn();
+    differenced.Filter->ComputeJacobianDeterminantOn();
+    EXPECT_LT(JacobianDifference(stored.Update(), differenced.Update()), 1e-6) << Name(rest);
+    EXPECT_FALSE(differenced.Filter->GetCoordinatesCached());
+  }
+}
+
 // 3. The coordinates interpolate the cage: its vertices map onto the deformed vertices, and
 // points on its triangles onto the same barycentric combination of the deformed triangle
 // (the boundary data is linear on each cage triangle). All of them are found inside the

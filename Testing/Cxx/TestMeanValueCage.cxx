@@ -143,3 +143,52 @@ TEST(MeanValueCoordinates, LagrangePropertyOnFacesAndInTheirPlanes)
   EXPECT_NEAR(w.sum(), 1.0, 1e-12);
   EXPECT_LT((cage.V.transpose() * w - outside).norm(), 1e-9);
 }
+
+// The gradients of forward-mode differentiation: the same weights as Coordinates, the
+// central differences of VTK's independent weights (step 1e-5: truncation and round-off
+// about 1e-9 where the weights are smooth, points closer than 0.01 to a face plane are
+// skipped), and the derivative of the two invariants: sum_j grad w_j = 0 (partition of
+// unity) and sum_j p_j grad w_j^T = I (linear precision).
+TEST(MeanValueCoordinates, GradientsMatchDifferencesOfVTKsWeightsAndTheInvariants)
+{
+  Cage cage;
+  MakeDentedCube(cage);
+  const deform::MeanValueCage prepared(cage.V, cage.F);
+  const double h = 1e-5;
+  int compared = 0;
+  double worst = 0, largest = 0;
+  for (const auto& x : QueryPoints())
+  {
+    Eigen::VectorXd w, plain;
+    Eigen::MatrixX3d g;
+    prepared.CoordinatesAndGradients(x, w, g);
+    prepared.Coordinates(x, plain);
+    ASSERT_EQ(g.rows(), cage.V.rows());
+    // (The scalar path's atan2 is vectorised, the dual one's is std::atan2.)
+    EXPECT_LT((w - plain).cwiseAbs().maxCoeff(), 1e-11);
+    // Near a face plane (outside the face) the terms cancel: round-off grows there.
+    const bool nearPlane = (x.cwiseAbs().array() - 1.0).abs().minCoeff() < 0.01 ||
+      std::abs((x - Eigen::Vector3d(0.3, 0.3, 0.3)).sum()) < 0.05;
+    const double tolerance = nearPlane ? 1e-5 : 1e-9;
+    EXPECT_LT(g.colwise().sum().norm(), tolerance * std::max(1.0, g.norm()));
+    EXPECT_LT((cage.V.transpose() * g - Eigen::Matrix3d::Identity()).norm(),
+      tolerance * std::max(1.0, g.norm()))
+      << x.transpose();
+    if (nearPlane)
+    {
+      continue; // the differences of VTK's weights too
+    }
+    Eigen::MatrixX3d fd(cage.V.rows(), 3);
+    for (int c = 0; c < 3; ++c)
+    {
+      const Eigen::Vector3d step = h * Eigen::Vector3d::Unit(c);
+      fd.col(c) = (VTKWeights(cage, x + step) - VTKWeights(cage, x - step)) / (2 * h);
+    }
+    worst = std::max(worst, (g - fd).cwiseAbs().maxCoeff());
+    largest = std::max(largest, g.cwiseAbs().maxCoeff());
+    ++compared;
+  }
+  EXPECT_GT(compared, 200);
+  EXPECT_GT(largest, 0.1) << "the gradients are not all zero";
+  EXPECT_LT(worst, 1e-6);
+}

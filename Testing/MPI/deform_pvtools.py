@@ -81,6 +81,33 @@ class Pairing:
         x0 = serial_mesh.GetPointData().GetArray("X0")
         self.index = {x0.GetTuple3(i): i for i in range(serial_mesh.GetNumberOfPoints())}
 
+    def compare_array(self, checks, name, parts, serial, array, tolerance=1e-9):
+        """Every piece's point array `array` against the serial output's, paired as in
+        compare. A missing array, a piece without points or a constant serial array fail
+        (a comparison of nothing, or of constants, proves nothing)."""
+        expected = serial.GetPointData().GetArray(array)
+        worst = 0.0 if expected else float("inf")
+        counts = []
+        for piece in parts:
+            counts.append(piece.GetNumberOfPoints() if piece else 0)
+            x0 = piece.GetPointData().GetArray("X0") if piece else None
+            values = piece.GetPointData().GetArray(array) if piece else None
+            if not x0 or not values or not expected:
+                worst = float("inf")
+                continue
+            for i in range(piece.GetNumberOfPoints()):
+                j = self.index.get(x0.GetTuple3(i))
+                if j is None:
+                    worst = float("inf")
+                    continue
+                worst = max(worst, max(abs(a - b) for a, b in zip(values.GetTuple(i),
+                                                                  expected.GetTuple(j))))
+        spread = (expected.GetRange(0)[1] - expected.GetRange(0)[0]) if expected else 0.0
+        checks.check(min(counts) > 0 and spread > 1e-3 and worst <= tolerance,
+                     "%s: %s per rank %s, serial range spread %.3g, largest difference %.3g"
+                     % (name, array, counts, spread, worst))
+        return worst
+
     def compare(self, checks, name, parts, serial, tolerance=1e-12):
         """Every piece's points against the serial output's; the serial output must have
         moved (a no-op would pass trivially), every rank must hold points, and the pieces

@@ -48,11 +48,16 @@ def main():
     for coordinates, label in (("Mean Value", "mean_value"), ("Green", "green"),
                                ("Harmonic", "harmonic")):
         settings = dict(HarmonicEdgeLength=0.25) if coordinates == "Harmonic" else {}
+        # det J on: the bind stores the coordinates' gradients, on every rank's piece.
         proxy = CageDeformation(Input=distributed, Cage=cage0, DeformedCage=cage1,  # noqa: F821
-                                Coordinates=coordinates, TransformVectors=0, **settings)
+                                Coordinates=coordinates, TransformVectors=0,
+                                ComputeJacobianDeterminant=1, **settings)
         serial = deform.cage_deform(serial_mesh, F.cage(0.0), F.cage(1.0), coordinates=label,
-                                    TransformVectors=0, **settings)
-        pairing.compare(checks, "Cage Deformation (%s)" % coordinates, pieces(proxy, ranks), serial)
+                                    TransformVectors=0, ComputeJacobianDeterminant=1, **settings)
+        parts = pieces(proxy, ranks)
+        pairing.compare(checks, "Cage Deformation (%s)" % coordinates, parts, serial)
+        pairing.compare_array(checks, "Cage Deformation (%s)" % coordinates, parts, serial,
+                              "JacobianDeterminant")
 
     proxy = LatticeDeformation(Input=distributed, Lattice=structured_on_rank_zero("lattice(0.0)"),  # noqa: F821
                                DeformedLattice=structured_on_rank_zero("lattice(1.0)"),
