@@ -207,8 +207,7 @@ struct vtkCageDeformation::Internals
   }
 
   // Coefficients as above, and their gradients with respect to world position p (one row
-  // per coefficient): forward-mode derivatives for mean value coordinates, central
-  // differences for Green's.
+  // per coefficient), by forward-mode differentiation of either.
   bool CoefficientsAndGradients(
     const Eigen::Vector3d& p, Eigen::VectorXd& w, Eigen::MatrixX3d& g, bool needInside) const
   {

@@ -41,19 +41,17 @@
  * polygons are fan-triangulated. Normals, vectors and det J use J = I + sum_j D_j grad
  * w_j^T, from gradients of the coordinates that the bind stores when the input needs J
  * (PointJacobiansNeeded: normals or vectors to carry, or JacobianDeterminant on; a binding
- * without them binds again once J is needed): exact forward-mode derivatives for mean value
- * coordinates, central differences of the coordinates (step 1e-5 of the cage's size) for
- * Green's; three more values per coefficient, 12 bytes per point and coefficient in float,
- * 24 in double. Harmonic coordinates store nothing more: inside, J is the tetrahedron's
- * (the interpolated map is linear there), outside the mean value rows store their
- * gradients. Over MemoryBudget the gradients are not stored (a warning) and J falls back to
- * the base class's finite differences (six coordinate evaluations per point), as it does
- * for cell arrays (at cell centres, not bound points). With
- * ComputeDiagnostics the output gets `CageWeightSum` (1 where the coordinates are a
- * partition of unity; for Green the sum of the vertex coordinates), `CageMinimumWeight`
- * (negative where MVC or Green coordinates are not convex) and `InsideCage` (1 or 0, from
- * the cage's winding number). With Harmonic coordinates the field data holds the size of
- * the tetrahedral mesh (CageHarmonicNodes, CageHarmonicTetrahedra).
+ * without them binds again once J is needed): forward-mode derivatives of the mean value
+ * and of the Green coordinates (exact up to rounding); three more values per coefficient, 12 bytes
+ * per point and coefficient in float, 24 in double. Harmonic coordinates store nothing more:
+ * inside, J is the tetrahedron's (the interpolated map is linear there), outside the mean value
+ * rows store their gradients. Over MemoryBudget the gradients are not stored (a warning) and J
+ * falls back to the base class's finite differences (six coordinate evaluations per point), as it
+ * does for cell arrays (at cell centres, not bound points). With ComputeDiagnostics the output gets
+ * `CageWeightSum` (1 where the coordinates are a partition of unity; for Green the sum of the
+ * vertex coordinates), `CageMinimumWeight` (negative where MVC or Green coordinates are not convex)
+ * and `InsideCage` (1 or 0, from the cage's winding number). With Harmonic coordinates the field
+ * data holds the size of the tetrahedral mesh (CageHarmonicNodes, CageHarmonicTetrahedra).
  */
 #ifndef vtkCageDeformation_h
 #define vtkCageDeformation_h

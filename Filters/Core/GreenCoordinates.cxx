@@ -5,6 +5,7 @@
 
 #include <Eigen/Geometry>
 #include <Eigen/LU>
+#include <unsupported/Eigen/AutoDiff>
 
 #include <algorithm>
 #include <cmath>
@@ -14,53 +15,120 @@ namespace deform
 {
 namespace
 {
+// The coordinates are computed for T = double, or for T = Dual: a value and its gradient
+// with respect to the query point (forward-mode differentiation of the same closed forms).
+using Dual = Eigen::AutoDiffScalar<Eigen::Vector3d>;
+template <typename T>
+using Vec3 = Eigen::Matrix<T, 3, 1>;
+
+inline double Value(double v)
+{
+  return v;
+}
+inline double Value(const Dual& v)
+{
+  return v.value();
+}
+
+// sqrt, with the derivative 0 at 0 (where a squared distance of 0 has derivative 0: the
+// 0 / 0 of the chain rule would give NaN).
+inline double Sqrt(double v)
+{
+  return std::sqrt(v);
+}
+inline Dual Sqrt(const Dual& v)
+{
+  using std::sqrt;
+  return v.value() > 0 ? Dual(sqrt(v)) : Dual(0.0, Eigen::Vector3d::Zero());
+}
+
+// The transcendental calls, batched (vectorised) for doubles; with their derivatives
+// (d atan2 = (x dy - y dx) / r^2, d atan = da / (1 + a^2), d log = da / a) for Dual.
+inline void BatchAtan2(const double* y, const double* x, double* out, std::size_t n)
+{
+  vectormath::Atan2(y, x, out, n);
+}
+inline void BatchAtan(const double* x, double* out, std::size_t n)
+{
+  vectormath::Atan(x, out, n);
+}
+inline void BatchLog(const double* x, double* out, std::size_t n)
+{
+  vectormath::Log(x, out, n);
+}
+inline void BatchAtan2(const Dual* y, const Dual* x, Dual* out, std::size_t n)
+{
+  for (std::size_t i = 0; i < n; ++i)
+  {
+    const double a = y[i].value(), b = x[i].value();
+    out[i] = Dual(std::atan2(a, b),
+      Eigen::Vector3d((b * y[i].derivatives() - a * x[i].derivatives()) / (a * a + b * b)));
+  }
+}
+inline void BatchAtan(const Dual* x, Dual* out, std::size_t n)
+{
+  for (std::size_t i = 0; i < n; ++i)
+  {
+    const double a = x[i].value();
+    out[i] = Dual(std::atan(a), Eigen::Vector3d(x[i].derivatives() / (1.0 + a * a)));
+  }
+}
+inline void BatchLog(const Dual* x, Dual* out, std::size_t n)
+{
+  for (std::size_t i = 0; i < n; ++i)
+  {
+    out[i] = Dual(std::log(x[i].value()), Eigen::Vector3d(x[i].derivatives() / x[i].value()));
+  }
+}
+
 // GCTriInt(p, v1, v2, eta) of the paper's appendix, the integral over the triangle
 // (p, v1, v2) of the Green function about eta (eta's projection being p), split around its
 // transcendental calls so that those run batched (vectorised) over all faces of the cage.
 // The paper's angles enter only through sines and cosines, which come from dot and cross
 // products here, and its two logarithms are merged into one: per call one atan2 (the angle
 // beta), two atan and one log.
+template <typename T>
 struct Integral
 {
-  double SqrtC = 0.0;
-  double SqrtL = 0.0;
+  T SqrtC = T(0.0);
+  T SqrtL = T(0.0);
   bool Zero = true;
 };
 
-Integral PrepareIntegral(const Eigen::Vector3d& p, const Eigen::Vector3d& v1,
-  const Eigen::Vector3d& v2, const Eigen::Vector3d& eta, double tiny2, double& betaY, double& betaX,
-  double* atanArguments, double& logArgument)
+template <typename T>
+Integral<T> PrepareIntegral(const Vec3<T>& p, const Vec3<T>& v1, const Vec3<T>& v2,
+  const Vec3<T>& eta, double tiny2, T& betaY, T& betaX, T* atanArguments, T& logArgument)
 {
-  Integral r;
-  betaY = 0.0;
-  betaX = 1.0;
-  atanArguments[0] = atanArguments[1] = 0.0;
-  logArgument = 1.0;
-  const Eigen::Vector3d e = v2 - v1, a = p - v1, q1 = v1 - p, q2 = v2 - p;
-  const double le2 = e.squaredNorm(), la2 = a.squaredNorm(), lq22 = q2.squaredNorm();
-  const double area2 = e.cross(a).squaredNorm(); // (twice the sub-triangle's area)^2
+  Integral<T> r;
+  betaY = T(0.0);
+  betaX = T(1.0);
+  atanArguments[0] = atanArguments[1] = T(0.0);
+  logArgument = T(1.0);
+  const Vec3<T> e = v2 - v1, a = p - v1, q1 = v1 - p, q2 = v2 - p;
+  const T le2 = e.squaredNorm(), la2 = a.squaredNorm(), lq22 = q2.squaredNorm();
+  const T area2 = e.cross(a).squaredNorm(); // (twice the sub-triangle's area)^2
   // A degenerate sub-triangle (p on its edge line or at a vertex) has no area to integrate.
-  if (area2 <= tiny2 * tiny2 || la2 <= tiny2 || lq22 <= tiny2)
+  if (Value(area2) <= tiny2 * tiny2 || Value(la2) <= tiny2 || Value(lq22) <= tiny2)
   {
     return r;
   }
-  const double le = std::sqrt(le2), la = std::sqrt(la2);
-  const double cosAlpha = e.dot(a) / (le * la);
-  const double sinAlpha = std::sqrt(area2) / (le * la);
-  const double l12 = std::sqrt(q1.squaredNorm() * lq22);
-  const double cosBeta = q1.dot(q2) / l12;
-  const double sinBeta = q1.cross(q2).norm() / l12;
+  const T le = Sqrt(le2), la = Sqrt(la2);
+  const T cosAlpha = e.dot(a) / (le * la);
+  const T sinAlpha = Sqrt(area2) / (le * la);
+  const T l12 = Sqrt(q1.squaredNorm() * lq22);
+  const T cosBeta = q1.dot(q2) / l12;
+  const T sinBeta = Sqrt(q1.cross(q2).squaredNorm()) / l12;
   // t = alpha and alpha + beta (pi - theta of the paper): sin t = S > 0, cos t = -C.
-  const double sinT[2] = { sinAlpha, sinAlpha * cosBeta + cosAlpha * sinBeta };
-  const double cosT[2] = { cosAlpha, cosAlpha * cosBeta - sinAlpha * sinBeta };
-  if (sinT[0] <= 1e-12 || sinT[1] <= 1e-12)
+  const T sinT[2] = { sinAlpha, sinAlpha * cosBeta + cosAlpha * sinBeta };
+  const T cosT[2] = { cosAlpha, cosAlpha * cosBeta - sinAlpha * sinBeta };
+  if (Value(sinT[0]) <= 1e-12 || Value(sinT[1]) <= 1e-12)
   {
     return r; // p (nearly) on the edge's line: a sliver without area
   }
-  const double lambda = area2 / le2; // |p - v1|^2 sin^2(alpha)
-  const double c = (p - eta).squaredNorm();
-  r.SqrtL = std::sqrt(lambda);
-  r.SqrtC = std::sqrt(c);
+  const T lambda = area2 / le2; // |p - v1|^2 sin^2(alpha)
+  const T c = (p - eta).squaredNorm();
+  r.SqrtL = Sqrt(lambda);
+  r.SqrtC = Sqrt(c);
   r.Zero = false;
   betaY = sinBeta;
   betaX = cosBeta;
@@ -70,14 +138,14 @@ Integral PrepareIntegral(const Eigen::Vector3d& p, const Eigen::Vector3d& v1,
   // non-negative): S^2 / (1 - C)^2 = (1 + C) / (1 - C), and
   // 1 - 2 c C / (c (1 + C) + lambda + R) = (c (1 - C) + lambda + R) / (c (1 + C) + lambda + R),
   // with 1 +- C = 1 -+ cos t taken as S^2 / (1 +- cos t) where the difference would cancel.
-  double L[2];
+  T L[2];
   for (int k = 0; k < 2; ++k)
   {
-    const double S = sinT[k], C = -cosT[k];
-    const double onePlusCos = cosT[k] >= 0 ? 1.0 + cosT[k] : S * S / (1.0 - cosT[k]);
-    const double oneMinusCos = cosT[k] <= 0 ? 1.0 - cosT[k] : S * S / (1.0 + cosT[k]);
-    const double R = std::sqrt(lambda * lambda + lambda * c * S * S);
-    atanArguments[k] = r.SqrtC * C / std::sqrt(lambda + S * S * c);
+    const T S = sinT[k], C = -cosT[k];
+    const T onePlusCos = Value(cosT[k]) >= 0 ? T(1.0 + cosT[k]) : T(S * S / (1.0 - cosT[k]));
+    const T oneMinusCos = Value(cosT[k]) <= 0 ? T(1.0 - cosT[k]) : T(S * S / (1.0 + cosT[k]));
+    const T R = Sqrt(lambda * lambda + lambda * c * S * S);
+    atanArguments[k] = r.SqrtC * C / Sqrt(lambda + S * S * c);
     L[k] =
       oneMinusCos / onePlusCos * (c * onePlusCos + lambda + R) / (c * oneMinusCos + lambda + R);
   }
@@ -85,82 +153,96 @@ Integral PrepareIntegral(const Eigen::Vector3d& p, const Eigen::Vector3d& v1,
   return r;
 }
 
-double FinishIntegral(const Integral& r, double beta, const double* atans, double logL)
+template <typename T>
+T FinishIntegral(const Integral<T>& r, const T& beta, const T* atans, const T& logL)
 {
+  using std::abs;
   if (r.Zero)
   {
-    return 0.0;
+    return T(0.0);
   }
-  const double difference = -r.SqrtC * (atans[0] - atans[1]) - 0.5 * r.SqrtL * logL;
-  return -std::abs(difference - r.SqrtC * beta) / (4.0 * M_PI);
+  const T difference = -r.SqrtC * (atans[0] - atans[1]) - 0.5 * r.SqrtL * logL;
+  return -abs(T(difference - r.SqrtC * beta)) / (4.0 * M_PI);
 }
 
 // The contributions of a batch of faces at a point (Algorithm 1 of the paper, per face):
 // Add() each face, then Evaluate() adds to phi and returns each face's psi in order.
+template <typename T>
 class FaceBatch
 {
 public:
-  void Clear() { this->Faces.clear(); }
+  void Clear()
+  {
+    this->Faces.clear();
+    this->Degenerate = false;
+  }
 
-  void Add(const Eigen::Vector3d (&corner)[3], const Eigen::Vector3d& n, const Eigen::Vector3d& eta,
+  // Whether a sub-triangle had no area (the point's projection on a face's edge line): its
+  // integral is 0 there, but not its derivative, which the dual numbers then miss.
+  bool Degenerate = false;
+
+  void Add(const Eigen::Vector3d (&corner)[3], const Eigen::Vector3d& normal, const Vec3<T>& eta,
     const int (&ids)[3], double tiny2)
   {
     this->Faces.emplace_back();
     Face& f = this->Faces.back();
     const std::size_t slot = 6 * (this->Faces.size() - 1);
     this->Resize(slot + 6);
+    const Vec3<T> n = normal.cast<T>();
     for (int l = 0; l < 3; ++l)
     {
-      f.V[l] = corner[l] - eta;
+      f.V[l] = corner[l].cast<T>() - eta;
       f.Ids[l] = ids[l];
     }
     f.Normal = n;
-    const Eigen::Vector3d p = f.V[0].dot(n) * n;
-    const Eigen::Vector3d origin = Eigen::Vector3d::Zero();
+    const Vec3<T> p = f.V[0].dot(n) * n;
+    const Vec3<T> origin = Vec3<T>::Zero();
     for (int l = 0; l < 3; ++l)
     {
       const int next = (l + 1) % 3;
-      f.S[l] = (f.V[l] - p).cross(f.V[next] - p).dot(n) < 0 ? -1.0 : 1.0;
+      f.S[l] = Value((f.V[l] - p).cross(f.V[next] - p).dot(n)) < 0 ? -1.0 : 1.0;
       // I_l = GCTriInt(p, v_l, v_l+1, 0) and II_l = GCTriInt(0, v_l+1, v_l, 0).
       const std::size_t a = slot + l, b = slot + 3 + l;
-      f.Terms[l] = PrepareIntegral(p, f.V[l], f.V[next], origin, tiny2, this->BetaY[a],
+      f.Terms[l] = PrepareIntegral<T>(p, f.V[l], f.V[next], origin, tiny2, this->BetaY[a],
         this->BetaX[a], &this->AtanArguments[2 * a], this->LogArguments[a]);
-      f.Terms[3 + l] = PrepareIntegral(origin, f.V[next], f.V[l], origin, tiny2, this->BetaY[b],
+      f.Terms[3 + l] = PrepareIntegral<T>(origin, f.V[next], f.V[l], origin, tiny2, this->BetaY[b],
         this->BetaX[b], &this->AtanArguments[2 * b], this->LogArguments[b]);
-      const Eigen::Vector3d q = f.V[next].cross(f.V[l]);
-      const double length = q.norm();
-      f.N[l] = length > 0 ? Eigen::Vector3d(q / length) : Eigen::Vector3d::Zero();
+      this->Degenerate |= f.Terms[l].Zero || f.Terms[3 + l].Zero;
+      const Vec3<T> q = f.V[next].cross(f.V[l]);
+      const T length = q.norm();
+      f.N[l] = Value(length) > 0 ? Vec3<T>(q / length) : Vec3<T>::Zero();
     }
   }
 
-  void Evaluate(Eigen::VectorXd& phi, double* psi)
+  void Evaluate(T* phi, T* psi)
   {
+    using std::abs;
     const std::size_t slots = 6 * this->Faces.size();
-    vectormath::Atan2(this->BetaY.data(), this->BetaX.data(), this->Beta.data(), slots);
-    vectormath::Atan(this->AtanArguments.data(), this->Atans.data(), 2 * slots);
-    vectormath::Log(this->LogArguments.data(), this->Logs.data(), slots);
+    BatchAtan2(this->BetaY.data(), this->BetaX.data(), this->Beta.data(), slots);
+    BatchAtan(this->AtanArguments.data(), this->Atans.data(), 2 * slots);
+    BatchLog(this->LogArguments.data(), this->Logs.data(), slots);
     for (std::size_t face = 0; face < this->Faces.size(); ++face)
     {
       const Face& f = this->Faces[face];
-      double value[6];
+      T value[6];
       for (int t = 0; t < 6; ++t)
       {
         const std::size_t s = 6 * face + t;
         value[t] = FinishIntegral(f.Terms[t], this->Beta[s], &this->Atans[2 * s], this->Logs[s]);
       }
-      const double I = -std::abs(f.S[0] * value[0] + f.S[1] * value[1] + f.S[2] * value[2]);
-      Eigen::Vector3d w = f.Normal * I;
+      const T I = -abs(T(f.S[0] * value[0] + f.S[1] * value[1] + f.S[2] * value[2]));
+      Vec3<T> w = f.Normal * I;
       for (int l = 0; l < 3; ++l)
       {
         w += f.N[l] * value[3 + l];
       }
-      if (w.squaredNorm() > 1e-30)
+      if (Value(w.squaredNorm()) > 1e-30)
       {
         for (int l = 0; l < 3; ++l)
         {
-          const Eigen::Vector3d& Nn = f.N[(l + 1) % 3];
-          const double denominator = Nn.dot(f.V[l]);
-          if (denominator != 0.0)
+          const Vec3<T>& Nn = f.N[(l + 1) % 3];
+          const T denominator = Nn.dot(f.V[l]);
+          if (Value(denominator) != 0.0)
           {
             phi[f.Ids[l]] += Nn.dot(w) / denominator;
           }
@@ -174,11 +256,11 @@ private:
   struct Face
   {
     int Ids[3];
-    Eigen::Vector3d V[3]; // corners relative to the point
-    Eigen::Vector3d N[3]; // unit normals of the planes through the point and each edge
-    Eigen::Vector3d Normal;
+    Vec3<T> V[3]; // corners relative to the point
+    Vec3<T> N[3]; // unit normals of the planes through the point and each edge
+    Vec3<T> Normal;
     double S[3];
-    Integral Terms[6];
+    Integral<T> Terms[6];
   };
 
   void Resize(std::size_t slots)
@@ -196,40 +278,43 @@ private:
   }
 
   std::vector<Face> Faces;
-  std::vector<double> BetaY, BetaX, Beta, AtanArguments, Atans, LogArguments, Logs;
+  std::vector<T> BetaY, BetaX, Beta, AtanArguments, Atans, LogArguments, Logs;
 };
 
 // One face's contribution at eta, alone: adds to phi, returns psi.
-double FaceContribution(const Eigen::Vector3d (&corner)[3], const Eigen::Vector3d& n,
-  const Eigen::Vector3d& eta, const int (&ids)[3], Eigen::VectorXd& phi, double tiny2)
+template <typename T>
+T FaceContribution(const Eigen::Vector3d (&corner)[3], const Eigen::Vector3d& n, const Vec3<T>& eta,
+  const int (&ids)[3], T* phi, double tiny2)
 {
-  FaceBatch batch;
+  FaceBatch<T> batch;
   batch.Add(corner, n, eta, ids, tiny2);
-  double psi = 0.0;
+  T psi(0.0);
   batch.Evaluate(phi, &psi);
   return psi;
 }
-} // namespace
 
-namespace
-{
 // The integrals of every face at x, for x off the cage surface (at least `tolerance` from
 // it). A face whose plane nearly holds x (x beside it, in its plane) is evaluated as the mean
 // of two points on either side of the plane, where its closed form is accurate; its
-// contribution is smooth there.
-void FaceIntegrals(const Eigen::MatrixX3d& vertices, const Eigen::MatrixX3i& triangles,
-  const Eigen::Vector3d& x, double tiny2, double nearPlane, Eigen::VectorXd& phi,
-  Eigen::VectorXd& psi)
+// contribution is smooth there. phi: k values, psi: m values (set here).
+//
+// Returns whether the gradients of T = Dual are not those of the coordinates there: a
+// sub-triangle without area (see FaceBatch::Degenerate), or a face probed beside its plane.
+template <typename T>
+bool FaceIntegrals(const Eigen::MatrixX3d& vertices, const Eigen::MatrixX3i& triangles,
+  const Vec3<T>& x, double tiny2, double nearPlane, std::vector<T>& phi, std::vector<T>& psi)
 {
+  bool degenerate = false;
+  using std::abs;
   const Eigen::Index k = vertices.rows(), m = triangles.rows();
-  phi.setZero(k);
-  psi.setZero(m);
-  thread_local FaceBatch batch;
+  phi.assign(static_cast<std::size_t>(k), T(0.0));
+  psi.assign(static_cast<std::size_t>(m), T(0.0));
+  thread_local FaceBatch<T> batch;
   thread_local std::vector<Eigen::Index> batched;
-  thread_local std::vector<double> batchedPsi;
+  thread_local std::vector<T> batchedPsi;
   batch.Clear();
   batched.clear();
-  Eigen::VectorXd phiA, phiB;
+  std::vector<T> phiA, phiB;
   for (Eigen::Index j = 0; j < m; ++j)
   {
     const int ids[3] = { triangles(j, 0), triangles(j, 1), triangles(j, 2) };
@@ -242,8 +327,8 @@ void FaceIntegrals(const Eigen::MatrixX3d& vertices, const Eigen::MatrixX3i& tri
       continue; // degenerate faces are rejected by the callers; contribute nothing
     }
     n /= area2;
-    const double height = (x - corner[0]).dot(n);
-    if (std::abs(height) > nearPlane)
+    const T height = (x - corner[0].cast<T>()).dot(n.cast<T>());
+    if (abs(Value(height)) > nearPlane)
     {
       batch.Add(corner, n, x, ids, tiny2);
       batched.push_back(j);
@@ -252,13 +337,20 @@ void FaceIntegrals(const Eigen::MatrixX3d& vertices, const Eigen::MatrixX3i& tri
     // Beside the face by at least `nearPlane` (x is off the surface): probe on each side at
     // `nearPlane` (or half the distance to the face, if less), where the closed form is still
     // accurate and the mean is within O(offset^2) of the value.
-    const Eigen::Vector3d q = x - height * n;
+    degenerate = true;
+    const Vec3<T> q = x - height * n.cast<T>();
+    Eigen::Vector3d xv;
+    for (int c = 0; c < 3; ++c)
+    {
+      xv[c] = Value(x[c]);
+    }
     const double offset = std::min(10.0 * nearPlane,
-      0.5 * std::sqrt(PointTriangleDistance2(x, corner[0], corner[1], corner[2])));
-    phiA.setZero(k);
-    phiB.setZero(k);
-    const double a = FaceContribution(corner, n, q + offset * n, ids, phiA, tiny2);
-    const double b = FaceContribution(corner, n, q - offset * n, ids, phiB, tiny2);
+      0.5 * std::sqrt(PointTriangleDistance2(xv, corner[0], corner[1], corner[2])));
+    phiA.assign(static_cast<std::size_t>(k), T(0.0));
+    phiB.assign(static_cast<std::size_t>(k), T(0.0));
+    const Vec3<T> step = (offset * n).cast<T>();
+    const T a = FaceContribution<T>(corner, n, Vec3<T>(q + step), ids, phiA.data(), tiny2);
+    const T b = FaceContribution<T>(corner, n, Vec3<T>(q - step), ids, phiB.data(), tiny2);
     psi[j] = 0.5 * (a + b);
     for (int l = 0; l < 3; ++l)
     {
@@ -266,20 +358,25 @@ void FaceIntegrals(const Eigen::MatrixX3d& vertices, const Eigen::MatrixX3i& tri
     }
   }
   batchedPsi.resize(batched.size());
-  batch.Evaluate(phi, batchedPsi.data());
+  batch.Evaluate(phi.data(), batchedPsi.data());
   for (std::size_t b = 0; b < batched.size(); ++b)
   {
     psi[batched[b]] = batchedPsi[b];
   }
+  return degenerate || batch.Degenerate;
 }
-} // namespace
 
-bool GreenCoordinates(const Eigen::MatrixX3d& vertices, const Eigen::MatrixX3i& triangles,
-  const Eigen::Vector3d& x, Eigen::VectorXd& phi, Eigen::VectorXd& psi)
+// GreenCoordinates for T = double or Dual (see the header). phi: k values, psi: m values.
+// `degenerate`: set when the gradients of T = Dual are not the coordinates' (on the cage,
+// or see FaceIntegrals).
+template <typename T>
+bool Coordinates(const Eigen::MatrixX3d& vertices, const Eigen::MatrixX3i& triangles,
+  const Vec3<T>& x, std::vector<T>& phi, std::vector<T>& psi, bool& degenerate)
 {
+  degenerate = false;
   const Eigen::Index k = vertices.rows(), m = triangles.rows();
-  phi.setZero(k);
-  psi.setZero(m);
+  phi.assign(static_cast<std::size_t>(k), T(0.0));
+  psi.assign(static_cast<std::size_t>(m), T(0.0));
   if (k == 0 || m == 0)
   {
     return false;
@@ -287,9 +384,10 @@ bool GreenCoordinates(const Eigen::MatrixX3d& vertices, const Eigen::MatrixX3i& 
   const double size = (vertices.colwise().maxCoeff() - vertices.colwise().minCoeff()).norm();
   const double tiny2 = 1e-28 * size * size;
   const double tolerance = 1e-6 * size;
+  const Eigen::Vector3d xv(Value(x[0]), Value(x[1]), Value(x[2]));
 
   double distance2;
-  const Eigen::Index nearest = NearestTriangle(vertices, triangles, x, distance2);
+  const Eigen::Index nearest = NearestTriangle(vertices, triangles, xv, distance2);
   if (distance2 <= tolerance * tolerance)
   {
     // On the cage (or within `tolerance` of it, also at its edges and vertices, where several
@@ -299,7 +397,7 @@ bool GreenCoordinates(const Eigen::MatrixX3d& vertices, const Eigen::MatrixX3i& 
     Eigen::Vector3d outward = Eigen::Vector3d::Zero();
     for (Eigen::Index j = 0; j < m; ++j)
     {
-      const double d2 = PointTriangleDistance2(x, vertices.row(triangles(j, 0)),
+      const double d2 = PointTriangleDistance2(xv, vertices.row(triangles(j, 0)),
         vertices.row(triangles(j, 1)), vertices.row(triangles(j, 2)));
       if (d2 <= tolerance * tolerance)
       {
@@ -312,16 +410,25 @@ bool GreenCoordinates(const Eigen::MatrixX3d& vertices, const Eigen::MatrixX3i& 
     }
     const Eigen::Vector3d inward = -outward.normalized();
     const double h = 1e-4 * size;
-    Eigen::VectorXd phi2, psi2;
-    FaceIntegrals(vertices, triangles, x + h * inward, tiny2, tolerance, phi, psi);
-    FaceIntegrals(vertices, triangles, x + 2.0 * h * inward, tiny2, tolerance, phi2, psi2);
-    phi = 2.0 * phi - phi2;
-    psi = 2.0 * psi - psi2;
+    degenerate = true;
+    std::vector<T> phi2, psi2;
+    FaceIntegrals<T>(
+      vertices, triangles, Vec3<T>(x + (h * inward).cast<T>()), tiny2, tolerance, phi, psi);
+    FaceIntegrals<T>(
+      vertices, triangles, Vec3<T>(x + (2.0 * h * inward).cast<T>()), tiny2, tolerance, phi2, psi2);
+    for (Eigen::Index i = 0; i < k; ++i)
+    {
+      phi[i] = 2.0 * phi[i] - phi2[i];
+    }
+    for (Eigen::Index j = 0; j < m; ++j)
+    {
+      psi[j] = 2.0 * psi[j] - psi2[j];
+    }
     return true;
   }
 
-  FaceIntegrals(vertices, triangles, x, tiny2, tolerance, phi, psi);
-  if (WindingNumber(vertices, triangles, x) >= 0.5)
+  degenerate = FaceIntegrals<T>(vertices, triangles, x, tiny2, tolerance, phi, psi);
+  if (WindingNumber(vertices, triangles, xv) >= 0.5)
   {
     return true;
   }
@@ -334,37 +441,64 @@ bool GreenCoordinates(const Eigen::MatrixX3d& vertices, const Eigen::MatrixX3i& 
   n.normalize();
   Eigen::Matrix3d frame;
   frame << u, v, n;
-  const Eigen::Vector3d alpha = frame.partialPivLu().solve(x - a);
+  const Eigen::Matrix3d inverse = frame.inverse(); // a non-degenerate face
+  const Vec3<T> alpha = inverse.cast<T>() * Vec3<T>(x - a.cast<T>());
   phi[triangles(j, 0)] += 1.0 - alpha[0] - alpha[1];
   phi[triangles(j, 1)] += alpha[0];
   phi[triangles(j, 2)] += alpha[1];
   psi[j] += alpha[2];
   return false;
 }
+} // namespace
+
+bool GreenCoordinates(const Eigen::MatrixX3d& vertices, const Eigen::MatrixX3i& triangles,
+  const Eigen::Vector3d& x, Eigen::VectorXd& phi, Eigen::VectorXd& psi)
+{
+  thread_local std::vector<double> a, b;
+  bool degenerate;
+  const bool inside = Coordinates<double>(vertices, triangles, x, a, b, degenerate);
+  phi = Eigen::Map<const Eigen::VectorXd>(a.data(), static_cast<Eigen::Index>(a.size()));
+  psi = Eigen::Map<const Eigen::VectorXd>(b.data(), static_cast<Eigen::Index>(b.size()));
+  return inside;
+}
 
 bool GreenCoordinatesAndGradients(const Eigen::MatrixX3d& vertices,
   const Eigen::MatrixX3i& triangles, const Eigen::Vector3d& x, Eigen::VectorXd& phi,
   Eigen::VectorXd& psi, Eigen::MatrixX3d& dphi, Eigen::MatrixX3d& dpsi)
 {
-  const bool inside = GreenCoordinates(vertices, triangles, x, phi, psi);
-  const double size = vertices.rows() > 0
-    ? (vertices.colwise().maxCoeff() - vertices.colwise().minCoeff()).norm()
-    : 0.0;
-  const double h = 1e-5 * size;
-  dphi.setZero(phi.size(), 3);
-  dpsi.setZero(psi.size(), 3);
-  if (h <= 0)
+  thread_local std::vector<Dual> a, b;
+  const Vec3<Dual> p(Dual(x[0], Eigen::Vector3d::UnitX()), Dual(x[1], Eigen::Vector3d::UnitY()),
+    Dual(x[2], Eigen::Vector3d::UnitZ()));
+  bool degenerate;
+  const bool inside = Coordinates<Dual>(vertices, triangles, p, a, b, degenerate);
+  phi.resize(static_cast<Eigen::Index>(a.size()));
+  psi.resize(static_cast<Eigen::Index>(b.size()));
+  dphi.resize(phi.size(), 3);
+  dpsi.resize(psi.size(), 3);
+  for (Eigen::Index i = 0; i < phi.size(); ++i)
   {
-    return inside;
+    phi[i] = a[i].value();
+    dphi.row(i) = a[i].derivatives().transpose();
   }
-  Eigen::VectorXd phiPlus, psiPlus, phiMinus, psiMinus;
-  for (int c = 0; c < 3; ++c)
+  for (Eigen::Index j = 0; j < psi.size(); ++j)
   {
-    const Eigen::Vector3d step = h * Eigen::Vector3d::Unit(c);
-    GreenCoordinates(vertices, triangles, x + step, phiPlus, psiPlus);
-    GreenCoordinates(vertices, triangles, x - step, phiMinus, psiMinus);
-    dphi.col(c) = (phiPlus - phiMinus) / (2.0 * h);
-    dpsi.col(c) = (psiPlus - psiMinus) / (2.0 * h);
+    psi[j] = b[j].value();
+    dpsi.row(j) = b[j].derivatives().transpose();
+  }
+  if (degenerate)
+  {
+    // Where the dual numbers miss a derivative: central differences, step 1e-5 of the size
+    // (the coordinates are smooth there, off the cage; on it they are the interior limit's).
+    const double h = 1e-5 * (vertices.colwise().maxCoeff() - vertices.colwise().minCoeff()).norm();
+    Eigen::VectorXd phiPlus, psiPlus, phiMinus, psiMinus;
+    for (int c = 0; c < 3; ++c)
+    {
+      const Eigen::Vector3d step = h * Eigen::Vector3d::Unit(c);
+      GreenCoordinates(vertices, triangles, x + step, phiPlus, psiPlus);
+      GreenCoordinates(vertices, triangles, x - step, phiMinus, psiMinus);
+      dphi.col(c) = (phiPlus - phiMinus) / (2.0 * h);
+      dpsi.col(c) = (psiPlus - psiMinus) / (2.0 * h);
+    }
   }
   return inside;
 }

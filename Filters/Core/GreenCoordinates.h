@@ -50,8 +50,10 @@ bool GreenCoordinates(const Eigen::MatrixX3d& vertices, const Eigen::MatrixX3i& 
 
 /**
  * Green coordinates of one point, as GreenCoordinates gives them, and their gradients by
- * central differences of GreenCoordinates with a step of 1e-5 of the cage's size (six more
- * evaluations; the closed forms' derivatives are not implemented).
+ * forward-mode differentiation of the same closed forms (the per-face terms evaluated on
+ * dual numbers). Where they would miss a derivative (x on the cage, beside a face in its
+ * plane, or projected onto the line of a face's edge, as grid-aligned data can be), the
+ * gradients are central differences of GreenCoordinates with a step of 1e-5 of the size.
  * dphi: out, k x 3 (resized): row i is the gradient of phi_i at x.
  * dpsi: out, m x 3 (resized): row j is the gradient of psi_j at x.
  * Returns whether x is inside the cage.

@@ -80,17 +80,21 @@ inline void Atan2(const Dual* y, const Dual* x, Dual* out, std::size_t n)
 
 // The mean value coordinates of x (3 values of T) into weights (n values, zeroed here), for
 // T = double, or Dual for their gradients too. `scratch` is the caller's (per thread).
+// Returns whether a special case of the paper's evaluation was taken (x on a vertex or a
+// face, or in the plane of a face beside it), where the dual numbers' derivatives are those
+// of the special case's formula, not of the coordinates.
 template <typename T>
-void MeanValueWeights(const Eigen::MatrixX3d& vertices, const Eigen::MatrixX3i& triangles,
+bool MeanValueWeights(const Eigen::MatrixX3d& vertices, const Eigen::MatrixX3i& triangles,
   const Eigen::MatrixX2i& edges, const Eigen::MatrixX3i& triangleEdges, const T* x, T* weights,
   double epsilon, std::vector<T>& scratch)
 {
   using std::sqrt;
+  bool special = false;
   const Eigen::Index n = vertices.rows();
   std::fill(weights, weights + n, T(0.0));
   if (n == 0)
   {
-    return;
+    return false;
   }
   // Scratch: unit vectors from x to the vertices and their distances; per edge the angle
   // theta it spans from x and the sine and cosine of theta / 2.
@@ -108,7 +112,7 @@ void MeanValueWeights(const Eigen::MatrixX3d& vertices, const Eigen::MatrixX3i& 
     if (Value(d[j]) < epsilon)
     {
       weights[j] = T(1.0); // x is on vertex j
-      return;
+      return true;
     }
     for (int c = 0; c < 3; ++c)
     {
@@ -165,7 +169,7 @@ void MeanValueWeights(const Eigen::MatrixX3d& vertices, const Eigen::MatrixX3i& 
       {
         weights[j] /= sum;
       }
-      return;
+      return true;
     }
     // sin(h) and sin(h - theta_i), h = sum of the half-angles, by the addition formulas.
     const T sinH =
@@ -178,6 +182,7 @@ void MeanValueWeights(const Eigen::MatrixX3d& vertices, const Eigen::MatrixX3i& 
       a[1] * (b[0] * e[2] - b[2] * e[0]) + a[2] * (b[0] * e[1] - b[1] * e[0]));
     if (std::abs(det) <= epsilon)
     {
+      special = true;
       continue; // x is outside this triangle, in its plane: no contribution
     }
     const double sign = det < 0 ? -1.0 : 1.0;
@@ -194,6 +199,7 @@ void MeanValueWeights(const Eigen::MatrixX3d& vertices, const Eigen::MatrixX3i& 
     }
     if (coplanar)
     {
+      special = true;
       continue; // x is outside this triangle, in its plane: no contribution
     }
     for (int i = 0; i < 3; ++i)
@@ -213,6 +219,7 @@ void MeanValueWeights(const Eigen::MatrixX3d& vertices, const Eigen::MatrixX3i& 
       weights[j] /= total;
     }
   }
+  return special;
 }
 } // namespace
 
@@ -234,14 +241,29 @@ void MeanValueCage::CoordinatesAndGradients(const Eigen::Vector3d& x, Eigen::Vec
   const Dual p[3] = { Dual(x[0], Eigen::Vector3d::UnitX()), Dual(x[1], Eigen::Vector3d::UnitY()),
     Dual(x[2], Eigen::Vector3d::UnitZ()) };
   w.resize(static_cast<std::size_t>(n));
-  MeanValueWeights(this->Vertices, this->Triangles, this->Edges, this->TriangleEdges, p, w.data(),
-    epsilon, scratch);
+  const bool special = MeanValueWeights(this->Vertices, this->Triangles, this->Edges,
+    this->TriangleEdges, p, w.data(), epsilon, scratch);
   weights.resize(n);
   gradients.resize(n, 3);
   for (Eigen::Index j = 0; j < n; ++j)
   {
     weights[j] = w[j].value();
     gradients.row(j) = w[j].derivatives().transpose();
+  }
+  if (special && n > 0)
+  {
+    // Central differences, step 1e-5 of the cage's size: the coordinates are smooth across
+    // a face's plane beside the face; on the cage, the two sides' mean.
+    const double h =
+      1e-5 * (this->Vertices.colwise().maxCoeff() - this->Vertices.colwise().minCoeff()).norm();
+    Eigen::VectorXd plus, minus;
+    for (int c = 0; c < 3; ++c)
+    {
+      const Eigen::Vector3d step = h * Eigen::Vector3d::Unit(c);
+      this->Coordinates(x + step, plus, epsilon);
+      this->Coordinates(x - step, minus, epsilon);
+      gradients.col(c) = (plus - minus) / (2.0 * h);
+    }
   }
 }
 

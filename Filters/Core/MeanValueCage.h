@@ -48,8 +48,9 @@ public:
    * evaluation (exact up to rounding, about 4x the cost of Coordinates).
    * weights:   out, n weights (resized), as Coordinates gives them.
    * gradients: out, n x 3 (resized): row j is the gradient of w_j at x. The rows sum to zero.
-   *            On a vertex or a face (the special cases above), the gradient of that case's
-   *            formula: zero on a vertex, the face's barycentric gradient on a face.
+   *            Where the evaluation takes a special case (x on a vertex or a face, or in a
+   *            face's plane beside it, as grid-aligned data can be), central differences
+   *            with a step of 1e-5 of the cage's size instead.
    */
   void CoordinatesAndGradients(const Eigen::Vector3d& x, Eigen::VectorXd& weights,
     Eigen::MatrixX3d& gradients, double epsilon = 1e-10) const;

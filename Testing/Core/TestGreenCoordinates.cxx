@@ -284,32 +284,95 @@ TEST_P(GreenCages, SimilarityOfTheCageIsReproduced)
   }
 }
 
-// The gradients (central differences, step 1e-5 of the size) are the derivative of the
-// reproduction x = sum_i phi_i v_i + sum_j psi_j n_j: sum_i v_i grad phi_i^T + sum_j n_j
-// grad psi_j^T = I, inside and outside (where the nearest face, and so the extension, does
-// not change within the step), and sum_i grad phi_i = 0. The coordinates are those of
-// GreenCoordinates. Truncation is of order 1e-10 and round-off 1e-16 / 1e-5 of the
-// coordinates: bound by 1e-7.
+// The gradients (forward-mode) are the derivative of the reproduction x = sum_i phi_i v_i +
+// sum_j psi_j n_j: sum_i v_i grad phi_i^T + sum_j n_j grad psi_j^T = I, inside and outside,
+// and sum_i grad phi_i = 0; and they match central differences of GreenCoordinates (step
+// 1e-5: truncation about 1e-10, round-off 1e-11, bound by 1e-6) away from nearest-face
+// switches outside. The coordinates are those of GreenCoordinates (to round-off: the
+// batched transcendental calls are vectorised for doubles only). The identity holds to
+// 1e-12 away from face planes, and to a few 1e-9 at 1e-4 from one (the terms cancel there):
+// bound by 1e-7.
 TEST_P(GreenCages, GradientsAreTheDerivativeOfTheReproduction)
 {
-  int checked = 0;
+  int checked = 0, compared = 0;
   for (const Eigen::Vector3d& x : RandomPoints(200, -0.5, 1.5, 12))
   {
     Eigen::VectorXd phi, psi, phi0, psi0;
     Eigen::MatrixX3d dphi, dpsi;
     const bool in = deform::GreenCoordinatesAndGradients(V, F, x, phi, psi, dphi, dpsi);
     EXPECT_EQ(in, deform::GreenCoordinates(V, F, x, phi0, psi0));
-    EXPECT_EQ((phi - phi0).cwiseAbs().maxCoeff(), 0.0);
-    EXPECT_EQ((psi - psi0).cwiseAbs().maxCoeff(), 0.0);
+    EXPECT_LT((phi - phi0).cwiseAbs().maxCoeff(), 1e-12);
+    EXPECT_LT((psi - psi0).cwiseAbs().maxCoeff(), 1e-12);
     ASSERT_EQ(dphi.rows(), V.rows());
     ASSERT_EQ(dpsi.rows(), F.rows());
     const Eigen::Matrix3d J = V.transpose() * dphi + N.transpose() * dpsi;
     EXPECT_LT((J - Eigen::Matrix3d::Identity()).norm(), 1e-7) << x.transpose() << " in " << in;
     EXPECT_LT(dphi.colwise().sum().norm(), 1e-7);
     EXPECT_GT(dphi.norm(), 0.1);
+    Eigen::MatrixX3d fphi(V.rows(), 3), fpsi(F.rows(), 3);
+    const double h = 1e-5;
+    bool sameSide = true;
+    for (int c = 0; c < 3; ++c)
+    {
+      Eigen::VectorXd phiP, psiP, phiM, psiM;
+      const Eigen::Vector3d step = h * Eigen::Vector3d::Unit(c);
+      sameSide &= deform::GreenCoordinates(V, F, x + step, phiP, psiP) == in;
+      sameSide &= deform::GreenCoordinates(V, F, x - step, phiM, psiM) == in;
+      fphi.col(c) = (phiP - phiM) / (2 * h);
+      fpsi.col(c) = (psiP - psiM) / (2 * h);
+    }
+    double d2;
+    const Eigen::Index nearest = deform::NearestTriangle(V, F, x, d2);
+    for (int c = 0; c < 3 && !in; ++c)
+    {
+      double e2;
+      for (double sign : { -1.0, 1.0 })
+      {
+        sameSide &=
+          deform::NearestTriangle(V, F, x + sign * h * Eigen::Vector3d::Unit(c), e2) == nearest;
+      }
+    }
+    if (sameSide)
+    {
+      EXPECT_LT((dphi - fphi).cwiseAbs().maxCoeff(), 1e-6) << x.transpose() << " in " << in;
+      EXPECT_LT((dpsi - fpsi).cwiseAbs().maxCoeff(), 1e-6) << x.transpose() << " in " << in;
+      ++compared;
+    }
     ++checked;
   }
   EXPECT_EQ(checked, 200);
+  EXPECT_GT(compared, 150);
+}
+
+// Points whose projection on a face lies on the line of one of its edges (here the
+// diagonal y + z = 1 of the cube's face x = 1, and z = 2 y of the L's face x = 1; grid-
+// aligned data meets such lines) have a
+// sub-triangle without area, whose derivative the dual numbers miss: there the gradients
+// are central differences, and match those of GreenCoordinates (to 1e-6, as above).
+TEST_P(GreenCages, GradientsWhereAProjectionMeetsAnEdgeLine)
+{
+  int compared = 0;
+  for (double t : { 0.1, 0.2, 1.0 / 3.0, 0.4 })
+  {
+    const Eigen::Vector3d x(0.8, t, 1.0 - t); // inside both cages
+    Eigen::VectorXd phi, psi;
+    Eigen::MatrixX3d dphi, dpsi, fphi(V.rows(), 3), fpsi(F.rows(), 3);
+    deform::GreenCoordinatesAndGradients(V, F, x, phi, psi, dphi, dpsi);
+    const double h = 1e-5;
+    for (int c = 0; c < 3; ++c)
+    {
+      Eigen::VectorXd phiP, psiP, phiM, psiM;
+      const Eigen::Vector3d step = h * Eigen::Vector3d::Unit(c);
+      deform::GreenCoordinates(V, F, x + step, phiP, psiP);
+      deform::GreenCoordinates(V, F, x - step, phiM, psiM);
+      fphi.col(c) = (phiP - phiM) / (2 * h);
+      fpsi.col(c) = (psiP - psiM) / (2 * h);
+    }
+    EXPECT_LT((dphi - fphi).cwiseAbs().maxCoeff(), 1e-6) << x.transpose();
+    EXPECT_LT((dpsi - fpsi).cwiseAbs().maxCoeff(), 1e-6) << x.transpose();
+    ++compared;
+  }
+  EXPECT_EQ(compared, 4);
 }
 
 INSTANTIATE_TEST_SUITE_P(CubeAndL, GreenCages, ::testing::Values(0, 1));

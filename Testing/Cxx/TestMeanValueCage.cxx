@@ -192,3 +192,29 @@ TEST(MeanValueCoordinates, GradientsMatchDifferencesOfVTKsWeightsAndTheInvariant
   EXPECT_GT(largest, 0.1) << "the gradients are not all zero";
   EXPECT_LT(worst, 1e-6);
 }
+
+// In a face's plane beside the face (x = -1 here, where the paper's evaluation skips the
+// face), the dual numbers would miss that face's derivative: the gradients there are central
+// differences (step 1e-5 of the cage's size, 3.5e-5), and match those of VTK's weights (step
+// 1e-5): two truncation errors of order h^2 |w'''| / 6, measured 3e-6, bound by 2e-5.
+TEST(MeanValueCoordinates, GradientsInAFacePlaneBesideTheFace)
+{
+  Cage cage;
+  MakeDentedCube(cage);
+  const deform::MeanValueCage prepared(cage.V, cage.F);
+  const double h = 1e-5;
+  for (const Eigen::Vector3d x :
+    { Eigen::Vector3d(-1.0, -1.4, 0.2), Eigen::Vector3d(0.4, 1.0, 1.3) })
+  {
+    Eigen::VectorXd w;
+    Eigen::MatrixX3d g, fd(cage.V.rows(), 3);
+    prepared.CoordinatesAndGradients(x, w, g);
+    for (int c = 0; c < 3; ++c)
+    {
+      const Eigen::Vector3d step = h * Eigen::Vector3d::Unit(c);
+      fd.col(c) = (VTKWeights(cage, x + step) - VTKWeights(cage, x - step)) / (2 * h);
+    }
+    EXPECT_LT((g - fd).cwiseAbs().maxCoeff(), 2e-5) << x.transpose();
+    EXPECT_GT(fd.cwiseAbs().maxCoeff(), 0.01);
+  }
+}
