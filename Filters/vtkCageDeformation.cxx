@@ -639,10 +639,20 @@ std::string vtkCageDeformation::BindHarmonic(vtkPointSet* input, double scalar, 
   // Outside points: a table of mean value coordinates, one row each, in point order.
   const vtkIdType rows = outside;
   B.GradientsAsked = this->PointJacobiansNeeded(input);
-  const double gradientFactor = B.GradientsAsked ? 4.0 : 1.0;
-  B.OutsideCached = static_cast<double>(rows) * k * scalar * gradientFactor <= budget;
-  // Inside, J comes from each tetrahedron; outside from the rows' stored gradients.
-  B.Gradients = rows == 0 || (B.OutsideCached && B.GradientsAsked);
+  const double rowBytes = static_cast<double>(rows) * k * scalar;
+  B.OutsideCached = rowBytes <= budget;
+  // Inside, J comes from each tetrahedron; outside from the rows' stored gradients (three
+  // times the rows' memory more), when they fit too.
+  const bool rowGradients = B.OutsideCached && B.GradientsAsked && 4.0 * rowBytes <= budget;
+  B.Gradients = rows == 0 || rowGradients;
+  if (B.OutsideCached && B.GradientsAsked && !rowGradients)
+  {
+    vtkWarningMacro(<< "The gradients of the mean value rows of the points outside the cage, for "
+                    << "the normals, vectors or Jacobian determinant, would take "
+                    << 3.0 * rowBytes / (1024.0 * 1024.0) << " MiB more, over the memory budget "
+                    << "of " << this->MemoryBudget << " MiB; they come from finite differences "
+                    << "at every evaluation (slower). Raise Memory Budget to store them.");
+  }
   int row = 0;
   std::vector<vtkIdType> outsidePoints;
   for (vtkIdType i = 0; i < n; ++i)
@@ -657,8 +667,8 @@ std::string vtkCageDeformation::BindHarmonic(vtkPointSet* input, double scalar, 
   {
     const std::size_t size = static_cast<std::size_t>(rows) * k;
     (B.Double ? B.WeightsD.resize(size) : B.WeightsF.resize(size));
-    (B.Double ? B.GradientsD.resize(B.GradientsAsked ? 3 * size : 0)
-              : B.GradientsF.resize(B.GradientsAsked ? 3 * size : 0));
+    (B.Double ? B.GradientsD.resize(rowGradients ? 3 * size : 0)
+              : B.GradientsF.resize(rowGradients ? 3 * size : 0));
     vtkSMPTools::For(0, rows, 64,
       [&](vtkIdType b, vtkIdType e)
       {
@@ -669,7 +679,7 @@ std::string vtkCageDeformation::BindHarmonic(vtkPointSet* input, double scalar, 
           double x[3];
           input->GetPoint(outsidePoints[r], x);
           const Eigen::Vector3d p(x[0], x[1], x[2]);
-          if (B.GradientsAsked)
+          if (rowGradients)
           {
             I.CoefficientsAndGradients(p, w, g, false); // mean value coordinates (I.Type)
           }
@@ -677,7 +687,7 @@ std::string vtkCageDeformation::BindHarmonic(vtkPointSet* input, double scalar, 
           {
             I.MeanValue.Coordinates(I.Local(p), w);
           }
-          StoreRow(B, static_cast<std::size_t>(r), k, w, B.GradientsAsked ? &g : nullptr);
+          StoreRow(B, static_cast<std::size_t>(r), k, w, rowGradients ? &g : nullptr);
         }
       });
   }

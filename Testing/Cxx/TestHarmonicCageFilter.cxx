@@ -302,6 +302,38 @@ TEST(HarmonicCageFilter, JacobiansOfAffineMapsInsideAndOutside)
   }
 }
 
+// 2c. A memory budget that holds the outside rows but not their gradients keeps the rows
+// (the points are the same as with the whole budget), warns, and takes J from finite
+// differences; the binding is not made again at the next update.
+TEST(HarmonicCageFilter, RowsWithoutTheirGradientsWhenOnlyTheyFit)
+{
+  if (!vtkCageDeformation::HasHarmonicCoordinates())
+    GTEST_SKIP() << "built without TetGen";
+  auto rest = Cube();
+  const Points inside = InCube(100, 0.95, 13);
+  const Points outside = OutsideCube(40, 1.1, 2.0, 14);
+  auto input = PointCloud(Concat(inside, outside));
+  AddRandomNormals(input, 15);
+  auto deformed = RandomlyMoved(rest, 0.2, 16);
+  const double rowBytes = static_cast<double>(outside.size()) * 8 * 4; // float rows, k = 8
+  Deformer whole(input, rest, deformed, 1.0 / 12.0);
+  Deformer tight(input, rest, deformed, 1.0 / 12.0);
+  tight.Filter->SetMemoryBudget(2.0 * rowBytes / (1024.0 * 1024.0));
+  vtkPointSet* a = whole.Update();
+  vtkPointSet* b = tight.Update();
+  EXPECT_TRUE(tight.Filter->GetCoordinatesCached());
+  EXPECT_TRUE(AnyContains(tight.Messages->Warnings, "gradients of the mean value rows"));
+  EXPECT_FALSE(AnyContains(whole.Messages->Warnings, "memory budget"));
+  EXPECT_LT(deformtest::MaxPointDistance(a, b), 1e-12);
+  ASSERT_NE(b->GetPointData()->GetNormals(), nullptr);
+  EXPECT_EQ(b->GetPointData()->GetNormals()->GetNumberOfTuples(), input->GetNumberOfPoints());
+  const double bytes = tight.Filter->GetBytesPerPoint();
+  EXPECT_LT(bytes, whole.Filter->GetBytesPerPoint()) << "no gradient rows stored";
+  tight.Filter->SetInputData(2, RandomlyMoved(rest, 0.2, 17));
+  tight.Update();
+  EXPECT_EQ(tight.Filter->GetBindCount(), 1);
+}
+
 // 3. The coordinates interpolate the cage: its vertices map onto the deformed vertices, and
 // points on its triangles onto the same barycentric combination of the deformed triangle
 // (the boundary data is linear on each cage triangle). All of them are found inside the
