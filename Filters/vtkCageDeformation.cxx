@@ -81,18 +81,18 @@ struct CageBinding : vtkDeformationFilter::Binding
 
 // Stores coefficients w (stride values) as row `row`, and when `gradients` is not null their
 // gradients (stride x 3) as three rows.
-void StoreRow(CageBinding& B, std::size_t row, std::size_t stride, const Eigen::VectorXd& w,
+void StoreRow(CageBinding& B, std::size_t row, std::size_t stride, const double* w,
   const Eigen::MatrixX3d* gradients)
 {
   const std::size_t offset = row * stride;
   if (B.Double)
   {
-    std::copy(w.data(), w.data() + stride, B.WeightsD.data() + offset);
+    std::copy(w, w + stride, B.WeightsD.data() + offset);
   }
   else
   {
-    std::transform(w.data(), w.data() + stride, B.WeightsF.data() + offset,
-      [](double v) { return static_cast<float>(v); });
+    std::transform(
+      w, w + stride, B.WeightsF.data() + offset, [](double v) { return static_cast<float>(v); });
   }
   if (!gradients)
   {
@@ -687,7 +687,7 @@ std::string vtkCageDeformation::BindHarmonic(vtkPointSet* input, double scalar, 
           {
             I.MeanValue.Coordinates(I.Local(p), w);
           }
-          StoreRow(B, static_cast<std::size_t>(r), k, w, rowGradients ? &g : nullptr);
+          StoreRow(B, static_cast<std::size_t>(r), k, w.data(), rowGradients ? &g : nullptr);
         }
       });
   }
@@ -770,25 +770,59 @@ std::string vtkCageDeformation::BindCoefficients(vtkPointSet* input, double scal
         Eigen::VectorXd w;
         Eigen::MatrixX3d g;
         vtkIdType missed = 0;
-        for (vtkIdType i = b; i < e; ++i)
+        // Mean value coordinates alone: 64 points at a time, vectorised across points.
+        const vtkIdType batch = I.Type == GREEN || B.Gradients ? 1 : 64;
+        std::vector<double> local(3 * static_cast<std::size_t>(batch));
+        std::vector<double> rows(batch > 1 ? static_cast<std::size_t>(batch) * k : 0);
+        for (vtkIdType first = b; first < e; first += batch)
         {
-          double x[3];
-          input->GetPoint(i, x);
-          const Eigen::Vector3d p(x[0], x[1], x[2]);
-          const bool inside = B.Gradients ? I.CoefficientsAndGradients(p, w, g, needInside)
-                                          : I.Coefficients(p, w, needInside);
-          missed += inside ? 0 : 1;
-          // Not cached: only counting the points outside (and diagnostics).
-          if (B.Cached)
+          const vtkIdType count = std::min(batch, e - first);
+          if (batch > 1)
           {
-            StoreRow(B, static_cast<std::size_t>(i), I.Stride, w, B.Gradients ? &g : nullptr);
+            for (vtkIdType q = 0; q < count; ++q)
+            {
+              double x[3];
+              input->GetPoint(first + q, x);
+              Eigen::Map<Eigen::Vector3d>(local.data() + 3 * q) =
+                I.Local(Eigen::Vector3d(x[0], x[1], x[2]));
+            }
+            I.MeanValue.Coordinates(local.data(), static_cast<std::size_t>(count), rows.data());
           }
-          if (diagnostics)
+          for (vtkIdType q = 0; q < count; ++q)
           {
-            const auto vertexWeights = w.head(static_cast<Eigen::Index>(k));
-            B.WeightSum[i] = static_cast<float>(vertexWeights.sum());
-            B.MinimumWeight[i] = static_cast<float>(vertexWeights.minCoeff());
-            B.Inside[i] = inside ? 1 : 0;
+            const vtkIdType i = first + q;
+            const double* row = nullptr;
+            bool inside = true;
+            if (batch > 1)
+            {
+              row = rows.data() + static_cast<std::size_t>(q) * k;
+              inside = !needInside ||
+                deform::InsideClosedMesh(I.Rest, I.Triangles,
+                  Eigen::Map<const Eigen::Vector3d>(local.data() + 3 * q), I.Tolerance);
+            }
+            else
+            {
+              double x[3];
+              input->GetPoint(i, x);
+              const Eigen::Vector3d p(x[0], x[1], x[2]);
+              inside = B.Gradients ? I.CoefficientsAndGradients(p, w, g, needInside)
+                                   : I.Coefficients(p, w, needInside);
+              row = w.data();
+            }
+            missed += inside ? 0 : 1;
+            // Not cached: only counting the points outside (and diagnostics).
+            if (B.Cached)
+            {
+              StoreRow(B, static_cast<std::size_t>(i), I.Stride, row, B.Gradients ? &g : nullptr);
+            }
+            if (diagnostics)
+            {
+              const Eigen::Map<const Eigen::VectorXd> vertexWeights(
+                row, static_cast<Eigen::Index>(k));
+              B.WeightSum[i] = static_cast<float>(vertexWeights.sum());
+              B.MinimumWeight[i] = static_cast<float>(vertexWeights.minCoeff());
+              B.Inside[i] = inside ? 1 : 0;
+            }
           }
         }
         outside += missed;

@@ -1,5 +1,6 @@
 #include "MeanValueCage.h"
 
+#include "DeformSIMD.h"
 #include "VectorMath.h"
 
 #include <unsupported/Eigen/AutoDiff>
@@ -221,7 +222,201 @@ bool MeanValueWeights(const Eigen::MatrixX3d& vertices, const Eigen::MatrixX3i& 
   }
   return special;
 }
+
+// Points evaluated together by MeanValueLanes.
+constexpr std::size_t Lanes = 8;
+
+// MeanValueWeights<double> for Lanes points at once, each loop over the lanes vectorised.
+// The same evaluation, with reciprocals shared where that spares divisions (one per
+// triangle instead of six): the same values up to rounding. Column pointers of the cage: vx, vy, vz
+// (n), the triangles' corners t[0..2] and opposite edges te[0..2] (m), the edges' ends e0, e1 (E).
+// x:       3 x Lanes, the points (x[c * Lanes + l]).
+// scratch: (4 n + 4 E) x Lanes doubles.
+// acc:     out, n x Lanes (acc[j * Lanes + l]): the weights before normalisation.
+// total:   out, Lanes: their sums.
+// special: out, Lanes: 1 where the point is on a vertex or a face (those lanes' sums are
+//          meaningless: the caller evaluates those points one by one), else 0.
+DEFORM_CLONES_AVX2 void MeanValueLanes(const double* vx, const double* vy, const double* vz,
+  std::size_t n, const int* const t[3], const int* const te[3], std::size_t m, const int* e0,
+  const int* e1, std::size_t E, const double* x, double epsilon, double* scratch, double* acc,
+  double* total, int* special)
+{
+  constexpr std::size_t L = Lanes;
+  double* invD = scratch;                // n x L: 1 / |p_j - x|
+  double* u = invD + n * L;              // 3n x L: u[(3 j + c) * L + l]
+  double* theta = u + 3 * n * L;         // E x L
+  double* sinHalf = theta + E * L;       // sin(theta / 2)
+  double* cosHalf = sinHalf + E * L;     // cos(theta / 2)
+  double* invSinTheta = cosHalf + E * L; // 1 / sin(theta)
+  for (std::size_t l = 0; l < L; ++l)
+  {
+    special[l] = 0;
+    total[l] = 0.0;
+  }
+  std::fill(acc, acc + n * L, 0.0);
+  for (std::size_t j = 0; j < n; ++j)
+  {
+    double* invDj = invD + j * L;
+    double* uj = u + 3 * j * L;
+#pragma omp simd
+    for (std::size_t l = 0; l < L; ++l)
+    {
+      const double v0 = vx[j] - x[l], v1 = vy[j] - x[L + l], v2 = vz[j] - x[2 * L + l];
+      const double dist = std::sqrt(v0 * v0 + v1 * v1 + v2 * v2);
+      const double inv = 1.0 / dist;
+      invDj[l] = inv;
+      special[l] |= dist < epsilon ? 1 : 0;
+      uj[l] = v0 * inv;
+      uj[L + l] = v1 * inv;
+      uj[2 * L + l] = v2 * inv;
+    }
+  }
+  for (std::size_t e = 0; e < E; ++e)
+  {
+    const double* a = u + 3 * static_cast<std::size_t>(e0[e]) * L;
+    const double* b = u + 3 * static_cast<std::size_t>(e1[e]) * L;
+#pragma omp simd
+    for (std::size_t l = 0; l < L; ++l)
+    {
+      const double a0 = a[l], a1 = a[L + l], a2 = a[2 * L + l];
+      const double b0 = b[l], b1 = b[L + l], b2 = b[2 * L + l];
+      const double lv =
+        std::sqrt((a0 - b0) * (a0 - b0) + (a1 - b1) * (a1 - b1) + (a2 - b2) * (a2 - b2));
+      const double mv =
+        std::sqrt((a0 + b0) * (a0 + b0) + (a1 + b1) * (a1 + b1) + (a2 + b2) * (a2 + b2));
+      // lv^2 + mv^2 = 2 (|a|^2 + |b|^2) = 4 to rounding (unit vectors): the one-point
+      // evaluation's normalisation by its square root changes the last bit at most.
+      sinHalf[e * L + l] = 0.5 * lv;
+      cosHalf[e * L + l] = 0.5 * mv;
+      invSinTheta[e * L + l] = 2.0 / (lv * mv); // 1 / (2 sin(theta/2) cos(theta/2))
+    }
+  }
+  vectormath::Atan2(sinHalf, cosHalf, theta, E * L);
+#pragma omp simd
+  for (std::size_t i = 0; i < E * L; ++i)
+  {
+    theta[i] *= 2.0;
+  }
+  for (std::size_t f = 0; f < m; ++f)
+  {
+    const std::size_t v[3] = { static_cast<std::size_t>(t[0][f]), static_cast<std::size_t>(t[1][f]),
+      static_cast<std::size_t>(t[2][f]) };
+    const std::size_t ed[3] = { static_cast<std::size_t>(te[0][f]) * L,
+      static_cast<std::size_t>(te[1][f]) * L, static_cast<std::size_t>(te[2][f]) * L };
+    const double* ua = u + 3 * v[0] * L;
+    const double* ub = u + 3 * v[1] * L;
+    const double* uc = u + 3 * v[2] * L;
+    const double* i0 = invD + v[0] * L;
+    const double* i1 = invD + v[1] * L;
+    const double* i2 = invD + v[2] * L;
+    double* w0 = acc + v[0] * L;
+    double* w1 = acc + v[1] * L;
+    double* w2 = acc + v[2] * L;
+#pragma omp simd
+    for (std::size_t l = 0; l < L; ++l)
+    {
+      double th[3], sa[3], ca[3], invSinT[3];
+      for (int i = 0; i < 3; ++i)
+      {
+        th[i] = theta[ed[i] + l];
+        sa[i] = sinHalf[ed[i] + l];
+        ca[i] = cosHalf[ed[i] + l];
+        invSinT[i] = invSinTheta[ed[i] + l];
+      }
+      const double h = (th[0] + th[1] + th[2]) / 2.0;
+      special[l] |= M_PI - h < epsilon ? 1 : 0; // on this triangle
+      const double sinH = sa[0] * ca[1] * ca[2] + ca[0] * sa[1] * ca[2] + ca[0] * ca[1] * sa[2] -
+        sa[0] * sa[1] * sa[2];
+      const double a0 = ua[l], a1 = ua[L + l], a2 = ua[2 * L + l];
+      const double b0 = ub[l], b1 = ub[L + l], b2 = ub[2 * L + l];
+      const double c0 = uc[l], c1 = uc[L + l], c2 = uc[2 * L + l];
+      const double det =
+        a0 * (b1 * c2 - b2 * c1) - a1 * (b0 * c2 - b2 * c0) + a2 * (b0 * c1 - b1 * c0);
+      bool skip = std::abs(det) <= epsilon; // in the triangle's plane, outside it
+      const double sign = det < 0 ? -1.0 : 1.0;
+      double c[3], s[3];
+      for (int i = 0; i < 3; ++i)
+      {
+        const int j = (i + 1) % 3, k = (i + 2) % 3;
+        const double sinRest =
+          (sa[j] * ca[k] + ca[j] * sa[k]) * ca[i] - (ca[j] * ca[k] - sa[j] * sa[k]) * sa[i];
+        c[i] = 2.0 * sinH * sinRest * invSinT[j] * invSinT[k] - 1.0;
+        s[i] = sign * std::sqrt(std::max(0.0, 1.0 - c[i] * c[i]));
+        skip |= std::abs(s[i]) <= epsilon;
+      }
+      const double invDv[3] = { i0[l], i1[l], i2[l] };
+      const double invS = 1.0 / (s[0] * s[1] * s[2]); // 1 / s_prev = s_i s_next invS
+      double w[3];
+      for (int i = 0; i < 3; ++i)
+      {
+        const int next = (i + 1) % 3;
+        const int prev = (i + 2) % 3;
+        const double value = (th[i] - c[next] * th[prev] - c[prev] * th[next]) * invDv[i] *
+          invSinT[next] * (s[i] * s[next] * invS);
+        w[i] = skip ? 0.0 : value; // adding 0 changes no sum: as if skipped
+      }
+      w0[l] += w[0];
+      total[l] += w[0];
+      w1[l] += w[1];
+      total[l] += w[1];
+      w2[l] += w[2];
+      total[l] += w[2];
+    }
+  }
+}
 } // namespace
+
+void MeanValueCage::Coordinates(
+  const double* points, std::size_t count, double* weights, double epsilon) const
+{
+  const std::size_t n = static_cast<std::size_t>(this->Vertices.rows());
+  const std::size_t m = static_cast<std::size_t>(this->Triangles.rows());
+  const std::size_t E = static_cast<std::size_t>(this->Edges.rows());
+  if (n == 0 || count == 0)
+  {
+    return;
+  }
+  constexpr std::size_t L = Lanes;
+  thread_local std::vector<double> scratch, acc, single;
+  scratch.resize((4 * n + 4 * E) * L);
+  acc.resize(n * L);
+  const double* V = this->Vertices.data(); // column-major
+  const int* T = this->Triangles.data();
+  const int* TE = this->TriangleEdges.data();
+  const int* const t[3] = { T, T + m, T + 2 * m };
+  const int* const te[3] = { TE, TE + m, TE + 2 * m };
+  const int* Ed = this->Edges.data();
+  for (std::size_t begin = 0; begin < count; begin += L)
+  {
+    const std::size_t used = std::min(L, count - begin);
+    double x[3 * L], total[L];
+    int special[L];
+    for (std::size_t l = 0; l < L; ++l)
+    {
+      const double* p = points + 3 * (begin + std::min(l, used - 1)); // padded with the last
+      x[l] = p[0];
+      x[L + l] = p[1];
+      x[2 * L + l] = p[2];
+    }
+    MeanValueLanes(V, V + n, V + 2 * n, n, t, te, m, Ed, Ed + E, E, x, epsilon, scratch.data(),
+      acc.data(), total, special);
+    for (std::size_t l = 0; l < used; ++l)
+    {
+      double* out = weights + (begin + l) * n;
+      if (special[l])
+      {
+        MeanValueWeights(this->Vertices, this->Triangles, this->Edges, this->TriangleEdges,
+          points + 3 * (begin + l), out, epsilon, single);
+        continue;
+      }
+      const double sum = total[l];
+      for (std::size_t j = 0; j < n; ++j)
+      {
+        out[j] = sum != 0.0 ? acc[j * L + l] / sum : acc[j * L + l];
+      }
+    }
+  }
+}
 
 void MeanValueCage::Coordinates(
   const Eigen::Vector3d& x, Eigen::VectorXd& weights, double epsilon) const

@@ -218,3 +218,49 @@ TEST(MeanValueCoordinates, GradientsInAFacePlaneBesideTheFace)
     EXPECT_GT(fd.cwiseAbs().maxCoeff(), 0.01);
   }
 }
+
+// The batched evaluation (8 points per vectorised pass) against VTK's independent weights and
+// the one-point evaluation: random points inside and outside, with the special cases mixed
+// into the batches (on a vertex, on a face, in a face's plane beside it), and a count that
+// is not a multiple of 8, so that the last batch is padded.
+TEST(MeanValueCoordinates, BatchedMatchesOnePointAtATimeAndVTK)
+{
+  Cage cage;
+  MakeDentedCube(cage);
+  const deform::MeanValueCage prepared(cage.V, cage.F);
+  std::vector<Eigen::Vector3d> x = QueryPoints();
+  const Eigen::Vector3i f = cage.F.row(3);
+  x.insert(x.begin() + 5, cage.V.row(2).transpose()); // on a vertex
+  x.insert(x.begin() + 11,                            // on a face
+    (0.2 * cage.V.row(f[0]) + 0.3 * cage.V.row(f[1]) + 0.5 * cage.V.row(f[2])).transpose());
+  x.insert(x.begin() + 12, Eigen::Vector3d(-1.0, -1.4, 0.2)); // in a face's plane, beside it
+  x.push_back(cage.V.row(7).transpose());                     // in the padded last batch
+  x.resize(x.size() - (x.size() % 8 == 0 ? 1 : 0));
+  ASSERT_NE(x.size() % 8, 0u);
+  std::vector<double> points;
+  for (const auto& p : x)
+  {
+    points.insert(points.end(), { p[0], p[1], p[2] });
+  }
+  const Eigen::Index n = cage.V.rows();
+  std::vector<double> batched(x.size() * n, -7.0);
+  prepared.Coordinates(points.data(), x.size(), batched.data());
+  double vsOne = 0, vsVTK = 0;
+  for (std::size_t i = 0; i < x.size(); ++i)
+  {
+    const Eigen::Map<const Eigen::VectorXd> row(batched.data() + i * n, n);
+    Eigen::VectorXd one;
+    prepared.Coordinates(x[i], one);
+    ASSERT_EQ(one.size(), n);
+    EXPECT_NEAR(row.sum(), 1.0, 1e-12) << i;
+    vsOne = std::max(vsOne, (row - one).cwiseAbs().maxCoeff());
+    vsVTK = std::max(vsVTK, (row - VTKWeights(cage, x[i])).cwiseAbs().maxCoeff());
+  }
+  EXPECT_LT(vsOne, 1e-10); // reciprocals shared differently: rounding, largest near face planes
+  EXPECT_LT(vsVTK, 1e-9);
+  const Eigen::Map<const Eigen::VectorXd> onVertex(batched.data() + 5 * n, n);
+  EXPECT_EQ(onVertex[2], 1.0);
+  EXPECT_EQ(onVertex.cwiseAbs().sum(), 1.0);
+  const Eigen::Map<const Eigen::VectorXd> onFace(batched.data() + 11 * n, n);
+  EXPECT_NEAR(onFace[f[1]], 0.3, 1e-9);
+}
