@@ -952,6 +952,35 @@ void vtkCageDeformation::EvaluatePositions(
   vtkIdType n, const double* in, double* out, double*) const
 {
   const Internals& I = *this->Internal;
+  if (I.Type == MEAN_VALUE)
+  {
+    // 64 points at a time, vectorised across points (unstored coordinates, the finite
+    // differences' probes).
+    constexpr vtkIdType batch = 64;
+    const std::size_t k = static_cast<std::size_t>(I.Rest.rows());
+    thread_local std::vector<double> local, rows;
+    local.resize(3 * batch);
+    rows.resize(batch * k);
+    for (vtkIdType first = 0; first < n; first += batch)
+    {
+      const vtkIdType count = std::min(batch, n - first);
+      const double* x = in + 3 * first;
+      for (vtkIdType q = 0; q < count; ++q)
+      {
+        Eigen::Map<Eigen::Vector3d>(local.data() + 3 * q) =
+          I.Local(Eigen::Vector3d(x[3 * q], x[3 * q + 1], x[3 * q + 2]));
+      }
+      I.MeanValue.Coordinates(local.data(), static_cast<std::size_t>(count), rows.data());
+      double* y = out + 3 * first;
+      deform::WeightedSums(rows.data(), static_cast<std::size_t>(count), k, k, I.DX.data(),
+        I.DY.data(), I.DZ.data(), y);
+      for (vtkIdType c = 0; c < 3 * count; ++c)
+      {
+        y[c] += x[c];
+      }
+    }
+    return;
+  }
   Eigen::VectorXd w;
   for (vtkIdType i = 0; i < n; ++i)
   {
