@@ -80,9 +80,9 @@ struct CageBinding : vtkDeformationFilter::Binding
 };
 
 // Stores coefficients w (stride values) as row `row`, and when `gradients` is not null their
-// gradients (stride x 3) as three rows.
-void StoreRow(CageBinding& B, std::size_t row, std::size_t stride, const double* w,
-  const Eigen::MatrixX3d* gradients)
+// gradients (stride x 3, column-major: an Eigen::MatrixX3d's data) as three rows.
+void StoreRow(
+  CageBinding& B, std::size_t row, std::size_t stride, const double* w, const double* gradients)
 {
   const std::size_t offset = row * stride;
   if (B.Double)
@@ -103,7 +103,7 @@ void StoreRow(CageBinding& B, std::size_t row, std::size_t stride, const double*
     const std::size_t to = (3 * row + c) * stride;
     for (std::size_t j = 0; j < stride; ++j)
     {
-      const double g = (*gradients)(static_cast<Eigen::Index>(j), c);
+      const double g = gradients[c * stride + j];
       if (B.Double)
         B.GradientsD[to + j] = g;
       else
@@ -687,7 +687,7 @@ std::string vtkCageDeformation::BindHarmonic(vtkPointSet* input, double scalar, 
           {
             I.MeanValue.Coordinates(I.Local(p), w);
           }
-          StoreRow(B, static_cast<std::size_t>(r), k, w.data(), rowGradients ? &g : nullptr);
+          StoreRow(B, static_cast<std::size_t>(r), k, w.data(), rowGradients ? g.data() : nullptr);
         }
       });
   }
@@ -770,10 +770,12 @@ std::string vtkCageDeformation::BindCoefficients(vtkPointSet* input, double scal
         Eigen::VectorXd w;
         Eigen::MatrixX3d g;
         vtkIdType missed = 0;
-        // Mean value coordinates alone: 64 points at a time, vectorised across points.
-        const vtkIdType batch = I.Type == GREEN || B.Gradients ? 1 : 64;
+        // Mean value coordinates (and their gradients): 64 points at a time, vectorised
+        // across points.
+        const vtkIdType batch = I.Type == GREEN ? 1 : 64;
         std::vector<double> local(3 * static_cast<std::size_t>(batch));
         std::vector<double> rows(batch > 1 ? static_cast<std::size_t>(batch) * k : 0);
+        std::vector<double> grads(batch > 1 && B.Gradients ? 3 * rows.size() : 0);
         for (vtkIdType first = b; first < e; first += batch)
         {
           const vtkIdType count = std::min(batch, e - first);
@@ -786,16 +788,31 @@ std::string vtkCageDeformation::BindCoefficients(vtkPointSet* input, double scal
               Eigen::Map<Eigen::Vector3d>(local.data() + 3 * q) =
                 I.Local(Eigen::Vector3d(x[0], x[1], x[2]));
             }
-            I.MeanValue.Coordinates(local.data(), static_cast<std::size_t>(count), rows.data());
+            if (B.Gradients)
+            {
+              I.MeanValue.CoordinatesAndGradients(
+                local.data(), static_cast<std::size_t>(count), rows.data(), grads.data());
+              const std::size_t used = 3 * static_cast<std::size_t>(count) * k;
+              for (std::size_t v = 0; v < used; ++v)
+              {
+                grads[v] /= I.Scale; // d/dx of the frame's x = (p - Centre) / Scale
+              }
+            }
+            else
+            {
+              I.MeanValue.Coordinates(local.data(), static_cast<std::size_t>(count), rows.data());
+            }
           }
           for (vtkIdType q = 0; q < count; ++q)
           {
             const vtkIdType i = first + q;
             const double* row = nullptr;
+            const double* gradient = nullptr;
             bool inside = true;
             if (batch > 1)
             {
               row = rows.data() + static_cast<std::size_t>(q) * k;
+              gradient = B.Gradients ? grads.data() + 3 * static_cast<std::size_t>(q) * k : nullptr;
               inside = !needInside ||
                 deform::InsideClosedMesh(I.Rest, I.Triangles,
                   Eigen::Map<const Eigen::Vector3d>(local.data() + 3 * q), I.Tolerance);
@@ -808,12 +825,13 @@ std::string vtkCageDeformation::BindCoefficients(vtkPointSet* input, double scal
               inside = B.Gradients ? I.CoefficientsAndGradients(p, w, g, needInside)
                                    : I.Coefficients(p, w, needInside);
               row = w.data();
+              gradient = B.Gradients ? g.data() : nullptr;
             }
             missed += inside ? 0 : 1;
             // Not cached: only counting the points outside (and diagnostics).
             if (B.Cached)
             {
-              StoreRow(B, static_cast<std::size_t>(i), I.Stride, row, B.Gradients ? &g : nullptr);
+              StoreRow(B, static_cast<std::size_t>(i), I.Stride, row, gradient);
             }
             if (diagnostics)
             {

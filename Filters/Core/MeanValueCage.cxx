@@ -364,6 +364,214 @@ DEFORM_CLONES_AVX2 void MeanValueLanes(const double* vx, const double* vy, const
     }
   }
 }
+
+// MeanValueLanes with forward-mode derivatives by hand, each loop over the lanes vectorised:
+// the weights before normalisation and their gradients with respect to x. Lanes where the
+// evaluation takes a special case, or skips a triangle whose plane holds x (where the
+// derivative of the skipped term is missing), are flagged for the one-point path.
+// scratch: (4 n + 10 E) x Lanes doubles.
+// accG:    out, 3n x Lanes (accG[(3 j + c) * Lanes + l]): the gradients of acc.
+// totalG:  out, 3 x Lanes: the gradient of total.
+DEFORM_CLONES_AVX2 void MeanValueLanesAndGradients(const double* vx, const double* vy,
+  const double* vz, std::size_t n, const int* const t[3], const int* const te[3], std::size_t m,
+  const int* e0, const int* e1, std::size_t E, const double* x, double epsilon, double* scratch,
+  double* acc, double* accG, double* total, double* totalG, int* special)
+{
+  constexpr std::size_t L = Lanes;
+  double* invD = scratch;            // n x L: 1 / |p_j - x|
+  double* u = invD + n * L;          // 3n x L: the unit vectors towards the vertices
+  double* theta = u + 3 * n * L;     // E x L
+  double* sinHalf = theta + E * L;   // sin(theta / 2)
+  double* cosHalf = sinHalf + E * L; // cos(theta / 2)
+  double* invSin = cosHalf + E * L;  // 1 / sin(theta)
+  double* gTheta = invSin + E * L;   // 3E x L each: the gradients, gX[(3 e + c) * L + l]
+  double* gInvSin = gTheta + 3 * E * L;
+  for (std::size_t l = 0; l < L; ++l)
+  {
+    special[l] = 0;
+    total[l] = 0.0;
+    totalG[l] = totalG[L + l] = totalG[2 * L + l] = 0.0;
+  }
+  std::fill(acc, acc + n * L, 0.0);
+  std::fill(accG, accG + 3 * n * L, 0.0);
+  for (std::size_t j = 0; j < n; ++j)
+  {
+    double* invDj = invD + j * L;
+    double* uj = u + 3 * j * L;
+#pragma omp simd
+    for (std::size_t l = 0; l < L; ++l)
+    {
+      const double v0 = vx[j] - x[l], v1 = vy[j] - x[L + l], v2 = vz[j] - x[2 * L + l];
+      const double dist = std::sqrt(v0 * v0 + v1 * v1 + v2 * v2);
+      const double inv = 1.0 / dist;
+      invDj[l] = inv;
+      special[l] |= dist < epsilon ? 1 : 0;
+      uj[l] = v0 * inv;
+      uj[L + l] = v1 * inv;
+      uj[2 * L + l] = v2 * inv;
+    }
+  }
+  // With u = (p - x) / |p - x|: du/dx = (u u^T - I) / |p - x| (symmetric), so the gradient
+  // of |u_a -/+ u_b| is (du_a/dx (u_a -/+ u_b) -/+ du_b/dx (u_a -/+ u_b)) / |u_a -/+ u_b|.
+  for (std::size_t e = 0; e < E; ++e)
+  {
+    const std::size_t ia = static_cast<std::size_t>(e0[e]), ib = static_cast<std::size_t>(e1[e]);
+    const double* a = u + 3 * ia * L;
+    const double* b = u + 3 * ib * L;
+    const double* invA = invD + ia * L;
+    const double* invB = invD + ib * L;
+#pragma omp simd
+    for (std::size_t l = 0; l < L; ++l)
+    {
+      const double av[3] = { a[l], a[L + l], a[2 * L + l] };
+      const double bv[3] = { b[l], b[L + l], b[2 * L + l] };
+      double y[3], z[3];
+#pragma GCC unroll 3
+      for (int c = 0; c < 3; ++c)
+      {
+        y[c] = av[c] - bv[c];
+        z[c] = av[c] + bv[c];
+      }
+      const double lv = std::sqrt(y[0] * y[0] + y[1] * y[1] + y[2] * y[2]);
+      const double mv = std::sqrt(z[0] * z[0] + z[1] * z[1] + z[2] * z[2]);
+      const double ay = av[0] * y[0] + av[1] * y[1] + av[2] * y[2];
+      const double by = bv[0] * y[0] + bv[1] * y[1] + bv[2] * y[2];
+      const double az = av[0] * z[0] + av[1] * z[1] + av[2] * z[2];
+      const double bz = bv[0] * z[0] + bv[1] * z[1] + bv[2] * z[2];
+      const double ilv = 1.0 / lv, imv = 1.0 / mv;
+      const double sa = 0.5 * lv, ca = 0.5 * mv;
+      const double inv = 2.0 / (lv * mv);
+      sinHalf[e * L + l] = sa;
+      cosHalf[e * L + l] = ca;
+      invSin[e * L + l] = inv;
+      const double r2 = sa * sa + ca * ca; // 1, up to rounding
+#pragma GCC unroll 3
+      for (int c = 0; c < 3; ++c)
+      {
+        const double glv = (invA[l] * (av[c] * ay - y[c]) - invB[l] * (bv[c] * by - y[c])) * ilv;
+        const double gmv = (invA[l] * (av[c] * az - z[c]) + invB[l] * (bv[c] * bz - z[c])) * imv;
+        const std::size_t at = (3 * e + c) * L + l;
+        gTheta[at] = (ca * glv - sa * gmv) / r2; // 2 d atan2(sa, ca)
+        gInvSin[at] = -inv * (glv * ilv + gmv * imv);
+      }
+    }
+  }
+  vectormath::Atan2(sinHalf, cosHalf, theta, E * L);
+#pragma omp simd
+  for (std::size_t i = 0; i < E * L; ++i)
+  {
+    theta[i] *= 2.0;
+  }
+  for (std::size_t f = 0; f < m; ++f)
+  {
+    const std::size_t v[3] = { static_cast<std::size_t>(t[0][f]), static_cast<std::size_t>(t[1][f]),
+      static_cast<std::size_t>(t[2][f]) };
+    const std::size_t ed[3] = { static_cast<std::size_t>(te[0][f]),
+      static_cast<std::size_t>(te[1][f]), static_cast<std::size_t>(te[2][f]) };
+    const double* ua = u + 3 * v[0] * L;
+    const double* ub = u + 3 * v[1] * L;
+    const double* uc = u + 3 * v[2] * L;
+#pragma omp simd
+    for (std::size_t l = 0; l < L; ++l)
+    {
+      double th[3], sa[3], ca[3], is[3], gth[3][3], gis[3][3];
+#pragma GCC unroll 3
+      for (int i = 0; i < 3; ++i)
+      {
+        th[i] = theta[ed[i] * L + l];
+        sa[i] = sinHalf[ed[i] * L + l];
+        ca[i] = cosHalf[ed[i] * L + l];
+        is[i] = invSin[ed[i] * L + l];
+#pragma GCC unroll 3
+        for (int c = 0; c < 3; ++c)
+        {
+          const std::size_t at = (3 * ed[i] + c) * L + l;
+          gth[i][c] = gTheta[at];
+          gis[i][c] = gInvSin[at];
+        }
+      }
+      const double h = (th[0] + th[1] + th[2]) / 2.0;
+      int lane = M_PI - h < epsilon ? 1 : 0; // on this triangle
+      // sin(h) by the addition formulas; its gradient cos(h) grad h.
+      const double sinH = sa[0] * ca[1] * ca[2] + ca[0] * sa[1] * ca[2] + ca[0] * ca[1] * sa[2] -
+        sa[0] * sa[1] * sa[2];
+      const double cosH = ca[0] * ca[1] * ca[2] - ca[0] * sa[1] * sa[2] - sa[0] * ca[1] * sa[2] -
+        sa[0] * sa[1] * ca[2];
+      double gh[3], gSinH[3];
+#pragma GCC unroll 3
+      for (int c = 0; c < 3; ++c)
+      {
+        gh[c] = (gth[0][c] + gth[1][c] + gth[2][c]) / 2.0;
+        gSinH[c] = cosH * gh[c];
+      }
+      const double a0 = ua[l], a1 = ua[L + l], a2 = ua[2 * L + l];
+      const double b0 = ub[l], b1 = ub[L + l], b2 = ub[2 * L + l];
+      const double c0 = uc[l], c1 = uc[L + l], c2 = uc[2 * L + l];
+      const double det =
+        a0 * (b1 * c2 - b2 * c1) - a1 * (b0 * c2 - b2 * c0) + a2 * (b0 * c1 - b1 * c0);
+      lane |= std::abs(det) <= epsilon ? 1 : 0; // in the triangle's plane
+      const double sign = det < 0 ? -1.0 : 1.0;
+      double cv[3], s[3], gc[3][3];
+#pragma GCC unroll 3
+      for (int i = 0; i < 3; ++i)
+      {
+        const int j = (i + 1) % 3, k = (i + 2) % 3;
+        const double sinSum = sa[j] * ca[k] + ca[j] * sa[k]; // sin((theta_j + theta_k) / 2)
+        const double cosSum = ca[j] * ca[k] - sa[j] * sa[k];
+        const double sinRest = sinSum * ca[i] - cosSum * sa[i]; // sin(h - theta_i)
+        const double cosRest = cosSum * ca[i] + sinSum * sa[i];
+        cv[i] = 2.0 * sinH * sinRest * is[j] * is[k] - 1.0;
+        s[i] = sign * std::sqrt(std::max(0.0, 1.0 - cv[i] * cv[i]));
+        lane |= std::abs(s[i]) <= epsilon ? 1 : 0;
+#pragma GCC unroll 3
+        for (int c = 0; c < 3; ++c)
+        {
+          const double gRest = cosRest * (gh[c] - gth[i][c]);
+          gc[i][c] = 2.0 *
+            ((gSinH[c] * sinRest + sinH * gRest) * is[j] * is[k] +
+              sinH * sinRest * (gis[j][c] * is[k] + is[j] * gis[k][c]));
+        }
+      }
+      special[l] |= lane;
+      const double invS = 1.0 / (s[0] * s[1] * s[2]);
+      double r[3], gs[3][3];
+#pragma GCC unroll 3
+      for (int i = 0; i < 3; ++i)
+      {
+        r[i] = s[(i + 1) % 3] * s[(i + 2) % 3] * invS; // 1 / s_i
+#pragma GCC unroll 3
+        for (int c = 0; c < 3; ++c)
+        {
+          gs[i][c] = -cv[i] * gc[i][c] * r[i];
+        }
+      }
+      const double* uv[3] = { ua, ub, uc };
+#pragma GCC unroll 3
+      for (int i = 0; i < 3; ++i)
+      {
+        const int next = (i + 1) % 3;
+        const int prev = (i + 2) % 3;
+        const double N = th[i] - cv[next] * th[prev] - cv[prev] * th[next];
+        const double P = invD[v[i] * L + l], Q = is[next], R = r[prev];
+        const double w = N * P * Q * R;
+        const double keep = lane ? 0.0 : 1.0; // flagged lanes are recomputed: keep them finite
+        acc[v[i] * L + l] += keep * w;
+        total[l] += keep * w;
+#pragma GCC unroll 3
+        for (int c = 0; c < 3; ++c)
+        {
+          const double gN = gth[i][c] - gc[next][c] * th[prev] - cv[next] * gth[prev][c] -
+            gc[prev][c] * th[next] - cv[prev] * gth[next][c];
+          const double gP = uv[i][c * L + l] * P * P; // grad 1/|p - x| = u / |p - x|^2
+          const double gR = -R * R * gs[prev][c];
+          const double gw = gN * P * Q * R + N * (gP * Q * R + P * gis[next][c] * R + P * Q * gR);
+          accG[(3 * v[i] + c) * L + l] += keep * gw;
+          totalG[c * L + l] += keep * gw;
+        }
+      }
+    }
+  }
+}
 } // namespace
 
 void MeanValueCage::Coordinates(
@@ -458,6 +666,73 @@ void MeanValueCage::CoordinatesAndGradients(const Eigen::Vector3d& x, Eigen::Vec
       this->Coordinates(x + step, plus, epsilon);
       this->Coordinates(x - step, minus, epsilon);
       gradients.col(c) = (plus - minus) / (2.0 * h);
+    }
+  }
+}
+
+void MeanValueCage::CoordinatesAndGradients(
+  const double* points, std::size_t count, double* weights, double* gradients, double epsilon) const
+{
+  const std::size_t n = static_cast<std::size_t>(this->Vertices.rows());
+  const std::size_t m = static_cast<std::size_t>(this->Triangles.rows());
+  const std::size_t E = static_cast<std::size_t>(this->Edges.rows());
+  if (n == 0 || count == 0)
+  {
+    return;
+  }
+  constexpr std::size_t L = Lanes;
+  thread_local std::vector<double> scratch, acc, accG;
+  scratch.resize((4 * n + 10 * E) * L);
+  acc.resize(n * L);
+  accG.resize(3 * n * L);
+  const double* V = this->Vertices.data(); // column-major
+  const int* T = this->Triangles.data();
+  const int* TE = this->TriangleEdges.data();
+  const int* const t[3] = { T, T + m, T + 2 * m };
+  const int* const te[3] = { TE, TE + m, TE + 2 * m };
+  const int* Ed = this->Edges.data();
+  Eigen::VectorXd w;
+  Eigen::MatrixX3d g;
+  for (std::size_t begin = 0; begin < count; begin += L)
+  {
+    const std::size_t used = std::min(L, count - begin);
+    double x[3 * L], total[L], totalG[3 * L];
+    int special[L];
+    for (std::size_t l = 0; l < L; ++l)
+    {
+      const double* p = points + 3 * (begin + std::min(l, used - 1)); // padded with the last
+      x[l] = p[0];
+      x[L + l] = p[1];
+      x[2 * L + l] = p[2];
+    }
+    MeanValueLanesAndGradients(V, V + n, V + 2 * n, n, t, te, m, Ed, Ed + E, E, x, epsilon,
+      scratch.data(), acc.data(), accG.data(), total, totalG, special);
+    for (std::size_t l = 0; l < used; ++l)
+    {
+      double* out = weights + (begin + l) * n;
+      double* grad = gradients + (begin + l) * 3 * n;
+      if (special[l])
+      {
+        const double* p = points + 3 * (begin + l);
+        this->CoordinatesAndGradients(Eigen::Vector3d(p[0], p[1], p[2]), w, g, epsilon);
+        std::copy(w.data(), w.data() + n, out);
+        std::copy(g.data(), g.data() + 3 * n, grad);
+        continue;
+      }
+      // w_j = a_j / T: grad w_j = (grad a_j - w_j grad T) / T.
+      const double sum = total[l];
+      const double inv = sum != 0.0 ? 1.0 / sum : 1.0;
+      const double gT[3] = { sum != 0.0 ? totalG[l] : 0.0, sum != 0.0 ? totalG[L + l] : 0.0,
+        sum != 0.0 ? totalG[2 * L + l] : 0.0 };
+      for (std::size_t j = 0; j < n; ++j)
+      {
+        const double wj = sum != 0.0 ? acc[j * L + l] / sum : acc[j * L + l];
+        out[j] = wj;
+        for (std::size_t c = 0; c < 3; ++c)
+        {
+          grad[c * n + j] = (accG[(3 * j + c) * L + l] - wj * gT[c]) * inv;
+        }
+      }
     }
   }
 }

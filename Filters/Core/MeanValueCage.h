@@ -71,6 +71,19 @@ public:
   void Coordinates(
     const double* points, std::size_t count, double* weights, double epsilon = 1e-10) const;
 
+  /**
+   * The coordinates and their gradients for many points at once, vectorised across points
+   * like Coordinates(points, ...): forward-mode derivatives written out by hand, the same
+   * values as CoordinatesAndGradients(x, ...) to rounding. Points where that takes a special
+   * case (or finite differences) are evaluated one by one.
+   * points:    count x 3, row-major.
+   * weights:   out, count x n, row-major.
+   * gradients: out, count blocks of n x 3, column-major each: d w_j / d x_c of point p at
+   *            gradients[p * 3 n + c * n + j] (an Eigen::MatrixX3d's layout).
+   */
+  void CoordinatesAndGradients(const double* points, std::size_t count, double* weights,
+    double* gradients, double epsilon = 1e-10) const;
+
   Eigen::Index NumberOfVertices() const { return this->Vertices.rows(); }
 
 private:

@@ -264,3 +264,72 @@ TEST(MeanValueCoordinates, BatchedMatchesOnePointAtATimeAndVTK)
   const Eigen::Map<const Eigen::VectorXd> onFace(batched.data() + 11 * n, n);
   EXPECT_NEAR(onFace[f[1]], 0.3, 1e-9);
 }
+
+// The batched gradients (forward mode by hand, 8 points per pass) against the one-point dual
+// numbers and against central differences of VTK's independent weights, on the same mix of
+// points; the special points (which take the one-point path, with its finite differences)
+// included, and the invariants: the rows sum to zero and sum_j p_j grad w_j^T = I.
+TEST(MeanValueCoordinates, BatchedGradientsMatchDualNumbersAndVTK)
+{
+  Cage cage;
+  MakeDentedCube(cage);
+  const deform::MeanValueCage prepared(cage.V, cage.F);
+  std::vector<Eigen::Vector3d> x = QueryPoints();
+  x.insert(x.begin() + 3, Eigen::Vector3d(-1.0, -1.4, 0.2)); // in a face's plane, beside it
+  x.insert(x.begin() + 9, cage.V.row(4).transpose());        // on a vertex
+  x.resize(x.size() - (x.size() % 8 == 0 ? 1 : 0));
+  std::vector<double> points;
+  for (const auto& p : x)
+  {
+    points.insert(points.end(), { p[0], p[1], p[2] });
+  }
+  const Eigen::Index n = cage.V.rows();
+  std::vector<double> weights(x.size() * n, -7.0), gradients(x.size() * 3 * n, -7.0);
+  prepared.CoordinatesAndGradients(points.data(), x.size(), weights.data(), gradients.data());
+  const double h = 1e-5;
+  double vsDual = 0, vsDualAway = 0, vsVTK = 0, largest = 0, invariants = 0;
+  int compared = 0;
+  for (std::size_t i = 0; i < x.size(); ++i)
+  {
+    const Eigen::Map<const Eigen::VectorXd> w(weights.data() + i * n, n);
+    const Eigen::Map<const Eigen::MatrixX3d> g(gradients.data() + i * 3 * n, n, 3);
+    Eigen::VectorXd w1;
+    Eigen::MatrixX3d g1;
+    prepared.CoordinatesAndGradients(x[i], w1, g1);
+    EXPECT_LT((w - w1).cwiseAbs().maxCoeff(), 1e-10) << i;
+    // Near a face plane both are ill-conditioned (d s/dx = -c dc/dx / s, s small): measured
+    // 8e-8 at 1e-4 from the plane x = 1.
+    const bool nearPlane =
+      (x[i].cwiseAbs() - Eigen::Vector3d::Ones()).cwiseAbs().minCoeff() < 0.01 ||
+      (x[i] - Eigen::Vector3d(0.3, 0.3, 0.3)).cwiseAbs().minCoeff() < 0.01;
+    const double relative = (g - g1).cwiseAbs().maxCoeff() / (1.0 + g1.cwiseAbs().maxCoeff());
+    vsDual = std::max(vsDual, relative);
+    vsDualAway = std::max(vsDualAway, nearPlane ? 0.0 : relative);
+    largest = std::max(largest, g.cwiseAbs().maxCoeff());
+    invariants = std::max(invariants, g.colwise().sum().cwiseAbs().maxCoeff());
+    if (i != 9)
+    {
+      invariants = std::max(
+        invariants, (cage.V.transpose() * g - Eigen::Matrix3d::Identity()).cwiseAbs().maxCoeff());
+    }
+    // Central differences of VTK's weights, away from the face planes (as in the test above).
+    if (nearPlane)
+    {
+      continue;
+    }
+    Eigen::MatrixX3d fd(n, 3);
+    for (int c = 0; c < 3; ++c)
+    {
+      const Eigen::Vector3d step = h * Eigen::Vector3d::Unit(c);
+      fd.col(c) = (VTKWeights(cage, x[i] + step) - VTKWeights(cage, x[i] - step)) / (2 * h);
+    }
+    vsVTK = std::max(vsVTK, (g - fd).cwiseAbs().maxCoeff());
+    ++compared;
+  }
+  EXPECT_GT(compared, 200);
+  EXPECT_GT(largest, 0.1) << "the gradients are not all zero";
+  EXPECT_LT(vsDualAway, 1e-9);
+  EXPECT_LT(vsDual, 1e-6);
+  EXPECT_LT(vsVTK, 1e-6);
+  EXPECT_LT(invariants, 1e-6);
+}
