@@ -15,7 +15,8 @@
 // without further trigonometric calls. Many points at once (the bind) run 8 at a time, each
 // step a loop over the 8 points that the compiler vectorises (AVX2 where the CPU has it),
 // with the reciprocals shared so that a triangle costs one division instead of six: about
-// 3x the one-point evaluation (11 against 37 us a point for a 640-triangle cage, one core).
+// 3x the one-point evaluation (11 against 37 us a point for a 640-triangle cage, one core);
+// with gradients, forward mode written out by hand, 29 against 143 us.
 #ifndef deform_MeanValueCage_h
 #define deform_MeanValueCage_h
 
