@@ -554,7 +554,7 @@ DEFORM_CLONES_AVX2 void MeanValueLanesAndGradients(const double* vx, const doubl
         const double N = th[i] - cv[next] * th[prev] - cv[prev] * th[next];
         const double P = invD[v[i] * L + l], Q = is[next], R = r[prev];
         const double w = N * P * Q * R;
-        const double keep = lane ? 0.0 : 1.0; // flagged lanes are recomputed: keep them finite
+        const double keep = lane ? 0.0 : 1.0; // flagged lanes are recomputed: keep out their terms
         acc[v[i] * L + l] += keep * w;
         total[l] += keep * w;
 #pragma GCC unroll 3

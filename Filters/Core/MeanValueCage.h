@@ -63,9 +63,10 @@ public:
 
   /**
    * Mean value coordinates of many points at once, vectorised across points (8 at a time):
-   * the same evaluation as Coordinates, the same values up to the last bits of the
-   * vectorised atan2. Points where the paper's special cases apply (on a vertex or a face)
-   * are evaluated one by one. Thread-safe; the bind's fast path.
+   * the same evaluation as Coordinates, with reciprocals shared differently: the same
+   * values to rounding (which grows to about 1e-10 close to a face's plane). Points where
+   * the paper's special cases apply (on a vertex or a face) are evaluated one by one.
+   * Thread-safe; the bind's fast path.
    * points:  count x 3 query points, row-major (x0 y0 z0 x1 y1 z1 ...).
    * weights: out, count x n, row-major: the n weights of point p at weights + p * n.
    */

@@ -234,9 +234,12 @@ TEST(MeanValueCoordinates, BatchedMatchesOnePointAtATimeAndVTK)
   x.insert(x.begin() + 11,                            // on a face
     (0.2 * cage.V.row(f[0]) + 0.3 * cage.V.row(f[1]) + 0.5 * cage.V.row(f[2])).transpose());
   x.insert(x.begin() + 12, Eigen::Vector3d(-1.0, -1.4, 0.2)); // in a face's plane, beside it
-  x.push_back(cage.V.row(7).transpose());                     // in the padded last batch
-  x.resize(x.size() - (x.size() % 8 == 0 ? 1 : 0));
-  ASSERT_NE(x.size() % 8, 0u);
+  while ((x.size() + 1) % 8 != 6) // a padded last batch, with a vertex in it
+  {
+    x.erase(x.begin() + 20);
+  }
+  x.push_back(cage.V.row(7).transpose());
+  ASSERT_EQ(x.size() % 8, 6u);
   std::vector<double> points;
   for (const auto& p : x)
   {
@@ -252,6 +255,7 @@ TEST(MeanValueCoordinates, BatchedMatchesOnePointAtATimeAndVTK)
     Eigen::VectorXd one;
     prepared.Coordinates(x[i], one);
     ASSERT_EQ(one.size(), n);
+    ASSERT_TRUE(row.allFinite()) << i;
     EXPECT_NEAR(row.sum(), 1.0, 1e-12) << i;
     vsOne = std::max(vsOne, (row - one).cwiseAbs().maxCoeff());
     vsVTK = std::max(vsVTK, (row - VTKWeights(cage, x[i])).cwiseAbs().maxCoeff());
@@ -263,6 +267,9 @@ TEST(MeanValueCoordinates, BatchedMatchesOnePointAtATimeAndVTK)
   EXPECT_EQ(onVertex.cwiseAbs().sum(), 1.0);
   const Eigen::Map<const Eigen::VectorXd> onFace(batched.data() + 11 * n, n);
   EXPECT_NEAR(onFace[f[1]], 0.3, 1e-9);
+  const Eigen::Map<const Eigen::VectorXd> last(batched.data() + (x.size() - 1) * n, n);
+  EXPECT_EQ(last[7], 1.0);
+  EXPECT_EQ(last.cwiseAbs().sum(), 1.0);
 }
 
 // The batched gradients (forward mode by hand, 8 points per pass) against the one-point dual
@@ -277,6 +284,9 @@ TEST(MeanValueCoordinates, BatchedGradientsMatchDualNumbersAndVTK)
   std::vector<Eigen::Vector3d> x = QueryPoints();
   x.insert(x.begin() + 3, Eigen::Vector3d(-1.0, -1.4, 0.2)); // in a face's plane, beside it
   x.insert(x.begin() + 9, cage.V.row(4).transpose());        // on a vertex
+  const Eigen::Vector3i f = cage.F.row(5);
+  x.insert(x.begin() + 14, // on a face
+    (0.3 * cage.V.row(f[0]) + 0.3 * cage.V.row(f[1]) + 0.4 * cage.V.row(f[2])).transpose());
   x.resize(x.size() - (x.size() % 8 == 0 ? 1 : 0));
   std::vector<double> points;
   for (const auto& p : x)
@@ -296,6 +306,7 @@ TEST(MeanValueCoordinates, BatchedGradientsMatchDualNumbersAndVTK)
     Eigen::VectorXd w1;
     Eigen::MatrixX3d g1;
     prepared.CoordinatesAndGradients(x[i], w1, g1);
+    ASSERT_TRUE(w.allFinite() && g.allFinite()) << i;
     EXPECT_LT((w - w1).cwiseAbs().maxCoeff(), 1e-10) << i;
     // Near a face plane both are ill-conditioned (d s/dx = -c dc/dx / s, s small): measured
     // 8e-8 at 1e-4 from the plane x = 1.
@@ -307,11 +318,8 @@ TEST(MeanValueCoordinates, BatchedGradientsMatchDualNumbersAndVTK)
     vsDualAway = std::max(vsDualAway, nearPlane ? 0.0 : relative);
     largest = std::max(largest, g.cwiseAbs().maxCoeff());
     invariants = std::max(invariants, g.colwise().sum().cwiseAbs().maxCoeff());
-    if (i != 9)
-    {
-      invariants = std::max(
-        invariants, (cage.V.transpose() * g - Eigen::Matrix3d::Identity()).cwiseAbs().maxCoeff());
-    }
+    invariants = std::max(
+      invariants, (cage.V.transpose() * g - Eigen::Matrix3d::Identity()).cwiseAbs().maxCoeff());
     // Central differences of VTK's weights, away from the face planes (as in the test above).
     if (nearPlane)
     {
