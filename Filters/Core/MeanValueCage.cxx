@@ -226,6 +226,58 @@ bool MeanValueWeights(const Eigen::MatrixX3d& vertices, const Eigen::MatrixX3i& 
 // Points evaluated together by MeanValueLanes.
 constexpr std::size_t Lanes = 8;
 
+// The first step of both lane kernels (inlined into each clone, so vectorised there): per
+// cage vertex j and lane l, invD[j * Lanes + l] = 1 / |p_j - x_l| and the unit vector u
+// towards p_j (u[(3 j + c) * Lanes + l]); special[l] |= x_l is on a vertex.
+DEFORM_ALWAYS_INLINE void UnitVectorsToVertices(const double* vx, const double* vy,
+  const double* vz, std::size_t n, const double* x, double epsilon, double* invD, double* u,
+  int* special)
+{
+  constexpr std::size_t L = Lanes;
+  for (std::size_t j = 0; j < n; ++j)
+  {
+    double* invDj = invD + j * L;
+    double* uj = u + 3 * j * L;
+#pragma omp simd
+    for (std::size_t l = 0; l < L; ++l)
+    {
+      const double v0 = vx[j] - x[l], v1 = vy[j] - x[L + l], v2 = vz[j] - x[2 * L + l];
+      const double dist = std::sqrt(v0 * v0 + v1 * v1 + v2 * v2);
+      const double inv = 1.0 / dist;
+      invDj[l] = inv;
+      special[l] |= dist < epsilon ? 1 : 0;
+      uj[l] = v0 * inv;
+      uj[L + l] = v1 * inv;
+      uj[2 * L + l] = v2 * inv;
+    }
+  }
+}
+
+// theta = 2 atan2(sin(theta / 2), cos(theta / 2)) for `count` values.
+DEFORM_ALWAYS_INLINE void Angles(
+  const double* sinHalf, const double* cosHalf, double* theta, std::size_t count)
+{
+  vectormath::Atan2(sinHalf, cosHalf, theta, count);
+#pragma omp simd
+  for (std::size_t i = 0; i < count; ++i)
+  {
+    theta[i] *= 2.0;
+  }
+}
+
+// The lanes' input x (3 x Lanes, x[c * Lanes + l]) from `used` points (row-major), the
+// unused lanes padded with the last point.
+void LoadLanes(const double* points, std::size_t used, double* x)
+{
+  for (std::size_t l = 0; l < Lanes; ++l)
+  {
+    const double* p = points + 3 * std::min(l, used - 1);
+    x[l] = p[0];
+    x[Lanes + l] = p[1];
+    x[2 * Lanes + l] = p[2];
+  }
+}
+
 // MeanValueWeights<double> for Lanes points at once, each loop over the lanes vectorised.
 // The same evaluation, with reciprocals shared where that spares divisions (one per
 // triangle instead of six): the same values up to rounding. Column pointers of the cage: vx, vy, vz
@@ -254,23 +306,7 @@ DEFORM_CLONES_AVX2 void MeanValueLanes(const double* vx, const double* vy, const
     total[l] = 0.0;
   }
   std::fill(acc, acc + n * L, 0.0);
-  for (std::size_t j = 0; j < n; ++j)
-  {
-    double* invDj = invD + j * L;
-    double* uj = u + 3 * j * L;
-#pragma omp simd
-    for (std::size_t l = 0; l < L; ++l)
-    {
-      const double v0 = vx[j] - x[l], v1 = vy[j] - x[L + l], v2 = vz[j] - x[2 * L + l];
-      const double dist = std::sqrt(v0 * v0 + v1 * v1 + v2 * v2);
-      const double inv = 1.0 / dist;
-      invDj[l] = inv;
-      special[l] |= dist < epsilon ? 1 : 0;
-      uj[l] = v0 * inv;
-      uj[L + l] = v1 * inv;
-      uj[2 * L + l] = v2 * inv;
-    }
-  }
+  UnitVectorsToVertices(vx, vy, vz, n, x, epsilon, invD, u, special);
   for (std::size_t e = 0; e < E; ++e)
   {
     const double* a = u + 3 * static_cast<std::size_t>(e0[e]) * L;
@@ -291,12 +327,7 @@ DEFORM_CLONES_AVX2 void MeanValueLanes(const double* vx, const double* vy, const
       invSinTheta[e * L + l] = 2.0 / (lv * mv); // 1 / (2 sin(theta/2) cos(theta/2))
     }
   }
-  vectormath::Atan2(sinHalf, cosHalf, theta, E * L);
-#pragma omp simd
-  for (std::size_t i = 0; i < E * L; ++i)
-  {
-    theta[i] *= 2.0;
-  }
+  Angles(sinHalf, cosHalf, theta, E * L);
   for (std::size_t f = 0; f < m; ++f)
   {
     const std::size_t v[3] = { static_cast<std::size_t>(t[0][f]), static_cast<std::size_t>(t[1][f]),
@@ -394,23 +425,7 @@ DEFORM_CLONES_AVX2 void MeanValueLanesAndGradients(const double* vx, const doubl
   }
   std::fill(acc, acc + n * L, 0.0);
   std::fill(accG, accG + 3 * n * L, 0.0);
-  for (std::size_t j = 0; j < n; ++j)
-  {
-    double* invDj = invD + j * L;
-    double* uj = u + 3 * j * L;
-#pragma omp simd
-    for (std::size_t l = 0; l < L; ++l)
-    {
-      const double v0 = vx[j] - x[l], v1 = vy[j] - x[L + l], v2 = vz[j] - x[2 * L + l];
-      const double dist = std::sqrt(v0 * v0 + v1 * v1 + v2 * v2);
-      const double inv = 1.0 / dist;
-      invDj[l] = inv;
-      special[l] |= dist < epsilon ? 1 : 0;
-      uj[l] = v0 * inv;
-      uj[L + l] = v1 * inv;
-      uj[2 * L + l] = v2 * inv;
-    }
-  }
+  UnitVectorsToVertices(vx, vy, vz, n, x, epsilon, invD, u, special);
   // With u = (p - x) / |p - x|: du/dx = (u u^T - I) / |p - x| (symmetric), so the gradient
   // of |u_a -/+ u_b| is (du_a/dx (u_a -/+ u_b) -/+ du_b/dx (u_a -/+ u_b)) / |u_a -/+ u_b|.
   for (std::size_t e = 0; e < E; ++e)
@@ -456,12 +471,7 @@ DEFORM_CLONES_AVX2 void MeanValueLanesAndGradients(const double* vx, const doubl
       }
     }
   }
-  vectormath::Atan2(sinHalf, cosHalf, theta, E * L);
-#pragma omp simd
-  for (std::size_t i = 0; i < E * L; ++i)
-  {
-    theta[i] *= 2.0;
-  }
+  Angles(sinHalf, cosHalf, theta, E * L);
   for (std::size_t f = 0; f < m; ++f)
   {
     const std::size_t v[3] = { static_cast<std::size_t>(t[0][f]), static_cast<std::size_t>(t[1][f]),
@@ -599,13 +609,7 @@ void MeanValueCage::Coordinates(
     const std::size_t used = std::min(L, count - begin);
     double x[3 * L], total[L];
     int special[L];
-    for (std::size_t l = 0; l < L; ++l)
-    {
-      const double* p = points + 3 * (begin + std::min(l, used - 1)); // padded with the last
-      x[l] = p[0];
-      x[L + l] = p[1];
-      x[2 * L + l] = p[2];
-    }
+    LoadLanes(points + 3 * begin, used, x);
     MeanValueLanes(V, V + n, V + 2 * n, n, t, te, m, Ed, Ed + E, E, x, epsilon, scratch.data(),
       acc.data(), total, special);
     for (std::size_t l = 0; l < used; ++l)
@@ -698,13 +702,7 @@ void MeanValueCage::CoordinatesAndGradients(
     const std::size_t used = std::min(L, count - begin);
     double x[3 * L], total[L], totalG[3 * L];
     int special[L];
-    for (std::size_t l = 0; l < L; ++l)
-    {
-      const double* p = points + 3 * (begin + std::min(l, used - 1)); // padded with the last
-      x[l] = p[0];
-      x[L + l] = p[1];
-      x[2 * L + l] = p[2];
-    }
+    LoadLanes(points + 3 * begin, used, x);
     MeanValueLanesAndGradients(V, V + n, V + 2 * n, n, t, te, m, Ed, Ed + E, E, x, epsilon,
       scratch.data(), acc.data(), accG.data(), total, totalG, special);
     for (std::size_t l = 0; l < used; ++l)
