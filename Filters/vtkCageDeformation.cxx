@@ -1,6 +1,7 @@
 #include "vtkCageDeformation.h"
 
 #include "CageGeometry.h"
+#include "GreenCage.h"
 #include "GreenCoordinates.h"
 #include "MeanValueCage.h"
 #ifdef DEFORM_HAS_TETGEN
@@ -165,6 +166,7 @@ struct vtkCageDeformation::Internals
   Eigen::MatrixX3i Triangles;      // the cage triangulated, oriented outward
   Eigen::MatrixX3d RestNormals;    // m x 3 unit face normals (Green)
   deform::MeanValueCage MeanValue; // the cage prepared for mean value coordinates
+  deform::GreenCage Green;         // the cage prepared for Green coordinates (Green only)
   double Tolerance = 0.0;          // on the cage: 1e-6 of its size
   std::size_t Stride = 0;          // coefficients per point: k, or k + m for Green
 #ifdef DEFORM_HAS_TETGEN
@@ -510,6 +512,7 @@ std::string vtkCageDeformation::BindRestCage(vtkPointSet* input, vtkDataObject* 
   }
   I.RestNormals = deform::TriangleNormals(I.Rest, I.Triangles);
   I.MeanValue = deform::MeanValueCage(I.Rest, I.Triangles);
+  I.Green = I.Type == GREEN ? deform::GreenCage(I.Rest, I.Triangles) : deform::GreenCage();
   I.Tolerance = 1e-6 * (I.Rest.colwise().maxCoeff() - I.Rest.colwise().minCoeff()).norm();
   {
     // The input in the cage's frame: beyond 1e100 cage sizes away the coordinates'
@@ -767,66 +770,62 @@ std::string vtkCageDeformation::BindCoefficients(vtkPointSet* input, double scal
     vtkSMPTools::For(begin, end, 64,
       [&](vtkIdType b, vtkIdType e)
       {
-        Eigen::VectorXd w;
-        Eigen::MatrixX3d g;
         vtkIdType missed = 0;
-        // Mean value coordinates (and their gradients): 64 points at a time, vectorised
-        // across points.
-        const vtkIdType batch = I.Type == GREEN ? 1 : 64;
+        // Mean value and Green coordinates (and their gradients): 64 points at a time,
+        // vectorised across points.
+        const bool green = I.Type == GREEN;
+        constexpr vtkIdType batch = 64;
         std::vector<double> local(3 * static_cast<std::size_t>(batch));
-        std::vector<double> rows(batch > 1 ? static_cast<std::size_t>(batch) * k : 0);
-        std::vector<double> grads(batch > 1 && B.Gradients ? 3 * rows.size() : 0);
+        std::vector<double> rows(static_cast<std::size_t>(batch) * I.Stride);
+        std::vector<double> grads(B.Gradients ? 3 * rows.size() : 0);
+        std::unique_ptr<bool[]> insides(new bool[static_cast<std::size_t>(batch)]);
         for (vtkIdType first = b; first < e; first += batch)
         {
           const vtkIdType count = std::min(batch, e - first);
-          if (batch > 1)
+          for (vtkIdType q = 0; q < count; ++q)
           {
-            for (vtkIdType q = 0; q < count; ++q)
+            double x[3];
+            input->GetPoint(first + q, x);
+            Eigen::Map<Eigen::Vector3d>(local.data() + 3 * q) =
+              I.Local(Eigen::Vector3d(x[0], x[1], x[2]));
+          }
+          if (B.Gradients)
+          {
+            if (green)
             {
-              double x[3];
-              input->GetPoint(first + q, x);
-              Eigen::Map<Eigen::Vector3d>(local.data() + 3 * q) =
-                I.Local(Eigen::Vector3d(x[0], x[1], x[2]));
-            }
-            if (B.Gradients)
-            {
-              I.MeanValue.CoordinatesAndGradients(
-                local.data(), static_cast<std::size_t>(count), rows.data(), grads.data());
-              const std::size_t used = 3 * static_cast<std::size_t>(count) * k;
-              for (std::size_t v = 0; v < used; ++v)
-              {
-                grads[v] /= I.Scale; // d/dx of the frame's x = (p - Centre) / Scale
-              }
+              I.Green.CoordinatesAndGradients(local.data(), static_cast<std::size_t>(count),
+                rows.data(), grads.data(), insides.get());
             }
             else
             {
-              I.MeanValue.Coordinates(local.data(), static_cast<std::size_t>(count), rows.data());
+              I.MeanValue.CoordinatesAndGradients(
+                local.data(), static_cast<std::size_t>(count), rows.data(), grads.data());
             }
+            const std::size_t used = 3 * static_cast<std::size_t>(count) * I.Stride;
+            for (std::size_t v = 0; v < used; ++v)
+            {
+              grads[v] /= I.Scale; // d/dx of the frame's x = (p - Centre) / Scale
+            }
+          }
+          else if (green)
+          {
+            I.Green.Coordinates(
+              local.data(), static_cast<std::size_t>(count), rows.data(), insides.get());
+          }
+          else
+          {
+            I.MeanValue.Coordinates(local.data(), static_cast<std::size_t>(count), rows.data());
           }
           for (vtkIdType q = 0; q < count; ++q)
           {
             const vtkIdType i = first + q;
-            const double* row = nullptr;
-            const double* gradient = nullptr;
-            bool inside = true;
-            if (batch > 1)
-            {
-              row = rows.data() + static_cast<std::size_t>(q) * k;
-              gradient = B.Gradients ? grads.data() + 3 * static_cast<std::size_t>(q) * k : nullptr;
-              inside = !needInside ||
+            const double* row = rows.data() + static_cast<std::size_t>(q) * I.Stride;
+            const double* gradient =
+              B.Gradients ? grads.data() + 3 * static_cast<std::size_t>(q) * I.Stride : nullptr;
+            const bool inside = green ? insides[static_cast<std::size_t>(q)]
+                                      : !needInside ||
                 deform::InsideClosedMesh(I.Rest, I.Triangles,
                   Eigen::Map<const Eigen::Vector3d>(local.data() + 3 * q), I.Tolerance);
-            }
-            else
-            {
-              double x[3];
-              input->GetPoint(i, x);
-              const Eigen::Vector3d p(x[0], x[1], x[2]);
-              inside = B.Gradients ? I.CoefficientsAndGradients(p, w, g, needInside)
-                                   : I.Coefficients(p, w, needInside);
-              row = w.data();
-              gradient = B.Gradients ? g.data() : nullptr;
-            }
             missed += inside ? 0 : 1;
             // Not cached: only counting the points outside (and diagnostics).
             if (B.Cached)
@@ -970,12 +969,12 @@ void vtkCageDeformation::EvaluatePositions(
   vtkIdType n, const double* in, double* out, double*) const
 {
   const Internals& I = *this->Internal;
-  if (I.Type == MEAN_VALUE)
+  if (I.Type == MEAN_VALUE || I.Type == GREEN)
   {
     // 64 points at a time, vectorised across points (unstored coordinates, the finite
     // differences' probes).
     constexpr vtkIdType batch = 64;
-    const std::size_t k = static_cast<std::size_t>(I.Rest.rows());
+    const std::size_t k = I.Stride;
     thread_local std::vector<double> local, rows;
     local.resize(3 * batch);
     rows.resize(batch * k);
@@ -988,7 +987,14 @@ void vtkCageDeformation::EvaluatePositions(
         Eigen::Map<Eigen::Vector3d>(local.data() + 3 * q) =
           I.Local(Eigen::Vector3d(x[3 * q], x[3 * q + 1], x[3 * q + 2]));
       }
-      I.MeanValue.Coordinates(local.data(), static_cast<std::size_t>(count), rows.data());
+      if (I.Type == GREEN)
+      {
+        I.Green.Coordinates(local.data(), static_cast<std::size_t>(count), rows.data(), nullptr);
+      }
+      else
+      {
+        I.MeanValue.Coordinates(local.data(), static_cast<std::size_t>(count), rows.data());
+      }
       double* y = out + 3 * first;
       deform::WeightedSums(rows.data(), static_cast<std::size_t>(count), k, k, I.DX.data(),
         I.DY.data(), I.DZ.data(), y);

@@ -6,6 +6,7 @@ set(sources
   GlobalDeformation.cxx
   GreedyRBFInterpolant.cxx
   InverseDistanceInterpolant.cxx
+  GreenCage.cxx
   GreenCoordinates.cxx
   LatticeDeformation.cxx
   MeanValueCage.cxx
@@ -22,6 +23,7 @@ set(headers
   GlobalDeformation.h
   GreedyRBFInterpolant.h
   InverseDistanceInterpolant.h
+  GreenCage.h
   GreenCoordinates.h
   LatticeDeformation.h
   MeanValueCage.h
@@ -96,8 +98,8 @@ install(EXPORT DeformCore NAMESPACE Deform:: FILE DeformCore-targets.cmake
 # The build tree is usable with find_package(Deform) too (-DDeform_DIR=build/lib/cmake/Deform).
 export(EXPORT DeformCore NAMESPACE Deform::
   FILE "${CMAKE_BINARY_DIR}/${Deform_CMAKE_DESTINATION}/DeformCore-targets.cmake")
-# The IDW sums and the batched mean value coordinates select (clamps, blends) per lane:
+# The IDW sums and the batched mean value and Green coordinates select (clamps, blends) per lane:
 # without trapping math those selects if-convert and the lanes vectorise.
-set_source_files_properties(InverseDistanceInterpolant.cxx MeanValueCage.cxx PROPERTIES COMPILE_OPTIONS
+set_source_files_properties(InverseDistanceInterpolant.cxx MeanValueCage.cxx GreenCage.cxx PROPERTIES COMPILE_OPTIONS
   "-O3;-fno-math-errno;-fno-trapping-math;-fopenmp-simd")
 set_source_files_properties(VectorMath.cxx PROPERTIES COMPILE_OPTIONS "-O3;-ffast-math;-fopenmp-simd")

@@ -8,6 +8,8 @@
 #ifndef deform_DeformSIMD_h
 #define deform_DeformSIMD_h
 
+#include <cstddef>
+
 #ifndef DEFORM_X86_SIMD
 #define DEFORM_X86_SIMD 0
 #endif
@@ -25,5 +27,19 @@
 #else
 #define DEFORM_ALWAYS_INLINE inline
 #endif
+
+// The input of L lanes, x (3 x L, x[c * L + l]), from `used` (1 to L) points given
+// row-major; the unused lanes are padded with the last point.
+template <std::size_t L>
+inline void LoadLanes(const double* points, std::size_t used, double* x)
+{
+  for (std::size_t l = 0; l < L; ++l)
+  {
+    const double* p = points + 3 * (l < used ? l : used - 1);
+    x[l] = p[0];
+    x[L + l] = p[1];
+    x[2 * L + l] = p[2];
+  }
+}
 
 #endif

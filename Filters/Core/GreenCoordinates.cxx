@@ -366,6 +366,27 @@ bool FaceIntegrals(const Eigen::MatrixX3d& vertices, const Eigen::MatrixX3i& tri
   return degenerate || batch.Degenerate;
 }
 
+// The paper's extension across face j (its section 4.2), added to phi and psi:
+// x = sum_l alpha_l v_{j,l} + alpha_4 n_j, phi_{j,l} += alpha_l, psi_j += alpha_4.
+template <typename T>
+void AddExtension(const Eigen::MatrixX3d& vertices, const Eigen::MatrixX3i& triangles,
+  Eigen::Index j, const Vec3<T>& x, T* phi, T* psi)
+{
+  const Eigen::Vector3d a = vertices.row(triangles(j, 0));
+  const Eigen::Vector3d u = vertices.row(triangles(j, 1)).transpose() - a;
+  const Eigen::Vector3d v = vertices.row(triangles(j, 2)).transpose() - a;
+  Eigen::Vector3d n = u.cross(v);
+  n.normalize();
+  Eigen::Matrix3d frame;
+  frame << u, v, n;
+  const Eigen::Matrix3d inverse = frame.inverse(); // a non-degenerate face
+  const Vec3<T> alpha = inverse.cast<T>() * Vec3<T>(x - a.cast<T>());
+  phi[triangles(j, 0)] += 1.0 - alpha[0] - alpha[1];
+  phi[triangles(j, 1)] += alpha[0];
+  phi[triangles(j, 2)] += alpha[1];
+  psi[j] += alpha[2];
+}
+
 // GreenCoordinates for T = double or Dual (see the header). phi: k values, psi: m values.
 // `degenerate`: set when the gradients of T = Dual are not the coordinates' (on the cage,
 // or see FaceIntegrals).
@@ -432,21 +453,8 @@ bool Coordinates(const Eigen::MatrixX3d& vertices, const Eigen::MatrixX3i& trian
   {
     return true;
   }
-  // Outside: continue the map across the nearest face (x = sum alpha_l v_l + alpha_4 n).
-  const Eigen::Index j = nearest;
-  const Eigen::Vector3d a = vertices.row(triangles(j, 0));
-  const Eigen::Vector3d u = vertices.row(triangles(j, 1)).transpose() - a;
-  const Eigen::Vector3d v = vertices.row(triangles(j, 2)).transpose() - a;
-  Eigen::Vector3d n = u.cross(v);
-  n.normalize();
-  Eigen::Matrix3d frame;
-  frame << u, v, n;
-  const Eigen::Matrix3d inverse = frame.inverse(); // a non-degenerate face
-  const Vec3<T> alpha = inverse.cast<T>() * Vec3<T>(x - a.cast<T>());
-  phi[triangles(j, 0)] += 1.0 - alpha[0] - alpha[1];
-  phi[triangles(j, 1)] += alpha[0];
-  phi[triangles(j, 2)] += alpha[1];
-  psi[j] += alpha[2];
+  // Outside: continue the map across the nearest face.
+  AddExtension<T>(vertices, triangles, nearest, x, phi.data(), psi.data());
   return false;
 }
 } // namespace
@@ -460,6 +468,48 @@ bool GreenCoordinates(const Eigen::MatrixX3d& vertices, const Eigen::MatrixX3i& 
   phi = Eigen::Map<const Eigen::VectorXd>(a.data(), static_cast<Eigen::Index>(a.size()));
   psi = Eigen::Map<const Eigen::VectorXd>(b.data(), static_cast<Eigen::Index>(b.size()));
   return inside;
+}
+
+void AddGreenExtension(const Eigen::MatrixX3d& vertices, const Eigen::MatrixX3i& triangles,
+  Eigen::Index face, const Eigen::Vector3d& x, double* phi, double* psi, double* gradients,
+  std::size_t stride)
+{
+  if (!gradients)
+  {
+    AddExtension<double>(vertices, triangles, face, x, phi, psi);
+    return;
+  }
+  // The same on dual numbers, for the four coefficients it changes.
+  const Eigen::Index k = vertices.rows();
+  Eigen::MatrixX3i one(1, 3);
+  one << 0, 1, 2;
+  Eigen::MatrixX3d corners(3, 3);
+  for (int l = 0; l < 3; ++l)
+  {
+    corners.row(l) = vertices.row(triangles(face, l));
+  }
+  const Vec3<Dual> p(Dual(x[0], Eigen::Vector3d::UnitX()), Dual(x[1], Eigen::Vector3d::UnitY()),
+    Dual(x[2], Eigen::Vector3d::UnitZ()));
+  Dual dphi[3] = { Dual(0.0, Eigen::Vector3d::Zero()), Dual(0.0, Eigen::Vector3d::Zero()),
+    Dual(0.0, Eigen::Vector3d::Zero()) };
+  Dual dpsi(0.0, Eigen::Vector3d::Zero());
+  AddExtension<Dual>(corners, one, 0, p, dphi, &dpsi);
+  for (int l = 0; l < 3; ++l)
+  {
+    const Eigen::Index i = triangles(face, l);
+    phi[i] += dphi[l].value();
+    for (int c = 0; c < 3; ++c)
+    {
+      gradients[static_cast<std::size_t>(c) * stride + static_cast<std::size_t>(i)] +=
+        dphi[l].derivatives()[c];
+    }
+  }
+  psi[face] += dpsi.value();
+  for (int c = 0; c < 3; ++c)
+  {
+    gradients[static_cast<std::size_t>(c) * stride + static_cast<std::size_t>(k + face)] +=
+      dpsi.derivatives()[c];
+  }
 }
 
 bool GreenCoordinatesAndGradients(const Eigen::MatrixX3d& vertices,

@@ -26,6 +26,8 @@
 
 #include <Eigen/Core>
 
+#include <cstddef>
+
 namespace deform
 {
 /**
@@ -61,6 +63,17 @@ bool GreenCoordinates(const Eigen::MatrixX3d& vertices, const Eigen::MatrixX3i& 
 bool GreenCoordinatesAndGradients(const Eigen::MatrixX3d& vertices,
   const Eigen::MatrixX3i& triangles, const Eigen::Vector3d& x, Eigen::VectorXd& phi,
   Eigen::VectorXd& psi, Eigen::MatrixX3d& dphi, Eigen::MatrixX3d& dpsi);
+
+/**
+ * Adds the paper's exterior extension across `face` at x (its section 4.2, see above) to
+ * phi (k values) and psi (m values): what GreenCoordinates does for a point outside the
+ * cage, with `face` the nearest one. With `gradients` (nullable), adds the extension's
+ * gradients too: `gradients` holds (k + m) x 3 values, column-major with `stride` (>= k + m)
+ * between columns, phi's rows first.
+ */
+void AddGreenExtension(const Eigen::MatrixX3d& vertices, const Eigen::MatrixX3i& triangles,
+  Eigen::Index face, const Eigen::Vector3d& x, double* phi, double* psi, double* gradients,
+  std::size_t stride);
 
 /**
  * The stretch-scaled deformed normals s_j n'_j (m x 3) of the paper's eq. 18:

@@ -265,19 +265,6 @@ DEFORM_ALWAYS_INLINE void Angles(
   }
 }
 
-// The lanes' input x (3 x Lanes, x[c * Lanes + l]) from `used` points (row-major), the
-// unused lanes padded with the last point.
-void LoadLanes(const double* points, std::size_t used, double* x)
-{
-  for (std::size_t l = 0; l < Lanes; ++l)
-  {
-    const double* p = points + 3 * std::min(l, used - 1);
-    x[l] = p[0];
-    x[Lanes + l] = p[1];
-    x[2 * Lanes + l] = p[2];
-  }
-}
-
 // MeanValueWeights<double> for Lanes points at once, each loop over the lanes vectorised.
 // The same evaluation, with reciprocals shared where that spares divisions (one per
 // triangle instead of six): the same values up to rounding. Column pointers of the cage: vx, vy, vz
@@ -609,7 +596,7 @@ void MeanValueCage::Coordinates(
     const std::size_t used = std::min(L, count - begin);
     double x[3 * L], total[L];
     int special[L];
-    LoadLanes(points + 3 * begin, used, x);
+    LoadLanes<L>(points + 3 * begin, used, x);
     MeanValueLanes(V, V + n, V + 2 * n, n, t, te, m, Ed, Ed + E, E, x, epsilon, scratch.data(),
       acc.data(), total, special);
     for (std::size_t l = 0; l < used; ++l)
@@ -702,7 +689,7 @@ void MeanValueCage::CoordinatesAndGradients(
     const std::size_t used = std::min(L, count - begin);
     double x[3 * L], total[L], totalG[3 * L];
     int special[L];
-    LoadLanes(points + 3 * begin, used, x);
+    LoadLanes<L>(points + 3 * begin, used, x);
     MeanValueLanesAndGradients(V, V + n, V + 2 * n, n, t, te, m, Ed, Ed + E, E, x, epsilon,
       scratch.data(), acc.data(), accG.data(), total, totalG, special);
     for (std::size_t l = 0; l < used; ++l)

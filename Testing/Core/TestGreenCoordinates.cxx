@@ -3,12 +3,15 @@
 // reproduction outside with the extension, similarity invariance through the
 // stretch-scaled normals, and the cage geometry helpers.
 #include "CageGeometry.h"
+#include "GreenCage.h"
 #include "GreenCoordinates.h"
 
 #include <Eigen/Geometry>
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <map>
+#include <memory>
 #include <random>
 
 namespace
@@ -80,6 +83,187 @@ std::vector<Eigen::Vector3d> RandomPoints(int n, double lo, double hi, unsigned 
     points.emplace_back(u(rng), u(rng), u(rng));
   }
   return points;
+}
+// An icosphere of radius 1 about the origin (the icosahedron subdivided `levels` times,
+// 20 * 4^levels triangles), oriented outward.
+void Icosphere(int levels, Eigen::MatrixX3d& V, Eigen::MatrixX3i& F)
+{
+  const double g = (1.0 + std::sqrt(5.0)) / 2.0;
+  std::vector<Eigen::Vector3d> v = { { -1, g, 0 }, { 1, g, 0 }, { -1, -g, 0 }, { 1, -g, 0 },
+    { 0, -1, g }, { 0, 1, g }, { 0, -1, -g }, { 0, 1, -g }, { g, 0, -1 }, { g, 0, 1 },
+    { -g, 0, -1 }, { -g, 0, 1 } };
+  std::vector<Eigen::Vector3i> f = { { 0, 11, 5 }, { 0, 5, 1 }, { 0, 1, 7 }, { 0, 7, 10 },
+    { 0, 10, 11 }, { 1, 5, 9 }, { 5, 11, 4 }, { 11, 10, 2 }, { 10, 7, 6 }, { 7, 1, 8 }, { 3, 9, 4 },
+    { 3, 4, 2 }, { 3, 2, 6 }, { 3, 6, 8 }, { 3, 8, 9 }, { 4, 9, 5 }, { 2, 4, 11 }, { 6, 2, 10 },
+    { 8, 6, 7 }, { 9, 8, 1 } };
+  for (auto& p : v)
+  {
+    p.normalize();
+  }
+  for (int level = 0; level < levels; ++level)
+  {
+    std::map<std::pair<int, int>, int> middle;
+    auto mid = [&](int a, int b)
+    {
+      const auto key = std::make_pair(std::min(a, b), std::max(a, b));
+      auto found = middle.find(key);
+      if (found != middle.end())
+        return found->second;
+      v.push_back((v[a] + v[b]).normalized());
+      return middle[key] = static_cast<int>(v.size()) - 1;
+    };
+    std::vector<Eigen::Vector3i> next;
+    for (const auto& t : f)
+    {
+      const int ab = mid(t[0], t[1]), bc = mid(t[1], t[2]), ca = mid(t[2], t[0]);
+      next.emplace_back(t[0], ab, ca);
+      next.emplace_back(t[1], bc, ab);
+      next.emplace_back(t[2], ca, bc);
+      next.emplace_back(ab, bc, ca);
+    }
+    f = next;
+  }
+  V.resize(static_cast<Eigen::Index>(v.size()), 3);
+  for (std::size_t i = 0; i < v.size(); ++i)
+    V.row(static_cast<Eigen::Index>(i)) = v[i].transpose();
+  F.resize(static_cast<Eigen::Index>(f.size()), 3);
+  for (std::size_t t = 0; t < f.size(); ++t)
+    F.row(static_cast<Eigen::Index>(t)) = f[t].transpose();
+}
+
+// The batched evaluation (GreenCage, its own closed forms) against the one-point one
+// (Algorithm 1 of the paper): the rows of `points`, their inside flags, and the
+// reproduction x = sum_i phi_i v_i + sum_j psi_j n_j. Returns the largest difference.
+double CompareBatched(const Eigen::MatrixX3d& V, const Eigen::MatrixX3i& F,
+  const std::vector<Eigen::Vector3d>& x, double tolerance)
+{
+  const Eigen::MatrixX3d N = deform::TriangleNormals(V, F);
+  const std::size_t k = static_cast<std::size_t>(V.rows()), m = static_cast<std::size_t>(F.rows());
+  std::vector<double> points;
+  for (const Eigen::Vector3d& p : x)
+  {
+    points.insert(points.end(), { p[0], p[1], p[2] });
+  }
+  std::vector<double> batched(x.size() * (k + m), -7.0);
+  std::unique_ptr<bool[]> inside(new bool[x.size()]);
+  const deform::GreenCage cage(V, F);
+  cage.Coordinates(points.data(), x.size(), batched.data(), inside.get());
+  double largest = 0.0;
+  for (std::size_t i = 0; i < x.size(); ++i)
+  {
+    Eigen::VectorXd phi, psi;
+    const bool in = deform::GreenCoordinates(V, F, x[i], phi, psi);
+    EXPECT_EQ(inside[i], in) << x[i].transpose();
+    const Eigen::Map<const Eigen::VectorXd> bphi(batched.data() + i * (k + m), V.rows());
+    const Eigen::Map<const Eigen::VectorXd> bpsi(batched.data() + i * (k + m) + k, F.rows());
+    EXPECT_TRUE(bphi.allFinite() && bpsi.allFinite()) << x[i].transpose();
+    const double difference =
+      std::max((bphi - phi).cwiseAbs().maxCoeff(), (bpsi - psi).cwiseAbs().maxCoeff());
+    EXPECT_LT(difference, tolerance) << x[i].transpose() << " in " << in;
+    largest = std::max(largest, difference);
+    EXPECT_LT((Reproduce(V, N, bphi, bpsi) - x[i]).norm(), 1e-9) << x[i].transpose();
+    EXPECT_NEAR(bphi.sum(), 1.0, 1e-9);
+  }
+  return largest;
+}
+// The batched gradients (GreenCage::CoordinatesAndGradients, the closed forms differentiated
+// by hand) against the one-point dual numbers, the batched coordinates' central differences
+// (step 1e-6: truncation and round-off below 1e-8 here; off face planes, where the one-by-one
+// evaluation is flat along the normal) and the derivative of the reproduction,
+// sum_i v_i grad phi_i^T + sum_j n_j grad psi_j^T = I. Returns the largest difference from
+// the dual numbers; `compared` counts the points checked against central differences.
+double CompareBatchedGradients(const Eigen::MatrixX3d& V, const Eigen::MatrixX3i& F,
+  const std::vector<Eigen::Vector3d>& x, double tolerance, int& compared)
+{
+  compared = 0;
+  const Eigen::MatrixX3d N = deform::TriangleNormals(V, F);
+  const std::size_t k = static_cast<std::size_t>(V.rows()), m = static_cast<std::size_t>(F.rows());
+  const std::size_t S = k + m;
+  std::vector<double> points;
+  for (const Eigen::Vector3d& p : x)
+  {
+    points.insert(points.end(), { p[0], p[1], p[2] });
+  }
+  std::vector<double> values(x.size() * S, -7.0), gradients(3 * x.size() * S, -7.0),
+    plain(x.size() * S, -5.0);
+  std::unique_ptr<bool[]> inside(new bool[x.size()]), plainInside(new bool[x.size()]);
+  const deform::GreenCage cage(V, F);
+  cage.CoordinatesAndGradients(
+    points.data(), x.size(), values.data(), gradients.data(), inside.get());
+  cage.Coordinates(points.data(), x.size(), plain.data(), plainInside.get());
+  double largest = 0.0;
+  const double h = 1e-6;
+  for (std::size_t i = 0; i < x.size(); ++i)
+  {
+    EXPECT_EQ(inside[i], plainInside[i]);
+    const Eigen::Map<const Eigen::VectorXd> row(
+      values.data() + i * S, static_cast<Eigen::Index>(S));
+    const Eigen::Map<const Eigen::VectorXd> plainRow(
+      plain.data() + i * S, static_cast<Eigen::Index>(S));
+    EXPECT_LT((row - plainRow).cwiseAbs().maxCoeff(), 1e-12) << x[i].transpose();
+    const Eigen::Map<const Eigen::MatrixX3d> g(
+      gradients.data() + 3 * i * S, static_cast<Eigen::Index>(S), 3);
+    EXPECT_TRUE(g.allFinite()) << x[i].transpose();
+    Eigen::VectorXd phi, psi;
+    Eigen::MatrixX3d dphi, dpsi;
+    deform::GreenCoordinatesAndGradients(V, F, x[i], phi, psi, dphi, dpsi);
+    const double difference = std::max((g.topRows(V.rows()) - dphi).cwiseAbs().maxCoeff(),
+      (g.bottomRows(F.rows()) - dpsi).cwiseAbs().maxCoeff());
+    EXPECT_LT(difference, tolerance) << x[i].transpose() << " in " << inside[i];
+    largest = std::max(largest, difference);
+    const Eigen::Matrix3d J =
+      V.transpose() * g.topRows(V.rows()) + N.transpose() * g.bottomRows(F.rows());
+    // Near a face's plane (evaluated one by one, with finite differences there; on the cage,
+    // of the extrapolated interior limit) to 1e-6.
+    double nearest2;
+    deform::NearestTriangle(V, F, x[i], nearest2);
+    bool nearPlane = false;
+    for (Eigen::Index t = 0; t < F.rows(); ++t)
+    {
+      nearPlane |= std::abs(N.row(t).dot(x[i].transpose() - V.row(F(t, 0)))) < 1e-5;
+    }
+    EXPECT_LT((J - Eigen::Matrix3d::Identity()).norm(), nearPlane ? 1e-6 : 1e-9)
+      << x[i].transpose();
+    // Central differences of the batched coordinates, where both probes stay on x's side
+    // (the extension outside changes with the nearest face).
+    std::vector<double> probes(6 * 3), rows(6 * S);
+    for (int c = 0; c < 3; ++c)
+    {
+      for (int sign = 0; sign < 2; ++sign)
+      {
+        Eigen::Vector3d q = x[i];
+        q[c] += sign ? -h : h;
+        for (int d = 0; d < 3; ++d)
+          probes[3 * (2 * c + sign) + d] = q[d];
+      }
+    }
+    std::unique_ptr<bool[]> probeInside(new bool[6]);
+    cage.Coordinates(probes.data(), 6, rows.data(), probeInside.get());
+    bool sameSide = true;
+    double d2, e2;
+    const Eigen::Index nearest = deform::NearestTriangle(V, F, x[i], d2);
+    for (int p = 0; p < 6; ++p)
+    {
+      sameSide &= probeInside[p] == inside[i];
+      sameSide &= inside[i] ||
+        deform::NearestTriangle(
+          V, F, Eigen::Map<const Eigen::Vector3d>(probes.data() + 3 * p), e2) == nearest;
+    }
+    if (sameSide && !nearPlane)
+    {
+      ++compared;
+      for (int c = 0; c < 3; ++c)
+      {
+        const Eigen::Map<const Eigen::VectorXd> plus(
+          rows.data() + 2 * c * S, static_cast<Eigen::Index>(S));
+        const Eigen::Map<const Eigen::VectorXd> minus(
+          rows.data() + (2 * c + 1) * S, static_cast<Eigen::Index>(S));
+        EXPECT_LT(((plus - minus) / (2 * h) - g.col(c)).cwiseAbs().maxCoeff(), 1e-7)
+          << x[i].transpose();
+      }
+    }
+  }
+  return largest;
 }
 } // namespace
 
@@ -373,6 +557,103 @@ TEST_P(GreenCages, GradientsWhereAProjectionMeetsAnEdgeLine)
     ++compared;
   }
   EXPECT_EQ(compared, 4);
+}
+
+// The batched coordinates (8 points per vectorised pass, closed forms sharing their
+// transcendental calls) are those of the one-point evaluation, inside and outside (with the
+// extension), on faces and in face planes (evaluated one by one), with a count that is not a
+// multiple of 8 so that the last batch is padded. Measured: below 1e-14.
+TEST_P(GreenCages, BatchedCoordinatesAreTheOnePointOnes)
+{
+  std::vector<Eigen::Vector3d> x = RandomPoints(203, -0.5, 1.5, 21);
+  // On a face, in the plane of a face beside it (the L's notch walls), at a vertex and
+  // 5e-8 from it, into the middle of the batches.
+  const std::vector<Eigen::Vector3d> special = { { 0.3, 0.2, 0.0 }, { 0.25, 0.25, 1.0 },
+    { 0.4, 0.5, 0.3 }, { 0.2, 0.5, 0.5 }, Eigen::Vector3d(V.row(3)),
+    Eigen::Vector3d(V.row(3)) + 5e-8 * Eigen::Vector3d(1, 1, 1) };
+  for (std::size_t s = 0; s < special.size(); ++s)
+  {
+    x.insert(x.begin() + static_cast<std::ptrdiff_t>(13 * s + 5), special[s]);
+  }
+  ASSERT_NE(x.size() % 8, 0u);
+  int inside = 0;
+  for (const Eigen::Vector3d& p : x)
+  {
+    inside += deform::WindingNumber(V, F, p) > 0.5 ? 1 : 0;
+  }
+  EXPECT_GT(inside, 20);
+  EXPECT_LT(inside, static_cast<int>(x.size()) - 20);
+  EXPECT_LT(CompareBatched(V, F, x, 1e-11), 1e-11);
+}
+
+// On a cage of 320 faces, points inside at all depths (down to 1e-5 from the surface) and
+// outside up to 3 radii away: the same coordinates. Measured: 3e-13.
+TEST(GreenCage, BatchedCoordinatesOnAnIcosphere)
+{
+  Eigen::MatrixX3d V;
+  Eigen::MatrixX3i F;
+  Icosphere(2, V, F);
+  ASSERT_EQ(F.rows(), 320);
+  std::mt19937 rng(5);
+  std::normal_distribution<double> normal;
+  std::uniform_real_distribution<double> uniform(0.0, 1.0);
+  std::vector<Eigen::Vector3d> x;
+  for (int i = 0; i < 300; ++i)
+  {
+    const Eigen::Vector3d direction =
+      Eigen::Vector3d(normal(rng), normal(rng), normal(rng)).normalized();
+    const double radius = i < 200 ? 0.95 * std::cbrt(uniform(rng)) : 1.0 + 2.0 * uniform(rng);
+    x.push_back(radius * direction);
+  }
+  // Just inside the faces' centres (the inscribed sphere's radius is about 0.98).
+  for (Eigen::Index t = 0; t < 40; ++t)
+  {
+    const Eigen::Vector3d centre =
+      (V.row(F(t, 0)) + V.row(F(t, 1)) + V.row(F(t, 2))).transpose() / 3.0;
+    x.push_back(centre * (1.0 - 1e-5));
+  }
+  EXPECT_LT(CompareBatched(V, F, x, 1e-10), 1e-10);
+}
+
+// The batched gradients on the cube and the L, inside and outside (with the extension's
+// gradients), and at points in face planes (one by one). Measured: 6e-10 from the dual
+// numbers at 6e-4 from a face's plane, where Algorithm 1's terms cancel (the identity
+// J = I holds to 1e-9 for the batched gradients there); below 1e-13 elsewhere.
+TEST_P(GreenCages, BatchedGradientsAreTheDualNumbers)
+{
+  std::vector<Eigen::Vector3d> x = RandomPoints(101, -0.5, 1.5, 31);
+  x.insert(x.begin() + 9, { 0.4, 0.5, 0.3 });  // in the plane of the L's notch wall
+  x.insert(x.begin() + 17, { 0.3, 0.2, 0.0 }); // on a face
+  int outside = 0;
+  for (const Eigen::Vector3d& p : x)
+    outside += deform::WindingNumber(V, F, p) < 0.5 ? 1 : 0;
+  EXPECT_GT(outside, 20);
+  int compared;
+  EXPECT_LT(CompareBatchedGradients(V, F, x, 1e-8, compared), 1e-8);
+  EXPECT_GT(compared, 80);
+}
+
+// On the 320-face icosphere, inside and outside. The dual numbers lose digits far outside
+// (3e-8 at 2.7 radii, where Richardson-extrapolated central differences agree with the
+// batched gradients to 1e-11): 1e-7 from them, 1e-7 from the central differences.
+TEST(GreenCage, BatchedGradientsOnAnIcosphere)
+{
+  Eigen::MatrixX3d V;
+  Eigen::MatrixX3i F;
+  Icosphere(2, V, F);
+  std::mt19937 rng(7);
+  std::normal_distribution<double> normal;
+  std::uniform_real_distribution<double> uniform(0.0, 1.0);
+  std::vector<Eigen::Vector3d> x;
+  for (int i = 0; i < 60; ++i)
+  {
+    const Eigen::Vector3d direction =
+      Eigen::Vector3d(normal(rng), normal(rng), normal(rng)).normalized();
+    x.push_back((i < 40 ? 0.95 * std::cbrt(uniform(rng)) : 1.0 + 2.0 * uniform(rng)) * direction);
+  }
+  int compared;
+  EXPECT_LT(CompareBatchedGradients(V, F, x, 1e-7, compared), 1e-7);
+  EXPECT_GT(compared, 50);
 }
 
 INSTANTIATE_TEST_SUITE_P(CubeAndL, GreenCages, ::testing::Values(0, 1));
