@@ -30,7 +30,8 @@
  *   linear on its faces), so the map stays continuous across it. Available when Deform is
  *   built with TetGen (DEFORM_USE_TETGEN).
  *
- * Bind computes the coordinates of every input point once (threaded). Re-deforming is
+ * Bind computes the coordinates of every input point once (threaded, and vectorised across
+ * 8 points at a time: deform::MeanValueCage, deform::GreenCage). Re-deforming is
  * then one product of the stored coordinates with the cage's displacement, x' = x + sum_j
  * w_j (p'_j - p_j) (and the normals' change for Green), which keeps the identity exact and
  * lets the coordinates be stored as float (DoublePrecisionCoordinates for double) with an
@@ -42,7 +43,8 @@
  * w_j^T, from gradients of the coordinates that the bind stores when the input needs J
  * (PointJacobiansNeeded: normals or vectors to carry, or JacobianDeterminant on; a binding
  * without them binds again once J is needed): forward-mode derivatives of the mean value
- * and of the Green coordinates (exact up to rounding); three more values per coefficient, 12 bytes
+ * coordinates, and the Green coordinates' closed forms differentiated (exact up to
+ * rounding); three more values per coefficient, 12 bytes
  * per point and coefficient in float, 24 in double. Harmonic coordinates store nothing more:
  * inside, J is the tetrahedron's (the interpolated map is linear there), outside the mean value
  * rows store their gradients. Over MemoryBudget the gradients are not stored (a warning) and J

@@ -21,6 +21,9 @@
 // eta = sum_{l<3} alpha_l v_{j,l} + alpha_4 n_j, phi_{j,l} += alpha_l and psi_j += alpha_4.
 // It is continuous across t_j; we take t_j to be the nearest face, so the extension may jump
 // where the nearest face changes, away from the cage.
+//
+// These are the one-point evaluation, Algorithm 1 of the paper; GreenCage evaluates many
+// points at once (the bind), some 30x faster, by another closed form of the same integrals.
 #ifndef deform_GreenCoordinates_h
 #define deform_GreenCoordinates_h
 

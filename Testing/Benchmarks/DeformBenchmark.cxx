@@ -17,7 +17,9 @@
 //   cage: cage deformation with a 322-vertex cage (a sphere around the data) for each
 //         coordinate type vs vtkDeformPointSet (its first execution binds, the next
 //         follows the moved cage), with memory per point and the redeform's bandwidth
-//         against a plain threaded copy of the same number of bytes (1M points in a ball).
+//         against a plain threaded copy of the same number of bytes (1M points in a ball);
+//         Green coordinates, which VTK lacks, against the paper's Algorithm 1 evaluated one
+//         point at a time (the bind before; on every 20th point, with the agreement).
 //   normals: the same cage on a surface with point normals (--mesh, or a 25,600-point
 //         sphere): bind and re-deform for each coordinate type without normals, with
 //         normals from the stored gradients, and with finite differences at every update.
@@ -55,6 +57,9 @@
 //                every 10th point, x10
 //   multiblock   bind 1x; per frame, the mean of 19 updates
 //   cagebuilder, bbw   every step 1x
+#include "CageGeometry.h"
+#include "GreenCage.h"
+#include "GreenCoordinates.h"
 #include "RBFInterpolant.h"
 #include "vtkCageBuilder.h"
 #include "vtkSkinningWeights.h"
@@ -63,6 +68,7 @@
 #endif
 #include "vtkCageDeformation.h"
 #include "vtkCellArray.h"
+#include "vtkCellArrayIterator.h"
 #include "vtkDeformationFilter.h"
 #include "vtkDelaunay3D.h"
 #include "vtkFieldData.h"
@@ -510,6 +516,107 @@ double CopySeconds(std::size_t bytes)
   return best;
 }
 
+// Green coordinates have no VTK peer. The nearest is the paper's own Algorithm 1 (six
+// GCTriInt calls per face), one point at a time (deform::GreenCoordinates, the bind before
+// GreenCage): both threaded alike on every 20th point of the input, scaled by 20, with the
+// largest difference of their coefficients on the first 1000 of those points.
+void BenchmarkGreenAlgorithm1(vtkPointSet* input, vtkPolyData* cage)
+{
+  const vtkIdType k = cage->GetNumberOfPoints();
+  Eigen::MatrixX3d V(k, 3);
+  for (vtkIdType i = 0; i < k; ++i)
+  {
+    double p[3];
+    cage->GetPoint(i, p);
+    V.row(i) << p[0], p[1], p[2];
+  }
+  std::vector<Eigen::Vector3i> triangles;
+  vtkIdType size;
+  const vtkIdType* ids;
+  auto polys = vtk::TakeSmartPointer(cage->GetPolys()->NewIterator());
+  for (polys->GoToFirstCell(); !polys->IsDoneWithTraversal(); polys->GoToNextCell())
+  {
+    polys->GetCurrentCell(size, ids);
+    for (vtkIdType c = 1; c + 1 < size; ++c)
+    {
+      triangles.emplace_back(
+        static_cast<int>(ids[0]), static_cast<int>(ids[c]), static_cast<int>(ids[c + 1]));
+    }
+  }
+  Eigen::MatrixX3i T(static_cast<Eigen::Index>(triangles.size()), 3);
+  for (std::size_t t = 0; t < triangles.size(); ++t)
+  {
+    T.row(static_cast<Eigen::Index>(t)) = triangles[t].transpose();
+  }
+  if (deform::SignedVolume(V, T) < 0)
+  {
+    T.col(1).swap(T.col(2));
+  }
+  constexpr vtkIdType every = 20;
+  const vtkIdType n = input->GetNumberOfPoints();
+  const vtkIdType sample = (n + every - 1) / every;
+  std::vector<double> points(3 * static_cast<std::size_t>(sample));
+  for (vtkIdType i = 0; i < sample; ++i)
+  {
+    input->GetPoint(i * every, points.data() + 3 * i);
+  }
+  const deform::GreenCage prepared(V, T);
+  const std::size_t S = static_cast<std::size_t>(k + T.rows());
+  const double algorithm1 = every *
+    Seconds(
+      [&]
+      {
+        vtkSMPTools::For(0, sample, 16,
+          [&](vtkIdType b, vtkIdType e)
+          {
+            Eigen::VectorXd phi, psi;
+            for (vtkIdType i = b; i < e; ++i)
+            {
+              deform::GreenCoordinates(
+                V, T, Eigen::Map<const Eigen::Vector3d>(points.data() + 3 * i), phi, psi);
+            }
+          });
+      });
+  const double batched = every *
+    Seconds(
+      [&]
+      {
+        vtkSMPTools::For(0, sample, 64,
+          [&](vtkIdType b, vtkIdType e)
+          {
+            std::vector<double> rows(64 * S);
+            for (vtkIdType first = b; first < e; first += 64)
+            {
+              const vtkIdType count = std::min<vtkIdType>(64, e - first);
+              prepared.Coordinates(
+                points.data() + 3 * first, static_cast<std::size_t>(count), rows.data(), nullptr);
+            }
+          });
+      });
+  const vtkIdType compared = std::min<vtkIdType>(1000, sample);
+  std::vector<double> rows(static_cast<std::size_t>(compared) * S);
+  prepared.Coordinates(points.data(), static_cast<std::size_t>(compared), rows.data(), nullptr);
+  double difference = 0.0;
+  for (vtkIdType i = 0; i < compared; ++i)
+  {
+    Eigen::VectorXd phi, psi;
+    deform::GreenCoordinates(
+      V, T, Eigen::Map<const Eigen::Vector3d>(points.data() + 3 * i), phi, psi);
+    for (Eigen::Index j = 0; j < k; ++j)
+    {
+      difference = std::max(difference, std::abs(phi[j] - rows[i * S + j]));
+    }
+    for (Eigen::Index j = 0; j < T.rows(); ++j)
+    {
+      difference = std::max(difference, std::abs(psi[j] - rows[i * S + k + j]));
+    }
+  }
+  std::printf("green, the coordinates alone (every %lld-th point timed, x%lld): Algorithm 1 one "
+              "point at a time %.3fs, batched %.3fs: %.1fx, largest difference %.1e\n",
+    static_cast<long long>(every), static_cast<long long>(every), algorithm1, batched,
+    algorithm1 / batched, difference);
+}
+
 void BenchmarkCage(vtkPointSet* input, const std::string& label, int cores, bool withVTK)
 {
   const vtkIdType n = input->GetNumberOfPoints();
@@ -619,6 +726,7 @@ void BenchmarkCage(vtkPointSet* input, const std::string& label, int cores, bool
     std::printf("%-22s %8.3fs %9.4fs %10s %10.0f (nominal: k doubles)\n", "vtkDeformPointSet",
       vtkBind, vtkRedeform, "(serial)", 8.0 * k);
   }
+  BenchmarkGreenAlgorithm1(input, rest);
   std::printf(
     "bind: first update (coordinates of every point); re-deform: update after the\n"
     "cage moves (one warm-up, best of 3); GB/s: bytes moved (stored coordinates, input and output\n"
