@@ -224,6 +224,35 @@ Eigen::Index CountInconsistentEdges(const Eigen::MatrixX3i& triangles)
   return bad;
 }
 
+void EdgeTable(
+  const Eigen::MatrixX3i& triangles, Eigen::MatrixX2i& edges, Eigen::MatrixX3i& triangleEdges)
+{
+  std::map<std::pair<int, int>, int> index;
+  std::vector<std::pair<int, int>> list;
+  triangleEdges.resize(triangles.rows(), 3);
+  for (Eigen::Index t = 0; t < triangles.rows(); ++t)
+  {
+    for (int l = 0; l < 3; ++l)
+    {
+      const int a = triangles(t, l), b = triangles(t, (l + 1) % 3);
+      const auto key = std::make_pair(std::min(a, b), std::max(a, b));
+      auto found = index.find(key);
+      if (found == index.end())
+      {
+        found = index.emplace(key, static_cast<int>(list.size())).first;
+        list.push_back(key);
+      }
+      triangleEdges(t, l) = found->second;
+    }
+  }
+  edges.resize(static_cast<Eigen::Index>(list.size()), 2);
+  for (std::size_t e = 0; e < list.size(); ++e)
+  {
+    edges(static_cast<Eigen::Index>(e), 0) = list[e].first;
+    edges(static_cast<Eigen::Index>(e), 1) = list[e].second;
+  }
+}
+
 double WindingNumber(
   const Eigen::MatrixX3d& vertices, const Eigen::MatrixX3i& triangles, const Eigen::Vector3d& x)
 {

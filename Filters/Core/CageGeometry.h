@@ -41,6 +41,14 @@ NonManifoldEdges CountNonManifoldEdges(const Eigen::MatrixX3i& triangles);
 int FirstNonManifoldEdge(const Eigen::MatrixX3i& triangles, int& u, int& v);
 
 /**
+ * The edges of a triangle mesh, each once: edges (E x 2 vertex indices, the smaller first)
+ * and triangleEdges (m x 3): triangleEdges(t, l) is the edge from corner l to corner l + 1
+ * of triangle t.
+ */
+void EdgeTable(
+  const Eigen::MatrixX3i& triangles, Eigen::MatrixX2i& edges, Eigen::MatrixX3i& triangleEdges);
+
+/**
  * Winding number of a closed mesh around x: the solid angles of its triangles seen from x,
  * summed, over 4 pi (A. Van Oosterom and J. Strackee, IEEE TBME 30(2), 1983). 1 inside an
  * outward-oriented cage, 0 outside (on the surface itself it is not meaningful: see

@@ -9,8 +9,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <map>
-#include <utility>
 #include <vector>
 
 namespace deform
@@ -379,31 +377,11 @@ GreenCage::GreenCage(const Eigen::MatrixX3d& vertices, const Eigen::MatrixX3i& t
   , Triangles(triangles)
 {
   const Eigen::Index m = triangles.rows();
-  std::map<std::pair<int, int>, int> index;
-  std::vector<std::pair<int, int>> edges;
-  this->TriangleEdges.resize(m, 3);
-  for (Eigen::Index f = 0; f < m; ++f)
-  {
-    for (int l = 0; l < 3; ++l)
-    {
-      const int a = triangles(f, l), b = triangles(f, (l + 1) % 3);
-      const auto key = std::make_pair(std::min(a, b), std::max(a, b));
-      auto found = index.find(key);
-      if (found == index.end())
-      {
-        found = index.emplace(key, static_cast<int>(edges.size())).first;
-        edges.push_back(key);
-      }
-      this->TriangleEdges(f, l) = found->second;
-    }
-  }
-  const Eigen::Index E = static_cast<Eigen::Index>(edges.size());
-  this->Edges.resize(E, 2);
+  EdgeTable(triangles, this->Edges, this->TriangleEdges);
+  const Eigen::Index E = this->Edges.rows();
   this->EdgeLengths.resize(E);
   for (Eigen::Index e = 0; e < E; ++e)
   {
-    this->Edges(e, 0) = edges[static_cast<std::size_t>(e)].first;
-    this->Edges(e, 1) = edges[static_cast<std::size_t>(e)].second;
     this->EdgeLengths[e] =
       (vertices.row(this->Edges(e, 1)) - vertices.row(this->Edges(e, 0))).norm();
   }

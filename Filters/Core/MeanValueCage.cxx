@@ -1,5 +1,6 @@
 #include "MeanValueCage.h"
 
+#include "CageGeometry.h"
 #include "DeformSIMD.h"
 #include "VectorMath.h"
 
@@ -7,8 +8,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <map>
-#include <utility>
 #include <vector>
 
 namespace deform
@@ -17,29 +16,13 @@ MeanValueCage::MeanValueCage(const Eigen::MatrixX3d& vertices, const Eigen::Matr
   : Vertices(vertices)
   , Triangles(triangles)
 {
-  std::map<std::pair<int, int>, int> index;
-  std::vector<std::pair<int, int>> edges;
+  // The edge opposite corner i runs from corner i + 1 to corner i + 2.
+  Eigen::MatrixX3i fromCorner;
+  EdgeTable(triangles, this->Edges, fromCorner);
   this->TriangleEdges.resize(triangles.rows(), 3);
-  for (Eigen::Index t = 0; t < triangles.rows(); ++t)
+  for (int i = 0; i < 3; ++i)
   {
-    for (int i = 0; i < 3; ++i)
-    {
-      const int a = triangles(t, (i + 1) % 3), b = triangles(t, (i + 2) % 3);
-      const auto key = std::make_pair(std::min(a, b), std::max(a, b));
-      auto found = index.find(key);
-      if (found == index.end())
-      {
-        found = index.emplace(key, static_cast<int>(edges.size())).first;
-        edges.push_back(key);
-      }
-      this->TriangleEdges(t, i) = found->second;
-    }
-  }
-  this->Edges.resize(static_cast<Eigen::Index>(edges.size()), 2);
-  for (std::size_t e = 0; e < edges.size(); ++e)
-  {
-    this->Edges(static_cast<Eigen::Index>(e), 0) = edges[e].first;
-    this->Edges(static_cast<Eigen::Index>(e), 1) = edges[e].second;
+    this->TriangleEdges.col(i) = fromCorner.col((i + 1) % 3);
   }
 }
 

@@ -58,6 +58,8 @@
 //   multiblock   bind 1x; per frame, the mean of 19 updates
 //   cagebuilder, bbw   every step 1x
 #include "CageGeometry.h"
+#include "DeformCellUtilities.h"
+#include "DeformEigenAdapters.h"
 #include "GreenCage.h"
 #include "GreenCoordinates.h"
 #include "RBFInterpolant.h"
@@ -68,7 +70,6 @@
 #endif
 #include "vtkCageDeformation.h"
 #include "vtkCellArray.h"
-#include "vtkCellArrayIterator.h"
 #include "vtkDeformationFilter.h"
 #include "vtkDelaunay3D.h"
 #include "vtkFieldData.h"
@@ -523,31 +524,8 @@ double CopySeconds(std::size_t bytes)
 void BenchmarkGreenAlgorithm1(vtkPointSet* input, vtkPolyData* cage)
 {
   const vtkIdType k = cage->GetNumberOfPoints();
-  Eigen::MatrixX3d V(k, 3);
-  for (vtkIdType i = 0; i < k; ++i)
-  {
-    double p[3];
-    cage->GetPoint(i, p);
-    V.row(i) << p[0], p[1], p[2];
-  }
-  std::vector<Eigen::Vector3i> triangles;
-  vtkIdType size;
-  const vtkIdType* ids;
-  auto polys = vtk::TakeSmartPointer(cage->GetPolys()->NewIterator());
-  for (polys->GoToFirstCell(); !polys->IsDoneWithTraversal(); polys->GoToNextCell())
-  {
-    polys->GetCurrentCell(size, ids);
-    for (vtkIdType c = 1; c + 1 < size; ++c)
-    {
-      triangles.emplace_back(
-        static_cast<int>(ids[0]), static_cast<int>(ids[c]), static_cast<int>(ids[c + 1]));
-    }
-  }
-  Eigen::MatrixX3i T(static_cast<Eigen::Index>(triangles.size()), 3);
-  for (std::size_t t = 0; t < triangles.size(); ++t)
-  {
-    T.row(static_cast<Eigen::Index>(t)) = triangles[t].transpose();
-  }
+  const Eigen::MatrixX3d V = deform::PointsToEigen(cage);
+  Eigen::MatrixX3i T = deform::FanTriangulation(cage->GetPolys());
   if (deform::SignedVolume(V, T) < 0)
   {
     T.col(1).swap(T.col(2));
