@@ -498,7 +498,11 @@ void GreenCage::Coordinates(
           double distance2;
           const Eigen::Index nearest =
             NearestTriangle(this->Vertices, this->Triangles, xp, distance2);
-          AddGreenExtension(this->Vertices, this->Triangles, nearest, xp, out, out + k, nullptr, 0);
+          if (nearest >= 0) // not for a non-finite point, which has no nearest face
+          {
+            AddGreenExtension(
+              this->Vertices, this->Triangles, nearest, xp, out, out + k, nullptr, 0);
+          }
         }
       }
       if (inside)
@@ -596,8 +600,11 @@ void GreenCage::CoordinatesAndGradients(const double* points, std::size_t count,
           double distance2;
           const Eigen::Index nearest =
             NearestTriangle(this->Vertices, this->Triangles, xp, distance2);
-          AddGreenExtension(
-            this->Vertices, this->Triangles, nearest, xp, out, out + k, grad, stride);
+          if (nearest >= 0) // not for a non-finite point, which has no nearest face
+          {
+            AddGreenExtension(
+              this->Vertices, this->Triangles, nearest, xp, out, out + k, grad, stride);
+          }
         }
       }
       if (inside)

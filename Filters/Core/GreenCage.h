@@ -60,7 +60,8 @@ public:
    * coordinates:  out, count x (k + m), row-major: point p's phi (k values) then psi
    *               (m values) at coordinates + p * (k + m).
    * inside:       out, count flags (nullable): whether the point is inside the cage (by
-   *               the winding number; on the cage counts as inside).
+   *               the winding number; on the cage counts as inside). A non-finite point
+   *               gets non-finite coordinates (callers reject such input).
    */
   void Coordinates(
     const double* points, std::size_t count, double* coordinates, bool* inside) const;
@@ -90,8 +91,9 @@ private:
   Eigen::MatrixX2i Edges;         // E x 2 vertex indices
   Eigen::VectorXd EdgeLengths;    // E
   Eigen::MatrixX3i TriangleEdges; // m x 3: edge l runs from corner l to corner l + 1
-  // m x 30, row-major (a face's constants together): n (3), m_e (3 x 3, edge-major),
-  // g_i (3 x 3, corner-major), g_i . m_e (9, corner-major).
+  // m x 33, row-major (a face's constants together): n (3), m_e (3 x 3, edge-major),
+  // g_i (3 x 3, corner-major), g_i . m_e (9, corner-major), and per edge +1 where the face
+  // runs along it as Edges stores it, else -1 (3).
   std::vector<double> Faces;
   double Tolerance = 0.0; // 1e-6 of the cage's size
 };

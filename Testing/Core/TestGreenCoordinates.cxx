@@ -222,8 +222,14 @@ double CompareBatchedGradients(const Eigen::MatrixX3d& V, const Eigen::MatrixX3i
     {
       nearPlane |= std::abs(N.row(t).dot(x[i].transpose() - V.row(F(t, 0)))) < 1e-5;
     }
-    EXPECT_LT((J - Eigen::Matrix3d::Identity()).norm(), nearPlane ? 1e-6 : 1e-9)
-      << x[i].transpose();
+    // (At a cage vertex the interior limit is not differentiable: no identity there.)
+    bool onVertex = false;
+    for (Eigen::Index v = 0; v < V.rows(); ++v)
+    {
+      onVertex |= (V.row(v).transpose() - x[i]).norm() < 1e-6;
+    }
+    EXPECT_TRUE(onVertex || (J - Eigen::Matrix3d::Identity()).norm() < (nearPlane ? 1e-6 : 1e-9))
+      << x[i].transpose() << ": |J - I| = " << (J - Eigen::Matrix3d::Identity()).norm();
     // Central differences of the batched coordinates, where both probes stay on x's side
     // (the extension outside changes with the nearest face).
     std::vector<double> probes(6 * 3), rows(6 * S);
@@ -605,7 +611,16 @@ TEST(GreenCage, BatchedCoordinatesOnAnIcosphere)
     const double radius = i < 200 ? 0.95 * std::cbrt(uniform(rng)) : 1.0 + 2.0 * uniform(rng);
     x.push_back(radius * direction);
   }
-  // Just inside the faces' centres (the inscribed sphere's radius is about 0.98).
+  // Near edges and vertices (3e-6 to 1e-5 of the radius inward, where the solid angle's
+  // denominator loses digits), and just inside the faces' centres (the inscribed sphere's
+  // radius is about 0.98).
+  for (Eigen::Index t = 0; t < 20; ++t)
+  {
+    const Eigen::Vector3d a = V.row(F(t, 0)), b = V.row(F(t, 1));
+    const double depth = t % 2 ? 3e-6 : 1e-5;
+    x.push_back((0.5 * (a + b)) * (1.0 - depth));
+    x.push_back(a * (1.0 - depth));
+  }
   for (Eigen::Index t = 0; t < 40; ++t)
   {
     const Eigen::Vector3d centre =
@@ -622,8 +637,16 @@ TEST(GreenCage, BatchedCoordinatesOnAnIcosphere)
 TEST_P(GreenCages, BatchedGradientsAreTheDualNumbers)
 {
   std::vector<Eigen::Vector3d> x = RandomPoints(101, -0.5, 1.5, 31);
-  x.insert(x.begin() + 9, { 0.4, 0.5, 0.3 });  // in the plane of the L's notch wall
-  x.insert(x.begin() + 17, { 0.3, 0.2, 0.0 }); // on a face
+  x.insert(x.begin() + 9, { 0.4, 0.5, 0.3 });          // in the plane of the L's notch wall
+  x.insert(x.begin() + 17, { 0.3, 0.2, 0.0 });         // on a face
+  x.insert(x.begin() + 25, { 1.3, 0.4, 0.0 });         // outside, in a face's plane
+  x.insert(x.begin() + 33, Eigen::Vector3d(V.row(3))); // on a vertex
+  // Projected onto the line of a face's edge (the cube's diagonal y + z = 1 of x = 1): the
+  // dual numbers take central differences there, the batched gradients are exact.
+  for (double t : { 0.1, 0.2, 0.4 })
+  {
+    x.insert(x.begin() + 41, { 0.8, t, 1.0 - t });
+  }
   int outside = 0;
   for (const Eigen::Vector3d& p : x)
     outside += deform::WindingNumber(V, F, p) < 0.5 ? 1 : 0;
