@@ -30,6 +30,7 @@
 #include <limits>
 #include <map>
 #include <memory>
+#include <mutex>
 #include <sstream>
 #include <utility>
 #include <vector>
@@ -61,6 +62,9 @@ struct CageBinding : vtkDeformationFilter::Binding
   std::vector<float> Barycentric;   // 4 per point (float storage)
   std::vector<double> BarycentricD; // or double
   bool OutsideCached = false;
+  // Harmonic, stored per point (HARMONIC_PER_POINT): WeightsF/D hold every point's row of
+  // harmonic (inside) or mean value (outside) coordinates, and Tet is empty.
+  bool HarmonicRows = false;
 
   // Diagnostics, per bound point.
   std::vector<float> WeightSum;
@@ -182,7 +186,50 @@ struct vtkCageDeformation::Internals
   // The deformed state: the displacement of each coefficient's vector (vertex moves, and
   // for Green the change of the scaled normals), as columns; for Harmonic the mesh nodes'.
   std::vector<double> DX, DY, DZ;
-  Eigen::MatrixX3d NodeDisplacement;
+  // Harmonic: the mesh nodes' displacements, H times the cage vertices' (N x 3), made at
+  // PrepareEvaluation for a binding stored per tetrahedron, else when first needed (another
+  // block's binding, or unbound positions): NodeDisplacementReady says whether they are.
+  mutable Eigen::MatrixX3d NodeDisplacement;
+  mutable std::atomic<bool> NodeDisplacementReady{ false };
+  mutable std::mutex NodeDisplacementMutex;
+
+#ifdef DEFORM_HAS_TETGEN
+  // H times the cage vertices' displacements (DX, DY, DZ), threaded or not.
+  void ComputeNodeDisplacement(bool threaded) const
+  {
+    const Eigen::MatrixXd& H = this->Harmonic->NodeCoordinates();
+    const Eigen::Index k = this->Rest.rows();
+    Eigen::MatrixX3d D(k, 3);
+    D.col(0) = Eigen::Map<const Eigen::VectorXd>(this->DX.data(), k);
+    D.col(1) = Eigen::Map<const Eigen::VectorXd>(this->DY.data(), k);
+    D.col(2) = Eigen::Map<const Eigen::VectorXd>(this->DZ.data(), k);
+    this->NodeDisplacement.resize(H.rows(), 3);
+    if (threaded)
+    {
+      vtkSMPTools::For(0, H.rows(), 1024,
+        [&](vtkIdType b, vtkIdType e)
+        { this->NodeDisplacement.middleRows(b, e - b).noalias() = H.middleRows(b, e - b) * D; });
+    }
+    else
+    {
+      this->NodeDisplacement.noalias() = H * D;
+    }
+    this->NodeDisplacementReady.store(true, std::memory_order_release);
+  }
+
+  // The nodes' displacements, made now if PrepareEvaluation did not (thread-safe).
+  void EnsureNodeDisplacement() const
+  {
+    if (!this->NodeDisplacementReady.load(std::memory_order_acquire))
+    {
+      std::lock_guard<std::mutex> lock(this->NodeDisplacementMutex);
+      if (!this->NodeDisplacementReady.load(std::memory_order_acquire))
+      {
+        this->ComputeNodeDisplacement(false);
+      }
+    }
+  }
+#endif
 
   // A world position in the scale-free frame.
   Eigen::Vector3d Local(const Eigen::Vector3d& world) const
@@ -254,6 +301,7 @@ struct vtkCageDeformation::Internals
       const int t = this->Harmonic->Locate(this->Local(x), b);
       if (t >= 0)
       {
+        this->EnsureNodeDisplacement();
         this->Interpolate(t, b.data(), out);
         return;
       }
@@ -341,6 +389,24 @@ void vtkCageDeformation::SetCoordinates(int type)
   {
     this->Coordinates = type;
     this->BindingParametersModified();
+  }
+}
+
+void vtkCageDeformation::SetHarmonicStorage(int storage)
+{
+  storage = std::min(
+    std::max(storage, static_cast<int>(HARMONIC_AUTOMATIC)), static_cast<int>(HARMONIC_PER_POINT));
+  if (storage != this->HarmonicStorage)
+  {
+    this->HarmonicStorage = storage;
+    if (this->Coordinates == HARMONIC)
+    {
+      this->BindingParametersModified();
+    }
+    else
+    {
+      this->Modified();
+    }
   }
 }
 
@@ -642,6 +708,23 @@ std::string vtkCageDeformation::BindHarmonic(vtkPointSet* input, double scalar, 
   // Outside points: a table of mean value coordinates, one row each, in point order.
   const vtkIdType rows = outside;
   B.GradientsAsked = this->PointJacobiansNeeded(input);
+  this->HarmonicRowsStored = false;
+  const double allRows = static_cast<double>(n) * k * scalar * (B.GradientsAsked ? 4.0 : 1.0);
+  if (this->HarmonicRowsWanted(n, allRows, budget))
+  {
+    // Every point's row instead: the harmonic rows of its tetrahedron's nodes, combined.
+    this->BindHarmonicRows(input);
+    if (diagnostics)
+    {
+      this->BindHarmonicDiagnostics(input);
+    }
+    std::vector<int>().swap(B.Tet);
+    std::vector<float>().swap(B.Barycentric);
+    std::vector<double>().swap(B.BarycentricD);
+    this->NumberOfPointsOutside = rows;
+    this->WarnHarmonicOutside(rows, n);
+    return std::string();
+  }
   const double rowBytes = static_cast<double>(rows) * k * scalar;
   B.OutsideCached = rowBytes <= budget;
   // Inside, J comes from each tetrahedron; outside from the rows' stored gradients (three
@@ -705,14 +788,119 @@ std::string vtkCageDeformation::BindHarmonic(vtkPointSet* input, double scalar, 
   {
     this->BindHarmonicDiagnostics(input);
   }
-  if (rows > 0)
+  this->WarnHarmonicOutside(rows, n);
+  return std::string();
+}
+
+void vtkCageDeformation::WarnHarmonicOutside(vtkIdType outside, vtkIdType n)
+{
+  if (outside > 0)
   {
-    vtkWarningMacro(<< rows << " of " << n << " points are outside the cage; they are "
+    vtkWarningMacro(<< outside << " of " << n << " points are outside the cage; they are "
                     << "deformed with mean value coordinates, which agree with the harmonic "
                     << "ones on the cage. Enlarge the cage to enclose the data.");
   }
-  return std::string();
 }
+
+bool vtkCageDeformation::HarmonicRowsWanted(vtkIdType points, double rowBytes, double budget)
+{
+  if (this->HarmonicStorage == HARMONIC_PER_TETRAHEDRON)
+  {
+    return false;
+  }
+  const bool fits = rowBytes <= budget;
+  if (this->HarmonicStorage == HARMONIC_PER_POINT)
+  {
+    if (!fits)
+    {
+      vtkWarningMacro(<< "The harmonic coordinates per point would take "
+                      << rowBytes / (1024.0 * 1024.0) << " MiB, over the memory budget of "
+                      << this->MemoryBudget << " MiB; they are stored per tetrahedron instead "
+                      << "(updates then move every mesh node). Raise Memory Budget to store "
+                      << "them per point.");
+    }
+    return fits;
+  }
+  // Automatic: per point when that makes an update cheaper (k values a point against k a
+  // mesh node) and the rows fit.
+  return fits && points < this->Internal->Harmonic->Nodes().rows();
+}
+
+void vtkCageDeformation::BindHarmonicRows(vtkPointSet* input)
+{
+  Internals& I = *this->Internal;
+  CageBinding& B = *I.Bound;
+  const vtkIdType n = input->GetNumberOfPoints();
+  const std::size_t k = static_cast<std::size_t>(I.Rest.rows());
+  B.HarmonicRows = true;
+  B.Cached = true;
+  B.Gradients = B.GradientsAsked;
+  const std::size_t size = static_cast<std::size_t>(n) * k;
+  (B.Double ? B.WeightsD.resize(size) : B.WeightsF.resize(size));
+  (B.Double ? B.GradientsD.resize(B.Gradients ? 3 * size : 0)
+            : B.GradientsF.resize(B.Gradients ? 3 * size : 0));
+  const Eigen::MatrixXd& H = I.Harmonic->NodeCoordinates();
+  const Eigen::MatrixX4i& tets = I.Harmonic->Tetrahedra();
+  const Eigen::MatrixX3d& nodes = I.Harmonic->Nodes();
+  const vtkIdType chunk = std::max<vtkIdType>(4096, n / 10);
+  for (vtkIdType begin = 0; begin < n; begin += chunk)
+  {
+    const vtkIdType end = std::min(n, begin + chunk);
+    vtkSMPTools::For(begin, end, 64,
+      [&](vtkIdType b, vtkIdType e)
+      {
+        Eigen::VectorXd w(static_cast<Eigen::Index>(k));
+        Eigen::MatrixX3d g(static_cast<Eigen::Index>(k), 3);
+        Eigen::Vector4d bary;
+        for (vtkIdType i = b; i < e; ++i)
+        {
+          double x[3];
+          input->GetPoint(i, x);
+          const Eigen::Vector3d p(x[0], x[1], x[2]);
+          if (B.Tet[i] < 0)
+          {
+            // Outside: mean value coordinates, as for a binding per tetrahedron.
+            if (B.Gradients)
+              I.CoefficientsAndGradients(p, w, g, false);
+            else
+              I.MeanValue.Coordinates(I.Local(p), w);
+            StoreRow(B, static_cast<std::size_t>(i), k, w.data(), B.Gradients ? g.data() : nullptr);
+            continue;
+          }
+          // w = sum_c b_c H(node_c, :), in double whatever the storage; inside the
+          // tetrahedron grad b_c is constant: the rows of the inverse of its edge matrix.
+          const int t = I.Harmonic->Locate(I.Local(p), bary);
+          w.setZero();
+          for (int c = 0; c < 4; ++c)
+          {
+            w += bary[c] * H.row(tets(t, c)).transpose();
+          }
+          if (B.Gradients)
+          {
+            Eigen::Matrix3d edges;
+            for (int a = 1; a < 4; ++a)
+            {
+              edges.col(a - 1) =
+                I.Scale * (nodes.row(tets(t, a)) - nodes.row(tets(t, 0))).transpose();
+            }
+            const Eigen::Matrix3d inverse = edges.inverse(); // world units
+            g.setZero();
+            for (int a = 1; a < 4; ++a)
+            {
+              const Eigen::RowVector3d grad = inverse.row(a - 1);
+              g.noalias() += (H.row(tets(t, a)) - H.row(tets(t, 0))).transpose() * grad;
+            }
+          }
+          StoreRow(B, static_cast<std::size_t>(i), k, w.data(), B.Gradients ? g.data() : nullptr);
+        }
+      });
+    this->UpdateBindProgress(0.5 + 0.5 * static_cast<double>(end) / n);
+  }
+  this->HarmonicRowsStored = true;
+  this->CoordinatesCached = true;
+  this->BytesPerPoint = static_cast<double>(k) * (B.Double ? 8.0 : 4.0) * (B.Gradients ? 4.0 : 1.0);
+}
+
 #endif
 
 std::string vtkCageDeformation::BindCoefficients(vtkPointSet* input, double scalar, double budget)
@@ -950,16 +1138,13 @@ std::string vtkCageDeformation::PrepareEvaluation(vtkDataObject*, vtkDataObject*
 #ifdef DEFORM_HAS_TETGEN
   if (I.Type == HARMONIC)
   {
-    // The mesh nodes move by their harmonic coordinates: H (N x k) times the vertex moves.
-    const Eigen::MatrixXd& H = I.Harmonic->NodeCoordinates();
-    Eigen::MatrixX3d D(k, 3);
-    D.col(0) = Eigen::Map<const Eigen::VectorXd>(I.DX.data(), k);
-    D.col(1) = Eigen::Map<const Eigen::VectorXd>(I.DY.data(), k);
-    D.col(2) = Eigen::Map<const Eigen::VectorXd>(I.DZ.data(), k);
-    I.NodeDisplacement.resize(H.rows(), 3);
-    vtkSMPTools::For(0, H.rows(), 1024,
-      [&](vtkIdType b, vtkIdType e)
-      { I.NodeDisplacement.middleRows(b, e - b).noalias() = H.middleRows(b, e - b) * D; });
+    // The mesh nodes move by their harmonic coordinates: H (N x k) times the vertex moves;
+    // not needed by a binding that stores rows per point (then made only if asked for).
+    I.NodeDisplacementReady.store(false);
+    if (!I.Bound || !I.Bound->HarmonicRows)
+    {
+      I.ComputeNodeDisplacement(true);
+    }
   }
 #endif
   return std::string();
@@ -1023,8 +1208,9 @@ void vtkCageDeformation::EvaluateBoundPoints(
   const Internals& I = *this->Internal;
   const CageBinding& B = *I.Bound;
 #ifdef DEFORM_HAS_TETGEN
-  if (I.Type == HARMONIC)
+  if (I.Type == HARMONIC && !B.HarmonicRows)
   {
+    I.EnsureNodeDisplacement();
     const std::size_t k = static_cast<std::size_t>(I.Rest.rows());
     Eigen::VectorXd w;
     for (vtkIdType i = 0; i < n; ++i)
@@ -1153,6 +1339,9 @@ void vtkCageDeformation::PrintSelf(ostream& os, vtkIndent indent)
   static const char* names[] = { "MeanValue", "Green", "Harmonic" };
   os << indent << "Coordinates: " << names[this->Coordinates] << "\n";
   os << indent << "HarmonicEdgeLength: " << this->HarmonicEdgeLength << "\n";
+  static const char* storages[] = { "Automatic", "PerTetrahedron", "PerPoint" };
+  os << indent << "HarmonicStorage: " << storages[this->HarmonicStorage] << "\n";
+  os << indent << "HarmonicRowsStored: " << this->HarmonicRowsStored << "\n";
   os << indent << "MemoryBudget: " << this->MemoryBudget << " MiB\n";
   os << indent << "DoublePrecisionCoordinates: " << this->DoublePrecisionCoordinates << "\n";
   os << indent << "ComputeDiagnostics: " << this->ComputeDiagnostics << "\n";

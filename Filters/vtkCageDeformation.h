@@ -25,7 +25,10 @@
  *   resolution), factored once with a sparse Cholesky factorisation for all cage vertices.
  *   Each point is bound to its tetrahedron and barycentric coordinates (20 bytes a point,
  *   36 in double precision),
- *   and redeforming interpolates the deformed tetrahedral mesh. Points outside the cage
+ *   and redeforming interpolates the deformed tetrahedral mesh; or (HarmonicStorage, by
+ *   default when the points are fewer than the mesh's nodes) its row of harmonic
+ *   coordinates, so that redeforming costs what mean value coordinates do, independent of
+ *   the mesh. Points outside the cage
  *   use mean value coordinates, which agree with the harmonic ones on the cage (both are
  *   linear on its faces), so the map stays continuous across it. Available when Deform is
  *   built with TetGen (DEFORM_USE_TETGEN).
@@ -74,6 +77,12 @@ public:
     GREEN = 1,
     HARMONIC = 2
   };
+  enum HarmonicStorageType
+  {
+    HARMONIC_AUTOMATIC = 0,
+    HARMONIC_PER_TETRAHEDRON = 1,
+    HARMONIC_PER_POINT = 2
+  };
 
   ///@{
   /** Which coordinates: MEAN_VALUE (default), GREEN or HARMONIC. */
@@ -95,6 +104,26 @@ public:
    */
   void SetHarmonicEdgeLength(double fraction);
   vtkGetMacro(HarmonicEdgeLength, double);
+  ///@}
+
+  ///@{
+  /**
+   * Harmonic only: what the bind stores per point inside the cage.
+   * - HARMONIC_PER_TETRAHEDRON: its tetrahedron and barycentric coordinates (20 bytes); an
+   *   update moves every node of the tetrahedral mesh (H times the cage's displacement), so
+   *   it costs in proportion to the mesh.
+   * - HARMONIC_PER_POINT: its row of harmonic coordinates, the barycentric combination of
+   *   its tetrahedron's rows (k values, like mean value coordinates; with the gradients for
+   *   normals, vectors or det J, four times that); an update costs in proportion to the
+   *   points and the cage alone, whatever the mesh. The same map to rounding.
+   * - HARMONIC_AUTOMATIC (default): per point when there are fewer points than mesh nodes
+   *   (an update is then cheaper that way) and the rows fit MemoryBudget; else per
+   *   tetrahedron. HARMONIC_PER_POINT over the budget also falls back, with a warning.
+   */
+  void SetHarmonicStorage(int storage);
+  vtkGetMacro(HarmonicStorage, int);
+  /** Whether the last harmonic bind stored rows per point (see SetHarmonicStorage). */
+  vtkGetMacro(HarmonicRowsStored, bool);
   ///@}
 
   ///@{
@@ -165,6 +194,8 @@ protected:
 
   int Coordinates = MEAN_VALUE;
   double HarmonicEdgeLength = 1.0 / 24.0;
+  int HarmonicStorage = HARMONIC_AUTOMATIC;
+  bool HarmonicRowsStored = false;
   double MemoryBudget = 2048.0;
   bool DoublePrecisionCoordinates = false;
   bool ComputeDiagnostics = false;
@@ -186,6 +217,9 @@ private:
   std::string BuildHarmonic();
   void BindHarmonicDiagnostics(vtkPointSet* input);
   std::string BindHarmonic(vtkPointSet* input, double scalar, double budget);
+  bool HarmonicRowsWanted(vtkIdType points, double rowBytes, double budget);
+  void BindHarmonicRows(vtkPointSet* input);
+  void WarnHarmonicOutside(vtkIdType outside, vtkIdType n);
   std::string BindCoefficients(vtkPointSet* input, double scalar, double budget);
 };
 

@@ -86,6 +86,27 @@
           more slowly.
         </Documentation>
       </DoubleVectorProperty>
+      <IntVectorProperty name="HarmonicStorage" command="SetHarmonicStorage"
+                         number_of_elements="1" default_values="0" panel_visibility="advanced">
+        <EnumerationDomain name="enum">
+          <Entry value="0" text="Automatic" />
+          <Entry value="1" text="Per Tetrahedron" />
+          <Entry value="2" text="Per Point" />
+        </EnumerationDomain>
+        <Hints>
+          <PropertyWidgetDecorator type="GenericDecorator" mode="visibility"
+                                   property="Coordinates" value="2" />
+        </Hints>
+        <Documentation>
+          What the bind stores per point inside the cage. Per Tetrahedron: its tetrahedron and
+          barycentric coordinates (20 bytes); every update moves all nodes of the tetrahedral
+          mesh, so it slows down as Harmonic Edge Length shrinks. Per Point: its row of
+          harmonic coordinates (4 bytes per cage vertex, four times that with normals); an
+          update then costs what mean value coordinates cost, whatever the mesh. Automatic
+          (default): per point when there are fewer points than mesh nodes and the rows fit
+          the Memory Budget.
+        </Documentation>
+      </IntVectorProperty>
       <IntVectorProperty name="ComputeDiagnostics" command="SetComputeDiagnostics"
                          number_of_elements="1" default_values="0">
         <BooleanDomain name="bool" />

@@ -19,7 +19,8 @@
 //         follows the moved cage), with memory per point and the redeform's bandwidth
 //         against a plain threaded copy of the same number of bytes (1M points in a ball);
 //         Green coordinates, which VTK lacks, against the paper's Algorithm 1 evaluated one
-//         point at a time (the bind before; on every 20th point, with the agreement).
+//         point at a time (the bind before; on every 20th point, with the agreement);
+//         harmonic coordinates stored per tetrahedron and per point at two mesh sizes.
 //   normals: the same cage on a surface with point normals (--mesh, or a 25,600-point
 //         sphere): bind and re-deform for each coordinate type without normals, with
 //         normals from the stored gradients, and with finite differences at every update.
@@ -595,6 +596,57 @@ void BenchmarkGreenAlgorithm1(vtkPointSet* input, vtkPolyData* cage)
     algorithm1 / batched, difference);
 }
 
+// Harmonic coordinates stored per tetrahedron (an update moves every mesh node) and per
+// point (each point's row: an update costs what mean value coordinates do), at two mesh
+// resolutions: the re-deformation per point does not grow with the mesh. The same filter
+// for both storages at one edge length, so that the mesh and its solve are made once.
+void BenchmarkHarmonicStorage(
+  vtkPointSet* input, vtkPolyData* rest, vtkPolyData* moved, vtkPolyData* movedAgain, int cores)
+{
+  std::printf("\nHarmonic coordinates, per tetrahedron against per point (float), %d cores\n"
+              "%-12s %9s %11s %9s %10s %9s %10s %9s %10s\n",
+    cores, "edge length", "nodes", "tetrahedra", "bind/tet", "re/tet", "bind/pt", "re/pt", "tet/pt",
+    "agreement");
+  for (double edge : { 1.0 / 24.0, 1.0 / 48.0 })
+  {
+    vtkNew<vtkCageDeformation> filter;
+    filter->SetCoordinates(vtkCageDeformation::HARMONIC);
+    filter->SetHarmonicEdgeLength(edge);
+    filter->SetMemoryBudget(1e6);
+    filter->SetInputData(0, input);
+    filter->SetInputData(1, rest);
+    filter->SetInputData(2, moved);
+    double bind[2], redeform[2];
+    vtkSmartPointer<vtkPointSet> result[2];
+    for (int storage = 0; storage < 2; ++storage)
+    {
+      filter->SetHarmonicStorage(storage == 0 ? vtkCageDeformation::HARMONIC_PER_TETRAHEDRON
+                                              : vtkCageDeformation::HARMONIC_PER_POINT);
+      filter->SetInputData(2, moved);
+      bind[storage] = Seconds([&] { filter->Update(); });
+      int pose = 0;
+      redeform[storage] = Measure(cores,
+        [&]
+        {
+          filter->SetInputData(2, pose++ % 2 ? moved : movedAgain);
+          filter->Update();
+        }).Wall;
+      filter->SetInputData(2, moved);
+      filter->Update();
+      result[storage] = vtkSmartPointer<vtkPointSet>::Take(
+        vtkPointSet::SafeDownCast(filter->GetOutputDataObject(0))->NewInstance());
+      result[storage]->DeepCopy(filter->GetOutputDataObject(0));
+    }
+    std::printf("1/%-10.0f %9lld %11lld %8.3fs %9.4fs %8.3fs %9.4fs %9.1fx %10.1e\n", 1.0 / edge,
+      static_cast<long long>(filter->GetNumberOfHarmonicNodes()),
+      static_cast<long long>(filter->GetNumberOfHarmonicTetrahedra()), bind[0], redeform[0],
+      bind[1], redeform[1], redeform[0] / redeform[1], MaxDistance(result[0], result[1]));
+  }
+  std::printf("bind/tet: the first bind includes the mesh and its solve, bind/pt reuses them;\n"
+              "re: update after the cage moves (one warm-up, best of 3); tet/pt: re/tet over\n"
+              "re/pt; agreement: the largest distance between the two storages' points.\n");
+}
+
 void BenchmarkCage(vtkPointSet* input, const std::string& label, int cores, bool withVTK)
 {
   const vtkIdType n = input->GetNumberOfPoints();
@@ -711,6 +763,10 @@ void BenchmarkCage(vtkPointSet* input, const std::string& label, int cores, bool
     "points) per second of re-deform; x copy: the re-deform's share of the bandwidth\n"
     "of a threaded copy of as many bytes (1.00 = as fast as a copy); x VTK: VTK's\n"
     "time over ours; vs VTK: largest distance from vtkDeformPointSet's points.\n");
+  if (vtkCageDeformation::HasHarmonicCoordinates())
+  {
+    BenchmarkHarmonicStorage(input, rest, moved, movedAgain, cores);
+  }
 }
 // Cage deformation of a surface with point normals: for each coordinate type, the bind
 // and re-deform without normals (Transform Normals off), with normals from the gradients

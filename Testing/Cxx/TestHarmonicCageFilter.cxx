@@ -318,6 +318,8 @@ TEST(HarmonicCageFilter, RowsWithoutTheirGradientsWhenOnlyTheyFit)
   const double rowBytes = static_cast<double>(outside.size()) * 8 * 4; // float rows, k = 8
   Deformer whole(input, rest, deformed, 1.0 / 12.0);
   Deformer tight(input, rest, deformed, 1.0 / 12.0);
+  whole.Filter->SetHarmonicStorage(vtkCageDeformation::HARMONIC_PER_TETRAHEDRON);
+  tight.Filter->SetHarmonicStorage(vtkCageDeformation::HARMONIC_PER_TETRAHEDRON);
   tight.Filter->SetMemoryBudget(2.0 * rowBytes / (1024.0 * 1024.0));
   vtkPointSet* a = whole.Update();
   vtkPointSet* b = tight.Update();
@@ -565,13 +567,16 @@ TEST(HarmonicCageFilter, StoresTwentyBytesAPointInside)
   {
     const double scalar = dbl ? 8 : 4;
     Deformer d(PointCloud(inside), rest, deformed, 1.0 / 12.0, dbl);
+    d.Filter->SetHarmonicStorage(vtkCageDeformation::HARMONIC_PER_TETRAHEDRON);
     d.Update();
+    EXPECT_FALSE(d.Filter->GetHarmonicRowsStored());
     EXPECT_TRUE(d.Filter->GetCoordinatesCached());
     EXPECT_EQ(d.Filter->GetBytesPerPoint(), 4 + 4 * scalar) << (dbl ? "double" : "float");
     EXPECT_EQ(d.Filter->GetNumberOfPointsOutside(), 0);
     EXPECT_TRUE(d.Messages->Warnings.empty());
 
     Deformer mixed(PointCloud(Concat(inside, outside)), rest, deformed, 1.0 / 12.0, dbl);
+    mixed.Filter->SetHarmonicStorage(vtkCageDeformation::HARMONIC_PER_TETRAHEDRON);
     mixed.Update();
     EXPECT_TRUE(mixed.Filter->GetCoordinatesCached());
     EXPECT_EQ(mixed.Filter->GetNumberOfPointsOutside(), static_cast<vtkIdType>(outside.size()));
@@ -579,6 +584,112 @@ TEST(HarmonicCageFilter, StoresTwentyBytesAPointInside)
       4 + 4 * scalar + static_cast<double>(outside.size()) * k * scalar / n, 1e-9)
       << (dbl ? "double" : "float");
   }
+}
+
+// 7b. Stored per point (each point's row of harmonic coordinates, its tetrahedron's rows
+// combined), the map is the one stored per tetrahedron: the points, the normals and det J
+// (from the rows' gradients there, from the tetrahedron's J here) agree to rounding in
+// double precision (1e-12 of the size; J 1e-9, the tetrahedra's edge matrices inverted),
+// and to float storage (1e-6) in float. The memory is the rows' (k values a point, four
+// times that with gradients).
+TEST(HarmonicCageFilter, RowsPerPointGiveTheMapPerTetrahedron)
+{
+  if (!vtkCageDeformation::HasHarmonicCoordinates())
+    GTEST_SKIP() << "built without TetGen";
+  for (auto rest : { Cube(), LPrism() })
+  {
+    const bool cube = rest->GetNumberOfPoints() == 8;
+    const Points inside = cube ? InCube(150, 0.99, 41) : InL(150, 0.01, 41);
+    const Points outside = cube ? OutsideCube(20, 1.05, 3.0, 42) : OutsideL(20, 42);
+    auto input = PointCloud(Concat(inside, outside));
+    AddRandomNormals(input, 43);
+    auto deformed = RandomlyMoved(rest, 0.2, 44);
+    const double size = Diagonal(rest);
+    const double k = static_cast<double>(rest->GetNumberOfPoints());
+    for (bool dbl : { false, true })
+    {
+      Deformer perTet(input, rest, deformed, 1.0 / 12.0, dbl);
+      Deformer perPoint(input, rest, deformed, 1.0 / 12.0, dbl);
+      perTet.Filter->SetHarmonicStorage(vtkCageDeformation::HARMONIC_PER_TETRAHEDRON);
+      perPoint.Filter->SetHarmonicStorage(vtkCageDeformation::HARMONIC_PER_POINT);
+      perTet.Filter->ComputeJacobianDeterminantOn();
+      perPoint.Filter->ComputeJacobianDeterminantOn();
+      vtkPointSet* a = perTet.Update();
+      vtkPointSet* b = perPoint.Update();
+      ASSERT_EQ(b->GetNumberOfPoints(), input->GetNumberOfPoints());
+      EXPECT_FALSE(perTet.Filter->GetHarmonicRowsStored());
+      EXPECT_TRUE(perPoint.Filter->GetHarmonicRowsStored());
+      EXPECT_GT(deformtest::MaxPointDistance(a, input), 1e-3 * size) << "the cage moved";
+      EXPECT_LT(deformtest::MaxPointDistance(a, b), (dbl ? 1e-12 : 1e-6) * size)
+        << Name(rest) << (dbl ? " double" : " float");
+      EXPECT_LT(JacobianDifference(a, b), dbl ? 1e-9 : 1e-5)
+        << Name(rest) << (dbl ? " double" : " float");
+      EXPECT_EQ(perPoint.Filter->GetBytesPerPoint(), k * (dbl ? 8 : 4) * 4) << Name(rest);
+      EXPECT_EQ(
+        perPoint.Filter->GetNumberOfPointsOutside(), static_cast<vtkIdType>(outside.size()));
+      EXPECT_TRUE(perPoint.Messages->Errors.empty());
+      // A second pose re-evaluates from the same rows (no new bind).
+      auto again = RandomlyMoved(rest, 0.2, 45);
+      perTet.Filter->SetInputData(2, again);
+      perPoint.Filter->SetInputData(2, again);
+      EXPECT_LT(deformtest::MaxPointDistance(perTet.Update(), perPoint.Update()),
+        (dbl ? 1e-12 : 1e-6) * size);
+      EXPECT_EQ(perPoint.Filter->GetBindCount(), 1);
+    }
+  }
+}
+
+// 7c. Automatic storage: per point for fewer points than mesh nodes (within the budget),
+// per tetrahedron for more, or over the budget; Per Point over the budget warns and stores
+// per tetrahedron. A composite input whose blocks bind differently (a small block per
+// point first, a large one per tetrahedron) still follows the cage in both: the nodes'
+// displacements are made when the second block needs them.
+TEST(HarmonicCageFilter, AutomaticStorageFollowsThePointCountAndTheBudget)
+{
+  if (!vtkCageDeformation::HasHarmonicCoordinates())
+    GTEST_SKIP() << "built without TetGen";
+  auto rest = Cube();
+  auto deformed = Moved(rest, Affine);
+  const double size = Diagonal(rest);
+  const Points few = InCube(50, 0.95, 51);
+  Deformer small(PointCloud(few), rest, deformed, 1.0 / 12.0);
+  vtkPointSet* out = small.Update();
+  const vtkIdType nodes = small.Filter->GetNumberOfHarmonicNodes();
+  ASSERT_GT(nodes, 100);
+  EXPECT_TRUE(small.Filter->GetHarmonicRowsStored());
+  EXPECT_LT(MaxError(out, Apply(few, Affine)), 1e-6 * size);
+
+  const Points many = InCube(static_cast<int>(nodes) + 100, 0.95, 52);
+  Deformer large(PointCloud(many), rest, deformed, 1.0 / 12.0);
+  out = large.Update();
+  EXPECT_FALSE(large.Filter->GetHarmonicRowsStored());
+  EXPECT_LT(MaxError(out, Apply(many, Affine)), 1e-6 * size);
+
+  Deformer tight(PointCloud(few), rest, deformed, 1.0 / 12.0);
+  tight.Filter->SetMemoryBudget(few.size() * 8 * 4 * 0.5 / (1024.0 * 1024.0)); // half the rows
+  tight.Update();
+  EXPECT_FALSE(tight.Filter->GetHarmonicRowsStored());
+  EXPECT_TRUE(tight.Messages->Warnings.empty());
+  tight.Filter->SetHarmonicStorage(vtkCageDeformation::HARMONIC_PER_POINT);
+  out = tight.Update();
+  EXPECT_FALSE(tight.Filter->GetHarmonicRowsStored());
+  EXPECT_TRUE(AnyContains(tight.Messages->Warnings, "stored per tetrahedron instead"));
+  EXPECT_LT(MaxError(out, Apply(few, Affine)), 1e-6 * size);
+
+  vtkNew<vtkMultiBlockDataSet> blocks;
+  blocks->SetNumberOfBlocks(2);
+  blocks->SetBlock(0, PointCloud(few));
+  blocks->SetBlock(1, PointCloud(many));
+  Deformer mixed(blocks, rest, deformed, 1.0 / 12.0);
+  mixed.Filter->Update();
+  auto* composite = vtkMultiBlockDataSet::SafeDownCast(mixed.Filter->GetOutputDataObject(0));
+  ASSERT_NE(composite, nullptr);
+  auto* outFew = vtkPointSet::SafeDownCast(composite->GetBlock(0));
+  auto* outMany = vtkPointSet::SafeDownCast(composite->GetBlock(1));
+  ASSERT_TRUE(outFew && outMany);
+  EXPECT_LT(MaxError(outFew, Apply(few, Affine)), 1e-6 * size);
+  EXPECT_LT(MaxError(outMany, Apply(many, Affine)), 1e-6 * size);
+  EXPECT_TRUE(mixed.Messages->Errors.empty());
 }
 
 // 8. Bind reuse: animating the deformed cage binds once (each frame the same as a fresh
