@@ -217,7 +217,9 @@ struct vtkCageDeformation::Internals
     this->NodeDisplacementReady.store(true, std::memory_order_release);
   }
 
-  // The nodes' displacements, made now if PrepareEvaluation did not (thread-safe).
+  // The nodes' displacements, made now if PrepareEvaluation did not (thread-safe; serial,
+  // under a lock that the other workers wait on: only for a binding per tetrahedron after a
+  // first one per point, or for unbound positions, once per execution).
   void EnsureNodeDisplacement() const
   {
     if (!this->NodeDisplacementReady.load(std::memory_order_acquire))
@@ -614,6 +616,7 @@ std::string vtkCageDeformation::BuildHarmonic()
     auto harmonic = std::make_unique<deform::HarmonicCoordinates>();
     deform::HarmonicCoordinatesOptions options;
     options.EdgeLength = this->HarmonicEdgeLength;
+    options.Threads = vtkSMPTools::GetEstimatedNumberOfThreads();
     options.Progress = [this](double fraction)
     {
       this->UpdateBindProgress(0.5 * fraction);
@@ -821,9 +824,12 @@ bool vtkCageDeformation::HarmonicRowsWanted(vtkIdType points, double rowBytes, d
     }
     return fits;
   }
-  // Automatic: per point when that makes an update cheaper (k values a point against k a
-  // mesh node) and the rows fit.
-  return fits && points < this->Internal->Harmonic->Nodes().rows();
+  // Automatic: per point when that makes an update cheaper (k values a point, 4 k with the
+  // gradients, against k a mesh node) and the rows fit.
+  const double perPoint = this->Internal->Bound->GradientsAsked ? 4.0 : 1.0;
+  return fits &&
+    perPoint * static_cast<double>(points) <
+    static_cast<double>(this->Internal->Harmonic->Nodes().rows());
 }
 
 void vtkCageDeformation::BindHarmonicRows(vtkPointSet* input)
@@ -1049,6 +1055,7 @@ std::string vtkCageDeformation::BindCoefficients(vtkPointSet* input, double scal
 std::string vtkCageDeformation::Bind(vtkPointSet* input, vtkDataObject* rest)
 {
   Internals& I = *this->Internal;
+  this->HarmonicRowsStored = false;
   // The rest cage, prepared in the scale-free frame, and the input's distance from it.
   const std::string problem = this->BindRestCage(input, rest);
   if (!problem.empty())

@@ -48,15 +48,17 @@
  * without them binds again once J is needed): forward-mode derivatives of the mean value
  * coordinates, and the Green coordinates' closed forms differentiated (exact up to
  * rounding); three more values per coefficient, 12 bytes
- * per point and coefficient in float, 24 in double. Harmonic coordinates store nothing more:
- * inside, J is the tetrahedron's (the interpolated map is linear there), outside the mean value
- * rows store their gradients. Over MemoryBudget the gradients are not stored (a warning) and J
- * falls back to the base class's finite differences (six coordinate evaluations per point), as it
- * does for cell arrays (at cell centres, not bound points). With ComputeDiagnostics the output gets
- * `CageWeightSum` (1 where the coordinates are a partition of unity; for Green the sum of the
- * vertex coordinates), `CageMinimumWeight` (negative where MVC or Green coordinates are not convex)
- * and `InsideCage` (1 or 0, from the cage's winding number). With Harmonic coordinates the field
- * data holds the size of the tetrahedral mesh (CageHarmonicNodes, CageHarmonicTetrahedra).
+ * per point and coefficient in float, 24 in double. Harmonic coordinates stored per
+ * tetrahedron store nothing more: inside, J is the tetrahedron's (the interpolated map is
+ * linear there), outside the mean value rows store their gradients; stored per point, each
+ * row stores its gradient (constant in its tetrahedron). Over MemoryBudget the gradients are not
+ * stored (a warning) and J falls back to the base class's finite differences (six coordinate
+ * evaluations per point), as it does for cell arrays (at cell centres, not bound points). With
+ * ComputeDiagnostics the output gets `CageWeightSum` (1 where the coordinates are a partition of
+ * unity; for Green the sum of the vertex coordinates), `CageMinimumWeight` (negative where MVC or
+ * Green coordinates are not convex) and `InsideCage` (1 or 0, from the cage's winding number). With
+ * Harmonic coordinates the field data holds the size of the tetrahedral mesh (CageHarmonicNodes,
+ * CageHarmonicTetrahedra).
  */
 #ifndef vtkCageDeformation_h
 #define vtkCageDeformation_h
@@ -117,8 +119,9 @@ public:
    *   normals, vectors or det J, four times that); an update costs in proportion to the
    *   points and the cage alone, whatever the mesh. The same map to rounding.
    * - HARMONIC_AUTOMATIC (default): per point when there are fewer points than mesh nodes
-   *   (an update is then cheaper that way) and the rows fit MemoryBudget; else per
-   *   tetrahedron. HARMONIC_PER_POINT over the budget also falls back, with a warning.
+   *   (a quarter as many when the gradients are stored too: an update is then cheaper that
+   *   way) and the rows fit MemoryBudget; else per tetrahedron. HARMONIC_PER_POINT over the
+   *   budget also falls back, with a warning.
    */
   void SetHarmonicStorage(int storage);
   vtkGetMacro(HarmonicStorage, int);

@@ -99,12 +99,14 @@
         </Hints>
         <Documentation>
           What the bind stores per point inside the cage. Per Tetrahedron: its tetrahedron and
-          barycentric coordinates (20 bytes); every update moves all nodes of the tetrahedral
-          mesh, so it slows down as Harmonic Edge Length shrinks. Per Point: its row of
-          harmonic coordinates (4 bytes per cage vertex, four times that with normals); an
+          barycentric coordinates (20 bytes, 36 in double precision); every update moves all
+          nodes of the tetrahedral mesh, so it slows down as Harmonic Edge Length shrinks.
+          Per Point: its row of harmonic coordinates (4 bytes per cage vertex, 8 in double
+          precision, four times that with normals, vectors or the Jacobian determinant); an
           update then costs what mean value coordinates cost, whatever the mesh. Automatic
-          (default): per point when there are fewer points than mesh nodes and the rows fit
-          the Memory Budget.
+          (default): per point when there are fewer points than mesh nodes (a quarter as many
+          with normals, vectors or the Jacobian determinant) and the rows fit the Memory
+          Budget.
         </Documentation>
       </IntVectorProperty>
       <IntVectorProperty name="ComputeDiagnostics" command="SetComputeDiagnostics"

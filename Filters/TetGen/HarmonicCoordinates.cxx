@@ -15,6 +15,8 @@
 
 #include <algorithm>
 #include <array>
+#include <atomic>
+#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <exception>
@@ -22,6 +24,7 @@
 #include <limits>
 #include <new>
 #include <sstream>
+#include <thread>
 #include <utility>
 
 namespace deform
@@ -533,8 +536,8 @@ void AssembleStiffness(const Eigen::MatrixX3d& nodes, const Eigen::MatrixX4i& te
 // the numNodes x k `nodeValues`. Returns "" or the error ("aborted" when stopped).
 std::string SolveNodeValues(const Eigen::SparseMatrix<double>& kII,
   const Eigen::SparseMatrix<double>& kIB, const Eigen::SparseMatrix<double>& boundaryValues,
-  const NodeSplit& split, int numNodes, Index k, const std::function<bool(double)>& proceed,
-  Eigen::MatrixXd& nodeValues)
+  const NodeSplit& split, int numNodes, Index k, int threads,
+  const std::function<bool(double)>& proceed, Eigen::MatrixXd& nodeValues)
 {
   const std::vector<char>& onBoundary = split.OnBoundary;
   const std::vector<int>& slot = split.Slot;
@@ -553,21 +556,56 @@ std::string SolveNodeValues(const Eigen::SparseMatrix<double>& kII,
     {
       return "aborted";
     }
-    // Column by column (the same work as one multi-column solve), so that progress and
-    // abort come between the cage vertices.
+    // Column by column (the same work as one multi-column solve), on `threads` workers
+    // (the factor's solves are const), so that progress and abort come between the cage
+    // vertices: the calling thread only reports them.
     const Eigen::MatrixXd rhs = -(kIB * boundaryValues);
     interiorValues.resize(rhs.rows(), rhs.cols());
-    for (Index j = 0; j < rhs.cols(); ++j)
+    const Index columns = rhs.cols();
+    std::atomic<Index> next(0), done(0);
+    std::atomic<bool> failed(false), stop(false);
+    auto work = [&]()
     {
-      interiorValues.col(j) = solver.solve(rhs.col(j));
-      if (solver.info() != Eigen::Success || !interiorValues.col(j).allFinite())
+      for (Index j = next++; j < columns && !stop.load(); j = next++)
       {
-        return "The linear solve for the harmonic coordinates failed";
+        interiorValues.col(j) = solver.solve(rhs.col(j));
+        if (!interiorValues.col(j).allFinite())
+        {
+          failed = true;
+          stop = true;
+        }
+        ++done;
       }
-      if (!proceed(0.6 + 0.35 * static_cast<double>(j + 1) / static_cast<double>(rhs.cols())))
+    };
+    const int workers =
+      static_cast<int>(std::clamp<Index>(threads, 1, std::max<Index>(columns, 1)));
+    std::vector<std::thread> pool;
+    for (int t = 0; t < workers; ++t)
+    {
+      pool.emplace_back(work);
+    }
+    bool aborted = false;
+    while (done.load() < columns && !stop.load())
+    {
+      if (!proceed(0.6 + 0.35 * static_cast<double>(done.load()) / static_cast<double>(columns)))
       {
-        return "aborted";
+        aborted = true;
+        stop = true;
+        break;
       }
+      std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    }
+    for (auto& t : pool)
+    {
+      t.join();
+    }
+    if (failed.load())
+    {
+      return "The linear solve for the harmonic coordinates failed";
+    }
+    if (aborted)
+    {
+      return "aborted";
     }
   }
   for (int n = 0; n < numNodes; ++n)
@@ -700,7 +738,9 @@ std::string HarmonicCoordinates::Build(const Eigen::MatrixX3d& vertices,
   }
 
   // 5. Solve K_II H_I = -K_IB H_B, one factorisation for all k right-hand sides.
-  error = SolveNodeValues(kII, kIB, boundaryValues, split, numNodes, k, proceed, result.NodeValues);
+  error = SolveNodeValues(kII, kIB, boundaryValues, split, numNodes, k,
+    options.Threads > 0 ? options.Threads : static_cast<int>(std::thread::hardware_concurrency()),
+    proceed, result.NodeValues);
   if (!error.empty())
   {
     return error;

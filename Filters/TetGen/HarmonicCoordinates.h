@@ -39,8 +39,11 @@ struct HarmonicCoordinatesOptions
   /// Called with the fraction done (0 to 1) between the steps, during TetGen's refinement
   /// (see detail::RunTetGen) and after each cage vertex's solve; returning false stops
   /// the build, which then returns "aborted" and leaves *this empty. The sparse
-  /// factorisation between 0.45 and 0.6 is silent. Empty: not called.
+  /// factorisation between 0.45 and 0.6 is silent. Called from the calling thread only.
+  /// Empty: not called.
   std::function<bool(double)> Progress;
+  /// Threads for the solves, one cage vertex at a time each (0: all the hardware's).
+  int Threads = 0;
 };
 
 class HarmonicCoordinates

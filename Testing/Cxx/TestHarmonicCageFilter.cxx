@@ -639,10 +639,10 @@ TEST(HarmonicCageFilter, RowsPerPointGiveTheMapPerTetrahedron)
   }
 }
 
-// 7c. Automatic storage: per point for fewer points than mesh nodes (within the budget),
-// per tetrahedron for more, or over the budget; Per Point over the budget warns and stores
-// per tetrahedron. A composite input whose blocks bind differently (a small block per
-// point first, a large one per tetrahedron) still follows the cage in both: the nodes'
+// 7c. Automatic storage: per point for fewer points than mesh nodes (a quarter as many with
+// gradients; within the budget), per tetrahedron for more, or over the budget; Per Point over the
+// budget warns and stores per tetrahedron. A composite input whose blocks bind differently (a small
+// block per point first, a large one per tetrahedron) still follows the cage in both: the nodes'
 // displacements are made when the second block needs them.
 TEST(HarmonicCageFilter, AutomaticStorageFollowsThePointCountAndTheBudget)
 {
@@ -658,6 +658,17 @@ TEST(HarmonicCageFilter, AutomaticStorageFollowsThePointCountAndTheBudget)
   ASSERT_GT(nodes, 100);
   EXPECT_TRUE(small.Filter->GetHarmonicRowsStored());
   EXPECT_LT(MaxError(out, Apply(few, Affine)), 1e-6 * size);
+
+  // With normals (gradients stored), per point only for fewer than a quarter of the nodes.
+  const Points quarter = InCube(static_cast<int>(nodes) / 2, 0.95, 53);
+  auto withNormals = PointCloud(quarter);
+  AddRandomNormals(withNormals, 54);
+  Deformer normals(withNormals, rest, deformed, 1.0 / 12.0);
+  normals.Update();
+  EXPECT_FALSE(normals.Filter->GetHarmonicRowsStored());
+  Deformer plain(PointCloud(quarter), rest, deformed, 1.0 / 12.0);
+  plain.Update();
+  EXPECT_TRUE(plain.Filter->GetHarmonicRowsStored());
 
   const Points many = InCube(static_cast<int>(nodes) + 100, 0.95, 52);
   Deformer large(PointCloud(many), rest, deformed, 1.0 / 12.0);
@@ -680,16 +691,33 @@ TEST(HarmonicCageFilter, AutomaticStorageFollowsThePointCountAndTheBudget)
   blocks->SetNumberOfBlocks(2);
   blocks->SetBlock(0, PointCloud(few));
   blocks->SetBlock(1, PointCloud(many));
-  Deformer mixed(blocks, rest, deformed, 1.0 / 12.0);
-  mixed.Filter->Update();
-  auto* composite = vtkMultiBlockDataSet::SafeDownCast(mixed.Filter->GetOutputDataObject(0));
-  ASSERT_NE(composite, nullptr);
-  auto* outFew = vtkPointSet::SafeDownCast(composite->GetBlock(0));
-  auto* outMany = vtkPointSet::SafeDownCast(composite->GetBlock(1));
-  ASSERT_TRUE(outFew && outMany);
-  EXPECT_LT(MaxError(outFew, Apply(few, Affine)), 1e-6 * size);
-  EXPECT_LT(MaxError(outMany, Apply(many, Affine)), 1e-6 * size);
+  Deformer mixed(blocks, rest, nullptr, 1.0 / 12.0);
+  // Two poses: the second's nodes are made again (not the first pose's kept).
+  const Map second = [](const Eigen::Vector3d& p) -> Eigen::Vector3d
+  { return 0.9 * Affine(p) + Eigen::Vector3d(-0.2, 0.1, 0.3); };
+  for (const Map& map : { Map(Affine), second })
+  {
+    mixed.Filter->SetInputData(2, Moved(rest, map));
+    mixed.Filter->Update();
+    auto* composite = vtkMultiBlockDataSet::SafeDownCast(mixed.Filter->GetOutputDataObject(0));
+    ASSERT_NE(composite, nullptr);
+    auto* outFew = vtkPointSet::SafeDownCast(composite->GetBlock(0));
+    auto* outMany = vtkPointSet::SafeDownCast(composite->GetBlock(1));
+    ASSERT_TRUE(outFew && outMany);
+    EXPECT_LT(MaxError(outFew, Apply(few, map)), 1e-6 * size);
+    EXPECT_LT(MaxError(outMany, Apply(many, map)), 1e-6 * size);
+  }
   EXPECT_TRUE(mixed.Messages->Errors.empty());
+
+  // The storage is a binding parameter: changing it binds again (and the same map).
+  Deformer change(PointCloud(few), rest, deformed, 1.0 / 12.0);
+  change.Update();
+  EXPECT_EQ(change.Filter->GetBindCount(), 1);
+  change.Filter->SetHarmonicStorage(vtkCageDeformation::HARMONIC_PER_TETRAHEDRON);
+  out = change.Update();
+  EXPECT_EQ(change.Filter->GetBindCount(), 2);
+  EXPECT_FALSE(change.Filter->GetHarmonicRowsStored());
+  EXPECT_LT(MaxError(out, Apply(few, Affine)), 1e-6 * size);
 }
 
 // 8. Bind reuse: animating the deformed cage binds once (each frame the same as a fresh
