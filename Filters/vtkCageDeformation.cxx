@@ -239,51 +239,13 @@ struct vtkCageDeformation::Internals
     return (world - this->Centre.transpose()) / this->Scale;
   }
 
-  // The coefficients of world position p: MVC (k), or Green phi then psi (k + m). Returns
-  // whether p is inside the cage (only computed for Green, or when `needInside`).
-  bool Coefficients(const Eigen::Vector3d& p, Eigen::VectorXd& w, bool needInside) const
+  // Mean value coordinates of world position p (the harmonic binding's points outside the
+  // cage), and their gradients with respect to p (one row per cage vertex).
+  void MeanValueAndGradients(
+    const Eigen::Vector3d& p, Eigen::VectorXd& w, Eigen::MatrixX3d& g) const
   {
-    const Eigen::Vector3d x = this->Local(p);
-    if (this->Type == GREEN)
-    {
-      Eigen::VectorXd phi, psi;
-      const bool inside = deform::GreenCoordinates(this->Rest, this->Triangles, x, phi, psi);
-      w.resize(phi.size() + psi.size());
-      w << phi, psi;
-      return inside;
-    }
-    this->MeanValue.Coordinates(x, w);
-    return needInside ? deform::InsideClosedMesh(this->Rest, this->Triangles, x, this->Tolerance)
-                      : true;
-  }
-
-  // Coefficients as above, and their gradients with respect to world position p (one row
-  // per coefficient), by forward-mode differentiation of either.
-  bool CoefficientsAndGradients(
-    const Eigen::Vector3d& p, Eigen::VectorXd& w, Eigen::MatrixX3d& g, bool needInside) const
-  {
-    const Eigen::Vector3d x = this->Local(p);
-    bool inside = true;
-    if (this->Type == GREEN)
-    {
-      Eigen::VectorXd phi, psi;
-      Eigen::MatrixX3d dphi, dpsi;
-      inside =
-        deform::GreenCoordinatesAndGradients(this->Rest, this->Triangles, x, phi, psi, dphi, dpsi);
-      w.resize(phi.size() + psi.size());
-      w << phi, psi;
-      g.resize(w.size(), 3);
-      g << dphi, dpsi;
-    }
-    else
-    {
-      this->MeanValue.CoordinatesAndGradients(x, w, g);
-      inside = needInside
-        ? deform::InsideClosedMesh(this->Rest, this->Triangles, x, this->Tolerance)
-        : true;
-    }
+    this->MeanValue.CoordinatesAndGradients(this->Local(p), w, g);
     g /= this->Scale; // d/dx of the frame's x = (p - Centre) / Scale
-    return inside;
   }
 
   // sum_j w_j D_j over the first w.size() coefficients.
@@ -293,30 +255,23 @@ struct vtkCageDeformation::Internals
       static_cast<std::size_t>(w.size()), this->DX.data(), this->DY.data(), this->DZ.data(), out);
   }
 
-  // The displacement of an arbitrary world position.
+#ifdef DEFORM_HAS_TETGEN
+  // The harmonic displacement of an arbitrary world position (mean value outside the mesh).
+  // Mean value and Green coordinates evaluate many positions at once instead.
   void DisplacementAt(const Eigen::Vector3d& x, Eigen::VectorXd& w, double* out) const
   {
-#ifdef DEFORM_HAS_TETGEN
-    if (this->Type == HARMONIC)
+    Eigen::Vector4d b;
+    const int t = this->Harmonic->Locate(this->Local(x), b);
+    if (t >= 0)
     {
-      Eigen::Vector4d b;
-      const int t = this->Harmonic->Locate(this->Local(x), b);
-      if (t >= 0)
-      {
-        this->EnsureNodeDisplacement();
-        this->Interpolate(t, b.data(), out);
-        return;
-      }
-      this->MeanValue.Coordinates(this->Local(x), w);
-      this->Displacement(w, out);
+      this->EnsureNodeDisplacement();
+      this->Interpolate(t, b.data(), out);
       return;
     }
-#endif
-    this->Coefficients(x, w, false);
+    this->MeanValue.Coordinates(this->Local(x), w);
     this->Displacement(w, out);
   }
 
-#ifdef DEFORM_HAS_TETGEN
   template <typename B>
   void Interpolate(int t, const B* b, double* out) const
   {
@@ -401,14 +356,20 @@ void vtkCageDeformation::SetHarmonicStorage(int storage)
   if (storage != this->HarmonicStorage)
   {
     this->HarmonicStorage = storage;
-    if (this->Coordinates == HARMONIC)
-    {
-      this->BindingParametersModified();
-    }
-    else
-    {
-      this->Modified();
-    }
+    this->HarmonicParameterModified();
+  }
+}
+
+void vtkCageDeformation::HarmonicParameterModified()
+{
+  // A harmonic setting binds again only while the coordinates are harmonic.
+  if (this->Coordinates == HARMONIC)
+  {
+    this->BindingParametersModified();
+  }
+  else
+  {
+    this->Modified();
   }
 }
 
@@ -419,14 +380,7 @@ void vtkCageDeformation::SetHarmonicEdgeLength(double fraction)
   if (fraction != this->HarmonicEdgeLength)
   {
     this->HarmonicEdgeLength = fraction;
-    if (this->Coordinates == HARMONIC)
-    {
-      this->BindingParametersModified();
-    }
-    else
-    {
-      this->Modified();
-    }
+    this->HarmonicParameterModified();
   }
 }
 
@@ -682,9 +636,17 @@ std::string vtkCageDeformation::BindHarmonic(vtkPointSet* input, double scalar, 
     return problem;
   }
   this->UpdateBindProgress(0.5);
+  // Per point (every point's row, its tetrahedron's harmonic rows combined) or per
+  // tetrahedron; per point, the barycentric coordinates are kept in double until the rows
+  // are made from them.
+  B.GradientsAsked = this->PointJacobiansNeeded(input);
+  this->HarmonicRowsStored = false;
+  const double allRows = static_cast<double>(n) * k * scalar * (B.GradientsAsked ? 4.0 : 1.0);
+  const bool perPoint = this->HarmonicRowsWanted(n, allRows, budget);
+  const bool doubleBarycentric = B.Double || perPoint;
   B.Tet.resize(n);
-  (B.Double ? B.BarycentricD.resize(4 * static_cast<std::size_t>(n))
-            : B.Barycentric.resize(4 * static_cast<std::size_t>(n)));
+  (doubleBarycentric ? B.BarycentricD.resize(4 * static_cast<std::size_t>(n))
+                     : B.Barycentric.resize(4 * static_cast<std::size_t>(n)));
   vtkSMPTools::For(0, n, 1024,
     [&](vtkIdType b, vtkIdType e)
     {
@@ -699,7 +661,7 @@ std::string vtkCageDeformation::BindHarmonic(vtkPointSet* input, double scalar, 
         for (int c = 0; c < 4; ++c)
         {
           const double value = t >= 0 ? bary[c] : 0.0;
-          if (B.Double)
+          if (doubleBarycentric)
             B.BarycentricD[4 * i + c] = value;
           else
             B.Barycentric[4 * i + c] = static_cast<float>(value);
@@ -710,12 +672,8 @@ std::string vtkCageDeformation::BindHarmonic(vtkPointSet* input, double scalar, 
     });
   // Outside points: a table of mean value coordinates, one row each, in point order.
   const vtkIdType rows = outside;
-  B.GradientsAsked = this->PointJacobiansNeeded(input);
-  this->HarmonicRowsStored = false;
-  const double allRows = static_cast<double>(n) * k * scalar * (B.GradientsAsked ? 4.0 : 1.0);
-  if (this->HarmonicRowsWanted(n, allRows, budget))
+  if (perPoint)
   {
-    // Every point's row instead: the harmonic rows of its tetrahedron's nodes, combined.
     this->BindHarmonicRows(input);
     if (diagnostics)
     {
@@ -770,7 +728,7 @@ std::string vtkCageDeformation::BindHarmonic(vtkPointSet* input, double scalar, 
           const Eigen::Vector3d p(x[0], x[1], x[2]);
           if (rowGradients)
           {
-            I.CoefficientsAndGradients(p, w, g, false); // mean value coordinates (I.Type)
+            I.MeanValueAndGradients(p, w, g);
           }
           else
           {
@@ -857,17 +815,17 @@ void vtkCageDeformation::BindHarmonicRows(vtkPointSet* input)
       {
         Eigen::VectorXd w(static_cast<Eigen::Index>(k));
         Eigen::MatrixX3d g(static_cast<Eigen::Index>(k), 3);
-        Eigen::Vector4d bary;
         for (vtkIdType i = b; i < e; ++i)
         {
-          double x[3];
-          input->GetPoint(i, x);
-          const Eigen::Vector3d p(x[0], x[1], x[2]);
-          if (B.Tet[i] < 0)
+          const int t = B.Tet[i];
+          if (t < 0)
           {
+            double x[3];
+            input->GetPoint(i, x);
+            const Eigen::Vector3d p(x[0], x[1], x[2]);
             // Outside: mean value coordinates, as for a binding per tetrahedron.
             if (B.Gradients)
-              I.CoefficientsAndGradients(p, w, g, false);
+              I.MeanValueAndGradients(p, w, g);
             else
               I.MeanValue.Coordinates(I.Local(p), w);
             StoreRow(B, static_cast<std::size_t>(i), k, w.data(), B.Gradients ? g.data() : nullptr);
@@ -875,7 +833,7 @@ void vtkCageDeformation::BindHarmonicRows(vtkPointSet* input)
           }
           // w = sum_c b_c H(node_c, :), in double whatever the storage; inside the
           // tetrahedron grad b_c is constant: the rows of the inverse of its edge matrix.
-          const int t = I.Harmonic->Locate(I.Local(p), bary);
+          const double* bary = B.BarycentricD.data() + 4 * static_cast<std::size_t>(i);
           w.setZero();
           for (int c = 0; c < 4; ++c)
           {
@@ -1197,7 +1155,8 @@ void vtkCageDeformation::EvaluatePositions(
     }
     return;
   }
-  Eigen::VectorXd w;
+#ifdef DEFORM_HAS_TETGEN
+  Eigen::VectorXd w; // harmonic: one position at a time
   for (vtkIdType i = 0; i < n; ++i)
   {
     double d[3];
@@ -1207,6 +1166,7 @@ void vtkCageDeformation::EvaluatePositions(
       out[3 * i + c] = in[3 * i + c] + d[c];
     }
   }
+#endif
 }
 
 void vtkCageDeformation::EvaluateBoundPoints(

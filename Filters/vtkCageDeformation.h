@@ -215,6 +215,8 @@ private:
   struct Internals;
   Internals* Internal;
 
+  void HarmonicParameterModified();
+
   // Bind's steps. The harmonic ones are defined only when built with TetGen.
   std::string BindRestCage(vtkPointSet* input, vtkDataObject* rest);
   std::string BuildHarmonic();

@@ -432,88 +432,17 @@ GreenCage::GreenCage(const Eigen::MatrixX3d& vertices, const Eigen::MatrixX3i& t
 void GreenCage::Coordinates(
   const double* points, std::size_t count, double* coordinates, bool* inside) const
 {
-  const std::size_t k = static_cast<std::size_t>(this->Vertices.rows());
-  const std::size_t m = static_cast<std::size_t>(this->Triangles.rows());
-  const std::size_t E = static_cast<std::size_t>(this->Edges.rows());
-  if (count == 0)
-  {
-    return;
-  }
-  const std::size_t stride = k + m;
-  if (k == 0 || m == 0)
-  {
-    std::fill(coordinates, coordinates + count * stride, 0.0);
-    if (inside)
-    {
-      std::fill(inside, inside + count, false);
-    }
-    return;
-  }
-  constexpr std::size_t L = Lanes;
-  thread_local std::vector<double> scratch, phi, psi;
-  scratch.resize((4 * k + E + 3 * m) * L);
-  phi.resize(k * L);
-  psi.resize(m * L);
-  const double* V = this->Vertices.data(); // column-major
-  const int* T = this->Triangles.data();
-  const int* TE = this->TriangleEdges.data();
-  const int* const t[3] = { T, T + m, T + 2 * m };
-  const int* const te[3] = { TE, TE + m, TE + 2 * m };
-  const int* Ed = this->Edges.data();
-  Eigen::VectorXd phiOne, psiOne;
-  for (std::size_t begin = 0; begin < count; begin += L)
-  {
-    const std::size_t used = std::min(L, count - begin);
-    double x[3 * L], winding[L];
-    int special[L];
-    LoadLanes<L>(points + 3 * begin, used, x);
-    GreenLanes(V, V + k, V + 2 * k, k, t, te, m, Ed, Ed + E, this->EdgeLengths.data(), E,
-      this->Faces.data(), x, this->Tolerance, scratch.data(), phi.data(), psi.data(), winding,
-      special);
-    for (std::size_t l = 0; l < used; ++l)
-    {
-      const std::size_t p = begin + l;
-      double* out = coordinates + p * stride;
-      const Eigen::Vector3d xp(points[3 * p], points[3 * p + 1], points[3 * p + 2]);
-      bool in = true;
-      if (special[l])
-      {
-        in = GreenCoordinates(this->Vertices, this->Triangles, xp, phiOne, psiOne);
-        std::copy(phiOne.data(), phiOne.data() + k, out);
-        std::copy(psiOne.data(), psiOne.data() + m, out + k);
-      }
-      else
-      {
-        for (std::size_t i = 0; i < k; ++i)
-        {
-          out[i] = phi[i * L + l];
-        }
-        for (std::size_t f = 0; f < m; ++f)
-        {
-          out[k + f] = psi[f * L + l];
-        }
-        in = winding[l] >= 0.5;
-        if (!in)
-        {
-          double distance2;
-          const Eigen::Index nearest =
-            NearestTriangle(this->Vertices, this->Triangles, xp, distance2);
-          if (nearest >= 0) // not for a non-finite point, which has no nearest face
-          {
-            AddGreenExtension(
-              this->Vertices, this->Triangles, nearest, xp, out, out + k, nullptr, 0);
-          }
-        }
-      }
-      if (inside)
-      {
-        inside[p] = in;
-      }
-    }
-  }
+  this->Evaluate(points, count, coordinates, nullptr, inside);
 }
+
 void GreenCage::CoordinatesAndGradients(const double* points, std::size_t count,
   double* coordinates, double* gradients, bool* inside) const
+{
+  this->Evaluate(points, count, coordinates, gradients, inside);
+}
+
+void GreenCage::Evaluate(const double* points, std::size_t count, double* coordinates,
+  double* gradients, bool* inside) const
 {
   const std::size_t k = static_cast<std::size_t>(this->Vertices.rows());
   const std::size_t m = static_cast<std::size_t>(this->Triangles.rows());
@@ -526,7 +455,10 @@ void GreenCage::CoordinatesAndGradients(const double* points, std::size_t count,
   if (k == 0 || m == 0)
   {
     std::fill(coordinates, coordinates + count * stride, 0.0);
-    std::fill(gradients, gradients + 3 * count * stride, 0.0);
+    if (gradients)
+    {
+      std::fill(gradients, gradients + 3 * count * stride, 0.0);
+    }
     if (inside)
     {
       std::fill(inside, inside + count, false);
@@ -535,11 +467,11 @@ void GreenCage::CoordinatesAndGradients(const double* points, std::size_t count,
   }
   constexpr std::size_t L = Lanes;
   thread_local std::vector<double> scratch, phi, psi, dphi, dpsi;
-  scratch.resize((5 * k + 7 * E + 3 * m) * L);
+  scratch.resize((gradients ? 5 * k + 7 * E + 3 * m : 4 * k + E + 3 * m) * L);
   phi.resize(k * L);
   psi.resize(m * L);
-  dphi.resize(3 * k * L);
-  dpsi.resize(3 * m * L);
+  dphi.resize(gradients ? 3 * k * L : 0);
+  dpsi.resize(gradients ? 3 * m * L : 0);
   const double* V = this->Vertices.data(); // column-major
   const int* T = this->Triangles.data();
   const int* TE = this->TriangleEdges.data();
@@ -554,23 +486,34 @@ void GreenCage::CoordinatesAndGradients(const double* points, std::size_t count,
     double x[3 * L], winding[L];
     int special[L];
     LoadLanes<L>(points + 3 * begin, used, x);
-    GreenLanesAndGradients(V, V + k, V + 2 * k, k, t, te, m, Ed, Ed + E, this->EdgeLengths.data(),
-      E, this->Faces.data(), x, this->Tolerance, scratch.data(), phi.data(), psi.data(),
-      dphi.data(), dpsi.data(), winding, special);
+    if (gradients)
+    {
+      GreenLanesAndGradients(V, V + k, V + 2 * k, k, t, te, m, Ed, Ed + E, this->EdgeLengths.data(),
+        E, this->Faces.data(), x, this->Tolerance, scratch.data(), phi.data(), psi.data(),
+        dphi.data(), dpsi.data(), winding, special);
+    }
+    else
+    {
+      GreenLanes(V, V + k, V + 2 * k, k, t, te, m, Ed, Ed + E, this->EdgeLengths.data(), E,
+        this->Faces.data(), x, this->Tolerance, scratch.data(), phi.data(), psi.data(), winding,
+        special);
+    }
     for (std::size_t l = 0; l < used; ++l)
     {
       const std::size_t p = begin + l;
       double* out = coordinates + p * stride;
-      double* grad = gradients + 3 * p * stride; // stride x 3, column-major
+      double* grad = gradients ? gradients + 3 * p * stride : nullptr; // stride x 3, col-major
       const Eigen::Vector3d xp(points[3 * p], points[3 * p + 1], points[3 * p + 2]);
       bool in = true;
       if (special[l])
       {
-        in = GreenCoordinatesAndGradients(
-          this->Vertices, this->Triangles, xp, phiOne, psiOne, dphiOne, dpsiOne);
+        // One by one, by Algorithm 1 (its special cases).
+        in = grad ? GreenCoordinatesAndGradients(
+                      this->Vertices, this->Triangles, xp, phiOne, psiOne, dphiOne, dpsiOne)
+                  : GreenCoordinates(this->Vertices, this->Triangles, xp, phiOne, psiOne);
         std::copy(phiOne.data(), phiOne.data() + k, out);
         std::copy(psiOne.data(), psiOne.data() + m, out + k);
-        for (std::size_t c = 0; c < 3; ++c)
+        for (std::size_t c = 0; grad && c < 3; ++c)
         {
           std::copy(dphiOne.col(c).data(), dphiOne.col(c).data() + k, grad + c * stride);
           std::copy(dpsiOne.col(c).data(), dpsiOne.col(c).data() + m, grad + c * stride + k);
@@ -581,15 +524,18 @@ void GreenCage::CoordinatesAndGradients(const double* points, std::size_t count,
         for (std::size_t i = 0; i < k; ++i)
         {
           out[i] = phi[i * L + l];
-          for (std::size_t c = 0; c < 3; ++c)
-          {
-            grad[c * stride + i] = dphi[(3 * i + c) * L + l];
-          }
         }
         for (std::size_t f = 0; f < m; ++f)
         {
           out[k + f] = psi[f * L + l];
-          for (std::size_t c = 0; c < 3; ++c)
+        }
+        for (std::size_t c = 0; grad && c < 3; ++c)
+        {
+          for (std::size_t i = 0; i < k; ++i)
+          {
+            grad[c * stride + i] = dphi[(3 * i + c) * L + l];
+          }
+          for (std::size_t f = 0; f < m; ++f)
           {
             grad[c * stride + k + f] = dpsi[(3 * f + c) * L + l];
           }

@@ -86,6 +86,10 @@ public:
   Eigen::Index NumberOfTriangles() const { return this->Triangles.rows(); }
 
 private:
+  // Both public evaluations: the gradients too where `gradients` is not null.
+  void Evaluate(const double* points, std::size_t count, double* coordinates, double* gradients,
+    bool* inside) const;
+
   Eigen::MatrixX3d Vertices;
   Eigen::MatrixX3i Triangles;
   Eigen::MatrixX2i Edges;         // E x 2 vertex indices
