@@ -1169,6 +1169,9 @@ void AddWeightArrays(const WeightsContext& ctx, const Eigen::MatrixXd& weights,
   result->AddArray(array);
   result->AddArray(
     FieldArray("SkinningWeightsTetrahedra", { static_cast<double>(ctx.Tets.rows()) }));
+  result->AddArray(FieldArray("SkinningWeightsNodes", { static_cast<double>(ctx.Nodes.rows()) }));
+  result->AddArray(
+    FieldArray("SkinningWeightsFactorizations", { static_cast<double>(report.Factorizations) }));
   std::vector<double> iterations(m), violated(m);
   for (int j = 0; j < m; ++j)
   {

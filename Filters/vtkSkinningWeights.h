@@ -11,7 +11,8 @@
  * the bounds (Botsch and Kobbelt 2004; weights may be negative), HARMONIC minimises the
  * Dirichlet energy integral |grad w_j|^2 instead. The math is in Deform::Core
  * (SkinningWeights.h, TetrahedralFEM.h: P1 elements, lumped mass, an active-set QP per
- * handle on sparse Cholesky factorisations, handles in parallel).
+ * handle on sparse Cholesky factorisations, SparseCholesky.h: CHOLMOD where the build has
+ * it).
  *
  * Port 0: any point set. Port 1: the handles, a vtkPolyData read in the order every
  * skinning filter uses (DeformSkinningHandles.h): vertex cells are point handles, line
@@ -53,10 +54,11 @@
  * Output: the input (shallow copy, all arrays kept) with the point array SkinningWeights,
  * one component per handle named after the handle; MaximumInfluences k > 0 keeps the k
  * largest weights per point and renormalises. Field data (diagnostics):
- * SkinningWeightsTetrahedra (1), SkinningWeightsIterations, SkinningWeightsViolatedBounds,
- * SkinningWeightsResidual (one tuple per handle, see deform::SkinningWeightReport),
- * SkinningWeightsPartitionError (1), SkinningWeightsTruncationError (1: the largest change
- * of a weight that MaximumInfluences made).
+ * SkinningWeightsTetrahedra (1), SkinningWeightsNodes (1: the mesh's nodes),
+ * SkinningWeightsFactorizations (1: the sparse factorisations done), SkinningWeightsIterations,
+ * SkinningWeightsViolatedBounds, SkinningWeightsResidual (one tuple per handle, see
+ * deform::SkinningWeightReport), SkinningWeightsPartitionError (1), SkinningWeightsTruncationError
+ * (1: the largest change of a weight that MaximumInfluences made).
  *
  * Errors (one message, then an empty output): bad handles (see DeformSkinningHandles.h,
  * e.g. zero-length bones), a missing region array, a handle outside the domain (its name and

@@ -19,6 +19,8 @@ packages=(
   clang
   # LAPACK for the dense RBF fit (OpenBLAS: blocked and threaded)
   libopenblas-dev
+  # CHOLMOD: the supernodal sparse Cholesky of skinning weights and harmonic coordinates
+  libsuitesparse-dev
   # The Cage Builder wraps and simplifies with CGAL (optional, GPL-3.0-or-later)
   libcgal-dev
   # Harmonic cage coordinates mesh the cage interior with TetGen (optional, AGPL-3.0)

@@ -13,6 +13,7 @@ set(sources
   RBFInterpolant.cxx
   Skinning.cxx
   SkinningWeights.cxx
+  SparseCholesky.cxx
   TetrahedralFEM.cxx
   VectorMath.cxx
   WireDeformation.cxx)
@@ -30,6 +31,7 @@ set(headers
   RBFInterpolant.h
   Skinning.h
   SkinningWeights.h
+  SparseCholesky.h
   TetrahedralFEM.h
   VectorMath.h
   WireDeformation.h)
@@ -48,6 +50,28 @@ target_include_directories(DeformCore PUBLIC
 # LAPACK: the dense RBF fit's Cholesky (Debian: OpenBLAS, libopenblas-dev).
 find_package(LAPACK REQUIRED)
 target_link_libraries(DeformCore PUBLIC Eigen3::Eigen PRIVATE LAPACK::LAPACK)
+# CHOLMOD (SuiteSparse): the supernodal sparse Cholesky of SparseCholesky.cxx, when found
+# (Debian: libsuitesparse-dev); Eigen's simplicial factor otherwise.
+if (DEFORM_USE_CHOLMOD)
+  find_path(DEFORM_CHOLMOD_INCLUDE_DIR cholmod.h PATH_SUFFIXES suitesparse)
+  find_library(DEFORM_CHOLMOD_LIBRARY cholmod)
+  mark_as_advanced(DEFORM_CHOLMOD_INCLUDE_DIR DEFORM_CHOLMOD_LIBRARY)
+  if (DEFORM_CHOLMOD_INCLUDE_DIR AND DEFORM_CHOLMOD_LIBRARY)
+    set_source_files_properties(SparseCholesky.cxx PROPERTIES
+      INCLUDE_DIRECTORIES "${DEFORM_CHOLMOD_INCLUDE_DIR}"
+      COMPILE_DEFINITIONS DEFORM_HAS_CHOLMOD)
+    get_filename_component(cholmod_dir "${DEFORM_CHOLMOD_LIBRARY}" DIRECTORY)
+    if (cholmod_dir IN_LIST CMAKE_CXX_IMPLICIT_LINK_DIRECTORIES)
+      target_link_libraries(DeformCore PRIVATE cholmod) # by name: the export stays relocatable
+    else ()
+      target_link_libraries(DeformCore PRIVATE "${DEFORM_CHOLMOD_LIBRARY}")
+    endif ()
+    target_link_libraries(DeformCore PRIVATE ${CMAKE_DL_LIBS}) # dlsym: the BLAS's threads
+    message(STATUS "Deform: sparse Cholesky by CHOLMOD (${DEFORM_CHOLMOD_LIBRARY})")
+  else ()
+    message(STATUS "Deform: CHOLMOD not found (libsuitesparse-dev); sparse Cholesky by Eigen")
+  endif ()
+endif ()
 # The math library, where the platform has one apart from libc.
 find_library(DEFORM_LIBM m)
 mark_as_advanced(DEFORM_LIBM)

@@ -1,9 +1,9 @@
 // Harmonic, biharmonic and bounded biharmonic weights (see the header).
 #include "SkinningWeights.h"
 
+#include "SparseCholesky.h"
 #include "TetrahedralFEM.h"
 
-#include <Eigen/SparseCholesky>
 #include <Eigen/SparseCore>
 
 #include <algorithm>
@@ -22,7 +22,6 @@ namespace deform
 namespace
 {
 using SpMat = Eigen::SparseMatrix<double>;
-using Solver = Eigen::SimplicialLDLT<SpMat, Eigen::Lower, Eigen::AMDOrdering<int>>;
 
 int FindRoot(std::vector<int>& parent, int i)
 {
@@ -240,12 +239,12 @@ BoundedProblem ExplicitProblem(const SpMat& a, const Eigen::VectorXd& q)
     Eigen::VectorXd xf;
     if (numFree > 0)
     {
-      Solver solver(SelectLower(a, pos, numFree));
-      if (solver.info() != Eigen::Success)
+      SparseCholesky solver;
+      if (!solver.Compute(SelectLower(a, pos, numFree)))
       {
         return "the reduced system of the active set could not be factorised";
       }
-      xf = solver.solve(rhs);
+      xf = solver.Solve(rhs);
     }
     for (int i = 0; i < n; ++i)
     {
@@ -410,14 +409,14 @@ std::string SolveHarmonic(const SpMat& k, const Eigen::MatrixXd& values, const N
   }
   SpMat kII(numFree, numFree);
   kII.setFromTriplets(entries.begin(), entries.end());
-  Solver solver(kII);
+  SparseCholesky solver;
   ++report.Factorizations;
-  if (solver.info() != Eigen::Success)
+  if (!solver.Compute(kII))
   {
     return "the stiffness matrix could not be factorised (is the mesh degenerate?)";
   }
-  const Eigen::MatrixXd x = solver.solve(rhs);
-  if (solver.info() != Eigen::Success || !x.allFinite())
+  const Eigen::MatrixXd x = solver.Solve(rhs);
+  if (!x.allFinite())
   {
     return "the linear solve for the weights failed";
   }
@@ -488,6 +487,12 @@ std::string SolveBoundedHandles(const SpMat& aII, const Eigen::MatrixXd& q, doub
   const int numFree = static_cast<int>(freeNodes.size());
   int numThreads =
     options.Threads > 0 ? options.Threads : static_cast<int>(std::thread::hardware_concurrency());
+  if (SparseCholesky::ThreadedBLAS())
+  {
+    // Concurrent factorisations would queue on the BLAS's own threads (measured: 2 handle
+    // threads took 1.6x the time of 1 on 2 cores); one at a time, each uses them all.
+    numThreads = 1;
+  }
   numThreads = std::clamp(numThreads, 1, m);
   std::atomic<int> next(0), done(0);
   std::vector<HandleResult> results(m);
@@ -593,14 +598,14 @@ std::string SolveBiharmonic(const SpMat& k, const Eigen::VectorXd& mass,
   }
   // The unconstrained solution of every handle: one factorisation, m right-hand sides.
   {
-    Solver solver(aII);
+    SparseCholesky solver;
     ++report.Factorizations;
-    if (solver.info() != Eigen::Success)
+    if (!solver.Compute(aII))
     {
       return "the biharmonic system could not be factorised (is the mesh degenerate?)";
     }
-    const Eigen::MatrixXd x = solver.solve(Eigen::MatrixXd(-q));
-    if (solver.info() != Eigen::Success || !x.allFinite())
+    const Eigen::MatrixXd x = solver.Solve(Eigen::MatrixXd(-q));
+    if (!x.allFinite())
     {
       return "the linear solve for the weights failed";
     }

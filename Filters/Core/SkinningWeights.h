@@ -24,16 +24,25 @@
 // The bounded problem is solved per handle by a primal-dual active-set method (the
 // strategy of libigl's active_set: fix the violated bounds, release those whose Lagrange
 // multiplier has the wrong sign, re-solve) started from the unconstrained biharmonic
-// solution. What is factored when:
-//   - Q_II (the free-free block of Q) is factored ONCE (SimplicialLDLT, AMD ordering) and
-//     gives the unconstrained solution of every handle, which is also the first iterate;
+// solution. What is factored when (SparseCholesky.h: CHOLMOD's supernodal factor where the
+// build has CHOLMOD, Eigen's simplicial one otherwise):
+//   - Q_II (the free-free block of Q) is factored ONCE and gives the unconstrained solution
+//     of every handle, which is also the first iterate;
 //   - every change of a handle's active set needs the reduced matrix Q_FF (F: the nodes not
-//     at a bound) refactored, symbolic and numeric (a handle whose unconstrained solution
-//     already lies in [0, 1] needs none). Each thread refactors its own.
+//     at a bound) ordered and factored again (a handle whose unconstrained solution already
+//     lies in [0, 1] needs none). Reusing one factor across the changes instead was
+//     measured and loses here: conjugate gradients on Q_FF preconditioned by the previous
+//     factor take 0.6-0.8 iterations per changed node, each a solve, and with CHOLMOD a
+//     solve costs about 1/40 of a new analysis and factor (17k nodes), so past ~50 changed
+//     nodes refactoring is cheaper, and the changes run in the hundreds (issue 17's note).
 // It stops when the active set no longer changes (KKT conditions hold to the tolerance:
 // no free node outside [-tol, 1 + tol] and no multiplier of the wrong sign beyond
 // tol * max|Q_ii|) or after MaximumIterations re-solves, and reports per handle.
-// Handles run in parallel on plain std::threads.
+// Handles run in parallel on plain std::threads, except where the factorisations run on a
+// multithreaded BLAS (SparseCholesky::ThreadedBLAS: CHOLMOD on OpenBLAS's threads): there
+// one handle at a time, each factorisation on the BLAS's threads, since concurrent ones
+// queue for them (on 2 cores: 47 s one at a time against 75 s two at a time, 88k
+// tetrahedra and 10 handles; with OPENBLAS_NUM_THREADS=1 the handles run in parallel, 36 s).
 #ifndef deform_SkinningWeights_h
 #define deform_SkinningWeights_h
 

@@ -3,6 +3,7 @@
 #include "HarmonicCoordinates.h"
 
 #include "CageGeometry.h"
+#include "SparseCholesky.h"
 #include "TetGenUtilities.h"
 #include "TetrahedralFEM.h"
 
@@ -10,7 +11,6 @@
 
 #include <Eigen/Geometry>
 #include <Eigen/LU>
-#include <Eigen/SparseCholesky>
 #include <Eigen/SparseCore>
 
 #include <algorithm>
@@ -546,8 +546,8 @@ std::string SolveNodeValues(const Eigen::SparseMatrix<double>& kII,
   Eigen::MatrixXd interiorValues;
   if (split.NumInterior > 0)
   {
-    Eigen::SimplicialLLT<Eigen::SparseMatrix<double>> solver(kII);
-    if (solver.info() != Eigen::Success)
+    SparseCholesky solver;
+    if (!solver.Compute(kII))
     {
       return "The stiffness matrix of the cage's mesh could not be factorised (it is not "
              "positive definite)";
@@ -556,29 +556,35 @@ std::string SolveNodeValues(const Eigen::SparseMatrix<double>& kII,
     {
       return "aborted";
     }
-    // Column by column (the same work as one multi-column solve), on `threads` workers
-    // (the factor's solves are const), so that progress and abort come between the cage
-    // vertices: the calling thread only reports them.
+    // In blocks of columns, on `threads` workers (the factor's solves are const), so that
+    // progress and abort come between blocks of cage vertices: the calling thread only
+    // reports them. Where the factor's solves already run on a multithreaded BLAS, one
+    // worker (concurrent solves would queue for the same BLAS threads).
     const Eigen::MatrixXd rhs = -(kIB * boundaryValues);
     interiorValues.resize(rhs.rows(), rhs.cols());
     const Index columns = rhs.cols();
+    constexpr Index block = 8;
     std::atomic<Index> next(0), done(0);
     std::atomic<bool> failed(false), stop(false);
     auto work = [&]()
     {
-      for (Index j = next++; j < columns && !stop.load(); j = next++)
+      for (Index j = block * next++; j < columns && !stop.load(); j = block * next++)
       {
-        interiorValues.col(j) = solver.solve(rhs.col(j));
-        if (!interiorValues.col(j).allFinite())
+        const Index width = std::min(block, columns - j);
+        interiorValues.middleCols(j, width) =
+          solver.Solve(Eigen::MatrixXd(rhs.middleCols(j, width)));
+        if (!interiorValues.middleCols(j, width).allFinite())
         {
           failed = true;
           stop = true;
         }
-        ++done;
+        done += width;
       }
     };
-    const int workers =
-      static_cast<int>(std::clamp<Index>(threads, 1, std::max<Index>(columns, 1)));
+    const Index blocks = (columns + block - 1) / block;
+    const int workers = SparseCholesky::ThreadedBLAS()
+      ? 1
+      : static_cast<int>(std::clamp<Index>(threads, 1, std::max<Index>(blocks, 1)));
     std::vector<std::thread> pool;
     for (int t = 0; t < workers; ++t)
     {

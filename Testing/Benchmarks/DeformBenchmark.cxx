@@ -44,7 +44,8 @@
 //         --mesh surface (needs TetGen) with 10 point handles and with a 20-bone skeleton:
 //         TetGen time, weights time, peak memory (VmHWM growth), CPU/wall; VTK has no
 //         skinning-weight filter, so vtkDelaunay3D on the same points is timed as the
-//         nearest built-in (a tetrahedralisation without the solve).
+//         nearest built-in (a tetrahedralisation without the solve). The comparison with
+//         libigl's bbw on the same tetrahedra is Testing/Benchmarks/bbw_benchmark.py.
 //
 // Timing (W: one warm-up; B3: the best of 3; 1x: one cold run), as each table's footnote
 // repeats:
@@ -64,6 +65,8 @@
 #include "GreenCage.h"
 #include "GreenCoordinates.h"
 #include "RBFInterpolant.h"
+#include "SparseCholesky.h"
+#include "TetrahedralFEM.h"
 #include "vtkCageBuilder.h"
 #include "vtkSkinningWeights.h"
 #ifdef DEFORM_HAS_TETGEN
@@ -1550,9 +1553,12 @@ void BenchmarkBBW(vtkPolyData* original, const std::string& name, int cores)
     std::printf("\n%s decimated by vtkQuadricDecimation (TargetReduction 0.8)\n", name.c_str());
   }
   const double radiusEdge = 2.0;
-  std::printf("\nBounded biharmonic weights on %s (%lld points, %lld cells), %d cores\n",
+  std::printf("\nBounded biharmonic weights on %s (%lld points, %lld cells), %d cores; sparse "
+              "Cholesky: %s%s\n",
     name.c_str(), static_cast<long long>(surface->GetNumberOfPoints()),
-    static_cast<long long>(surface->GetNumberOfCells()), cores);
+    static_cast<long long>(surface->GetNumberOfCells()), cores, deform::SparseCholesky::Backend(),
+    deform::SparseCholesky::ThreadedBLAS() ? " on a multithreaded BLAS (handles one at a time)"
+                                           : "");
   const double edgeLength = 0.05;
   // The domain alone (what the filter meshes), for its size and its interior nodes.
   Eigen::MatrixX3d points(surface->GetNumberOfPoints(), 3);
@@ -1752,6 +1758,52 @@ void BenchmarkBBW(vtkPolyData* original, const std::string& name, int cores)
   // 10 point handles.
   {
     const std::vector<int> nodes = farthest(10);
+    if (deform::SparseCholesky::HasCholmod())
+    {
+      // The factorisation alone, like for like: the biharmonic system of this mesh with the
+      // handles' nodes fixed, by Eigen's simplicial factor and by CHOLMOD, in this process.
+      const Eigen::SparseMatrix<double> k = deform::StiffnessMatrix(domain.Nodes, domain.Tets);
+      const Eigen::VectorXd mass = deform::LumpedMass(domain.Nodes, domain.Tets);
+      const Eigen::VectorXd inverseMass =
+        mass.unaryExpr([](double v) { return v > 0.0 ? 1.0 / v : 0.0; });
+      const Eigen::SparseMatrix<double> q = k * inverseMass.asDiagonal() * k;
+      std::vector<int> slot(numNodes, -1);
+      int numFree = 0;
+      for (Eigen::Index i = 0; i < numNodes; ++i)
+      {
+        if (used[i] && std::find(nodes.begin(), nodes.end(), static_cast<int>(i)) == nodes.end())
+        {
+          slot[i] = numFree++;
+        }
+      }
+      std::vector<Eigen::Triplet<double>> entries;
+      for (int c = 0; c < q.outerSize(); ++c)
+      {
+        for (Eigen::SparseMatrix<double>::InnerIterator it(q, c); it; ++it)
+        {
+          if (slot[c] >= 0 && slot[it.row()] >= slot[c])
+          {
+            entries.emplace_back(slot[it.row()], slot[c], it.value());
+          }
+        }
+      }
+      Eigen::SparseMatrix<double> lower(numFree, numFree);
+      lower.setFromTriplets(entries.begin(), entries.end());
+      const Eigen::MatrixXd rhs = Eigen::MatrixXd::Random(numFree, 10);
+      double factor[2], solve[2];
+      Eigen::MatrixXd x[2];
+      for (int b = 0; b < 2; ++b)
+      {
+        deform::SparseCholesky solver(b == 1);
+        factor[b] = Seconds([&] { solver.Compute(lower); });
+        solve[b] = Seconds([&] { x[b] = solver.Solve(rhs); });
+      }
+      std::printf("the biharmonic system alone (%d unknowns, 1x each): Eigen SimplicialLDLT "
+                  "factor %.2f s, 10 solves %.3f s; CHOLMOD factor %.2f s (%.1fx), 10 solves "
+                  "%.3f s (%.1fx); agreement %.1e (relative)\n",
+        numFree, factor[0], solve[0], factor[1], factor[0] / factor[1], solve[1],
+        solve[0] / solve[1], (x[0] - x[1]).norm() / x[0].norm());
+    }
     vtkNew<vtkPolyData> handles;
     vtkNew<vtkPoints> hp;
     vtkNew<vtkCellArray> verts;

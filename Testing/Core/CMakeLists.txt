@@ -9,6 +9,7 @@ add_executable(TestDeformCore
   TestRBFInterpolant.cxx
   TestSkinning.cxx
   TestSkinningWeights.cxx
+  TestSparseCholesky.cxx
   TestWireDeformation.cxx)
 target_link_libraries(TestDeformCore PRIVATE Deform::Core GTest::gtest_main)
 gtest_discover_tests(TestDeformCore TEST_PREFIX "Core." DISCOVERY_MODE PRE_TEST)

@@ -328,6 +328,16 @@ TEST(SkinningWeightsFilter, TetrahedralInputsUseTheirCellsAndInterpolateTheHandl
   ASSERT_NE(r.Weights, nullptr);
   EXPECT_TRUE(vtkUnstructuredGrid::SafeDownCast(r.Output) != nullptr);
   EXPECT_EQ(Field(r.Output, "SkinningWeightsTetrahedra"), 6 * 64);
+  EXPECT_EQ(Field(r.Output, "SkinningWeightsNodes"), 125);
+  // One factorisation for the unconstrained solutions, one per active-set re-solve.
+  vtkDataArray* iterations = r.Output->GetFieldData()->GetArray("SkinningWeightsIterations");
+  ASSERT_NE(iterations, nullptr);
+  double resolves = 0.0;
+  for (vtkIdType j = 0; j < iterations->GetNumberOfTuples(); ++j)
+  {
+    resolves += iterations->GetComponent(j, 0);
+  }
+  EXPECT_EQ(Field(r.Output, "SkinningWeightsFactorizations"), 1.0 + resolves);
   ExpectUnitPartitionAndBounds(r);
   auto at = [&](int i, int j, int k, int c)
   { return r.Weights->GetComponent((k * 5 + j) * 5 + i, c); };
