@@ -12,9 +12,12 @@
 #include <cmath>
 #include <exception>
 #include <functional>
+#include <memory>
 #include <mutex>
+#include <new>
 #include <numeric>
 #include <sstream>
+#include <string>
 #include <thread>
 
 namespace deform
@@ -88,6 +91,8 @@ struct BoundedProblem
   double DiagScale = 1.0; // max |A_ii|, the scale of the multipliers
   std::function<std::string(const std::vector<char>&, Eigen::Ref<Eigen::VectorXd>)> Solve;
   std::function<Eigen::VectorXd(const Eigen::VectorXd&)> Gradient;
+  /// Factorisations Solve has done (shared by the copies of the problem).
+  std::shared_ptr<int> Factorizations = std::make_shared<int>(0);
 };
 
 // The primal-dual active-set iteration from x (the unconstrained minimiser; overwritten
@@ -129,7 +134,7 @@ HandleResult SolveBounded(const BoundedProblem& problem, const SkinningWeightOpt
       return result;
     }
     result.Error = problem.Solve(state, x);
-    ++result.Factorizations;
+    result.Factorizations = *problem.Factorizations;
     if (!result.Error.empty())
     {
       return result;
@@ -193,7 +198,7 @@ HandleResult SolveBounded(const BoundedProblem& problem, const SkinningWeightOpt
 }
 
 // A bounded problem on an explicit matrix (both triangles stored): reduced systems by
-// selection and SimplicialLDLT.
+// selection and SparseCholesky.
 BoundedProblem ExplicitProblem(const SpMat& a, const Eigen::VectorXd& q)
 {
   BoundedProblem p;
@@ -205,7 +210,8 @@ BoundedProblem ExplicitProblem(const SpMat& a, const Eigen::VectorXd& q)
   }
   p.DiagScale = scale > 0.0 ? scale : 1.0;
   p.Gradient = [&a, &q](const Eigen::VectorXd& x) { return Eigen::VectorXd(a * x + q); };
-  p.Solve = [&a, &q](const std::vector<char>& state, Eigen::Ref<Eigen::VectorXd> x) -> std::string
+  p.Solve = [&a, &q, count = p.Factorizations](
+              const std::vector<char>& state, Eigen::Ref<Eigen::VectorXd> x) -> std::string
   {
     const int n = static_cast<int>(a.rows());
     std::vector<int> pos(n);
@@ -240,6 +246,7 @@ BoundedProblem ExplicitProblem(const SpMat& a, const Eigen::VectorXd& q)
     if (numFree > 0)
     {
       SparseCholesky solver;
+      ++*count;
       if (!solver.Compute(SelectLower(a, pos, numFree)))
       {
         return "the reduced system of the active set could not be factorised";
@@ -738,25 +745,33 @@ std::string SolveSkinningWeights(const Eigen::MatrixX3d& nodes, const Eigen::Mat
     full.row(constrained[i]) = values.row(static_cast<Eigen::Index>(i));
   }
 
-  if (options.Method == SkinningWeightMethod::Harmonic)
+  try
   {
-    // K_II w_I = -K_IC w_C: one factorisation, m right-hand sides.
-    if (numFree > 0)
+    if (options.Method == SkinningWeightMethod::Harmonic)
     {
-      error = SolveHarmonic(k, values, slots, full, report);
-      if (!error.empty())
+      // K_II w_I = -K_IC w_C: one factorisation, m right-hand sides.
+      if (numFree > 0)
       {
-        return error;
+        error = SolveHarmonic(k, values, slots, full, report);
       }
     }
-  }
-  else if (numFree > 0)
-  {
-    error = SolveBiharmonic(k, mass, values, slots, options, abort, progress, full, report);
-    if (!error.empty())
+    else if (numFree > 0)
     {
-      return error;
+      error = SolveBiharmonic(k, mass, values, slots, options, abort, progress, full, report);
     }
+  }
+  catch (const std::bad_alloc&)
+  {
+    error = "not enough memory to factor the " + std::to_string(numFree) +
+      "-unknown system of the weights; try a larger edge length";
+  }
+  catch (const std::exception& e)
+  {
+    error = e.what();
+  }
+  if (!error.empty())
+  {
+    return error;
   }
 
   weights = std::move(full);
@@ -775,7 +790,15 @@ std::string SolveBoundedQuadratic(const Eigen::SparseMatrix<double>& a, const Ei
   }
   const SpMat full = a.selfadjointView<Eigen::Lower>(); // the solves read both triangles
   const std::atomic<bool> abort(false);
-  const HandleResult r = SolveBounded(ExplicitProblem(full, q), options, abort, x);
+  HandleResult r;
+  try
+  {
+    r = SolveBounded(ExplicitProblem(full, q), options, abort, x);
+  }
+  catch (const std::exception& e)
+  {
+    return e.what();
+  }
   iterations = r.Iterations;
   violated = r.Violated;
   residual = r.Residual;

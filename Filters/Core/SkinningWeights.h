@@ -70,7 +70,8 @@ struct SkinningWeightOptions
   double Tolerance = 1e-6;
   /// Active-set re-solves per handle at most (BoundedBiharmonic).
   int MaximumIterations = 100;
-  /// Worker threads (0: std::thread::hardware_concurrency()).
+  /// Worker threads for the handles (0: std::thread::hardware_concurrency()); one where
+  /// the factorisations run on a multithreaded BLAS (see above).
   int Threads = 0;
   /// Called from the calling thread with the fraction done; return false to abort.
   std::function<bool(double)> Progress;

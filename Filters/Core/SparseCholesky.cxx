@@ -153,11 +153,11 @@ void SparseCholesky::Analyze(const Eigen::SparseMatrix<double>& lower)
     }
     cholmod_sparse a = View(lower);
     d.Factor = cholmod_analyze(&a, &d.Workspace->C);
-    if (!d.Factor)
+    if (!d.Factor && d.Workspace->C.status == CHOLMOD_OUT_OF_MEMORY)
     {
       throw std::bad_alloc();
     }
-    return;
+    return; // otherwise (a matrix too large for int indices, say) Factorize says false
   }
 #endif
   d.Eigen.Solver.analyzePattern(lower);

@@ -11,8 +11,9 @@
 // SimplicialLDLT with AMD ordering, the same interface.
 //
 // Analyze() orders the matrix and builds the symbolic factor; Factorize() then takes that
-// matrix or any other with the same pattern, or a subset of it (a new numeric factor on
-// the same ordering).
+// matrix or any other with the same pattern (entries may be zero): a new numeric factor on
+// the same ordering. Failures to factor return false; only running out of memory throws
+// (std::bad_alloc), which the callers turn into messages.
 #ifndef deform_SparseCholesky_h
 #define deform_SparseCholesky_h
 
@@ -35,8 +36,8 @@ public:
 
   /// The ordering and the symbolic factor of the n x n `lower` (its lower triangle is read).
   void Analyze(const Eigen::SparseMatrix<double>& lower);
-  /// The numeric factor of `lower`, whose pattern is that of the last Analyze or a subset
-  /// of it. False if the matrix is not (numerically) positive definite.
+  /// The numeric factor of `lower`, whose pattern is that of the last Analyze (entries
+  /// may be zero). False if the matrix is not (numerically) positive definite.
   bool Factorize(const Eigen::SparseMatrix<double>& lower);
   /// Analyze then Factorize.
   bool Compute(const Eigen::SparseMatrix<double>& lower);

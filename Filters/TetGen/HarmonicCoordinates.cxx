@@ -24,6 +24,7 @@
 #include <limits>
 #include <new>
 #include <sstream>
+#include <string>
 #include <thread>
 #include <utility>
 
@@ -571,8 +572,16 @@ std::string SolveNodeValues(const Eigen::SparseMatrix<double>& kII,
       for (Index j = block * next++; j < columns && !stop.load(); j = block * next++)
       {
         const Index width = std::min(block, columns - j);
-        interiorValues.middleCols(j, width) =
-          solver.Solve(Eigen::MatrixXd(rhs.middleCols(j, width)));
+        try
+        {
+          interiorValues.middleCols(j, width) =
+            solver.Solve(Eigen::MatrixXd(rhs.middleCols(j, width)));
+        }
+        catch (const std::exception&)
+        {
+          interiorValues.middleCols(j, width).setConstant(
+            std::numeric_limits<double>::quiet_NaN()); // out of memory: reported below
+        }
         if (!interiorValues.middleCols(j, width).allFinite())
         {
           failed = true;
@@ -744,9 +753,17 @@ std::string HarmonicCoordinates::Build(const Eigen::MatrixX3d& vertices,
   }
 
   // 5. Solve K_II H_I = -K_IB H_B, one factorisation for all k right-hand sides.
-  error = SolveNodeValues(kII, kIB, boundaryValues, split, numNodes, k,
-    options.Threads > 0 ? options.Threads : static_cast<int>(std::thread::hardware_concurrency()),
-    proceed, result.NodeValues);
+  try
+  {
+    error = SolveNodeValues(kII, kIB, boundaryValues, split, numNodes, k,
+      options.Threads > 0 ? options.Threads : static_cast<int>(std::thread::hardware_concurrency()),
+      proceed, result.NodeValues);
+  }
+  catch (const std::bad_alloc&)
+  {
+    error = "Not enough memory to factor the stiffness matrix of the cage's mesh (" +
+      std::to_string(kII.rows()) + " unknowns); try a larger edge length";
+  }
   if (!error.empty())
   {
     return error;

@@ -37,12 +37,15 @@ struct HarmonicCoordinatesOptions
   /// TetGen's radius-edge quality bound (-q).
   double RadiusEdgeRatio = 1.5;
   /// Called with the fraction done (0 to 1) between the steps, during TetGen's refinement
-  /// (see detail::RunTetGen) and after each cage vertex's solve; returning false stops
+  /// (see detail::RunTetGen) and after each block of 8 cage vertices' solves; returning
+  /// false stops
   /// the build, which then returns "aborted" and leaves *this empty. The sparse
   /// factorisation between 0.45 and 0.6 is silent. Called from the calling thread only.
   /// Empty: not called.
   std::function<bool(double)> Progress;
-  /// Threads for the solves, one cage vertex at a time each (0: all the hardware's).
+  /// Threads for the solves, a block of 8 cage vertices at a time each (0: all the
+  /// hardware's); one where the factor's solves run on a multithreaded BLAS
+  /// (SparseCholesky::ThreadedBLAS), since they would queue for the same BLAS threads.
   int Threads = 0;
 };
 

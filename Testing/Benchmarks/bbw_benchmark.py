@@ -10,8 +10,10 @@ The same tetrahedral mesh and the same handles go to both, in the same process:
   BOUNDED_BIHARMONIC, tolerance --tol; libigl: igl.bbw(V, T, b, bc) with max_iter 100 and
   its default thresholds, then its rows normalised (as Deform's are).
 - Both assemble the same energy (P1 stiffness, i.e. libigl's cotmatrix, and the
-  barycentric lumped mass) and solve the handles in parallel (Deform: its threads; libigl:
-  igl::parallel_for), so the ratio compares the two QP solvers on the same work.
+  barycentric lumped mass) and use the machine's cores as they do by default (Deform:
+  handles in parallel, or one at a time with CHOLMOD on a multithreaded OpenBLAS, whose
+  threads then share each factorisation; libigl: igl::parallel_for over the handles), so
+  the ratio compares the two solvers, wall time against wall time, on the same work.
 
 Printed beside the ratio: the largest weight difference, each one's bound violation
 (before normalisation for libigl, whose raw output is returned; Deform's solver report)
