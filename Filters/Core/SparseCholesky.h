@@ -9,6 +9,7 @@
 // 88k tetrahedra (2 cores): factored in 0.29 s where Eigen's simplicial LDL^T takes 4.95 s,
 // 10 right-hand sides solved in 25 ms against 211 ms. Without CHOLMOD: Eigen's
 // SimplicialLDLT with AMD ordering, the same interface.
+// (Licences: CHOLMOD's Supernodal module is GPL-2.0-or-later; see README.md, Licence.)
 //
 // Analyze() orders the matrix and builds the symbolic factor; Factorize() then takes that
 // matrix or any other with the same pattern (entries may be zero): a new numeric factor on
