@@ -15,11 +15,12 @@ The same tetrahedral mesh and the same handles go to both, in the same process:
   threads then share each factorisation; libigl: igl::parallel_for over the handles), so
   the ratio compares the two solvers, wall time against wall time, on the same work.
 
-Printed beside the ratio: the largest weight difference, each one's bound violation
-(before normalisation for libigl, whose raw output is returned; Deform's solver report)
-and each one's KKT residual, computed here by one formula for both from the raw (unnormalised)
-weights: for the free nodes |(Q w)_i|, for the nodes at a bound the wrong-sign part,
-relative to max Q_ii.
+Printed beside the ratio: the largest weight difference, each one's bound violations and
+KKT residual: Deform's from its report (SkinningWeightsViolatedBounds, ...Residual: its
+solver's unnormalised iterate), libigl's computed here from its raw (unnormalised) weights
+by this script's own formula: for the free nodes |(Q w)_i|, for the nodes at a bound the
+wrong-sign part, relative to max Q_ii (Deform's output is normalised, so the formula cannot
+be applied to it).
 
 libigl (the `libigl` package on PyPI) is not a dependency of Deform: without it, this
 script makes a virtual environment once (/usr/bin/python3 -m venv --system-site-packages,
