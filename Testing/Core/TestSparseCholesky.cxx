@@ -4,6 +4,8 @@
 #include "SparseCholesky.h"
 #include "TetrahedralFEM.h"
 
+#include "KuhnGrid.h"
+
 #include <Eigen/Dense>
 
 #include <gtest/gtest.h>
@@ -24,30 +26,16 @@ SpMat Biharmonic(int n, unsigned seed)
 {
   std::mt19937 rng(seed);
   std::uniform_real_distribution<double> jitter(-0.15, 0.15);
-  auto id = [n](int i, int j, int k) { return (k * (n + 1) + j) * (n + 1) + i; };
-  Eigen::MatrixX3d nodes((n + 1) * (n + 1) * (n + 1), 3);
-  for (int k = 0; k <= n; ++k)
-    for (int j = 0; j <= n; ++j)
-      for (int i = 0; i <= n; ++i)
-        nodes.row(id(i, j, k)) << i + jitter(rng), j + jitter(rng), k + jitter(rng);
-  const int perms[6][3] = { { 0, 1, 2 }, { 0, 2, 1 }, { 1, 0, 2 }, { 1, 2, 0 }, { 2, 0, 1 },
-    { 2, 1, 0 } };
-  Eigen::MatrixX4i tets(6 * n * n * n, 4);
-  int t = 0;
-  for (int k = 0; k < n; ++k)
-    for (int j = 0; j < n; ++j)
-      for (int i = 0; i < n; ++i)
-        for (const auto& p : perms)
-        {
-          int c[3] = { i, j, k };
-          tets(t, 0) = id(c[0], c[1], c[2]);
-          for (int s = 0; s < 3; ++s)
-          {
-            ++c[p[s]];
-            tets(t, s + 1) = id(c[0], c[1], c[2]);
-          }
-          ++t;
-        }
+  deform_test::Grid grid = deform_test::MakeGrid(n, n, n);
+  for (Eigen::Index i = 0; i < grid.Nodes.rows(); ++i)
+  {
+    for (int c = 0; c < 3; ++c)
+    {
+      grid.Nodes(i, c) += jitter(rng);
+    }
+  }
+  const Eigen::MatrixX3d& nodes = grid.Nodes;
+  const Eigen::MatrixX4i& tets = grid.Tets;
   const SpMat k = deform::StiffnessMatrix(nodes, tets);
   const Eigen::VectorXd inverseMass = deform::LumpedMass(nodes, tets).cwiseInverse();
   SpMat a = k * inverseMass.asDiagonal() * k;
